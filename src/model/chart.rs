@@ -1,0 +1,165 @@
+//! Orientation charts: the ZXZ Euler angles of the paper and a regular
+//! (exponential-coordinate) chart on SO(3).
+//!
+//! The head orientation is `R_1 = R_z(phi) R_x(theta) R_z(psi)` (extrinsic
+//! ZXZ). In the frame rotating with the field, `phi` is replaced by the phase
+//! lag `beta = phi - Omega t` and the relative orientation is
+//! `Q = R_z(beta) R_x(theta) R_z(psi)`. The Euler chart is singular at
+//! `sin(theta) = 0` (gimbal lock: only `beta - psi` is defined at `theta = pi`
+//! and `beta + psi` at `theta = 0`), which is exactly where planar tumbling
+//! lives. The [`ExpChart`] parametrises `Q = Q_0 exp([u]_x)` about a base
+//! orientation `Q_0` and is regular for `|u| < pi`.
+
+use super::scalar::{c, DualScalar};
+use nalgebra::{Matrix3, Rotation3, Vector3};
+
+/// Rotation by `a` about `z`.
+pub fn rot_z<D: DualScalar>(a: D) -> Matrix3<D> {
+    let (s, co) = a.sin_cos();
+    let (z, o) = (D::zero(), D::one());
+    Matrix3::new(co, -s, z, s, co, z, z, z, o)
+}
+
+/// Rotation by `a` about `x`.
+pub fn rot_x<D: DualScalar>(a: D) -> Matrix3<D> {
+    let (s, co) = a.sin_cos();
+    let (z, o) = (D::zero(), D::one());
+    Matrix3::new(o, z, z, z, co, -s, z, s, co)
+}
+
+/// `R_z(a) R_x(b) R_z(g)`, the ZXZ Euler rotation (paper eq. Rot1).
+pub fn euler_zxz<D: DualScalar>(a: D, b: D, g: D) -> Matrix3<D> {
+    rot_z(a) * rot_x(b) * rot_z(g)
+}
+
+/// Body angular velocity from ZXZ Euler rates:
+/// `w_body = E(theta, psi) (phi', theta', psi')` with
+/// `E = [[S_t S_p, C_p, 0], [S_t C_p, -S_p, 0], [C_t, 0, 1]]`
+/// (`det E = -sin theta`: singular at the gimbal lock).
+pub fn euler_rate_matrix<D: DualScalar>(theta: D, psi: D) -> Matrix3<D> {
+    let (st, ct) = theta.sin_cos();
+    let (sp, cp) = psi.sin_cos();
+    let (z, o) = (D::zero(), D::one());
+    Matrix3::new(st * sp, cp, z, st * cp, -sp, z, ct, z, o)
+}
+
+/// ZXZ Euler angles of a rotation, with the gimbal lock made explicit.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EulerAngles {
+    /// First angle (`phi` in the lab, `beta` in the rotating frame), in `[-pi, pi)`.
+    pub first: f64,
+    /// `theta` in `[0, pi]`.
+    pub theta: f64,
+    /// `psi` in `[0, 2 pi)`.
+    pub psi: f64,
+    /// True when `sin(theta)` is below the threshold used: then only
+    /// `first - psi` (at `theta = pi`) or `first + psi` (at `theta = 0`) is
+    /// meaningful and `psi` is set to 0 by convention.
+    pub gimbal_locked: bool,
+}
+
+impl EulerAngles {
+    /// Angles of `q = R_z(first) R_x(theta) R_z(psi)`. Within `|sin theta| < 1e-9`
+    /// the chart is locked and `psi = 0` is chosen.
+    pub fn from_rotation(q: &Matrix3<f64>) -> Self {
+        let theta = q[(2, 2)].clamp(-1.0, 1.0).acos();
+        let st = (q[(0, 2)].powi(2) + q[(1, 2)].powi(2)).sqrt();
+        if st < 1e-9 {
+            // q = R_z(first -+ psi) R_x(theta); with psi = 0: q00 = cos(first), q10 = sin(first)
+            let first = q[(1, 0)].atan2(q[(0, 0)]);
+            return EulerAngles { first: wrap_pi(first), theta, psi: 0.0, gimbal_locked: true };
+        }
+        let first = q[(0, 2)].atan2(-q[(1, 2)]);
+        let psi = q[(2, 0)].atan2(q[(2, 1)]).rem_euclid(2.0 * std::f64::consts::PI);
+        EulerAngles { first: wrap_pi(first), theta, psi, gimbal_locked: false }
+    }
+
+    /// The rotation these angles describe.
+    pub fn rotation(&self) -> Matrix3<f64> {
+        euler_zxz(self.first, self.theta, self.psi)
+    }
+
+    /// The in-plane phase `first - psi`, the one combination that is
+    /// physical at `theta = pi` (wrapped to `[-pi, pi)`).
+    pub fn planar_phase(&self) -> f64 {
+        wrap_pi(self.first - self.psi)
+    }
+}
+
+/// Wrap an angle to `[-pi, pi)`.
+pub fn wrap_pi(a: f64) -> f64 {
+    use std::f64::consts::PI;
+    (a + PI).rem_euclid(2.0 * PI) - PI
+}
+
+/// `[u]_x`, the cross-product matrix.
+pub fn hat<D: DualScalar>(u: &Vector3<D>) -> Matrix3<D> {
+    let z = D::zero();
+    Matrix3::new(z, -u[2], u[1], u[2], z, -u[0], -u[1], u[0], z)
+}
+
+/// Coefficients `(sin t / t, (1 - cos t)/t^2, 1/t^2 - (1 + cos t)/(2 t sin t))`
+/// of `s = t^2`, smooth at `s = 0` (series below `s = 1e-4`).
+fn so3_coefficients<D: DualScalar>(s: D) -> (D, D, D) {
+    if s.re() < 1e-4 {
+        let a = D::one() - s / c::<D>(6.0) + s * s / c::<D>(120.0) - s * s * s / c::<D>(5040.0);
+        let b = c::<D>(0.5) - s / c::<D>(24.0) + s * s / c::<D>(720.0) - s * s * s / c::<D>(40320.0);
+        let g = c::<D>(1.0 / 12.0) + s / c::<D>(720.0) + s * s / c::<D>(30240.0)
+            + s * s * s / c::<D>(1209600.0);
+        (a, b, g)
+    } else {
+        let t = s.sqrt();
+        let (st, ct) = t.sin_cos();
+        let a = st / t;
+        let b = (D::one() - ct) / s;
+        let g = D::one() / s - (D::one() + ct) / (c::<D>(2.0) * t * st);
+        (a, b, g)
+    }
+}
+
+/// Rodrigues' formula `exp([u]_x) = I + a [u] + b [u]^2`.
+pub fn so3_exp<D: DualScalar>(u: &Vector3<D>) -> Matrix3<D> {
+    let (a, b, _) = so3_coefficients(u.dot(u));
+    let k = hat(u);
+    Matrix3::identity() + k * a + k * k * b
+}
+
+/// Inverse of the right Jacobian of SO(3):
+/// if `Q = Q_0 exp([u])` and `Q' = Q [w]` (body angular velocity `w`) then
+/// `u' = J_r^{-1}(u) w`, `J_r^{-1} = I + [u]/2 + g(|u|) [u]^2`.
+pub fn so3_right_jacobian_inv<D: DualScalar>(u: &Vector3<D>) -> Matrix3<D> {
+    let (_, _, g) = so3_coefficients(u.dot(u));
+    let k = hat(u);
+    Matrix3::identity() + k * c::<D>(0.5) + k * k * g
+}
+
+/// Exponential coordinates `u` about a base orientation: `Q = Q_0 exp([u]_x)`.
+///
+/// Regular for `|u| < pi`; in particular at the gimbal lock of the Euler chart.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ExpChart {
+    /// The base orientation `Q_0` (a rotation matrix).
+    pub base: Matrix3<f64>,
+}
+
+impl ExpChart {
+    /// Chart centred at `base` (re-orthonormalised).
+    pub fn new(base: Matrix3<f64>) -> Self {
+        ExpChart { base: Rotation3::from_matrix(&base).into_inner() }
+    }
+
+    /// Chart centred at the planar (tumbling) orientation `R_x(pi)`, i.e. `theta = pi`, `beta = psi = 0`.
+    pub fn planar() -> Self {
+        ExpChart { base: rot_x(std::f64::consts::PI) }
+    }
+
+    /// `Q(u) = Q_0 exp([u]_x)`.
+    pub fn rotation<D: DualScalar>(&self, u: &Vector3<D>) -> Matrix3<D> {
+        self.base.map(c::<D>) * so3_exp(u)
+    }
+
+    /// `u = log(Q_0^T Q)` (nalgebra's rotation logarithm), `|u| <= pi`.
+    pub fn coordinates(&self, q: &Matrix3<f64>) -> Vector3<f64> {
+        Rotation3::from_matrix(&(self.base.transpose() * q)).scaled_axis()
+    }
+}

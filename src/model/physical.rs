@@ -1,0 +1,226 @@
+//! Physical (SI) parameters and their conversion to the dimensionless set.
+//!
+//! Each link is a prolate spheroid of semi-major axis `a = l/2` and minor
+//! radius `r`, eccentricity `e = sqrt(1 - r^2/a^2)`, `L = ln((1+e)/(1-e))`.
+//! Its Stokes resistance coefficients (Chwang & Wu, J. Fluid Mech. 67 (1975),
+//! eqs. for the prolate spheroid; also Happel & Brenner, *Low Reynolds number
+//! hydrodynamics*, and Kim & Karrila, *Microhydrodynamics*, Table 3.4) are
+//!
+//! * `c_t = 16 pi mu a e^3 / ((1 + e^2) L - 2 e)` (translation along the axis),
+//! * `c_n = 32 pi mu a e^3 / (2 e + (3 e^2 - 1) L)` (translation normal to it),
+//! * `d_t = (32/3) pi mu a^3 e^3 (1 - e^2) / (2 e - (1 - e^2) L)` (rotation about the axis),
+//! * `d_n = (32/3) pi mu a^3 e^3 (2 - e^2) / ((1 + e^2) L - 2 e)` (rotation about a normal).
+//!
+//! They tend to the sphere values `6 pi mu a`, `8 pi mu a^3` as `e -> 0` and to
+//! the slender-body values `2 pi mu l / (ln(l/r) - 1/2)`,
+//! `4 pi mu l / (ln(l/r) + 1/2)`, `pi mu l^3 / (3 (ln(l/r) - 1/2))` as `e -> 1`.
+//! The small-`e` cancellations are avoided with the series of `L - 2e`.
+//!
+//! The head's magnetic moment is its magnetisation times its volume,
+//! `m = M (4/3) pi a_1 r_1^2`, along the head axis. Scales:
+//! `t_m = c_t^1 l_1^2 / (b m)` (seconds), `alpha = k / (b m)`, `omega = 2 pi f t_m`.
+
+use super::error::{finite, non_negative, positive, ModelError};
+use super::params::{DragCoefficients, LinkDrag, Params};
+use std::f64::consts::PI;
+
+/// How the head's magnetism is given.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Magnetism {
+    /// Magnetisation `M` in A/m; the moment is `M` times the head volume.
+    Magnetization(f64),
+    /// Magnetic moment `m` in A m^2.
+    Moment(f64),
+}
+
+/// Physical parameters in SI units.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PhysicalParams {
+    /// Joint torsion stiffness `k` (N m per rad), `>= 0`.
+    pub k: f64,
+    /// Amplitude of the rotating field `b` (T), `> 0`.
+    pub b: f64,
+    /// Head magnetisation or moment.
+    pub magnetism: Magnetism,
+    /// Head length `l_1` (m).
+    pub l1: f64,
+    /// Tail length `l_2` (m).
+    pub l2: f64,
+    /// Head minor radius (m).
+    pub radius1: f64,
+    /// Tail minor radius (m).
+    pub radius2: f64,
+    /// Dynamic viscosity `mu` (Pa s).
+    pub mu: f64,
+    /// Axial field component over the rotating amplitude (dimensionless).
+    pub h: f64,
+}
+
+/// Drag coefficients of one link in SI units.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SpheroidDrag {
+    /// Along-axis translational drag (N s/m).
+    pub c_t: f64,
+    /// Normal translational drag (N s/m).
+    pub c_n: f64,
+    /// Axial rotational drag (N m s).
+    pub d_t: f64,
+    /// Normal rotational drag (N m s).
+    pub d_n: f64,
+}
+
+/// `L - 2 e = 2 (e^3/3 + e^5/5 + ...)`, accurate for small `e`.
+fn l_minus_2e(e: f64) -> f64 {
+    if e < 0.5 {
+        let e2 = e * e;
+        let mut term = e * e2;
+        let mut sum = 0.0;
+        let mut k = 3.0;
+        while term > 1e-18 * e * e2 {
+            sum += term / k;
+            term *= e2;
+            k += 2.0;
+        }
+        2.0 * sum
+    } else {
+        ((1.0 + e) / (1.0 - e)).ln() - 2.0 * e
+    }
+}
+
+/// Stokes drag of a prolate spheroid of length `length = 2a` and minor radius
+/// `radius < a` in a fluid of viscosity `mu` (formulas in the module documentation).
+pub fn spheroid_drag(mu: f64, length: f64, radius: f64) -> SpheroidDrag {
+    let a = 0.5 * length;
+    let e = (1.0 - (radius / a).powi(2)).max(0.0).sqrt();
+    let lm = l_minus_2e(e);
+    let l = lm + 2.0 * e;
+    let e2 = e * e;
+    let e3 = e2 * e;
+    // denominators, each O(e^3) as e -> 0, written without cancellation
+    let d_ct = lm + e2 * l; //  (1+e^2)L - 2e
+    let d_cn = -lm + 3.0 * e2 * l; // 2e + (3e^2-1)L
+    let d_dt = -lm + e2 * l; // 2e - (1-e^2)L
+    if e3 < 1e-300 {
+        // exact sphere
+        return SpheroidDrag { c_t: 6.0 * PI * mu * a, c_n: 6.0 * PI * mu * a, d_t: 8.0 * PI * mu * a.powi(3), d_n: 8.0 * PI * mu * a.powi(3) };
+    }
+    SpheroidDrag {
+        c_t: 16.0 * PI * mu * a * e3 / d_ct,
+        c_n: 32.0 * PI * mu * a * e3 / d_cn,
+        d_t: 32.0 / 3.0 * PI * mu * a.powi(3) * e3 * (1.0 - e2) / d_dt,
+        d_n: 32.0 / 3.0 * PI * mu * a.powi(3) * e3 * (2.0 - e2) / d_ct,
+    }
+}
+
+/// Conversion between dimensionless and physical units.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Units {
+    /// Magnetic time `t_m = c_t^1 l_1^2 / (b m)` in seconds.
+    pub t_m: f64,
+    /// Length unit `l_1` in metres.
+    pub l1: f64,
+}
+
+impl Units {
+    /// Field frequency in Hz of a dimensionless `omega`: `f = omega / (2 pi t_m)`.
+    pub fn hz(&self, omega: f64) -> f64 {
+        omega / (2.0 * PI * self.t_m)
+    }
+    /// Dimensionless `omega = 2 pi f t_m` of a frequency in Hz.
+    pub fn omega(&self, f_hz: f64) -> f64 {
+        2.0 * PI * f_hz * self.t_m
+    }
+    /// Speed in um/s of a dimensionless `t_m V / l_1`.
+    pub fn um_per_s(&self, v: f64) -> f64 {
+        v * self.l1 / self.t_m * 1e6
+    }
+    /// Length in um of a dimensionless `Delta z / l_1` (pitch in um per cycle).
+    pub fn um(&self, dz: f64) -> f64 {
+        dz * self.l1 * 1e6
+    }
+}
+
+impl PhysicalParams {
+    /// The paper's nominal set (eq. paraArt): `k = 3.25e-17 N m`, `b = 15 mT`,
+    /// `M = 9000 A/m`, `l_1 = l_2 = 7.2 um`, minor radii `0.2 um`, `mu = 0.0124 Pa s`, `h = 0`.
+    pub fn paper_nominal() -> Self {
+        PhysicalParams {
+            k: 3.25e-17,
+            b: 15e-3,
+            magnetism: Magnetism::Magnetization(9000.0),
+            l1: 7.2e-6,
+            l2: 7.2e-6,
+            radius1: 0.2e-6,
+            radius2: 0.2e-6,
+            mu: 0.0124,
+            h: 0.0,
+        }
+    }
+
+    /// Check every field (finite; `k >= 0`; `b`, lengths, radii, viscosity,
+    /// magnetisation `> 0`; radii below half the lengths).
+    pub fn validate(&self) -> Result<(), ModelError> {
+        non_negative("k", self.k)?;
+        positive("b", self.b)?;
+        match self.magnetism {
+            Magnetism::Magnetization(m) => positive("magnetization", m)?,
+            Magnetism::Moment(m) => positive("moment", m)?,
+        };
+        positive("l1", self.l1)?;
+        positive("l2", self.l2)?;
+        positive("radius1", self.radius1)?;
+        positive("radius2", self.radius2)?;
+        positive("mu", self.mu)?;
+        finite("h", self.h)?;
+        for (link, r, l) in [(1u8, self.radius1, self.l1), (2, self.radius2, self.l2)] {
+            if r >= 0.5 * l {
+                return Err(ModelError::NotProlate { link, radius: r, half_length: 0.5 * l });
+            }
+        }
+        Ok(())
+    }
+
+    /// Head magnetic moment `m` in A m^2.
+    pub fn moment(&self) -> f64 {
+        match self.magnetism {
+            Magnetism::Moment(m) => m,
+            Magnetism::Magnetization(m) => m * 4.0 / 3.0 * PI * 0.5 * self.l1 * self.radius1.powi(2),
+        }
+    }
+
+    /// SI drag coefficients of (head, tail).
+    pub fn link_drag(&self) -> (SpheroidDrag, SpheroidDrag) {
+        (spheroid_drag(self.mu, self.l1, self.radius1), spheroid_drag(self.mu, self.l2, self.radius2))
+    }
+
+    /// `alpha = k / (b m)`.
+    pub fn alpha(&self) -> f64 {
+        self.k / (self.b * self.moment())
+    }
+
+    /// Time and length units.
+    pub fn units(&self) -> Result<Units, ModelError> {
+        self.validate()?;
+        let (head, _) = self.link_drag();
+        Ok(Units { t_m: head.c_t * self.l1 * self.l1 / (self.b * self.moment()), l1: self.l1 })
+    }
+
+    /// Dimensionless parameters at the field frequency `f_hz` (Hz).
+    pub fn to_params(&self, f_hz: f64) -> Result<Params, ModelError> {
+        self.validate()?;
+        finite("f_hz", f_hz)?;
+        let units = self.units()?;
+        let (h1, h2) = self.link_drag();
+        let ct = h1.c_t;
+        let l2 = self.l1 * self.l1;
+        let dimless = |d: SpheroidDrag| LinkDrag { c_t: d.c_t / ct, c_n: d.c_n / ct, d_t: d.d_t / (ct * l2), d_n: d.d_n / (ct * l2) };
+        Params {
+            alpha: self.alpha(),
+            omega: units.omega(f_hz),
+            eta: self.l2 / self.l1,
+            h: self.h,
+            drag: DragCoefficients { head: dimless(h1), tail: dimless(h2) },
+        }
+        .validated()
+    }
+}

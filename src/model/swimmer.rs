@@ -1,0 +1,129 @@
+//! The swimmer in the frame rotating with the field: body-frame balance.
+//!
+//! In the frame rotating with the field the field is constant,
+//! `b_rot = (1, 0, h)` (units of `b`). With `Q` the head orientation relative
+//! to that frame and `n = Q^T z` the rotation axis in body components, the head's
+//! lab angular velocity is `w = w_rel + omega n`. Torque and joint-moment
+//! balance (translation eliminated, [`ReducedResistance`]) read
+//!
+//! `R'(delta) (w_rel, delta') = F(Q, delta) - R_rot(delta) (omega n, 0)`,
+//!
+//! `F = (t_1 x Q^T b_rot, -alpha delta)`: magnetic torque on the head (moment
+//! along `t_1 = x'`) and spring moment `-k delta` on the tail, in units of `b m`.
+//! `R_rot = R'` for [`ModelVariant::FirstPrinciples`]; see [`ModelVariant`].
+//! The head-centre velocity is `v = T(delta) (w, delta')` in body components,
+//! `Q v` in the rotating frame (its `z` part is the lab `V_z`).
+
+use super::error::ModelError;
+use super::params::Params;
+use super::resistance::ReducedResistance;
+use super::scalar::{c, DualScalar};
+use super::variant::ModelVariant;
+use super::linalg;
+use nalgebra::{Matrix3, SMatrix, SVector, Vector3, Vector4};
+
+/// A validated swimmer model: parameters plus variant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Swimmer {
+    params: Params,
+    variant: ModelVariant,
+}
+
+/// Rates of the swimmer in the rotating frame at one state.
+#[derive(Debug, Clone, Copy)]
+pub struct BodyRates<D: DualScalar> {
+    /// Head angular velocity relative to the rotating frame, body components
+    /// (`Q' = Q [w_rel]_x`), in units of `1/t_m`.
+    pub w_rel: Vector3<D>,
+    /// Joint rate `delta'` in `1/t_m`.
+    pub delta_dot: D,
+    /// Head-centre velocity in body components, units `l_1/t_m`.
+    pub v_body: Vector3<D>,
+}
+
+impl Swimmer {
+    /// A model; fails on invalid parameters.
+    pub fn new(params: Params, variant: ModelVariant) -> Result<Self, ModelError> {
+        params.validate()?;
+        Ok(Swimmer { params, variant })
+    }
+
+    /// First-principles model of `params`.
+    pub fn first_principles(params: Params) -> Result<Self, ModelError> {
+        Self::new(params, ModelVariant::FirstPrinciples)
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+
+    /// The variant.
+    pub fn variant(&self) -> ModelVariant {
+        self.variant
+    }
+
+    /// The same model at another frequency `omega` (must be finite).
+    pub fn with_omega(&self, omega: f64) -> Result<Self, ModelError> {
+        Self::new(self.params.with_omega(omega), self.variant)
+    }
+
+    /// The reduced resistance at joint angle `delta`.
+    pub fn resistance<D: DualScalar>(&self, delta: D) -> Result<ReducedResistance<D>, ModelError> {
+        ReducedResistance::new(&self.params.drag, self.params.eta, delta)
+            .ok_or(ModelError::Singular { reason: "translational resistance R_vv" })
+    }
+
+    /// Generalised forcing `F(Q, delta) = (x' x Q^T b_rot, -alpha delta)`.
+    pub fn forcing<D: DualScalar>(&self, q: &Matrix3<D>, delta: D) -> Vector4<D> {
+        let b_rot = Vector3::new(D::one(), D::zero(), c::<D>(self.params.h));
+        let bb = q.transpose() * b_rot;
+        // e_x x bb = (0, -bb_z, bb_y)
+        Vector4::new(D::zero(), -bb[2], bb[1], -delta * c::<D>(self.params.alpha))
+    }
+
+    /// The frame-rotation coupling `R_rot(delta)` (equal to `R'` for first principles).
+    pub fn rotation_coupling<D: DualScalar>(&self, rr: &ReducedResistance<D>, delta: D) -> SMatrix<D, 4, 4> {
+        let mut m = rr.rotational;
+        if self.variant != ModelVariant::FirstPrinciples {
+            let s = self.variant.rotation_scale(delta);
+            m[(2, 2)] *= s;
+            m[(3, 2)] *= s;
+        }
+        m
+    }
+
+    /// Right-hand side of the Euler-chart system in body rows:
+    /// `g_body = F - R_rot (omega n, 0)`, `n = Q^T z`.
+    pub fn body_rhs<D: DualScalar>(&self, rr: &ReducedResistance<D>, q: &Matrix3<D>, delta: D) -> Vector4<D> {
+        let n = Vector3::new(q[(2, 0)], q[(2, 1)], q[(2, 2)]) * c::<D>(self.params.omega);
+        let rot = self.rotation_coupling(rr, delta) * Vector4::new(n[0], n[1], n[2], D::zero());
+        self.forcing(q, delta) - rot
+    }
+
+    /// Rates at orientation `q` (relative to the rotating frame) and joint
+    /// angle `delta`: solves the balance of the module documentation.
+    pub fn body_rates<D: DualScalar>(&self, q: &Matrix3<D>, delta: D) -> Result<BodyRates<D>, ModelError> {
+        for v in q.iter() {
+            check_finite("orientation", v.re())?;
+        }
+        check_finite("delta", delta.re())?;
+        let rr = self.resistance(delta)?;
+        let rhs = self.body_rhs(&rr, q, delta);
+        let x: SVector<D, 4> = linalg::solve_vec(&rr.rotational, &rhs)
+            .ok_or(ModelError::Singular { reason: "rotational resistance R' (aligned links with d_t = 0?)" })?;
+        let w_rel = Vector3::new(x[0], x[1], x[2]);
+        let n = Vector3::new(q[(2, 0)], q[(2, 1)], q[(2, 2)]) * c::<D>(self.params.omega);
+        let w_lab = w_rel + n;
+        let v_body = rr.translation * Vector4::new(w_lab[0], w_lab[1], w_lab[2], x[3]);
+        Ok(BodyRates { w_rel, delta_dot: x[3], v_body })
+    }
+}
+
+pub(crate) fn check_finite(name: &'static str, value: f64) -> Result<(), ModelError> {
+    if value.is_finite() {
+        Ok(())
+    } else {
+        Err(ModelError::NonFiniteState { name, value })
+    }
+}
