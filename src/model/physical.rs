@@ -69,8 +69,8 @@ pub struct SpheroidDrag {
     pub d_n: f64,
 }
 
-/// `L - 2 e = 2 (e^3/3 + e^5/5 + ...)`, accurate for small `e`.
-fn l_minus_2e(e: f64) -> f64 {
+/// `L - 2 e = 2 (e^3/3 + e^5/5 + ...)` for small `e`; `q = 1 - e^2`.
+fn l_minus_2e(e: f64, q: f64) -> f64 {
     if e < 0.5 {
         let e2 = e * e;
         let mut term = e * e2;
@@ -83,7 +83,8 @@ fn l_minus_2e(e: f64) -> f64 {
         }
         2.0 * sum
     } else {
-        ((1.0 + e) / (1.0 - e)).ln() - 2.0 * e
+        // (1+e)/(1-e) = (1+e)^2 / (1 - e^2): no cancellation for slender links
+        ((1.0 + e).powi(2) / q).ln() - 2.0 * e
     }
 }
 
@@ -91,15 +92,17 @@ fn l_minus_2e(e: f64) -> f64 {
 /// `radius < a` in a fluid of viscosity `mu` (formulas in the module documentation).
 pub fn spheroid_drag(mu: f64, length: f64, radius: f64) -> SpheroidDrag {
     let a = 0.5 * length;
-    let e = (1.0 - (radius / a).powi(2)).max(0.0).sqrt();
-    let lm = l_minus_2e(e);
+    // q = 1 - e^2 = (r/a)^2 kept separately: 1 - e^2 from e loses all digits for slender links
+    let q = (radius / a).powi(2).min(1.0);
+    let e2 = 1.0 - q;
+    let e = e2.sqrt();
+    let lm = l_minus_2e(e, q);
     let l = lm + 2.0 * e;
-    let e2 = e * e;
     let e3 = e2 * e;
     // denominators, each O(e^3) as e -> 0, written without cancellation
     let d_ct = lm + e2 * l; //  (1+e^2)L - 2e
     let d_cn = -lm + 3.0 * e2 * l; // 2e + (3e^2-1)L
-    let d_dt = -lm + e2 * l; // 2e - (1-e^2)L
+    let d_dt = if e < 0.5 { -lm + e2 * l } else { 2.0 * e - q * l }; // 2e - (1-e^2)L
     if e3 < 1e-300 {
         // exact sphere
         return SpheroidDrag { c_t: 6.0 * PI * mu * a, c_n: 6.0 * PI * mu * a, d_t: 8.0 * PI * mu * a.powi(3), d_n: 8.0 * PI * mu * a.powi(3) };
@@ -107,7 +110,7 @@ pub fn spheroid_drag(mu: f64, length: f64, radius: f64) -> SpheroidDrag {
     SpheroidDrag {
         c_t: 16.0 * PI * mu * a * e3 / d_ct,
         c_n: 32.0 * PI * mu * a * e3 / d_cn,
-        d_t: 32.0 / 3.0 * PI * mu * a.powi(3) * e3 * (1.0 - e2) / d_dt,
+        d_t: 32.0 / 3.0 * PI * mu * a.powi(3) * e3 * q / d_dt,
         d_n: 32.0 / 3.0 * PI * mu * a.powi(3) * e3 * (2.0 - e2) / d_ct,
     }
 }
