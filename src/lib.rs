@@ -15,8 +15,10 @@
 //!   engine for any `f(x, p) = 0` written over dual numbers.
 //! * [`simulate`]: time integration and motion-regime classification.
 //! * [`plot`]: pictures (SVG/PNG) of branches and sweeps.
+//! * [`scalar`]: the dual-number scalar trait every vector field is written over.
 
 pub mod branches;
+pub mod scalar;
 pub mod continuation;
 pub mod model;
 pub mod plot;

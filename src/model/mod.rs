@@ -32,6 +32,6 @@ pub use params::{DragCoefficients, LinkDrag, Params};
 pub use physical::{PhysicalParams, Units};
 pub use regular::{euler_to_regular, regular_to_euler};
 pub use resistance::ReducedResistance;
-pub use scalar::DualScalar;
+pub use crate::scalar::DualScalar;
 pub use swimmer::{BodyRates, Swimmer};
 pub use variant::ModelVariant;

@@ -16,9 +16,15 @@ use nalgebra::{Vector3, Vector4};
 impl Swimmer {
     /// `x' = f(x)` in exponential coordinates about `chart.base` (units `1/t_m`).
     pub fn regular_field<D: DualScalar>(&self, chart: &ExpChart, x: &Vector4<D>) -> Result<Vector4<D>, ModelError> {
+        self.regular_field_at(chart, x, D::from(self.params().omega))
+    }
+
+    /// [`Swimmer::regular_field`] at a frequency `omega` given as a (dual)
+    /// scalar: the continuation parameter.
+    pub fn regular_field_at<D: DualScalar>(&self, chart: &ExpChart, x: &Vector4<D>, omega: D) -> Result<Vector4<D>, ModelError> {
         let u = Vector3::new(x[0], x[1], x[2]);
         let q = chart.rotation(&u);
-        let r = self.body_rates(&q, x[3])?;
+        let r = self.body_rates_at(&q, x[3], omega)?;
         let ud = so3_right_jacobian_inv(&u) * r.w_rel;
         Ok(Vector4::new(ud[0], ud[1], ud[2], r.delta_dot))
     }

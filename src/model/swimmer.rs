@@ -94,9 +94,15 @@ impl Swimmer {
     }
 
     /// Right-hand side of the Euler-chart system in body rows:
-    /// `g_body = F - R_rot (omega n, 0)`, `n = Q^T z`.
+    /// `g_body = F - R_rot (omega n, 0)`, `n = Q^T z`, at the model's `omega`.
     pub fn body_rhs<D: DualScalar>(&self, rr: &ReducedResistance<D>, q: &Matrix3<D>, delta: D) -> Vector4<D> {
-        let n = Vector3::new(q[(2, 0)], q[(2, 1)], q[(2, 2)]) * c::<D>(self.params.omega);
+        self.body_rhs_at(rr, q, delta, c::<D>(self.params.omega))
+    }
+
+    /// [`Swimmer::body_rhs`] at a frequency `omega` given as a (dual) scalar,
+    /// so that derivatives with respect to `omega` come out exactly.
+    pub fn body_rhs_at<D: DualScalar>(&self, rr: &ReducedResistance<D>, q: &Matrix3<D>, delta: D, omega: D) -> Vector4<D> {
+        let n = Vector3::new(q[(2, 0)], q[(2, 1)], q[(2, 2)]) * omega;
         let rot = self.rotation_coupling(rr, delta) * Vector4::new(n[0], n[1], n[2], D::zero());
         self.forcing(q, delta) - rot
     }
@@ -104,16 +110,22 @@ impl Swimmer {
     /// Rates at orientation `q` (relative to the rotating frame) and joint
     /// angle `delta`: solves the balance of the module documentation.
     pub fn body_rates<D: DualScalar>(&self, q: &Matrix3<D>, delta: D) -> Result<BodyRates<D>, ModelError> {
+        self.body_rates_at(q, delta, c::<D>(self.params.omega))
+    }
+
+    /// [`Swimmer::body_rates`] at a frequency `omega` given as a (dual) scalar.
+    pub fn body_rates_at<D: DualScalar>(&self, q: &Matrix3<D>, delta: D, omega: D) -> Result<BodyRates<D>, ModelError> {
+        check_finite("omega", omega.re())?;
         for v in q.iter() {
             check_finite("orientation", v.re())?;
         }
         check_finite("delta", delta.re())?;
         let rr = self.resistance(delta)?;
-        let rhs = self.body_rhs(&rr, q, delta);
+        let rhs = self.body_rhs_at(&rr, q, delta, omega);
         let x: SVector<D, 4> = linalg::solve_vec(&rr.rotational, &rhs)
             .ok_or(ModelError::Singular { reason: "rotational resistance R' (aligned links with d_t = 0?)" })?;
         let w_rel = Vector3::new(x[0], x[1], x[2]);
-        let n = Vector3::new(q[(2, 0)], q[(2, 1)], q[(2, 2)]) * c::<D>(self.params.omega);
+        let n = Vector3::new(q[(2, 0)], q[(2, 1)], q[(2, 2)]) * omega;
         let w_lab = w_rel + n;
         let v_body = rr.translation * Vector4::new(w_lab[0], w_lab[1], w_lab[2], x[3]);
         Ok(BodyRates { w_rel, delta_dot: x[3], v_body })

@@ -1,0 +1,20 @@
+//! The scalar type the physics is written in.
+
+use num_dual::DualNum;
+
+/// Any forward-mode (hyper-)dual number over `f64`, or `f64` itself.
+///
+/// Every function of the model is generic over this trait, so that the
+/// Jacobians (and higher derivatives) used by the continuation and stability
+/// code come from [`num_dual`] rather than from finite differences. Examples:
+/// `f64`, [`num_dual::Dual64`], [`num_dual::DualSVec64<5>`],
+/// [`num_dual::HyperDual64`], [`num_dual::HyperHyperDual64`].
+pub trait DualScalar: DualNum<Primitive = f64> + Copy {}
+
+impl<T: DualNum<Primitive = f64> + Copy> DualScalar for T {}
+
+/// A constant as a dual number.
+#[inline]
+pub(crate) fn c<D: DualScalar>(v: f64) -> D {
+    D::from(v)
+}
