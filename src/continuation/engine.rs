@@ -1,0 +1,357 @@
+//! The pseudo-arclength continuation driver (predictor–corrector with
+//! adaptive step), exposed as an iterator.
+
+use super::derivatives::linearize;
+use super::detection::detect_between;
+use super::error::{ContinuationError, Result};
+use super::linalg::Weights;
+use super::newton::{correct_arclength, correct_fixed_p, tangent, Corrected};
+use super::point::{Branch, Point, StopReason};
+use super::problem::{DimAllocator, Problem, StateDim};
+use super::settings::ContinuationSettings;
+use super::stability::stability;
+use nalgebra::{DefaultAllocator, OVector};
+
+/// A point on a branch together with a tangent, from which a continuation can
+/// start without correction at fixed `p` (e.g. the output of
+/// [`crate::continuation::switch_branch`]).
+#[derive(Clone, Debug)]
+pub struct StartPoint<N: StateDim>
+where
+    DefaultAllocator: DimAllocator<N>,
+{
+    /// State (must satisfy `‖f(x, p)‖_∞ ≤ residual_tol`).
+    pub x: OVector<f64, N>,
+    /// Parameter.
+    pub p: f64,
+    /// State part of the direction to continue in.
+    pub tangent_x: OVector<f64, N>,
+    /// Parameter part of the direction to continue in.
+    pub tangent_p: f64,
+}
+
+/// Pseudo-arclength continuation of `f(x, p) = 0`, one point per
+/// [`Iterator::next`] call.
+///
+/// Each step, from the last point `z₀ = (x₀, p₀)` with unit tangent `τ₀`:
+///
+/// 1. predictor `z_pred = z₀ + Δs τ₀`;
+/// 2. corrector: Newton on the bordered system
+///    `f(z) = 0, ⟨τ₀, z − z_pred⟩_w = 0` (Jacobian `[[f_x, f_p], [τ₀ᵀ W]]`);
+/// 3. new tangent from `[[f_x, f_p], [τ₀ᵀ W]] τ = (0, 1)`, normalised, so that
+///    `⟨τ₀, τ⟩_w > 0`;
+/// 4. step control: on Newton failure, or if the angle `acos⟨τ₀, τ⟩_w`
+///    exceeds `max_angle`, `Δs` is halved and the step retried
+///    ([`ContinuationError::StepCollapsed`] below `ds_min`); after an easy
+///    correction (≤ 3 iterations) `Δs ← min(step_growth Δs, ds_max)`, after a
+///    hard one (≥ 70 % of `newton_max_iter`) `Δs ← Δs / 2`;
+/// 5. stability (eigenvalues of `f_x`) and the test functions
+///    (see [`crate::continuation::detection`]) are evaluated, and every sign
+///    change between `z₀` and `z` is located to `location_tol` in arclength.
+///
+/// The first item is the corrected start point. The iterator ends after
+/// `max_steps` steps, after the first point outside `[p_min, p_max]`, or after
+/// yielding an error.
+pub struct Continuation<'a, P: Problem>
+where
+    DefaultAllocator: DimAllocator<P::N>,
+{
+    problem: &'a P,
+    settings: ContinuationSettings,
+    weights: Weights<P::N>,
+    last: Option<Point<P::N>>,
+    pending: Option<Point<P::N>>,
+    ds: f64,
+    steps: usize,
+    stop: Option<StopReason>,
+    done: bool,
+}
+
+fn check_dims<N: StateDim>(n: N, v: &OVector<f64, N>) -> Result<()>
+where
+    DefaultAllocator: DimAllocator<N>,
+{
+    if n.value() == 0 {
+        return Err(ContinuationError::DimensionMismatch { expected: 1, got: 0 });
+    }
+    if v.nrows() != n.value() {
+        return Err(ContinuationError::DimensionMismatch { expected: n.value(), got: v.nrows() });
+    }
+    Ok(())
+}
+
+impl<'a, P: Problem> Continuation<'a, P>
+where
+    DefaultAllocator: DimAllocator<P::N>,
+{
+    /// Start from a guess `(x0, p0)`: validate the settings, correct `x0` by
+    /// Newton at fixed `p = p0` (errors: [`ContinuationError::NonFinite`] for a
+    /// NaN/inf start, [`ContinuationError::SingularJacobian`] if `f_x` is
+    /// singular, [`ContinuationError::StartOffBranch`] if Newton fails or moves
+    /// farther than `max_start_correction`), and take the initial tangent
+    /// `τ ∝ (−f_x⁻¹ f_p, 1)` with the sign of `τ_p` given by `direction`.
+    pub fn new(problem: &'a P, x0: &OVector<f64, P::N>, p0: f64, settings: ContinuationSettings) -> Result<Self> {
+        settings.validate()?;
+        let nd = problem.dim();
+        check_dims(nd, x0)?;
+        if !p0.is_finite() || x0.iter().any(|v| !v.is_finite()) {
+            return Err(ContinuationError::NonFinite { context: "start point" });
+        }
+        if p0 < settings.p_min || p0 > settings.p_max {
+            return Err(ContinuationError::InvalidSettings {
+                field: "p_min/p_max",
+                reason: format!("start parameter {p0} lies outside [p_min, p_max]"),
+            });
+        }
+        let weights = Weights::new(problem.state_weights(), nd, settings.theta)?;
+        let c = match correct_fixed_p(problem, x0, p0, &settings, &weights) {
+            Ok(c) => c,
+            Err(ContinuationError::NewtonFailed { residual, .. }) => {
+                return Err(ContinuationError::StartOffBranch { p: p0, residual })
+            }
+            Err(e) => return Err(e),
+        };
+        let moved = weights.norm(&(&c.x - x0), 0.0);
+        if moved > settings.max_start_correction {
+            let residual = linearize(problem, x0, p0).f.amax();
+            return Err(ContinuationError::StartOffBranch { p: p0, residual });
+        }
+        let zero = OVector::<f64, P::N>::zeros_generic(nd, nalgebra::U1);
+        let sign = settings.direction.sign();
+        let mut t = tangent(&c.lin, &zero, 1.0, &weights)?;
+        t.tx *= sign;
+        t.tp *= sign;
+        t.det_sign *= sign;
+        let mut me = Continuation {
+            problem,
+            ds: settings.ds,
+            settings,
+            weights,
+            last: None,
+            pending: None,
+            steps: 0,
+            stop: None,
+            done: false,
+        };
+        let pt = me.make_point(c, t.tx, t.tp, t.det_sign, 0.0, 0, 0.0)?;
+        me.pending = Some(pt);
+        Ok(me)
+    }
+
+    /// Start from a point already on the branch with a given direction
+    /// (no correction at fixed `p`; `direction` in the settings is ignored).
+    /// Fails with [`ContinuationError::StartOffBranch`] if
+    /// `‖f(x, p)‖_∞ > residual_tol`.
+    pub fn from_start(problem: &'a P, start: &StartPoint<P::N>, settings: ContinuationSettings) -> Result<Self> {
+        settings.validate()?;
+        let nd = problem.dim();
+        check_dims(nd, &start.x)?;
+        check_dims(nd, &start.tangent_x)?;
+        if !start.p.is_finite()
+            || !start.tangent_p.is_finite()
+            || start.x.iter().chain(start.tangent_x.iter()).any(|v| !v.is_finite())
+        {
+            return Err(ContinuationError::NonFinite { context: "start point" });
+        }
+        let weights = Weights::new(problem.state_weights(), nd, settings.theta)?;
+        let lin = linearize(problem, &start.x, start.p);
+        if !lin.is_finite() {
+            return Err(ContinuationError::NonFinite { context: "residual or Jacobian at the start" });
+        }
+        let res = lin.f.amax();
+        if res > settings.residual_tol {
+            return Err(ContinuationError::StartOffBranch { p: start.p, residual: res });
+        }
+        let t = tangent(&lin, &start.tangent_x, start.tangent_p, &weights)?;
+        let c = Corrected { x: start.x.clone(), p: start.p, lin, iterations: 0 };
+        let mut me = Continuation {
+            problem,
+            ds: settings.ds,
+            settings,
+            weights,
+            last: None,
+            pending: None,
+            steps: 0,
+            stop: None,
+            done: false,
+        };
+        let pt = me.make_point(c, t.tx, t.tp, t.det_sign, 0.0, 0, 0.0)?;
+        me.pending = Some(pt);
+        Ok(me)
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn make_point(
+        &self,
+        c: Corrected<P::N>,
+        tx: OVector<f64, P::N>,
+        tp: f64,
+        det_sign: f64,
+        arclength: f64,
+        step: usize,
+        ds: f64,
+    ) -> Result<Point<P::N>> {
+        self.problem.validate(&c.x, c.p).map_err(ContinuationError::Domain)?;
+        let stab = if self.settings.detect.stability {
+            Some(stability(&c.lin.fx, self.settings.stability_tol)?)
+        } else {
+            None
+        };
+        Ok(Point {
+            x: c.x,
+            p: c.p,
+            tangent_x: tx,
+            tangent_p: tp,
+            arclength,
+            step,
+            ds,
+            newton_iterations: c.iterations,
+            bp_test: det_sign,
+            stability: stab,
+            bifurcations: Vec::new(),
+        })
+    }
+
+    /// The settings in use.
+    pub fn settings(&self) -> &ContinuationSettings {
+        &self.settings
+    }
+
+    /// The weighted inner product in use.
+    pub fn weights(&self) -> &Weights<P::N> {
+        &self.weights
+    }
+
+    /// The step size that the next step will try.
+    pub fn current_ds(&self) -> f64 {
+        self.ds
+    }
+
+    /// Why the iteration stopped (`None` while it is still running).
+    pub fn stop_reason(&self) -> Option<&StopReason> {
+        if self.done || self.stop.is_some() {
+            self.stop.as_ref()
+        } else {
+            None
+        }
+    }
+
+    fn advance(&mut self) -> Result<Point<P::N>> {
+        let s = &self.settings;
+        let w = &self.weights;
+        let prev = self.last.as_ref().expect("advance is called after the start point");
+        let cos_max = s.max_angle.cos();
+        let mut ds = self.ds;
+        loop {
+            let x_pred = &prev.x + &prev.tangent_x * ds;
+            let p_pred = prev.p + prev.tangent_p * ds;
+            let attempt = correct_arclength(self.problem, &x_pred, p_pred, &prev.tangent_x, prev.tangent_p, s, w)
+                .and_then(|c| tangent(&c.lin, &prev.tangent_x, prev.tangent_p, w).map(|t| (c, t)));
+            match attempt {
+                Ok((c, t)) => {
+                    let cosang = w.dot(&t.tx, t.tp, &prev.tangent_x, prev.tangent_p);
+                    if cosang < cos_max && 0.5 * ds >= s.ds_min {
+                        ds *= 0.5;
+                        continue;
+                    }
+                    let iters = c.iterations;
+                    let step = prev.step + 1;
+                    let arclength = prev.arclength + ds;
+                    let mut pt = self.make_point(c, t.tx, t.tp, t.det_sign, arclength, step, ds)?;
+                    pt.bifurcations = detect_between(self.problem, s, w, prev, &pt)?;
+                    let mut next = ds;
+                    if iters <= 3 {
+                        next = (ds * s.step_growth).min(s.ds_max);
+                    } else if iters as f64 >= 0.7 * s.newton_max_iter as f64 {
+                        next = (0.5 * ds).max(s.ds_min);
+                    }
+                    self.ds = next;
+                    return Ok(pt);
+                }
+                Err(
+                    ContinuationError::NewtonFailed { .. }
+                    | ContinuationError::NonFinite { .. }
+                    | ContinuationError::SingularJacobian { .. },
+                ) => {
+                    ds *= 0.5;
+                    if ds < s.ds_min {
+                        return Err(ContinuationError::StepCollapsed { p: prev.p, ds });
+                    }
+                }
+                Err(e) => return Err(e),
+            }
+        }
+    }
+
+    /// Compute the next point (same as [`Iterator::next`]).
+    pub fn next_point(&mut self) -> Option<Result<Point<P::N>>> {
+        if self.done {
+            return None;
+        }
+        if let Some(pt) = self.pending.take() {
+            self.last = Some(pt.clone());
+            return Some(Ok(pt));
+        }
+        if self.stop.is_some() {
+            self.done = true;
+            return None;
+        }
+        match self.advance() {
+            Ok(pt) => {
+                self.steps += 1;
+                if pt.p < self.settings.p_min || pt.p > self.settings.p_max {
+                    self.stop = Some(StopReason::ParameterBound);
+                } else if self.steps >= self.settings.max_steps {
+                    self.stop = Some(StopReason::MaxSteps);
+                }
+                self.last = Some(pt.clone());
+                Some(Ok(pt))
+            }
+            Err(e) => {
+                self.stop = Some(StopReason::Error(e.clone()));
+                self.done = true;
+                Some(Err(e))
+            }
+        }
+    }
+
+    /// Run to the end and collect the branch. A mid-run error ends the run
+    /// and is recorded in [`Branch::stop_reason`] (points computed so far are kept).
+    pub fn run(mut self) -> Branch<P::N> {
+        let mut points = Vec::new();
+        let mut bifurcations = Vec::new();
+        while let Some(r) = self.next_point() {
+            match r {
+                Ok(pt) => {
+                    bifurcations.extend(pt.bifurcations.iter().cloned());
+                    points.push(pt);
+                }
+                Err(_) => break,
+            }
+        }
+        Branch { points, bifurcations, stop_reason: self.stop.clone().unwrap_or(StopReason::MaxSteps) }
+    }
+}
+
+impl<P: Problem> Iterator for Continuation<'_, P>
+where
+    DefaultAllocator: DimAllocator<P::N>,
+{
+    type Item = Result<Point<P::N>>;
+    fn next(&mut self) -> Option<Self::Item> {
+        self.next_point()
+    }
+}
+
+/// Convenience: `Continuation::new(problem, x0, p0, settings)?.run()`.
+pub fn continuation<P: Problem>(
+    problem: &P,
+    x0: &OVector<f64, P::N>,
+    p0: f64,
+    settings: ContinuationSettings,
+) -> Result<Branch<P::N>>
+where
+    DefaultAllocator: DimAllocator<P::N>,
+{
+    Ok(Continuation::new(problem, x0, p0, settings)?.run())
+}

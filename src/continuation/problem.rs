@@ -1,0 +1,157 @@
+//! The user-facing problem definition: an autonomous vector field `x' = f(x, p)`
+//! written once, generically over a dual-number scalar.
+
+use super::error::{ContinuationError, Result};
+use nalgebra::allocator::Allocator;
+use nalgebra::{Complex, Const, DefaultAllocator, Dim, Dyn, OMatrix, OVector};
+use num_dual::DualNum;
+
+/// Scalar type a residual must be written for: any `f64`-based (hyper-)dual number.
+///
+/// This is a trait alias for `num_dual::DualNum<Primitive = f64> + Copy`
+/// (with a blanket implementation), so a problem written as
+/// `fn residual<D: DualScalar>(..)` can be evaluated with `f64`, `Dual64`
+/// (Jacobians), `HyperDual64` (second derivatives) and `HyperHyperDual64`
+/// (third derivatives) without any finite differences.
+pub trait DualScalar: DualNum<Primitive = f64> + Copy {}
+impl<T: DualNum<Primitive = f64> + Copy> DualScalar for T {}
+
+/// Allocator bundle required by the engine for a state dimension `N`.
+///
+/// Automatically satisfied by `nalgebra::DefaultAllocator` for every
+/// [`StateDim`] (i.e. `Const<1>`..`Const<16>` and `Dyn`). Generic user code
+/// only needs to write `where DefaultAllocator: DimAllocator<N>`.
+pub trait DimAllocator<N: StateDim>:
+    Allocator<N> + Allocator<N, N> + Allocator<N::Ext> + Allocator<N::Ext, N::Ext>
+{
+}
+impl<N: StateDim, A> DimAllocator<N> for A where
+    A: Allocator<N> + Allocator<N, N> + Allocator<N::Ext> + Allocator<N::Ext, N::Ext>
+{
+}
+
+/// A state dimension the engine supports: `Const<1>`..`Const<16>` (stack
+/// storage, no heap allocation on the hot path) or `Dyn`.
+///
+/// It knows the dimension `n + 1` of the extended unknown `z = (x, p)` and
+/// which eigenvalue routine to use (nalgebra's real Schur form for fixed
+/// sizes, faer's dense nonsymmetric eigensolver for `Dyn`).
+pub trait StateDim: Dim {
+    /// The dimension `n + 1` of `z = (x, p)` and of the bordered matrices.
+    type Ext: Dim;
+    /// `n + 1` as a dimension value.
+    fn extended(self) -> Self::Ext;
+    /// All eigenvalues of the real square matrix `a` (entries must be finite;
+    /// the caller checks this, since nalgebra's QR iteration does not
+    /// terminate on NaN).
+    fn eigenvalues(a: &OMatrix<f64, Self, Self>) -> Result<OVector<Complex<f64>, Self>>
+    where
+        DefaultAllocator: Allocator<Self, Self> + Allocator<Self>;
+}
+
+macro_rules! impl_state_dim {
+    ($($n:literal => $m:literal),* $(,)?) => {$(
+        impl StateDim for Const<$n> {
+            type Ext = Const<$m>;
+            #[inline]
+            fn extended(self) -> Const<$m> {
+                Const::<$m>
+            }
+            #[inline]
+            fn eigenvalues(a: &OMatrix<f64, Self, Self>) -> Result<OVector<Complex<f64>, Self>> {
+                let schur = nalgebra::Schur::try_new(*a, f64::EPSILON, 200 * $n).ok_or_else(|| {
+                    ContinuationError::EigenFailed {
+                        reason: "real Schur (Francis QR) iteration did not converge".into(),
+                    }
+                })?;
+                Ok(schur.complex_eigenvalues())
+            }
+        }
+    )*};
+}
+impl_state_dim!(1 => 2, 2 => 3, 3 => 4, 4 => 5, 5 => 6, 6 => 7, 7 => 8, 8 => 9,
+    9 => 10, 10 => 11, 11 => 12, 12 => 13, 13 => 14, 14 => 15, 15 => 16, 16 => 17);
+
+impl StateDim for Dyn {
+    type Ext = Dyn;
+    #[inline]
+    fn extended(self) -> Dyn {
+        Dyn(self.0 + 1)
+    }
+    fn eigenvalues(a: &OMatrix<f64, Dyn, Dyn>) -> Result<OVector<Complex<f64>, Dyn>> {
+        let n = a.nrows();
+        let m = faer::Mat::<f64>::from_fn(n, n, |i, j| a[(i, j)]);
+        let ev = m.eigenvalues().map_err(|e| ContinuationError::EigenFailed {
+            reason: format!("faer eigenvalue solver: {e:?}"),
+        })?;
+        Ok(OVector::<Complex<f64>, Dyn>::from_iterator(
+            n,
+            ev.into_iter().map(|c| Complex::new(c.re, c.im)),
+        ))
+    }
+}
+
+/// An autonomous vector field `x' = f(x, p)`, `x ∈ R^n`, with one scalar
+/// parameter `p`, to be continued in `p`.
+///
+/// The residual is the **true vector field** (not a rescaled version), so its
+/// Jacobian `f_x` is also the stability Jacobian of the equilibrium.
+/// It is written once, generically over the scalar type
+/// `D:` [`DualScalar`]; the engine obtains
+///
+/// * `f_x`, `f_p` from `n + 1` forward-mode `Dual64` sweeps,
+/// * second directional derivatives `B(u, v) = ∂²/∂s∂t f(z + s u + t v)` from `HyperDual64`,
+/// * third directional derivatives `C(u, v, w)` from `HyperHyperDual64`,
+///
+/// so no finite differences are used anywhere.
+///
+/// ```
+/// use nalgebra::{Const, DefaultAllocator, OVector, allocator::Allocator};
+/// use nanoswim::continuation::{DualScalar, Problem};
+/// /// Cusp normal form x' = p + x - x³.
+/// struct Cusp;
+/// impl Problem for Cusp {
+///     type N = Const<1>;
+///     fn dim(&self) -> Const<1> { Const::<1> }
+///     fn residual<D: DualScalar>(&self, x: &OVector<D, Const<1>>, p: D) -> OVector<D, Const<1>>
+///     where DefaultAllocator: Allocator<Const<1>> {
+///         OVector::<D, Const<1>>::new(p + x[0] - x[0] * x[0] * x[0])
+///     }
+/// }
+/// ```
+pub trait Problem {
+    /// State dimension: `Const<k>` (fast, stack storage) or `Dyn`.
+    type N: StateDim;
+
+    /// The state dimension `n` as a dimension value (`Const::<k>` or `Dyn(n)`).
+    fn dim(&self) -> Self::N;
+
+    /// The vector field `f(x, p)`, generic over the (dual) scalar type.
+    fn residual<D: DualScalar>(&self, x: &OVector<D, Self::N>, p: D) -> OVector<D, Self::N>
+    where
+        DefaultAllocator: Allocator<Self::N>;
+
+    /// Domain check called on every corrected point (default: accept all).
+    /// Return `Err(message)` to stop the continuation with
+    /// [`ContinuationError::Domain`].
+    fn validate(&self, _x: &OVector<f64, Self::N>, _p: f64) -> std::result::Result<(), String>
+    where
+        DefaultAllocator: Allocator<Self::N>,
+    {
+        Ok(())
+    }
+
+    /// Positive weights `w_i` of the state components in the continuation
+    /// norm `‖(x, p)‖² = (1/n) Σ w_i x_i² + θ² p²` (default: all ones).
+    fn state_weights(&self) -> Option<OVector<f64, Self::N>>
+    where
+        DefaultAllocator: Allocator<Self::N>,
+    {
+        None
+    }
+
+    /// A short name for messages and reports.
+    fn name(&self) -> &str {
+        "problem"
+    }
+}

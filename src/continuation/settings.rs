@@ -1,0 +1,184 @@
+//! Continuation settings: one plain struct with `Default` and `validate()`.
+
+use super::error::{ContinuationError, Result};
+
+/// Initial direction of the continuation: the sign of the `p`-component of the
+/// first tangent.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Direction {
+    /// Start with `dp/ds > 0`.
+    Forward,
+    /// Start with `dp/ds < 0`.
+    Backward,
+}
+
+impl Direction {
+    /// `+1.0` for [`Direction::Forward`], `-1.0` for [`Direction::Backward`].
+    pub fn sign(self) -> f64 {
+        match self {
+            Direction::Forward => 1.0,
+            Direction::Backward => -1.0,
+        }
+    }
+}
+
+/// Which test functions are monitored along the branch.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Detection {
+    /// Compute the eigenvalues of `f_x` at every point (stability). Required by `hopf`.
+    pub stability: bool,
+    /// Fold (limit point): sign change of the `p`-component `τ_p` of the tangent.
+    pub fold: bool,
+    /// Branch point: sign change of `det [[f_x, f_p], [τᵀ]]`.
+    pub branch_point: bool,
+    /// Hopf: a complex pair crosses the imaginary axis.
+    pub hopf: bool,
+}
+
+impl Default for Detection {
+    fn default() -> Self {
+        Detection { stability: true, fold: true, branch_point: true, hopf: true }
+    }
+}
+
+/// All numerical settings of a continuation run (the "algorithm" side of the
+/// problem / settings / algorithm split).
+///
+/// Norm used everywhere (AUTO-style, with parameter weight `θ = theta`):
+/// `‖(x, p)‖²_w = (1/n) Σᵢ wᵢ xᵢ² + θ² p²`, with `wᵢ` from
+/// [`crate::continuation::Problem::state_weights`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct ContinuationSettings {
+    /// Initial (positive) arclength step.
+    pub ds: f64,
+    /// Smallest allowed step; going below gives [`ContinuationError::StepCollapsed`].
+    pub ds_min: f64,
+    /// Largest allowed step.
+    pub ds_max: f64,
+    /// Maximum number of continuation steps (points after the start).
+    pub max_steps: usize,
+    /// Lower bound on `p`: the run stops at the first point with `p < p_min`.
+    pub p_min: f64,
+    /// Upper bound on `p`: the run stops at the first point with `p > p_max`.
+    pub p_max: f64,
+    /// Newton convergence: weighted norm of the last update `‖Δz‖_w ≤ newton_tol`.
+    pub newton_tol: f64,
+    /// Newton convergence: `‖f‖_∞ ≤ residual_tol` at the accepted iterate.
+    pub residual_tol: f64,
+    /// Maximum Newton iterations per correction.
+    pub newton_max_iter: usize,
+    /// Maximum angle (radians) between successive unit tangents; larger turns are
+    /// rejected and the step is halved.
+    pub max_angle: f64,
+    /// Step growth factor after an easy correction (≤ 3 Newton iterations), `> 1`.
+    pub step_growth: f64,
+    /// Parameter weight `θ > 0` in the norm.
+    pub theta: f64,
+    /// Which test functions to monitor.
+    pub detect: Detection,
+    /// Absolute arclength tolerance of the bifurcation location.
+    pub location_tol: f64,
+    /// An eigenvalue counts as unstable when `Re λ > stability_tol` (≥ 0).
+    pub stability_tol: f64,
+    /// Initial direction in `p`.
+    pub direction: Direction,
+    /// Maximum allowed weighted distance between the user's start point and
+    /// its Newton correction at fixed `p` (`f64::INFINITY` disables the check).
+    pub max_start_correction: f64,
+}
+
+impl Default for ContinuationSettings {
+    fn default() -> Self {
+        ContinuationSettings {
+            ds: 0.01,
+            ds_min: 1e-8,
+            ds_max: 0.1,
+            max_steps: 1000,
+            p_min: f64::NEG_INFINITY,
+            p_max: f64::INFINITY,
+            newton_tol: 1e-11,
+            residual_tol: 1e-10,
+            newton_max_iter: 10,
+            max_angle: 0.3,
+            step_growth: 1.5,
+            theta: 1.0,
+            detect: Detection::default(),
+            location_tol: 1e-11,
+            stability_tol: 1e-11,
+            direction: Direction::Forward,
+            max_start_correction: f64::INFINITY,
+        }
+    }
+}
+
+fn bad(field: &'static str, reason: &str) -> ContinuationError {
+    ContinuationError::InvalidSettings { field, reason: reason.to_string() }
+}
+
+fn positive_finite(field: &'static str, v: f64) -> Result<()> {
+    if !v.is_finite() {
+        return Err(bad(field, "must be finite"));
+    }
+    if v <= 0.0 {
+        return Err(bad(field, "must be > 0"));
+    }
+    Ok(())
+}
+
+impl ContinuationSettings {
+    /// Check every field; returns the first violation as
+    /// [`ContinuationError::InvalidSettings`].
+    ///
+    /// Requirements: `0 < ds_min ≤ ds ≤ ds_max` (all finite), `max_steps ≥ 1`,
+    /// `p_min < p_max` (not NaN, may be infinite), tolerances finite and `> 0`,
+    /// `newton_max_iter ≥ 1`, `0 < max_angle ≤ π`, `step_growth ≥ 1`, `theta > 0`,
+    /// `stability_tol ≥ 0`, `max_start_correction > 0` (may be infinite),
+    /// and `detect.hopf ⇒ detect.stability`.
+    pub fn validate(&self) -> Result<()> {
+        positive_finite("ds", self.ds)?;
+        positive_finite("ds_min", self.ds_min)?;
+        positive_finite("ds_max", self.ds_max)?;
+        if self.ds_min > self.ds_max {
+            return Err(bad("ds_min", "must be <= ds_max"));
+        }
+        if self.ds < self.ds_min || self.ds > self.ds_max {
+            return Err(bad("ds", "must lie in [ds_min, ds_max]"));
+        }
+        if self.max_steps == 0 {
+            return Err(bad("max_steps", "must be >= 1"));
+        }
+        if self.p_min.is_nan() {
+            return Err(bad("p_min", "must not be NaN"));
+        }
+        if self.p_max.is_nan() {
+            return Err(bad("p_max", "must not be NaN"));
+        }
+        if self.p_min >= self.p_max {
+            return Err(bad("p_min", "must be < p_max"));
+        }
+        positive_finite("newton_tol", self.newton_tol)?;
+        positive_finite("residual_tol", self.residual_tol)?;
+        if self.newton_max_iter == 0 {
+            return Err(bad("newton_max_iter", "must be >= 1"));
+        }
+        positive_finite("max_angle", self.max_angle)?;
+        if self.max_angle > std::f64::consts::PI {
+            return Err(bad("max_angle", "must be <= pi"));
+        }
+        if !self.step_growth.is_finite() || self.step_growth < 1.0 {
+            return Err(bad("step_growth", "must be finite and >= 1"));
+        }
+        positive_finite("theta", self.theta)?;
+        positive_finite("location_tol", self.location_tol)?;
+        if !self.stability_tol.is_finite() || self.stability_tol < 0.0 {
+            return Err(bad("stability_tol", "must be finite and >= 0"));
+        }
+        if self.max_start_correction.is_nan() || self.max_start_correction <= 0.0 {
+            return Err(bad("max_start_correction", "must be > 0"));
+        }
+        if self.detect.hopf && !self.detect.stability {
+            return Err(bad("detect.hopf", "requires detect.stability"));
+        }
+        Ok(())
+    }
+}
