@@ -19,7 +19,7 @@
 //! Each sign change is located by the Illinois (modified regula falsi) method
 //! with a bisection safeguard, to `|Δσ| ≤ location_tol`.
 
-use super::error::Result;
+use super::error::{ContinuationError, Result};
 use super::hopf::first_lyapunov_coefficient;
 use super::linalg::Weights;
 use super::newton::{correct_arclength, tangent, Corrected, TangentInfo};
@@ -137,10 +137,28 @@ where
     }
     let ds = new.ds;
     let sample = |sigma: f64| -> Result<Sample<P::N>> {
-        let xp = &prev.x + &prev.tangent_x * sigma;
-        let pp = prev.p + prev.tangent_p * sigma;
-        let c = correct_arclength(problem, &xp, pp, &prev.tangent_x, prev.tangent_p, s, w)?;
-        let t = tangent(&c.lin, &prev.tangent_x, prev.tangent_p, w)?;
+        let corr = |sg: f64| {
+            let xp = &prev.x + &prev.tangent_x * sg;
+            let pp = prev.p + prev.tangent_p * sg;
+            correct_arclength(problem, &xp, pp, &prev.tangent_x, prev.tangent_p, s, w)
+        };
+        // Exactly at a branch point the bordered matrix is singular: nudge σ
+        // by a fraction of the location tolerance.
+        let c = match corr(sigma) {
+            Err(ContinuationError::SingularJacobian { .. }) => corr(sigma + 0.1 * s.location_tol)?,
+            r => r?,
+        };
+        let t = match tangent(&c.lin, &prev.tangent_x, prev.tangent_p, w) {
+            Ok(t) => t,
+            // Singular bordered matrix: the branch-point test function is 0 here.
+            Err(ContinuationError::SingularJacobian { .. }) => TangentInfo {
+                tx: prev.tangent_x.clone(),
+                tp: prev.tangent_p,
+                det_sign: 0.0,
+                log_abs_det: f64::NEG_INFINITY,
+            },
+            Err(e) => return Err(e),
+        };
         let stab = if s.detect.stability { Some(stability(&c.lin.fx, s.stability_tol)?) } else { None };
         Ok(Sample { c, t, stab })
     };
@@ -171,7 +189,7 @@ where
     if bp {
         let s0 = sample(0.0)?;
         let ref_log = s0.t.log_abs_det;
-        let val = |sm: &Sample<P::N>| sm.t.det_sign * (sm.t.log_abs_det - ref_log).exp();
+        let val = |sm: &Sample<P::N>| if sm.t.det_sign == 0.0 { 0.0 } else { sm.t.det_sign * (sm.t.log_abs_det - ref_log).exp() };
         let g0 = val(&s0);
         let s1 = sample(ds)?;
         let g1 = val(&s1);
