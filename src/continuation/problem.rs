@@ -4,17 +4,9 @@
 use super::error::{ContinuationError, Result};
 use nalgebra::allocator::Allocator;
 use nalgebra::{Complex, Const, DefaultAllocator, Dim, Dyn, OMatrix, OVector};
-use num_dual::DualNum;
 
-/// Scalar type a residual must be written for: any `f64`-based (hyper-)dual number.
-///
-/// This is a trait alias for `num_dual::DualNum<Primitive = f64> + Copy`
-/// (with a blanket implementation), so a problem written as
-/// `fn residual<D: DualScalar>(..)` can be evaluated with `f64`, `Dual64`
-/// (Jacobians), `HyperDual64` (second derivatives) and `HyperHyperDual64`
-/// (third derivatives) without any finite differences.
-pub trait DualScalar: DualNum<Primitive = f64> + Copy {}
-impl<T: DualNum<Primitive = f64> + Copy> DualScalar for T {}
+/// Scalar type a residual must be written for (see [`crate::scalar::DualScalar`]).
+pub use crate::scalar::DualScalar;
 
 /// Allocator bundle required by the engine for a state dimension `N`.
 ///
