@@ -13,10 +13,12 @@
 //!   swimming) and their observables (speed, pitch, cone angles).
 //! * [`continuation`]: a generic pseudo-arclength continuation and bifurcation
 //!   engine for any `f(x, p) = 0` written over dual numbers.
+//! * [`analysis`]: the swimmer in the continuation engine: `omega_0`, step-out, diagrams.
 //! * [`simulate`]: time integration and motion-regime classification.
 //! * [`plot`]: pictures (SVG/PNG) of branches and sweeps.
 //! * [`scalar`]: the dual-number scalar trait every vector field is written over.
 
+pub mod analysis;
 pub mod branches;
 pub mod scalar;
 pub mod continuation;

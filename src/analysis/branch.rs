@@ -1,0 +1,178 @@
+//! Continuation of one branch of synchronous states of the swimmer, with
+//! observables and stability at every point, across as many orientation
+//! charts as the branch needs.
+
+use super::error::AnalysisError;
+use super::problem::{SwimmerProblem, CHART_RADIUS};
+use crate::branches::observables::observables;
+use crate::continuation::{
+    Bifurcation, BifurcationKind, Continuation, ContinuationError, ContinuationSettings, HopfInfo, StartPoint, StopReason,
+};
+use crate::model::chart::{so3_right_jacobian_inv, EulerAngles};
+use crate::model::{ExpChart, Swimmer};
+use nalgebra::{Complex, Const, Matrix3, Vector3, Vector4};
+
+/// One point of a swimmer branch: a synchronous motion at frequency `omega`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SwimmerPoint {
+    /// `omega = Omega t_m`.
+    pub omega: f64,
+    /// Head orientation relative to the rotating frame.
+    pub rotation: Matrix3<f64>,
+    /// Its ZXZ angles `(beta, theta, psi)` (gimbal lock flagged; then `beta` is the planar phase `beta - psi`).
+    pub euler: EulerAngles,
+    /// Joint angle `delta` (rad).
+    pub delta: f64,
+    /// Eigenvalues of the Jacobian of the vector field (chart-independent at an equilibrium), units `1/t_m`.
+    pub eigenvalues: [Complex<f64>; 4],
+    /// Number of eigenvalues with positive real part.
+    pub n_unstable: usize,
+    /// `t_m V_z / l_1`.
+    pub vz: f64,
+    /// `Delta z / l_1 = 2 pi V_z / omega`.
+    pub pitch: f64,
+    /// Cone angle of the head, `gamma_1` (rad).
+    pub gamma1: f64,
+    /// Cone angle of the tail, `gamma_2` (rad).
+    pub gamma2: f64,
+}
+
+impl SwimmerPoint {
+    /// Linearly stable (no eigenvalue with positive real part).
+    pub fn stable(&self) -> bool {
+        self.n_unstable == 0
+    }
+    /// `q_a = (beta, theta, psi, delta)` (at the gimbal lock with `psi = 0`).
+    pub fn euler_state(&self) -> Vector4<f64> {
+        Vector4::new(self.euler.first, self.euler.theta, self.euler.psi, self.delta)
+    }
+}
+
+/// A located bifurcation on a swimmer branch.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SwimmerBifurcation {
+    /// Fold, branch point or Hopf.
+    pub kind: BifurcationKind,
+    /// The point (state, stability, observables).
+    pub point: SwimmerPoint,
+    /// Unstable eigenvalues before / after, along the continuation direction.
+    pub unstable_before: Option<usize>,
+    /// See `unstable_before`.
+    pub unstable_after: Option<usize>,
+    /// Hopf frequency (units `1/t_m`) and first Lyapunov coefficient.
+    pub hopf: Option<HopfInfo>,
+    /// The engine's record (in the chart `chart`), for branch switching.
+    pub raw: Bifurcation<Const<4>>,
+    /// The chart `raw` is expressed in.
+    pub chart: ExpChart,
+}
+
+/// A continued branch of synchronous motions.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SwimmerBranch {
+    /// Points in continuation order.
+    pub points: Vec<SwimmerPoint>,
+    /// Located bifurcations in order.
+    pub bifurcations: Vec<SwimmerBifurcation>,
+    /// Why the continuation ended.
+    pub stop: StopReason,
+    /// Number of orientation charts used.
+    pub charts: usize,
+}
+
+fn point(sw: &Swimmer, chart: &ExpChart, x: &Vector4<f64>, omega: f64, ev: Option<&nalgebra::Vector4<Complex<f64>>>, n_unstable: usize) -> Result<SwimmerPoint, AnalysisError> {
+    let q = chart.rotation(&Vector3::new(x[0], x[1], x[2]));
+    let euler = EulerAngles::from_rotation(&q);
+    let qa = Vector4::new(euler.first, euler.theta, euler.psi, x[3]);
+    let obs = observables(&sw.with_omega(omega)?, &qa, omega).map_err(|_| AnalysisError::Model(crate::model::ModelError::Singular { reason: "observables" }))?;
+    let eigenvalues = match ev {
+        Some(e) => [e[0], e[1], e[2], e[3]],
+        None => [Complex::new(f64::NAN, 0.0); 4],
+    };
+    Ok(SwimmerPoint { omega, rotation: q, euler, delta: x[3], eigenvalues, n_unstable, vz: obs.vz, pitch: obs.pitch, gamma1: obs.gamma1, gamma2: obs.gamma2 })
+}
+
+/// Continue from `start` (in `chart`) with `settings`, re-centring the chart
+/// whenever the branch leaves the ball `|u| < CHART_RADIUS`, until the
+/// parameter bound, `settings.max_steps` points in all, or an error.
+pub fn continue_branch(
+    sw: &Swimmer,
+    chart: ExpChart,
+    start: StartPoint<Const<4>>,
+    settings: &ContinuationSettings,
+) -> Result<SwimmerBranch, AnalysisError> {
+    settings.validate()?;
+    let mut problem = SwimmerProblem::new(*sw, chart);
+    let mut start = start;
+    let mut out = SwimmerBranch { points: Vec::new(), bifurcations: Vec::new(), stop: StopReason::MaxSteps, charts: 1 };
+    let mut remaining = settings.max_steps;
+    loop {
+        let mut s = settings.clone();
+        s.max_steps = remaining.max(1);
+        let run = Continuation::from_start(&problem, &start, s)?.run();
+        let skip = usize::from(!out.points.is_empty()); // the start repeats the last point
+        for p in run.points.iter().skip(skip) {
+            let (ev, nu) = match &p.stability {
+                Some(st) => (Some(&st.eigenvalues), st.n_unstable),
+                None => (None, 0),
+            };
+            out.points.push(point(sw, &problem.chart, &p.x, p.p, ev, nu)?);
+        }
+        for b in &run.bifurcations {
+            let ev = b.eigenvalues.as_ref();
+            let nu = b.unstable_after.unwrap_or(0);
+            out.bifurcations.push(SwimmerBifurcation {
+                kind: b.kind,
+                point: point(sw, &problem.chart, &b.x, b.p, ev, nu)?,
+                unstable_before: b.unstable_before,
+                unstable_after: b.unstable_after,
+                hopf: b.hopf,
+                raw: b.clone(),
+                chart: problem.chart,
+            });
+        }
+        remaining = remaining.saturating_sub(run.points.len().saturating_sub(1));
+        let left_chart = matches!(&run.stop_reason, StopReason::Error(ContinuationError::Domain(m)) if m.contains("chart"));
+        if left_chart && remaining > 0 && run.points.len() > 1 {
+            let last = run.points.last().expect("non-empty");
+            let x = last.x;
+            // tangent in the new chart: du_new = J_r(u) du_old
+            let u = Vector3::new(x[0], x[1], x[2]);
+            let jr = so3_right_jacobian_inv(&u).try_inverse().ok_or(AnalysisError::Model(crate::model::ModelError::Singular { reason: "chart Jacobian" }))?;
+            let du = jr * Vector3::new(last.tangent_x[0], last.tangent_x[1], last.tangent_x[2]);
+            let (np, nx) = problem.recentred(&x);
+            problem = np;
+            start = StartPoint { x: nx, p: last.p, tangent_x: Vector4::new(du[0], du[1], du[2], last.tangent_x[3]), tangent_p: last.tangent_p };
+            out.charts += 1;
+            continue;
+        }
+        out.stop = run.stop_reason;
+        return Ok(out);
+    }
+}
+
+/// Start data for [`continue_branch`] from an approximate equilibrium:
+/// Newton at fixed `omega` in a chart centred at the guess, direction `+omega`
+/// or `-omega`.
+pub fn start_from_guess(
+    sw: &Swimmer,
+    rotation: &Matrix3<f64>,
+    delta: f64,
+    omega: f64,
+    settings: &ContinuationSettings,
+) -> Result<(ExpChart, StartPoint<Const<4>>), AnalysisError> {
+    let chart = ExpChart::new(*rotation);
+    let problem = SwimmerProblem::new(*sw, chart);
+    let mut c = Continuation::new(&problem, &Vector4::new(0.0, 0.0, 0.0, delta), omega, settings.clone())?;
+    let first = match c.next_point() {
+        Some(Ok(p)) => p,
+        Some(Err(e)) => return Err(e.into()),
+        None => return Err(AnalysisError::Continuation(ContinuationError::StartOffBranch { p: omega, residual: f64::NAN })),
+    };
+    Ok((chart, StartPoint { x: first.x, p: first.p, tangent_x: first.tangent_x, tangent_p: first.tangent_p }))
+}
+
+/// The chart radius used by [`continue_branch`].
+pub const fn chart_radius() -> f64 {
+    CHART_RADIUS
+}

@@ -1,0 +1,217 @@
+//! The bifurcation diagram in `omega`: planar tumbling, the pitchfork
+//! `omega_0` where it loses stability, the helical branches found by branch
+//! switching there (without being told where they are), and the step-out of
+//! the stable helical branch.
+
+use super::branch::{continue_branch, start_from_guess, SwimmerBifurcation, SwimmerBranch};
+use super::error::AnalysisError;
+use crate::continuation::{switch_branch, BifurcationKind, ContinuationSettings, Side, StopReason};
+use crate::model::chart::rot_x;
+use crate::model::Swimmer;
+use nalgebra::Matrix3;
+
+/// Settings of [`bifurcation_diagram`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct DiagramSettings {
+    /// Frequency at which tumbling is started (small, `> 0`).
+    pub omega_start: f64,
+    /// Upper bound of the continuation in `omega` (the step-out search limit).
+    pub omega_max: f64,
+    /// Engine settings (`p_min`, `p_max` are set from the two fields above).
+    pub continuation: ContinuationSettings,
+}
+
+impl Default for DiagramSettings {
+    fn default() -> Self {
+        let continuation = ContinuationSettings { ds: 0.01, ds_max: 0.25, max_steps: 5000, ..ContinuationSettings::default() };
+        DiagramSettings { omega_start: 0.02, omega_max: 100.0, continuation }
+    }
+}
+
+impl DiagramSettings {
+    fn validate(&self) -> Result<ContinuationSettings, AnalysisError> {
+        if !(self.omega_start.is_finite() && self.omega_start > 0.0) {
+            return Err(AnalysisError::InvalidSettings { field: "omega_start", reason: "must be finite and > 0" });
+        }
+        if !(self.omega_max.is_finite() && self.omega_max > self.omega_start) {
+            return Err(AnalysisError::InvalidSettings { field: "omega_max", reason: "must be finite and > omega_start" });
+        }
+        let mut c = self.continuation.clone();
+        c.p_min = 0.5 * self.omega_start;
+        c.p_max = self.omega_max;
+        c.validate()?;
+        Ok(c)
+    }
+}
+
+/// How the stable helical branch loses stability.
+#[derive(Debug, Clone, PartialEq)]
+pub enum StepOut {
+    /// A Hopf bifurcation: a complex pair crosses at `+- i imag`.
+    Hopf {
+        /// `omega_s`.
+        omega: f64,
+        /// Joint angle there.
+        delta: f64,
+        /// Crossing frequency `|Im lambda|` (units `1/t_m`).
+        imag: f64,
+        /// First Lyapunov coefficient (sign: `< 0` supercritical).
+        l1: Option<f64>,
+    },
+    /// A fold (saddle-node) of the helical branch.
+    Fold {
+        /// `omega_s`.
+        omega: f64,
+        /// Joint angle there.
+        delta: f64,
+    },
+    /// Stable up to the continuation bound.
+    NotFound {
+        /// The largest `omega` the search covered.
+        search_limit: f64,
+    },
+}
+
+impl StepOut {
+    /// `"hopf"`, `"fold"` or `"none"`.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            StepOut::Hopf { .. } => "hopf",
+            StepOut::Fold { .. } => "fold",
+            StepOut::NotFound { .. } => "none",
+        }
+    }
+    /// `omega_s`, if found.
+    pub fn omega(&self) -> Option<f64> {
+        match self {
+            StepOut::Hopf { omega, .. } | StepOut::Fold { omega, .. } => Some(*omega),
+            StepOut::NotFound { .. } => None,
+        }
+    }
+}
+
+/// A helical branch with the sense of its swimming.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HelicalBranch {
+    /// `+1` if it swims towards `+z` (V_z > 0), `-1` otherwise.
+    pub twin: i8,
+    /// Frequency of the branch point it was switched from.
+    pub from_omega: f64,
+    /// The continued branch.
+    pub branch: SwimmerBranch,
+}
+
+/// The whole diagram at `h = 0`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Diagram {
+    /// Planar tumbling from `omega_start` on (through its folds).
+    pub tumbling: SwimmerBranch,
+    /// Every helical branch switched onto at a branch point of tumbling, both sides.
+    pub helical: Vec<HelicalBranch>,
+    /// The branch point where tumbling loses stability (the paper's `omega_0`).
+    pub omega_0: Option<SwimmerBifurcation>,
+    /// Step-out of the stable helical branch born at `omega_0`.
+    pub step_out: StepOut,
+    /// Largest `omega` covered.
+    pub search_limit: f64,
+}
+
+impl Diagram {
+    /// The stable helical branch born at `omega_0` swimming towards `+z`, if any.
+    pub fn stable_helical(&self) -> Option<&HelicalBranch> {
+        let w0 = self.omega_0.as_ref()?.point.omega;
+        self.helical
+            .iter()
+            .filter(|h| (h.from_omega - w0).abs() < 1e-9 * w0.max(1.0))
+            .find(|h| h.twin > 0 && h.branch.points.get(1).is_some_and(|p| p.stable()))
+    }
+}
+
+/// First loss of stability along `branch`, or `NotFound` up to its last point.
+pub fn first_loss_of_stability(branch: &SwimmerBranch) -> StepOut {
+    for b in &branch.bifurcations {
+        if b.unstable_before == Some(0) && b.unstable_after.is_some_and(|n| n > 0) {
+            match b.kind {
+                BifurcationKind::Hopf => {
+                    let h = b.hopf.as_ref();
+                    return StepOut::Hopf { omega: b.point.omega, delta: b.point.delta, imag: h.map_or(f64::NAN, |h| h.omega), l1: h.and_then(|h| h.l1) };
+                }
+                BifurcationKind::Fold | BifurcationKind::BranchPoint => {
+                    return StepOut::Fold { omega: b.point.omega, delta: b.point.delta };
+                }
+            }
+        }
+    }
+    StepOut::NotFound { search_limit: branch.points.iter().map(|p| p.omega).fold(f64::NAN, f64::max) }
+}
+
+/// Initial guess of slow tumbling at small `omega`: `delta = omega R'_{delta z}(delta) / alpha`
+/// (two fixed-point sweeps) and `sin(psi - beta) = omega R'_{z z}`; orientation `R_x(pi) R_z(psi - beta)`.
+fn tumbling_guess(sw: &Swimmer, omega: f64) -> Result<(Matrix3<f64>, f64), AnalysisError> {
+    let p = sw.params();
+    if p.h != 0.0 {
+        return Err(AnalysisError::NoTumbling { reason: "an axial field h != 0 lifts the swimmer out of the plane" });
+    }
+    if p.alpha <= 0.0 {
+        return Err(AnalysisError::NoTumbling { reason: "alpha = 0: no spring to hold a planar joint angle" });
+    }
+    let mut delta = 0.1f64;
+    for _ in 0..3 {
+        let rr = sw.resistance(delta)?;
+        let rot = sw.rotation_coupling(&rr, delta);
+        delta = (omega * rot[(3, 2)] / p.alpha).clamp(1e-3, 3.0);
+    }
+    let rr = sw.resistance(delta)?;
+    let rot = sw.rotation_coupling(&rr, delta);
+    let s = (omega * rot[(2, 2)]).clamp(-1.0, 1.0);
+    Ok((rot_x(std::f64::consts::PI) * crate::model::chart::rot_z(s.asin()), delta))
+}
+
+/// Tumbling, `omega_0`, the helical branches and the step-out, for `h = 0`.
+pub fn bifurcation_diagram(sw: &Swimmer, settings: &DiagramSettings) -> Result<Diagram, AnalysisError> {
+    let cs = settings.validate()?;
+    let (q0, d0) = tumbling_guess(sw, settings.omega_start)?;
+    let (chart, start) = start_from_guess(sw, &q0, d0, settings.omega_start, &cs)?;
+    let tumbling = continue_branch(sw, chart, start, &cs)?;
+    let omega_0 = tumbling
+        .bifurcations
+        .iter()
+        .find(|b| b.kind == BifurcationKind::BranchPoint && b.unstable_before == Some(0))
+        .cloned();
+    let mut helical = Vec::new();
+    for bp in tumbling.bifurcations.iter().filter(|b| b.kind == BifurcationKind::BranchPoint) {
+        let problem = super::problem::SwimmerProblem::new(*sw, bp.chart);
+        for side in [Side::Positive, Side::Negative] {
+            let start = match switch_branch(&problem, &bp.raw, &cs, side) {
+                Ok(s) => s,
+                Err(_) => continue,
+            };
+            let mut s = cs.clone();
+            s.p_min = s.p_min.min(bp.point.omega * 0.5);
+            // continue towards larger omega first: flip the direction if needed
+            let start = if start.tangent_p < 0.0 {
+                crate::continuation::StartPoint { tangent_x: -start.tangent_x, tangent_p: -start.tangent_p, ..start }
+            } else {
+                start
+            };
+            let branch = continue_branch(sw, bp.chart, start, &s)?;
+            let twin = if branch.points.iter().skip(1).map(|p| p.vz).sum::<f64>() >= 0.0 { 1 } else { -1 };
+            helical.push(HelicalBranch { twin, from_omega: bp.point.omega, branch });
+        }
+    }
+    let mut d = Diagram { tumbling, helical, omega_0, step_out: StepOut::NotFound { search_limit: 0.0 }, search_limit: 0.0 };
+    d.search_limit = std::iter::once(&d.tumbling)
+        .chain(d.helical.iter().map(|h| &h.branch))
+        .flat_map(|b| b.points.iter().map(|p| p.omega))
+        .fold(0.0, f64::max);
+    d.step_out = match d.stable_helical() {
+        Some(h) => first_loss_of_stability(&h.branch),
+        None => StepOut::NotFound { search_limit: d.search_limit },
+    };
+    if let StopReason::Error(e) = &d.tumbling.stop {
+        if d.tumbling.points.len() < 2 {
+            return Err(AnalysisError::Continuation(e.clone()));
+        }
+    }
+    Ok(d)
+}

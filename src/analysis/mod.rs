@@ -1,0 +1,20 @@
+//! The swimmer in the continuation engine: branches of synchronous motion in
+//! `omega`, their stability, the tumbling-to-helical pitchfork `omega_0`, and
+//! the step-out.
+//!
+//! This layer joins [`crate::model`] (the physics), [`crate::branches`]
+//! (closed forms and observables) and [`crate::continuation`] (the generic
+//! numerics). Stability is judged from the eigenvalues of the Jacobian of the
+//! rotating-frame field in exponential coordinates, which are the same in any
+//! chart at an equilibrium and free of the Euler chart's artifact at
+//! `theta = pi` (ERRATA item 13).
+
+pub mod branch;
+pub mod diagram;
+pub mod error;
+pub mod problem;
+
+pub use branch::{continue_branch, start_from_guess, SwimmerBifurcation, SwimmerBranch, SwimmerPoint};
+pub use diagram::{bifurcation_diagram, first_loss_of_stability, Diagram, DiagramSettings, HelicalBranch, StepOut};
+pub use error::AnalysisError;
+pub use problem::SwimmerProblem;

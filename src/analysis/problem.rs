@@ -1,0 +1,78 @@
+//! The swimmer as a continuation [`Problem`]: the rotating-frame vector field
+//! in exponential coordinates, continued in the field frequency `omega`.
+
+use crate::continuation::{DualScalar, Problem};
+use crate::model::{ExpChart, Swimmer};
+use nalgebra::{allocator::Allocator, Const, DefaultAllocator, OVector, Vector3, Vector4};
+
+/// Largest `|u|` accepted in a chart before the run stops (re-centre the chart there).
+pub const CHART_RADIUS: f64 = 1.5;
+
+/// `x' = f(x, omega)`, `x = (u_1, u_2, u_3, delta)` with the head orientation
+/// relative to the rotating frame `Q = Q_0 exp([u]_x)` (see
+/// [`crate::model::regular`]); the parameter is `omega = Omega t_m` and the
+/// field is in units of `1/t_m`. Regular at the gimbal lock `theta = pi`.
+///
+/// Where the model is undefined (aligned links with `d_t = 0`, non-finite
+/// input) the residual is NaN, which the engine reports as a typed error; the
+/// domain check stops a run that leaves `|delta| < pi` (links through each
+/// other) or the chart ball `|u| < CHART_RADIUS`.
+#[derive(Debug, Clone, Copy)]
+pub struct SwimmerProblem {
+    /// The model (its own `omega` is ignored: the parameter is used instead).
+    pub swimmer: Swimmer,
+    /// The orientation chart.
+    pub chart: ExpChart,
+}
+
+impl SwimmerProblem {
+    /// A problem in the chart `chart`.
+    pub fn new(swimmer: Swimmer, chart: ExpChart) -> Self {
+        SwimmerProblem { swimmer, chart }
+    }
+
+    /// The same problem in a chart centred at the orientation of `x`
+    /// (to continue a branch that leaves the current chart), and `x` in it (`u = 0`).
+    pub fn recentred(&self, x: &Vector4<f64>) -> (Self, Vector4<f64>) {
+        let q = self.chart.rotation(&Vector3::new(x[0], x[1], x[2]));
+        (SwimmerProblem { swimmer: self.swimmer, chart: ExpChart::new(q) }, Vector4::new(0.0, 0.0, 0.0, x[3]))
+    }
+}
+
+impl Problem for SwimmerProblem {
+    type N = Const<4>;
+
+    fn dim(&self) -> Const<4> {
+        Const::<4>
+    }
+
+    fn residual<D: DualScalar>(&self, x: &OVector<D, Const<4>>, p: D) -> OVector<D, Const<4>>
+    where
+        DefaultAllocator: Allocator<Const<4>>,
+    {
+        self.swimmer
+            .regular_field_at(&self.chart, x, p)
+            .unwrap_or_else(|_| Vector4::repeat(D::from(f64::NAN)))
+    }
+
+    fn validate(&self, x: &OVector<f64, Const<4>>, p: f64) -> Result<(), String>
+    where
+        DefaultAllocator: Allocator<Const<4>>,
+    {
+        let u = Vector3::new(x[0], x[1], x[2]).norm();
+        if u >= CHART_RADIUS {
+            return Err(format!("left the orientation chart (|u| = {u:.3} >= {CHART_RADIUS})"));
+        }
+        if x[3].abs() >= std::f64::consts::PI {
+            return Err(format!("joint angle |delta| = {:.4} reached pi (links overlap)", x[3].abs()));
+        }
+        if !p.is_finite() {
+            return Err("omega is not finite".into());
+        }
+        Ok(())
+    }
+
+    fn name(&self) -> &str {
+        "two-link swimmer (rotating frame, exponential chart)"
+    }
+}
