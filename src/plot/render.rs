@@ -5,10 +5,13 @@ use std::io::BufWriter;
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
-use plotters::coord::ranged1d::{DefaultFormatting, Ranged, ValueFormatter};
+/// Pixel coordinate on the drawing backend.
+type BackendCoord = (i32, i32);
+use plotters::coord::ranged1d::{Ranged, ValueFormatter};
 use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
-use plotters::element::{DashedPathElement, DynElement, IntoDynElement};
+use plotters::element::{Drawable, PointCollection};
+use plotters_backend::DrawingErrorKind;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::{register_font, FontStyle};
@@ -121,14 +124,94 @@ fn fmt_tick(v: f64, span: Option<f64>) -> String {
     }
 }
 
-/// Backend-space glyph of `shape` centred at `c` with radius `r`.
-fn shape_elem<DB: DrawingBackend>(shape: MarkerShape, c: BackendCoord, r: i32, color: RGBColor) -> DynElement<'static, DB, BackendCoord> {
+/// What a [`Glyph`] draws around its anchor pixel.
+#[derive(Clone)]
+enum GlyphKind {
+    /// A marker shape of radius `r`.
+    Shape { shape: MarkerShape, r: i32, color: RGBColor },
+    /// A legend line sample of length `len` starting at the anchor, optionally
+    /// dashed `(dash, gap)` and with a dot in the middle.
+    Line { len: i32, style: ShapeStyle, dash: Option<(u32, u32)>, dot: Option<(i32, RGBColor)> },
+}
+
+/// A pixel-sized element anchored at one coordinate. Unlike composed
+/// plotters elements it does not carry the backend type, so it can be used
+/// in legends of non-`'static` backends (SVG strings, borrowed buffers).
+#[derive(Clone)]
+struct Glyph<C> {
+    at: C,
+    kind: GlyphKind,
+}
+
+impl<'a, C: 'a> PointCollection<'a, C> for &'a Glyph<C> {
+    type Point = &'a C;
+    type IntoIter = std::iter::Once<&'a C>;
+    fn point_iter(self) -> Self::IntoIter {
+        std::iter::once(&self.at)
+    }
+}
+
+impl<C, DB: DrawingBackend> Drawable<DB> for Glyph<C> {
+    fn draw<I: Iterator<Item = BackendCoord>>(
+        &self,
+        mut pos: I,
+        backend: &mut DB,
+        _parent_dim: (u32, u32),
+    ) -> Result<(), DrawingErrorKind<DB::ErrorType>> {
+        let Some((x, y)) = pos.next() else { return Ok(()) };
+        match &self.kind {
+            GlyphKind::Shape { shape, r, color } => draw_shape(backend, *shape, (x, y), *r, *color),
+            GlyphKind::Line { len, style, dash, dot } => {
+                match dash {
+                    None => backend.draw_path([(x, y), (x + len, y)], style)?,
+                    Some((d, g)) => {
+                        let (d, g) = ((*d).max(1) as i32, *g as i32);
+                        let mut t = 0;
+                        while t < *len {
+                            backend.draw_path([(x + t, y), (x + (t + d).min(*len), y)], style)?;
+                            t += d + g;
+                        }
+                    }
+                }
+                if let Some((r, c)) = dot {
+                    draw_shape(backend, MarkerShape::Circle, (x + len / 2, y), *r, *c)?;
+                }
+                Ok(())
+            }
+        }
+    }
+}
+
+fn draw_shape<DB: DrawingBackend>(
+    backend: &mut DB,
+    shape: MarkerShape,
+    (x, y): BackendCoord,
+    r: i32,
+    color: RGBColor,
+) -> Result<(), DrawingErrorKind<DB::ErrorType>> {
     let fill = color.filled();
+    let edge = WHITE.stroke_width(1);
     match shape {
-        MarkerShape::Circle => Circle::new(c, r, fill).into_dyn(),
-        MarkerShape::Square => Rectangle::new([(c.0 - r, c.1 - r), (c.0 + r, c.1 + r)], fill).into_dyn(),
-        MarkerShape::Cross => Cross::new(c, r, color.stroke_width(2)).into_dyn(),
-        MarkerShape::Triangle => TriangleMarker::new(c, r + 1, fill).into_dyn(),
+        MarkerShape::Circle => {
+            backend.draw_circle((x, y), r as u32, &fill, true)?;
+            backend.draw_circle((x, y), r as u32, &edge, false)
+        }
+        MarkerShape::Square => {
+            backend.draw_rect((x - r, y - r), (x + r, y + r), &fill, true)?;
+            backend.draw_rect((x - r, y - r), (x + r, y + r), &edge, false)
+        }
+        MarkerShape::Cross => {
+            let st = color.stroke_width(3);
+            backend.draw_path([(x - r, y - r), (x + r, y + r)], &st)?;
+            backend.draw_path([(x - r, y + r), (x + r, y - r)], &st)
+        }
+        MarkerShape::Triangle => {
+            let r = r + 1;
+            let h = (r as f64 * 0.866) as i32;
+            let pts = [(x, y - r), (x - h - 1, y + r / 2 + 1), (x + h + 1, y + r / 2 + 1)];
+            backend.fill_polygon(pts, &fill)?;
+            backend.draw_path([pts[0], pts[1], pts[2], pts[0]], &edge)
+        }
     }
 }
 
@@ -149,7 +232,7 @@ fn draw_body<'a, DB, X>(
 ) -> Result<(), PlotError>
 where
     DB: DrawingBackend + 'a,
-    X: Ranged<ValueType = f64, FormatOption = DefaultFormatting> + ValueFormatter<f64>,
+    X: Ranged<ValueType = f64> + ValueFormatter<f64>,
 {
     let (x0, x1) = prep.x;
     let (y0, y1) = prep.y;
@@ -218,18 +301,14 @@ where
             ctx.draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())
                 .map_err(be)?
                 .label(label)
-                .legend(move |(x, y)| {
-                    let pts = vec![(x, y), (x + ls, y)];
-                    let line: DynElement<'static, DB, BackendCoord> = match (w, line_style) {
-                        (0, _) => EmptyElement::at((x, y)).into_dyn(),
-                        (_, LineStyle::Solid) => PathElement::new(pts, style).into_dyn(),
-                        _ => DashedPathElement::new(pts.into_iter(), dash, gap, style).into_dyn(),
-                    };
-                    if markers {
-                        (EmptyElement::at((0, 0)) + line + Circle::new((x + ls / 2, y), r, color.filled())).into_dyn()
-                    } else {
-                        line
-                    }
+                .legend(move |(x, y)| Glyph {
+                    at: (x, y),
+                    kind: GlyphKind::Line {
+                        len: if w == 0 { 0 } else { ls },
+                        style,
+                        dash: (line_style != LineStyle::Solid).then_some((dash, gap)),
+                        dot: markers.then_some((r, color)),
+                    },
                 });
         }
     }
@@ -242,7 +321,7 @@ where
         if *inside {
             let (shape, c) = (m.shape, rgb(color));
             ctx.draw_series(std::iter::once(
-                EmptyElement::at((m.x, m.y)) + shape_elem::<DB>(shape, (0, 0), r, c),
+                Glyph { at: (m.x, m.y), kind: GlyphKind::Shape { shape, r, color: c } },
             ))
             .map_err(be)?;
             if let Some(label) = m.label.as_deref().filter(|l| !l.is_empty()) {
@@ -263,7 +342,7 @@ where
                 ctx.draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())
                     .map_err(be)?
                     .label(entry)
-                    .legend(move |(x, y)| shape_elem::<DB>(shape, (x + off, y), r, c));
+                    .legend(move |(x, y)| Glyph { at: (x + off, y), kind: GlyphKind::Shape { shape, r, color: c } });
             }
         }
     }
