@@ -67,24 +67,67 @@ pub(crate) fn draw_chart<DB: DrawingBackend>(chart: &Chart, area: &DrawingArea<D
     ensure_font()?;
     area.fill(&WHITE).map_err(be)?;
     let (w, h) = area.dim_in_pixel();
-    let s = (w as f64 / 900.0).min(h as f64 / 600.0).clamp(0.6, 2.5);
+    let s = (w as f64 / 900.0).min(h as f64 / 600.0).clamp(0.85, 2.5);
     let (x0, x1) = prep.x;
     let (y0, y1) = prep.y;
     let mut builder = ChartBuilder::on(area);
     if !chart.title.trim().is_empty() {
-        builder.caption(&chart.title, font(26.0 * s));
+        builder.caption(&chart.title, font(27.0 * s));
     }
     builder
         .margin((18.0 * s) as u32)
         .x_label_area_size((58.0 * s) as u32)
         .y_label_area_size((84.0 * s) as u32);
     if chart.log_x {
-        let mut ctx = builder.build_cartesian_2d((x0..x1).log_scale(), y0..y1).map_err(be)?;
+        let (bold, light) = log_ticks(x0, x1);
+        let xs = (x0..x1).log_scale().with_key_points(bold).with_light_points(light);
+        let mut ctx = builder.build_cartesian_2d(xs, y0..y1).map_err(be)?;
         draw_body(&mut ctx, chart, &prep, s)
     } else {
         let mut ctx = builder.build_cartesian_2d(x0..x1, y0..y1).map_err(be)?;
         draw_body(&mut ctx, chart, &prep, s)
     }
+}
+
+/// Labelled and minor (grid-only) tick positions for a log axis on
+/// `[x0, x1]`: decades, plus 2 and 5 (or every integer multiple) when the
+/// range spans few decades.
+fn log_ticks(x0: f64, x1: f64) -> (Vec<f64>, Vec<f64>) {
+    let (k0, k1) = (x0.log10().floor() as i32, x1.log10().ceil() as i32);
+    let decades = x1.log10() - x0.log10();
+    let mults_for = |m: &[f64]| -> Vec<f64> {
+        (k0..=k1)
+            .flat_map(|k| m.iter().map(move |&m| m * 10f64.powi(k)))
+            .filter(|&v| v >= x0 * (1.0 - 1e-12) && v <= x1 * (1.0 + 1e-12))
+            .collect()
+    };
+    // Thin out decades when there are very many of them.
+    let step = ((decades / 10.0).ceil() as i32).max(1);
+    let decade_ticks: Vec<f64> = (k0..=k1)
+        .filter(|k| k.rem_euclid(step) == 0)
+        .map(|k| 10f64.powi(k))
+        .filter(|&v| v >= x0 * (1.0 - 1e-12) && v <= x1 * (1.0 + 1e-12))
+        .collect();
+    let mut bold = if decades <= 1.2 {
+        mults_for(&[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0])
+    } else if decades <= 3.0 {
+        mults_for(&[1.0, 2.0, 5.0])
+    } else {
+        decade_ticks
+    };
+    if bold.len() < 2 {
+        // Very narrow window: fall back to evenly spaced (linear) ticks.
+        bold = (0..=4).map(|i| x0 + (x1 - x0) * i as f64 / 4.0).collect();
+    }
+    let light = if decades <= 8.0 {
+        mults_for(&[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0])
+            .into_iter()
+            .filter(|v| !bold.iter().any(|b| (b - v).abs() <= 1e-9 * v.abs()))
+            .collect()
+    } else {
+        Vec::new()
+    };
+    (bold, light)
 }
 
 /// Pretty tick label: `span` is the axis span (linear axes) or `None` (log).
@@ -218,7 +261,7 @@ fn draw_shape<DB: DrawingBackend>(
 /// Dash length and gap (pixels) for a stroke of width `w`.
 fn dash_pattern(style: LineStyle, w: u32) -> (u32, u32) {
     match style {
-        LineStyle::Dashed => (4 * w + 6, 3 * w + 3),
+        LineStyle::Dashed => (4 * w + 6, 4 * w + 3),
         LineStyle::Dotted => (w.max(1), 2 * w + 2),
         LineStyle::Solid => (0, 0),
     }
@@ -249,7 +292,7 @@ where
             .map_err(be)?;
         if let Some(label) = band.label.as_deref().filter(|l| !l.is_empty()) {
             let xc = if chart.log_x { (a * b).sqrt() } else { 0.5 * (a + b) };
-            let style = font(14.0 * s).pos(Pos::new(HPos::Center, VPos::Top));
+            let style = font(16.0 * s).pos(Pos::new(HPos::Center, VPos::Top));
             ctx.draw_series(std::iter::once(
                 EmptyElement::at((xc, y1)) + Text::new(label.to_string(), (0, (6.0 * s) as i32), style),
             ))
@@ -260,8 +303,8 @@ where
     ctx.configure_mesh()
         .x_desc(chart.x_label.as_str())
         .y_desc(chart.y_label.as_str())
-        .axis_desc_style(font(20.0 * s))
-        .label_style(font(15.0 * s))
+        .axis_desc_style(font(21.0 * s))
+        .label_style(font(17.0 * s))
         .x_label_formatter(&xf)
         .y_label_formatter(&yf)
         .x_labels(9)
@@ -325,7 +368,7 @@ where
             ))
             .map_err(be)?;
             if let Some(label) = m.label.as_deref().filter(|l| !l.is_empty()) {
-                let style = font(15.0 * s).pos(Pos::new(HPos::Left, VPos::Bottom));
+                let style = font(16.0 * s).pos(Pos::new(HPos::Left, VPos::Bottom));
                 ctx.draw_series(std::iter::once(
                     EmptyElement::at((m.x, m.y)) + Text::new(label.to_string(), (r + 3, -(r + 2)), style),
                 ))
@@ -360,7 +403,7 @@ where
             .position(pos)
             .margin((12.0 * s) as u32)
             .legend_area_size((34.0 * s) as u32)
-            .label_font(font(16.0 * s))
+            .label_font(font(17.0 * s))
             .background_style(WHITE.mix(0.9))
             .border_style(RGBColor(120, 120, 120))
             .draw()
@@ -481,5 +524,16 @@ mod tests {
         assert_eq!(fmt_tick(0.2, None), "0.2");
         assert_eq!(fmt_tick(1.5e-4, None), "1.5e-4");
         assert_eq!(fmt_tick(200000.0, Some(1e6)), "2e5");
+    }
+
+    #[test]
+    fn log_ticks_adapt_to_span() {
+        let (bold, light) = super::log_ticks(0.01, 100.0);
+        assert_eq!(bold.len(), 5);
+        assert!(light.contains(&0.2) || light.iter().any(|v| (v - 0.2).abs() < 1e-12));
+        let (bold, _) = super::log_ticks(0.1, 3.0);
+        assert!(bold.len() >= 4, "{bold:?}");
+        let (bold, _) = super::log_ticks(1.0, 1.5);
+        assert!(bold.len() >= 2);
     }
 }
