@@ -124,8 +124,8 @@ fn text_is_rendered_with_the_embedded_font() {
     let other = Chart { title: "Tumbling speed, helical branch".into(), ..sample_chart() };
     let b = other.render_rgb().unwrap();
     assert_eq!(a.len(), 900 * 600 * 3);
-    assert!(diff_in_rows(&a, &b, 900, 0..45) > 500);
-    assert_eq!(diff_in_rows(&a, &b, 900, 45..600), 0);
+    assert!(diff_in_rows(&a, &b, 900, 0..60) > 500);
+    assert_eq!(diff_in_rows(&a, &b, 900, 60..600), 0);
     let dark = |rgb: &[u8]| rgb[..900 * 3 * 45].chunks_exact(3).filter(|p| p.iter().all(|&c| c < 100)).count();
     assert!(dark(&a) > 300, "title strip has {} dark pixels", dark(&a));
     // Without a title the plot moves up and no glyphs are drawn there.

@@ -8,8 +8,9 @@
 //! and call [`Chart::save`]. Data in, files out.
 //!
 //! Rendering uses [`plotters`] with an **embedded font** (DejaVu Sans,
-//! `assets/fonts/`), registered with plotters' `ab_glyph` text engine, so
-//! PNG text renders on machines without any system fonts; the glyph set
+//! `assets/fonts/`), rasterised with `ab_glyph` (and registered with
+//! plotters for text layout), so PNG text renders on machines without any
+//! system fonts; the glyph set
 //! covers Greek and other symbols common in axis captions (ω, δ, μ, ₀, ²,
 //! °, ±, ×). SVG output refers to the font by family name
 //! (`"DejaVu Sans, Verdana, sans-serif"`). PNGs are encoded with the `png`
@@ -37,6 +38,7 @@
 
 mod chart;
 mod figure;
+mod raster;
 mod render;
 mod style;
 

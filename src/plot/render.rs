@@ -17,6 +17,7 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::{register_font, FontStyle};
 
 use super::chart::{Chart, Prepared};
+use super::raster::RasterBackend;
 use super::style::{LegendPosition, LineStyle, MarkerShape};
 use super::PlotError;
 
@@ -28,6 +29,14 @@ pub(crate) const FONT_FAMILY: &str = "DejaVu Sans, Verdana, sans-serif";
 /// `assets/fonts/DejaVuSans-LICENSE.txt`). Covers Latin, Greek (ω, δ, μ, …),
 /// sub/superscript digits and common math symbols.
 static FONT_TTF: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
+
+/// The embedded font parsed for the raster backend.
+fn raster_font() -> Result<&'static ab_glyph::FontRef<'static>, PlotError> {
+    static FONT: OnceLock<Option<ab_glyph::FontRef<'static>>> = OnceLock::new();
+    FONT.get_or_init(|| ab_glyph::FontRef::try_from_slice(FONT_TTF).ok())
+        .as_ref()
+        .ok_or_else(|| PlotError::Backend("embedded font could not be parsed".into()))
+}
 
 /// Registers the embedded font with plotters once per process.
 fn ensure_font() -> Result<(), PlotError> {
@@ -429,12 +438,13 @@ pub(crate) fn svg_string(
 /// Renders `draw` into a packed 8-bit RGB buffer of size `(w, h)`.
 pub(crate) fn rgb_buffer(
     size: (u32, u32),
-    draw: impl FnOnce(&DrawingArea<BitMapBackend<'_>, Shift>) -> Result<(), PlotError>,
+    draw: impl FnOnce(&DrawingArea<RasterBackend<'_>, Shift>) -> Result<(), PlotError>,
 ) -> Result<Vec<u8>, PlotError> {
     let (w, h) = size;
+    let font = raster_font()?;
     let mut buf = vec![255u8; w as usize * h as usize * 3];
     {
-        let root = BitMapBackend::with_buffer(&mut buf, size).into_drawing_area();
+        let root = RasterBackend::new(&mut buf, size, font).into_drawing_area();
         draw(&root)?;
         root.present().map_err(be)?;
     }
