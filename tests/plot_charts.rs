@@ -4,12 +4,15 @@
 use std::path::{Path, PathBuf};
 
 use nanoswim::plot::{
-    Band, Chart, Color, Figure, LegendPosition, LineStyle, Marker, MarkerShape, PlotError, Series, PALETTE,
+    Band, Chart, Color, Figure, LegendPosition, LineStyle, Marker, MarkerShape, PlotError, Series,
+    PALETTE,
 };
 
 /// A fresh, empty scratch directory for one test.
 fn scratch(name: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("plot_charts").join(name);
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join("plot_charts")
+        .join(name);
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     dir
@@ -18,14 +21,34 @@ fn scratch(name: &str) -> PathBuf {
 /// Two branches (stable solid, unstable dashed), two bifurcation markers and
 /// a regime band, with unicode axis captions.
 fn sample_chart() -> Chart {
-    let stable: Vec<(f64, f64)> = (0..=60).map(|i| i as f64 * 0.05).map(|x| (x, (x * 1.3).sin())).collect();
-    let unstable: Vec<(f64, f64)> = (0..=60).map(|i| i as f64 * 0.05).map(|x| (x, 0.5 * (x * 2.0).cos())).collect();
-    Chart::new("Tail deflection vs. frequency", "ω / ω₀ (–)", "δ (rad), μ = 0.3")
-        .with_series(Series::new("stable", stable))
-        .with_series(Series::new("unstable", unstable).dashed())
-        .with_marker(Marker::new(1.2, (1.2f64 * 1.3).sin()).shape(MarkerShape::Square).label("LP").legend("fold"))
-        .with_marker(Marker::new(2.0, 0.5 * (4.0f64).cos()).shape(MarkerShape::Triangle).label("H").legend("Hopf"))
-        .with_band(Band::new(1.5, 2.5).label("tumbling"))
+    let stable: Vec<(f64, f64)> = (0..=60)
+        .map(|i| i as f64 * 0.05)
+        .map(|x| (x, (x * 1.3).sin()))
+        .collect();
+    let unstable: Vec<(f64, f64)> = (0..=60)
+        .map(|i| i as f64 * 0.05)
+        .map(|x| (x, 0.5 * (x * 2.0).cos()))
+        .collect();
+    Chart::new(
+        "Tail deflection vs. frequency",
+        "ω / ω₀ (–)",
+        "δ (rad), μ = 0.3",
+    )
+    .with_series(Series::new("stable", stable))
+    .with_series(Series::new("unstable", unstable).dashed())
+    .with_marker(
+        Marker::new(1.2, (1.2f64 * 1.3).sin())
+            .shape(MarkerShape::Square)
+            .label("LP")
+            .legend("fold"),
+    )
+    .with_marker(
+        Marker::new(2.0, 0.5 * (4.0f64).cos())
+            .shape(MarkerShape::Triangle)
+            .label("H")
+            .legend("Hopf"),
+    )
+    .with_band(Band::new(1.5, 2.5).label("tumbling"))
 }
 
 /// The contents of all `<text>` elements, trimmed.
@@ -65,7 +88,11 @@ fn diff_in_rows(a: &[u8], b: &[u8], w: u32, rows: std::ops::Range<u32>) -> usize
     let stride = 3 * w as usize;
     rows.map(|r| {
         let s = r as usize * stride..(r as usize + 1) * stride;
-        a[s.clone()].chunks_exact(3).zip(b[s].chunks_exact(3)).filter(|(p, q)| p != q).count()
+        a[s.clone()]
+            .chunks_exact(3)
+            .zip(b[s].chunks_exact(3))
+            .filter(|(p, q)| p != q)
+            .count()
     })
     .sum()
 }
@@ -75,13 +102,30 @@ fn full_chart_writes_valid_svg_and_png() {
     let dir = scratch("full");
     let chart = sample_chart();
     let files = chart.save(&dir, "deflection").unwrap();
-    assert_eq!(files, vec![dir.join("deflection.svg"), dir.join("deflection.png")]);
+    assert_eq!(
+        files,
+        vec![dir.join("deflection.svg"), dir.join("deflection.png")]
+    );
 
     // SVG: a document with the strings and the embedded font family.
     let svg = std::fs::read_to_string(&files[0]).unwrap();
-    assert!(svg.trim_start().starts_with("<svg"), "{}", &svg[..80.min(svg.len())]);
+    assert!(
+        svg.trim_start().starts_with("<svg"),
+        "{}",
+        &svg[..80.min(svg.len())]
+    );
     assert!(svg.trim_end().ends_with("</svg>"));
-    for text in ["Tail deflection vs. frequency", "ω / ω₀ (–)", "δ (rad), μ = 0.3", "stable", "unstable", "fold", "Hopf", "LP", "tumbling"] {
+    for text in [
+        "Tail deflection vs. frequency",
+        "ω / ω₀ (–)",
+        "δ (rad), μ = 0.3",
+        "stable",
+        "unstable",
+        "fold",
+        "Hopf",
+        "LP",
+        "tumbling",
+    ] {
         assert!(svg.contains(text), "SVG lacks {text:?}");
     }
     assert!(svg.contains("font-family=\"DejaVu Sans"));
@@ -90,10 +134,17 @@ fn full_chart_writes_valid_svg_and_png() {
     // The dashed branch (palette colour 1) consists of many short polylines;
     // the solid branch (colour 0) of few long ones.
     let stroke = |c: (u8, u8, u8)| format!("stroke=\"#{:02X}{:02X}{:02X}\"", c.0, c.1, c.2);
-    let polylines = |c| svg.split("<polyline").filter(|p| p.contains(&stroke(c))).count();
+    let polylines = |c| {
+        svg.split("<polyline")
+            .filter(|p| p.contains(&stroke(c)))
+            .count()
+    };
     let solid = polylines(PALETTE[0]);
     let dashed = polylines(PALETTE[1]);
-    assert!((1..=3).contains(&solid), "solid branch in {solid} polylines");
+    assert!(
+        (1..=3).contains(&solid),
+        "solid branch in {solid} polylines"
+    );
     assert!(dashed > 20, "dashed branch in only {dashed} polylines");
 
     // PNG: signature, IHDR size, decodable, requested size, not blank.
@@ -110,7 +161,11 @@ fn full_chart_writes_valid_svg_and_png() {
     let mut distinct: Vec<_> = pixels(&rgb).collect();
     distinct.sort_unstable();
     distinct.dedup();
-    assert!(distinct.len() > 50, "only {} distinct colours", distinct.len());
+    assert!(
+        distinct.len() > 50,
+        "only {} distinct colours",
+        distinct.len()
+    );
     // Both branch colours really appear.
     assert!(count_color(&rgb, PALETTE[0]) > 300);
     assert!(count_color(&rgb, PALETTE[1]) > 150);
@@ -121,20 +176,40 @@ fn text_is_rendered_with_the_embedded_font() {
     // Same layout, different title text: pixels differ in the title strip
     // only, and the strip holds dark antialiased glyph pixels.
     let a = sample_chart().render_rgb().unwrap();
-    let other = Chart { title: "Tumbling speed, helical branch".into(), ..sample_chart() };
+    let other = Chart {
+        title: "Tumbling speed, helical branch".into(),
+        ..sample_chart()
+    };
     let b = other.render_rgb().unwrap();
     assert_eq!(a.len(), 900 * 600 * 3);
     assert!(diff_in_rows(&a, &b, 900, 0..60) > 500);
     assert_eq!(diff_in_rows(&a, &b, 900, 60..600), 0);
-    let dark = |rgb: &[u8]| rgb[..900 * 3 * 45].chunks_exact(3).filter(|p| p.iter().all(|&c| c < 100)).count();
+    let dark = |rgb: &[u8]| {
+        rgb[..900 * 3 * 45]
+            .chunks_exact(3)
+            .filter(|p| p.iter().all(|&c| c < 100))
+            .count()
+    };
     assert!(dark(&a) > 300, "title strip has {} dark pixels", dark(&a));
     // Without a title the plot moves up and no glyphs are drawn there.
-    let untitled = Chart { title: String::new(), ..sample_chart() }.render_rgb().unwrap();
+    let untitled = Chart {
+        title: String::new(),
+        ..sample_chart()
+    }
+    .render_rgb()
+    .unwrap();
     assert_ne!(untitled, a);
 
     // Different Greek captions give different pixels (no tofu boxes): the
     // font really has glyphs for ω, δ, μ.
-    let caption = |s: &str| Chart { x_label: s.into(), ..sample_chart() }.render_rgb().unwrap();
+    let caption = |s: &str| {
+        Chart {
+            x_label: s.into(),
+            ..sample_chart()
+        }
+        .render_rgb()
+        .unwrap()
+    };
     let (a, b, c) = (caption("ω"), caption("δ"), caption("μ"));
     let bottom = 540..600;
     assert!(diff_in_rows(&a, &b, 900, bottom.clone()) > 20);
@@ -147,30 +222,61 @@ fn dashed_and_dotted_lines_have_gaps() {
     let line: Vec<(f64, f64)> = (0..=100).map(|i| (i as f64, i as f64 * 0.5)).collect();
     let ink = |style: LineStyle| {
         let chart = Chart::new("", "x", "y")
-            .with_series(Series::new("s", line.clone()).style(style).color(Color::Rgb(200, 0, 0)).width(3))
+            .with_series(
+                Series::new("s", line.clone())
+                    .style(style)
+                    .color(Color::Rgb(200, 0, 0))
+                    .width(3),
+            )
             .legend(LegendPosition::None);
         count_color(&chart.render_rgb().unwrap(), (200, 0, 0))
     };
-    let (solid, dashed, dotted) = (ink(LineStyle::Solid), ink(LineStyle::Dashed), ink(LineStyle::Dotted));
+    let (solid, dashed, dotted) = (
+        ink(LineStyle::Solid),
+        ink(LineStyle::Dashed),
+        ink(LineStyle::Dotted),
+    );
     assert!(solid > 1000, "solid {solid}");
-    assert!(dashed < solid * 9 / 10 && dashed > solid / 3, "solid {solid}, dashed {dashed}");
-    assert!(dotted < dashed && dotted > 0, "dashed {dashed}, dotted {dotted}");
+    assert!(
+        dashed < solid * 9 / 10 && dashed > solid / 3,
+        "solid {solid}, dashed {dashed}"
+    );
+    assert!(
+        dotted < dashed && dotted > 0,
+        "dashed {dashed}, dotted {dotted}"
+    );
 }
 
 #[test]
 fn nan_points_split_the_branch() {
     let dir = scratch("nan");
-    let pts = vec![(0.0, 0.0), (1.0, 1.0), (2.0, f64::NAN), (3.0, 1.0), (4.0, 0.0), (f64::INFINITY, 1.0), (5.0, 2.0), (6.0, 1.0)];
-    let chart = Chart::new("gaps", "x", "y").with_series(Series::new("branch", pts).color(Color::Rgb(10, 20, 30)));
+    let pts = vec![
+        (0.0, 0.0),
+        (1.0, 1.0),
+        (2.0, f64::NAN),
+        (3.0, 1.0),
+        (4.0, 0.0),
+        (f64::INFINITY, 1.0),
+        (5.0, 2.0),
+        (6.0, 1.0),
+    ];
+    let chart = Chart::new("gaps", "x", "y")
+        .with_series(Series::new("branch", pts).color(Color::Rgb(10, 20, 30)));
     chart.save(&dir, "gaps").unwrap();
     let svg = std::fs::read_to_string(dir.join("gaps.svg")).unwrap();
-    let pieces = svg.split("<polyline").filter(|p| p.contains("stroke=\"#0A141E\"")).count();
+    let pieces = svg
+        .split("<polyline")
+        .filter(|p| p.contains("stroke=\"#0A141E\""))
+        .count();
     // Three drawn pieces + one legend sample.
     assert_eq!(pieces, 4, "{svg}");
     // Nothing is drawn across the gap at x = 2: the pixel column there has
     // no branch colour, while x = 0.5 has.
     let (w, _, rgb) = decode_png(&dir.join("gaps.png"));
-    let chart_px = rgb.chunks_exact(3).enumerate().filter(|(_, p)| *p == [10, 20, 30]);
+    let chart_px = rgb
+        .chunks_exact(3)
+        .enumerate()
+        .filter(|(_, p)| *p == [10, 20, 30]);
     let cols: Vec<u32> = chart_px.map(|(i, _)| i as u32 % w).collect();
     assert!(!cols.is_empty());
     let (lo, hi) = (*cols.iter().min().unwrap(), *cols.iter().max().unwrap());
@@ -180,14 +286,20 @@ fn nan_points_split_the_branch() {
     assert!(!has(at(2.0)) && !has(at(4.5)), "gap bridged");
 
     // A series without any finite point is a typed error, not a panic.
-    let all_nan = Chart::new("", "x", "y").with_series(Series::new("ghost", vec![(f64::NAN, 1.0), (2.0, f64::NAN)]));
+    let all_nan = Chart::new("", "x", "y")
+        .with_series(Series::new("ghost", vec![(f64::NAN, 1.0), (2.0, f64::NAN)]));
     match all_nan.save_png(&dir.join("ghost.png")) {
         Err(PlotError::NonFinite { series }) => assert_eq!(series, "ghost"),
         other => panic!("expected NonFinite, got {other:?}"),
     }
     assert!(!dir.join("ghost.png").exists());
-    let bad_marker = Chart::new("", "x", "y").with_series(Series::new("a", vec![(0.0, 0.0), (1.0, 1.0)])).with_marker(Marker::new(f64::NAN, 0.0));
-    assert!(matches!(bad_marker.render_svg(), Err(PlotError::NonFinite { .. })));
+    let bad_marker = Chart::new("", "x", "y")
+        .with_series(Series::new("a", vec![(0.0, 0.0), (1.0, 1.0)]))
+        .with_marker(Marker::new(f64::NAN, 0.0));
+    assert!(matches!(
+        bad_marker.render_svg(),
+        Err(PlotError::NonFinite { .. })
+    ));
 }
 
 #[test]
@@ -195,11 +307,23 @@ fn empty_chart_is_an_error() {
     let dir = scratch("empty");
     let empty = Chart::new("nothing", "x", "y");
     assert!(matches!(empty.save(&dir, "e"), Err(PlotError::EmptyChart)));
-    assert!(matches!(empty.save_svg(&dir.join("e.svg")), Err(PlotError::EmptyChart)));
-    let no_points = Chart::new("", "x", "y").with_series(Series::new("s", vec![])).with_band(Band::new(0.0, 1.0));
+    assert!(matches!(
+        empty.save_svg(&dir.join("e.svg")),
+        Err(PlotError::EmptyChart)
+    ));
+    let no_points = Chart::new("", "x", "y")
+        .with_series(Series::new("s", vec![]))
+        .with_band(Band::new(0.0, 1.0));
     assert!(matches!(no_points.render_rgb(), Err(PlotError::EmptyChart)));
-    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 0, "nothing written");
-    assert!(matches!(Figure::new(2).render_svg(), Err(PlotError::EmptyChart)));
+    assert_eq!(
+        std::fs::read_dir(&dir).unwrap().count(),
+        0,
+        "nothing written"
+    );
+    assert!(matches!(
+        Figure::new(2).render_svg(),
+        Err(PlotError::EmptyChart)
+    ));
 }
 
 #[test]
@@ -212,25 +336,47 @@ fn uncreatable_directory_is_an_io_error() {
         Err(PlotError::Io { path, .. }) => assert_eq!(path, file.join("sub")),
         other => panic!("expected Io, got {other:?}"),
     }
-    assert!(matches!(chart.save_png(&file.join("c.png")), Err(PlotError::Io { .. })));
-    assert!(matches!(chart.save_svg(&dir.join("missing").join("c.svg")), Err(PlotError::Io { .. })));
+    assert!(matches!(
+        chart.save_png(&file.join("c.png")),
+        Err(PlotError::Io { .. })
+    ));
+    assert!(matches!(
+        chart.save_svg(&dir.join("missing").join("c.svg")),
+        Err(PlotError::Io { .. })
+    ));
 }
 
 #[test]
 fn invalid_ranges_and_sizes_are_errors() {
     let base = Chart::new("", "x", "y").with_series(Series::new("s", vec![(1.0, 1.0), (2.0, 3.0)]));
-    assert!(matches!(base.clone().x_range(2.0, 1.0).render_svg(), Err(PlotError::InvalidRange { axis: 'x', .. })));
-    assert!(matches!(base.clone().y_range(0.0, f64::NAN).render_svg(), Err(PlotError::InvalidRange { axis: 'y', .. })));
-    assert!(matches!(base.clone().log_x(true).x_range(0.0, 10.0).render_svg(), Err(PlotError::InvalidRange { .. })));
-    assert!(matches!(base.clone().size(0, 600).render_rgb(), Err(PlotError::InvalidSize { .. })));
-    let huge = Chart::new("", "x", "y").with_series(Series::new("s", vec![(0.0, -1e308), (1.0, 1e308)]));
+    assert!(matches!(
+        base.clone().x_range(2.0, 1.0).render_svg(),
+        Err(PlotError::InvalidRange { axis: 'x', .. })
+    ));
+    assert!(matches!(
+        base.clone().y_range(0.0, f64::NAN).render_svg(),
+        Err(PlotError::InvalidRange { axis: 'y', .. })
+    ));
+    assert!(matches!(
+        base.clone().log_x(true).x_range(0.0, 10.0).render_svg(),
+        Err(PlotError::InvalidRange { .. })
+    ));
+    assert!(matches!(
+        base.clone().size(0, 600).render_rgb(),
+        Err(PlotError::InvalidSize { .. })
+    ));
+    let huge =
+        Chart::new("", "x", "y").with_series(Series::new("s", vec![(0.0, -1e308), (1.0, 1e308)]));
     assert!(huge.render_svg().is_err());
 }
 
 #[test]
 fn requested_size_log_axis_and_clipping() {
     let dir = scratch("log");
-    let freq: Vec<(f64, f64)> = (0..=80).map(|i| 10f64.powf(-2.0 + i as f64 * 0.05)).map(|f| (f, 1.0 / (1.0 + f * f))).collect();
+    let freq: Vec<(f64, f64)> = (0..=80)
+        .map(|i| 10f64.powf(-2.0 + i as f64 * 0.05))
+        .map(|f| (f, 1.0 / (1.0 + f * f)))
+        .collect();
     let mut with_bad = freq.clone();
     with_bad.insert(10, (-1.0, 0.5)); // x <= 0 is a gap on a log axis
     let chart = Chart::new("Speed", "f (Hz)", "U (μm/s)")
@@ -248,7 +394,10 @@ fn requested_size_log_axis_and_clipping() {
     // Decade tick labels from the log axis.
     let texts = svg_texts(&svg);
     for t in ["0.01", "0.1", "1", "10", "100", "Speed", "U (μm/s)", "sync"] {
-        assert!(texts.iter().any(|s| s == t), "missing text {t:?} in {texts:?}");
+        assert!(
+            texts.iter().any(|s| s == t),
+            "missing text {t:?} in {texts:?}"
+        );
     }
     // The curve is clipped to y <= 0.8 and the legend sits lower left.
     let (_, _, rgb) = decode_png(&files[1]);
@@ -262,7 +411,9 @@ fn figure_grid_has_panel_sizes() {
         .title("Sweep")
         .with_panel(sample_chart())
         .with_panel(sample_chart().log_x(true).x_range(0.1, 3.0))
-        .with_panel(Chart::new("c", "x", "y").with_series(Series::unlabeled(vec![(0.0, 1.0), (1.0, 0.0)])))
+        .with_panel(
+            Chart::new("c", "x", "y").with_series(Series::unlabeled(vec![(0.0, 1.0), (1.0, 0.0)])),
+        )
         .panel_size(500, 350);
     assert_eq!(fig.size(), (1000, 700 + 50));
     let files = fig.save(&dir, "grid").unwrap();

@@ -241,7 +241,11 @@ impl Default for Chart {
 impl Chart {
     /// An empty chart with the given title and axis captions, default size,
     /// linear axes, automatic ranges and the legend at the upper right.
-    pub fn new(title: impl Into<String>, x_label: impl Into<String>, y_label: impl Into<String>) -> Self {
+    pub fn new(
+        title: impl Into<String>,
+        x_label: impl Into<String>,
+        y_label: impl Into<String>,
+    ) -> Self {
         Chart {
             title: title.into(),
             x_label: x_label.into(),
@@ -317,7 +321,10 @@ impl Chart {
     pub(crate) fn prepare(&self) -> Result<Prepared, PlotError> {
         let (w, h) = self.size;
         if w < 50 || h < 50 || w > 20_000 || h > 20_000 {
-            return Err(PlotError::InvalidSize { width: w, height: h });
+            return Err(PlotError::InvalidSize {
+                width: w,
+                height: h,
+            });
         }
         if self.series.iter().all(|s| s.points.is_empty()) && self.markers.is_empty() {
             return Err(PlotError::EmptyChart);
@@ -331,7 +338,11 @@ impl Chart {
         }
         for (i, m) in self.markers.iter().enumerate() {
             if !usable(m.x, m.y) {
-                let name = m.label.clone().or_else(|| m.legend.clone()).unwrap_or_default();
+                let name = m
+                    .label
+                    .clone()
+                    .or_else(|| m.legend.clone())
+                    .unwrap_or_default();
                 return Err(PlotError::NonFinite {
                     series: format!("marker #{i} {name}").trim_end().to_string(),
                 });
@@ -339,7 +350,9 @@ impl Chart {
         }
         for (i, b) in self.bands.iter().enumerate() {
             if b.x0.is_nan() || b.x1.is_nan() {
-                return Err(PlotError::NonFinite { series: format!("band #{i}") });
+                return Err(PlotError::NonFinite {
+                    series: format!("band #{i}"),
+                });
             }
         }
 
@@ -370,7 +383,11 @@ impl Chart {
         let (u0, u1) = match self.x_range {
             Some((a, b)) => {
                 if !(a.is_finite() && b.is_finite() && a < b && (!log || a > 0.0)) {
-                    return Err(PlotError::InvalidRange { axis: 'x', min: a, max: b });
+                    return Err(PlotError::InvalidRange {
+                        axis: 'x',
+                        min: a,
+                        max: b,
+                    });
                 }
                 (to_u(a), to_u(b))
             }
@@ -383,7 +400,11 @@ impl Chart {
         let (y0, y1) = match self.y_range {
             Some((a, b)) => {
                 if !(a.is_finite() && b.is_finite() && a < b) {
-                    return Err(PlotError::InvalidRange { axis: 'y', min: a, max: b });
+                    return Err(PlotError::InvalidRange {
+                        axis: 'y',
+                        min: a,
+                        max: b,
+                    });
                 }
                 (a, b)
             }
@@ -405,8 +426,13 @@ impl Chart {
         };
         let from_u = |u: f64| if log { 10f64.powf(u) } else { u };
         let (x0, x1) = (from_u(u0), from_u(u1));
-        if !(x0.is_finite() && x1.is_finite() && x0 < x1 && y1 - y0 > 0.0 && (y1 - y0).is_finite()) {
-            return Err(PlotError::InvalidRange { axis: if x0 < x1 { 'y' } else { 'x' }, min: x0, max: x1 });
+        if !(x0.is_finite() && x1.is_finite() && x0 < x1 && y1 - y0 > 0.0 && (y1 - y0).is_finite())
+        {
+            return Err(PlotError::InvalidRange {
+                axis: if x0 < x1 { 'y' } else { 'x' },
+                min: x0,
+                max: x1,
+            });
         }
 
         // Split at gaps, clip to the window (in u space), map back.
@@ -427,7 +453,11 @@ impl Chart {
                 }
                 clip_polyline(&run, window, &mut out);
                 out.into_iter()
-                    .map(|seg| seg.into_iter().map(|(u, y)| (from_u(u).clamp(x0, x1), y)).collect())
+                    .map(|seg| {
+                        seg.into_iter()
+                            .map(|(u, y)| (from_u(u).clamp(x0, x1), y))
+                            .collect()
+                    })
                     .collect()
             })
             .collect();
@@ -443,8 +473,16 @@ impl Chart {
             .bands
             .iter()
             .map(|b| {
-                let (a, c) = if b.x0 <= b.x1 { (b.x0, b.x1) } else { (b.x1, b.x0) };
-                let a = if a.is_finite() && (!log || a > 0.0) { a.max(x0) } else { x0 };
+                let (a, c) = if b.x0 <= b.x1 {
+                    (b.x0, b.x1)
+                } else {
+                    (b.x1, b.x0)
+                };
+                let a = if a.is_finite() && (!log || a > 0.0) {
+                    a.max(x0)
+                } else {
+                    x0
+                };
                 let c = if c.is_finite() { c.min(x1) } else { x1 };
                 (a < c).then_some((a, c))
             })
@@ -494,7 +532,11 @@ fn auto_range(v: &[f64], margin: f64) -> Option<(f64, f64)> {
 
 /// Clips the polyline `pts` to the rectangle `(x0, x1, y0, y1)` and appends
 /// the visible pieces to `out` (Liang–Barsky per segment).
-fn clip_polyline(pts: &[(f64, f64)], (x0, x1, y0, y1): (f64, f64, f64, f64), out: &mut Vec<Vec<(f64, f64)>>) {
+fn clip_polyline(
+    pts: &[(f64, f64)],
+    (x0, x1, y0, y1): (f64, f64, f64, f64),
+    out: &mut Vec<Vec<(f64, f64)>>,
+) {
     let inside = |p: (f64, f64)| p.0 >= x0 && p.0 <= x1 && p.1 >= y0 && p.1 <= y1;
     if pts.len() == 1 {
         if inside(pts[0]) {
@@ -508,7 +550,12 @@ fn clip_polyline(pts: &[(f64, f64)], (x0, x1, y0, y1): (f64, f64, f64, f64), out
         let (dx, dy) = (q.0 - p.0, q.1 - p.1);
         let (mut t0, mut t1) = (0.0f64, 1.0f64);
         let mut visible = true;
-        for (pk, qk) in [(-dx, p.0 - x0), (dx, x1 - p.0), (-dy, p.1 - y0), (dy, y1 - p.1)] {
+        for (pk, qk) in [
+            (-dx, p.0 - x0),
+            (dx, x1 - p.0),
+            (-dy, p.1 - y0),
+            (dy, y1 - p.1),
+        ] {
             if pk == 0.0 {
                 if qk < 0.0 {
                     visible = false;
@@ -559,7 +606,11 @@ mod tests {
     #[test]
     fn clip_keeps_inside_and_cuts_outside() {
         let mut out = Vec::new();
-        clip_polyline(&[(0.0, 0.0), (2.0, 0.0), (2.0, 2.0), (0.5, 0.5)], (-1.0, 1.0, -1.0, 1.0), &mut out);
+        clip_polyline(
+            &[(0.0, 0.0), (2.0, 0.0), (2.0, 2.0), (0.5, 0.5)],
+            (-1.0, 1.0, -1.0, 1.0),
+            &mut out,
+        );
         assert_eq!(out.len(), 2);
         assert_eq!(out[0], vec![(0.0, 0.0), (1.0, 0.0)]);
         assert_eq!(out[1].last(), Some(&(0.5, 0.5)));
@@ -579,7 +630,13 @@ mod tests {
     fn nan_splits_series() {
         let c = Chart::new("t", "x", "y").with_series(Series::new(
             "s",
-            vec![(0.0, 0.0), (1.0, 1.0), (f64::NAN, 0.0), (2.0, 0.0), (3.0, 1.0)],
+            vec![
+                (0.0, 0.0),
+                (1.0, 1.0),
+                (f64::NAN, 0.0),
+                (2.0, 0.0),
+                (3.0, 1.0),
+            ],
         ));
         let p = c.prepare().unwrap();
         assert_eq!(p.segments[0].len(), 2);

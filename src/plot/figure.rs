@@ -28,7 +28,12 @@ pub struct Figure {
 impl Figure {
     /// An empty figure with `cols` columns and 600×420 px panels.
     pub fn new(cols: usize) -> Self {
-        Figure { title: String::new(), panels: Vec::new(), cols, panel_size: (600, 420) }
+        Figure {
+            title: String::new(),
+            panels: Vec::new(),
+            cols,
+            panel_size: (600, 420),
+        }
     }
 
     /// Sets the overall title.
@@ -55,13 +60,20 @@ impl Figure {
     }
 
     fn title_height(&self) -> u32 {
-        if self.title.trim().is_empty() { 0 } else { 50 }
+        if self.title.trim().is_empty() {
+            0
+        } else {
+            50
+        }
     }
 
     /// Total output size in pixels: the panel grid plus the title strip.
     pub fn size(&self) -> (u32, u32) {
         let (rows, cols) = self.grid();
-        (self.panel_size.0 * cols as u32, self.panel_size.1 * rows as u32 + self.title_height())
+        (
+            self.panel_size.0 * cols as u32,
+            self.panel_size.1 * rows as u32 + self.title_height(),
+        )
     }
 
     /// Checks every panel (see [`Chart::validate`]); an empty figure is
@@ -78,9 +90,13 @@ impl Figure {
         Ok(())
     }
 
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, plotters::coord::Shift>) -> Result<(), PlotError> {
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, plotters::coord::Shift>,
+    ) -> Result<(), PlotError> {
         self.validate()?;
-        root.fill(&WHITE).map_err(|e| PlotError::Backend(e.to_string()))?;
+        root.fill(&WHITE)
+            .map_err(|e| PlotError::Backend(e.to_string()))?;
         let th = self.title_height();
         let (top, body) = root.split_vertically(th);
         if th > 0 {
@@ -128,12 +144,19 @@ impl Figure {
     }
 }
 
-fn draw_chart_title<DB: DrawingBackend>(area: &DrawingArea<DB, plotters::coord::Shift>, title: &str) -> Result<(), PlotError> {
+fn draw_chart_title<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    title: &str,
+) -> Result<(), PlotError> {
     let (w, h) = area.dim_in_pixel();
     let style = render::title_style(28.0).pos(plotters::style::text_anchor::Pos::new(
         plotters::style::text_anchor::HPos::Center,
         plotters::style::text_anchor::VPos::Center,
     ));
-    area.draw(&Text::new(title.to_string(), (w as i32 / 2, h as i32 / 2), style))
-        .map_err(|e| PlotError::Backend(e.to_string()))
+    area.draw(&Text::new(
+        title.to_string(),
+        (w as i32 / 2, h as i32 / 2),
+        style,
+    ))
+    .map_err(|e| PlotError::Backend(e.to_string()))
 }

@@ -9,7 +9,9 @@
 use ab_glyph::{point, Font, FontRef, PxScale, ScaleFont};
 use plotters::prelude::*;
 use plotters_backend::text_anchor::{HPos, VPos};
-use plotters_backend::{BackendColor, BackendCoord, BackendStyle, BackendTextStyle, DrawingErrorKind};
+use plotters_backend::{
+    BackendColor, BackendCoord, BackendStyle, BackendTextStyle, DrawingErrorKind,
+};
 
 /// [`BitMapBackend`] with embedded-font text rendering.
 pub(crate) struct RasterBackend<'a> {
@@ -19,8 +21,15 @@ pub(crate) struct RasterBackend<'a> {
 
 impl<'a> RasterBackend<'a> {
     /// Wraps a bitmap backend drawing into `buf` (packed RGB, `size` pixels).
-    pub(crate) fn new(buf: &'a mut [u8], size: (u32, u32), font: &'static FontRef<'static>) -> Self {
-        RasterBackend { inner: BitMapBackend::with_buffer(buf, size), font }
+    pub(crate) fn new(
+        buf: &'a mut [u8],
+        size: (u32, u32),
+        font: &'static FontRef<'static>,
+    ) -> Self {
+        RasterBackend {
+            inner: BitMapBackend::with_buffer(buf, size),
+            font,
+        }
     }
 
     /// Width (total advance) and height (ascent − descent) of `text`.
@@ -52,7 +61,11 @@ impl DrawingBackend for RasterBackend<'_> {
     fn present(&mut self) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
         self.inner.present()
     }
-    fn draw_pixel(&mut self, point: BackendCoord, color: BackendColor) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+    fn draw_pixel(
+        &mut self,
+        point: BackendCoord,
+        color: BackendColor,
+    ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
         self.inner.draw_pixel(point, color)
     }
     fn draw_line<S: BackendStyle>(
@@ -150,17 +163,23 @@ impl DrawingBackend for RasterBackend<'_> {
             prev = Some(id);
             let glyph = id.with_scale_and_position(sf.scale(), point(pen + dx, baseline + dy));
             pen += sf.h_advance(id);
-            let Some(outline) = font.outline_glyph(glyph) else { continue };
+            let Some(outline) = font.outline_glyph(glyph) else {
+                continue;
+            };
             let b = outline.px_bounds();
             let mut err = Ok(());
             outline.draw(|gx, gy, cov| {
                 if err.is_err() || cov <= 0.0 {
                     return;
                 }
-                let (x, y) = trans.transform(b.min.x as i32 + gx as i32, b.min.y as i32 + gy as i32);
+                let (x, y) =
+                    trans.transform(b.min.x as i32 + gx as i32, b.min.y as i32 + gy as i32);
                 let (x, y) = (pos.0 + x, pos.1 + y);
                 if x >= 0 && y >= 0 && (x as u32) < w && (y as u32) < h {
-                    let c = BackendColor { alpha: color.alpha * cov.min(1.0) as f64, rgb: color.rgb };
+                    let c = BackendColor {
+                        alpha: color.alpha * cov.min(1.0) as f64,
+                        rgb: color.rgb,
+                    };
                     err = self.inner.draw_pixel((x, y), c);
                 }
             });

@@ -11,10 +11,10 @@ use plotters::coord::ranged1d::{Ranged, ValueFormatter};
 use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::element::{Drawable, PointCollection};
-use plotters_backend::DrawingErrorKind;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::{register_font, FontStyle};
+use plotters_backend::DrawingErrorKind;
 
 use super::chart::{Chart, Prepared};
 use super::raster::RasterBackend;
@@ -49,7 +49,9 @@ fn ensure_font() -> Result<(), PlotError> {
     if ok {
         Ok(())
     } else {
-        Err(PlotError::Backend("embedded font could not be parsed".into()))
+        Err(PlotError::Backend(
+            "embedded font could not be parsed".into(),
+        ))
     }
 }
 
@@ -71,7 +73,10 @@ fn rgb((r, g, b): (u8, u8, u8)) -> RGBColor {
 }
 
 /// Draws `chart` filling `area` (any plotters backend). Validates first.
-pub(crate) fn draw_chart<DB: DrawingBackend>(chart: &Chart, area: &DrawingArea<DB, Shift>) -> Result<(), PlotError> {
+pub(crate) fn draw_chart<DB: DrawingBackend>(
+    chart: &Chart,
+    area: &DrawingArea<DB, Shift>,
+) -> Result<(), PlotError> {
     let prep = chart.prepare()?;
     ensure_font()?;
     area.fill(&WHITE).map_err(be)?;
@@ -89,7 +94,10 @@ pub(crate) fn draw_chart<DB: DrawingBackend>(chart: &Chart, area: &DrawingArea<D
         .y_label_area_size((84.0 * s) as u32);
     if chart.log_x {
         let (bold, light) = log_ticks(x0, x1);
-        let xs = (x0..x1).log_scale().with_key_points(bold).with_light_points(light);
+        let xs = (x0..x1)
+            .log_scale()
+            .with_key_points(bold)
+            .with_light_points(light);
         let mut ctx = builder.build_cartesian_2d(xs, y0..y1).map_err(be)?;
         draw_body(&mut ctx, chart, &prep, s)
     } else {
@@ -162,7 +170,11 @@ fn fmt_tick(v: f64, span: Option<f64>) -> String {
             let step_mag = (span / 8.0).log10().floor();
             let decimals = (1.0 - step_mag).clamp(0.0, 12.0) as usize;
             let s = format!("{v:.decimals$}");
-            let s = if s.contains('.') { s.trim_end_matches('0').trim_end_matches('.').to_string() } else { s };
+            let s = if s.contains('.') {
+                s.trim_end_matches('0').trim_end_matches('.').to_string()
+            } else {
+                s
+            };
             if s == "-0" {
                 "0".into()
             } else {
@@ -180,10 +192,19 @@ fn fmt_tick(v: f64, span: Option<f64>) -> String {
 #[derive(Clone)]
 enum GlyphKind {
     /// A marker shape of radius `r`.
-    Shape { shape: MarkerShape, r: i32, color: RGBColor },
+    Shape {
+        shape: MarkerShape,
+        r: i32,
+        color: RGBColor,
+    },
     /// A legend line sample of length `len` starting at the anchor, optionally
     /// dashed `(dash, gap)` and with a dot in the middle.
-    Line { len: i32, style: ShapeStyle, dash: Option<(u32, u32)>, dot: Option<(i32, RGBColor)> },
+    Line {
+        len: i32,
+        style: ShapeStyle,
+        dash: Option<(u32, u32)>,
+        dot: Option<(i32, RGBColor)>,
+    },
 }
 
 /// A pixel-sized element anchored at one coordinate. Unlike composed
@@ -210,10 +231,17 @@ impl<C, DB: DrawingBackend> Drawable<DB> for Glyph<C> {
         backend: &mut DB,
         _parent_dim: (u32, u32),
     ) -> Result<(), DrawingErrorKind<DB::ErrorType>> {
-        let Some((x, y)) = pos.next() else { return Ok(()) };
+        let Some((x, y)) = pos.next() else {
+            return Ok(());
+        };
         match &self.kind {
             GlyphKind::Shape { shape, r, color } => draw_shape(backend, *shape, (x, y), *r, *color),
-            GlyphKind::Line { len, style, dash, dot } => {
+            GlyphKind::Line {
+                len,
+                style,
+                dash,
+                dot,
+            } => {
                 match dash {
                     None => backend.draw_path([(x, y), (x + len, y)], style)?,
                     Some((d, g)) => {
@@ -260,7 +288,11 @@ fn draw_shape<DB: DrawingBackend>(
         MarkerShape::Triangle => {
             let r = r + 1;
             let h = (r as f64 * 0.866) as i32;
-            let pts = [(x, y - r), (x - h - 1, y + r / 2 + 1), (x + h + 1, y + r / 2 + 1)];
+            let pts = [
+                (x, y - r),
+                (x - h - 1, y + r / 2 + 1),
+                (x + h + 1, y + r / 2 + 1),
+            ];
             backend.fill_polygon(pts, &fill)?;
             backend.draw_path([pts[0], pts[1], pts[2], pts[0]], &edge)
         }
@@ -297,13 +329,21 @@ where
     for (i, (band, vis)) in chart.bands.iter().zip(&prep.bands).enumerate() {
         let Some((a, b)) = *vis else { continue };
         let c = rgb(band.color.for_band(i));
-        ctx.draw_series(std::iter::once(Rectangle::new([(a, y0), (b, y1)], c.mix(0.22).filled())))
-            .map_err(be)?;
+        ctx.draw_series(std::iter::once(Rectangle::new(
+            [(a, y0), (b, y1)],
+            c.mix(0.22).filled(),
+        )))
+        .map_err(be)?;
         if let Some(label) = band.label.as_deref().filter(|l| !l.is_empty()) {
-            let xc = if chart.log_x { (a * b).sqrt() } else { 0.5 * (a + b) };
+            let xc = if chart.log_x {
+                (a * b).sqrt()
+            } else {
+                0.5 * (a + b)
+            };
             let style = font(16.0 * s).pos(Pos::new(HPos::Center, VPos::Top));
             ctx.draw_series(std::iter::once(
-                EmptyElement::at((xc, y1)) + Text::new(label.to_string(), (0, (6.0 * s) as i32), style),
+                EmptyElement::at((xc, y1))
+                    + Text::new(label.to_string(), (0, (6.0 * s) as i32), style),
             ))
             .map_err(be)?;
         }
@@ -329,11 +369,17 @@ where
     for (i, (series, segs)) in chart.series.iter().zip(&prep.segments).enumerate() {
         let color = rgb(series.color.for_series(i));
         let w = series.width;
-        let style = ShapeStyle { color: color.to_rgba(), filled: false, stroke_width: w };
+        let style = ShapeStyle {
+            color: color.to_rgba(),
+            filled: false,
+            stroke_width: w,
+        };
         let (dash, gap) = dash_pattern(series.style, w);
         for seg in segs.iter().filter(|seg| seg.len() >= 2 && w > 0) {
             match series.style {
-                LineStyle::Solid => ctx.draw_series(LineSeries::new(seg.iter().copied(), style)).map(|_| ()),
+                LineStyle::Solid => ctx
+                    .draw_series(LineSeries::new(seg.iter().copied(), style))
+                    .map(|_| ()),
                 _ => ctx
                     .draw_series(DashedLineSeries::new(seg.iter().copied(), dash, gap, style))
                     .map(|_| ()),
@@ -342,14 +388,18 @@ where
         }
         let r = (w as i32 + 2).max(3);
         if series.markers {
-            ctx.draw_series(segs.iter().flatten().map(|&p| Circle::new(p, r, color.filled())))
-                .map_err(be)?;
+            ctx.draw_series(
+                segs.iter()
+                    .flatten()
+                    .map(|&p| Circle::new(p, r, color.filled())),
+            )
+            .map_err(be)?;
         }
         if let Some(label) = series.label.as_deref().filter(|l| !l.is_empty()) {
             any_legend = true;
             let line_style = series.style;
             let markers = series.markers || w == 0;
-            let ls = (24.0 * s) as i32;
+            let ls = (36.0 * s) as i32;
             ctx.draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())
                 .map_err(be)?
                 .label(label)
@@ -372,14 +422,16 @@ where
         let r = m.size.max(1) as i32;
         if *inside {
             let (shape, c) = (m.shape, rgb(color));
-            ctx.draw_series(std::iter::once(
-                Glyph { at: (m.x, m.y), kind: GlyphKind::Shape { shape, r, color: c } },
-            ))
+            ctx.draw_series(std::iter::once(Glyph {
+                at: (m.x, m.y),
+                kind: GlyphKind::Shape { shape, r, color: c },
+            }))
             .map_err(be)?;
             if let Some(label) = m.label.as_deref().filter(|l| !l.is_empty()) {
                 let style = font(16.0 * s).pos(Pos::new(HPos::Left, VPos::Bottom));
                 ctx.draw_series(std::iter::once(
-                    EmptyElement::at((m.x, m.y)) + Text::new(label.to_string(), (r + 3, -(r + 2)), style),
+                    EmptyElement::at((m.x, m.y))
+                        + Text::new(label.to_string(), (r + 3, -(r + 2)), style),
                 ))
                 .map_err(be)?;
             }
@@ -394,7 +446,10 @@ where
                 ctx.draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())
                     .map_err(be)?
                     .label(entry)
-                    .legend(move |(x, y)| Glyph { at: (x + off, y), kind: GlyphKind::Shape { shape, r, color: c } });
+                    .legend(move |(x, y)| Glyph {
+                        at: (x + off, y),
+                        kind: GlyphKind::Shape { shape, r, color: c },
+                    });
             }
         }
     }
@@ -411,7 +466,7 @@ where
         ctx.configure_series_labels()
             .position(pos)
             .margin((12.0 * s) as u32)
-            .legend_area_size((34.0 * s) as u32)
+            .legend_area_size((46.0 * s) as u32)
             .label_font(font(17.0 * s))
             .background_style(WHITE.mix(0.9))
             .border_style(RGBColor(120, 120, 120))
@@ -452,7 +507,10 @@ pub(crate) fn rgb_buffer(
 }
 
 fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> PlotError + '_ {
-    move |source| PlotError::Io { path: path.to_path_buf(), source }
+    move |source| PlotError::Io {
+        path: path.to_path_buf(),
+        source,
+    }
 }
 
 /// Writes `text` to `path`.
@@ -467,7 +525,10 @@ pub(crate) fn write_png(path: &Path, (w, h): (u32, u32), rgb: &[u8]) -> Result<(
     enc.set_color(png::ColorType::Rgb);
     enc.set_depth(png::BitDepth::Eight);
     let png_err = |e: png::EncodingError| match e {
-        png::EncodingError::IoError(source) => PlotError::Io { path: path.to_path_buf(), source },
+        png::EncodingError::IoError(source) => PlotError::Io {
+            path: path.to_path_buf(),
+            source,
+        },
         other => PlotError::Backend(other.to_string()),
     };
     let mut writer = enc.write_header().map_err(png_err)?;
@@ -478,7 +539,10 @@ pub(crate) fn write_png(path: &Path, (w, h): (u32, u32), rgb: &[u8]) -> Result<(
 /// Creates `dir` (and parents) and returns `dir/stem.svg`, `dir/stem.png`.
 pub(crate) fn output_paths(dir: &Path, stem: &str) -> Result<(PathBuf, PathBuf), PlotError> {
     std::fs::create_dir_all(dir).map_err(io_err(dir))?;
-    Ok((dir.join(format!("{stem}.svg")), dir.join(format!("{stem}.png"))))
+    Ok((
+        dir.join(format!("{stem}.svg")),
+        dir.join(format!("{stem}.png")),
+    ))
 }
 
 impl Chart {
