@@ -435,3 +435,32 @@ fn figure_grid_has_panel_sizes() {
     let svg = std::fs::read_to_string(&files[0]).unwrap();
     assert!(svg.contains("Sweep") && svg.matches("Tail deflection").count() == 2);
 }
+
+#[test]
+fn degenerate_data_renders_without_panic() {
+    let one = |pts: Vec<(f64, f64)>| Chart::new("d", "x", "y").with_series(Series::new("s", pts));
+    let cases = vec![
+        one(vec![(1.0, 2.0)]),                                     // single point
+        one(vec![(0.0, 5.0), (1.0, 5.0)]),                         // constant y
+        one(vec![(3.0, 0.0), (3.0, 1.0)]),                         // constant x
+        one(vec![(0.0, 1.0), (1.0, 1.0 + 1e-15)]),                 // unresolvable y span
+        one(vec![(0.0, 1e-300), (1.0, 2e-300)]),                   // tiny values
+        one(vec![(0.0, -1e200), (1.0, 1e200)]),                    // huge values
+        one(vec![(1e-9, 1.0), (1e9, 2.0)]).log_x(true),            // 18 decades
+        one(vec![(0.0, 0.0), (1.0, 1.0)]).x_range(5.0, 6.0),       // data outside window
+        Chart::new("", "", "").with_marker(Marker::new(0.0, 0.0)), // markers only
+    ];
+    for (i, c) in cases.into_iter().enumerate() {
+        let svg = c.render_svg().unwrap_or_else(|e| panic!("case {i}: {e}"));
+        assert!(svg.contains("<svg"), "case {i}");
+        let rgb = c.render_rgb().unwrap();
+        assert_eq!(rgb.len(), 900 * 600 * 3, "case {i}");
+    }
+    let tiny = Chart::new("", "x", "y")
+        .with_series(Series::new("s", vec![(0.0, 0.0), (1.0, 1.0)]))
+        .y_range(1.0, 1.0 + 1e-14);
+    assert!(matches!(
+        tiny.render_svg(),
+        Err(PlotError::InvalidRange { axis: 'y', .. })
+    ));
+}

@@ -382,7 +382,9 @@ impl Chart {
 
         let (u0, u1) = match self.x_range {
             Some((a, b)) => {
-                if !(a.is_finite() && b.is_finite() && a < b && (!log || a > 0.0)) {
+                if !(a.is_finite() && b.is_finite() && a < b && (!log || a > 0.0))
+                    || !wide_enough(a, b)
+                {
                     return Err(PlotError::InvalidRange {
                         axis: 'x',
                         min: a,
@@ -399,7 +401,7 @@ impl Chart {
         };
         let (y0, y1) = match self.y_range {
             Some((a, b)) => {
-                if !(a.is_finite() && b.is_finite() && a < b) {
+                if !(a.is_finite() && b.is_finite() && a < b) || !wide_enough(a, b) {
                     return Err(PlotError::InvalidRange {
                         axis: 'y',
                         min: a,
@@ -426,12 +428,18 @@ impl Chart {
         };
         let from_u = |u: f64| if log { 10f64.powf(u) } else { u };
         let (x0, x1) = (from_u(u0), from_u(u1));
-        if !(x0.is_finite() && x1.is_finite() && x0 < x1 && y1 - y0 > 0.0 && (y1 - y0).is_finite())
-        {
+        if !(x0.is_finite() && x1.is_finite() && x0 < x1 && (x1 - x0).is_finite()) {
             return Err(PlotError::InvalidRange {
-                axis: if x0 < x1 { 'y' } else { 'x' },
+                axis: 'x',
                 min: x0,
                 max: x1,
+            });
+        }
+        if !(y1 - y0 > 0.0 && (y1 - y0).is_finite()) {
+            return Err(PlotError::InvalidRange {
+                axis: 'y',
+                min: y0,
+                max: y1,
             });
         }
 
@@ -512,6 +520,12 @@ pub(crate) struct Prepared {
     pub bands: Vec<Option<(f64, f64)>>,
 }
 
+/// Whether `[a, b]` is resolvable in f64 tick arithmetic (relative span
+/// above 1e-9).
+fn wide_enough(a: f64, b: f64) -> bool {
+    b - a > 1e-9 * a.abs().max(b.abs())
+}
+
 /// `[min, max]` of `v` widened by `margin` × span on each side; degenerate
 /// spans get a unit-ish window. `None` if empty or non-finite.
 fn auto_range(v: &[f64], margin: f64) -> Option<(f64, f64)> {
@@ -521,10 +535,19 @@ fn auto_range(v: &[f64], margin: f64) -> Option<(f64, f64)> {
         return None;
     }
     let span = hi - lo;
-    let (a, b) = if span > 0.0 && span.is_finite() {
+    if !span.is_finite() {
+        return None;
+    }
+    let (a, b) = if span > 1e-9 * lo.abs().max(hi.abs()) && span.is_finite() {
         (lo - margin * span, hi + margin * span)
     } else {
-        let d = if lo == 0.0 { 1.0 } else { 0.1 * lo.abs() };
+        let mid = 0.5 * (lo + hi);
+        let d = if mid.abs() < 1e-300 {
+            1.0
+        } else {
+            0.1 * mid.abs()
+        };
+        let (lo, hi) = (mid, mid);
         (lo - d, hi + d)
     };
     (a.is_finite() && b.is_finite() && a < b).then_some((a, b))
