@@ -464,3 +464,23 @@ fn degenerate_data_renders_without_panic() {
         Err(PlotError::InvalidRange { axis: 'y', .. })
     ));
 }
+
+#[test]
+fn oversized_figure_and_extreme_styles_do_not_panic() {
+    let mut fig = Figure::new(1000).panel_size(5000, 5000);
+    for _ in 0..1000 {
+        fig = fig.with_panel(sample_chart());
+    }
+    assert!(matches!(
+        fig.render_rgb(),
+        Err(PlotError::InvalidSize { .. })
+    ));
+    let wild = Chart::new("", "x", "y")
+        .with_series(
+            Series::new("w", vec![(0.0, 0.0), (1.0, 1.0)])
+                .width(u32::MAX)
+                .dashed(),
+        )
+        .with_marker(Marker::new(0.5, 0.5).size(u32::MAX));
+    assert!(wild.render_rgb().is_ok());
+}

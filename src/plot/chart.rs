@@ -22,7 +22,8 @@ pub struct Series {
     pub style: LineStyle,
     /// Line colour ([`Color::Auto`]: palette entry of the series index).
     pub color: Color,
-    /// Stroke width in pixels (0 draws no line, only markers if enabled).
+    /// Stroke width in pixels (0 draws no line, only markers if enabled;
+    /// values above 50 are drawn as 50).
     pub width: u32,
     /// Also draw a small filled circle at every finite data point.
     pub markers: bool,
@@ -114,7 +115,7 @@ pub struct Marker {
     pub shape: MarkerShape,
     /// Colour ([`Color::Auto`]: black).
     pub color: Color,
-    /// Glyph radius in pixels.
+    /// Glyph radius in pixels (drawn clamped to 1..=100).
     pub size: u32,
 }
 
@@ -320,7 +321,7 @@ impl Chart {
     /// Validation + preparation shared by all back-ends.
     pub(crate) fn prepare(&self) -> Result<Prepared, PlotError> {
         let (w, h) = self.size;
-        if w < 50 || h < 50 || w > 20_000 || h > 20_000 {
+        if !size_ok((w, h)) {
             return Err(PlotError::InvalidSize {
                 width: w,
                 height: h,
@@ -519,6 +520,14 @@ pub(crate) struct Prepared {
     /// Per band: its visible x extent, if any.
     pub bands: Vec<Option<(f64, f64)>>,
 }
+
+/// Whether a picture size is within 50..=10000 px per side.
+pub(crate) fn size_ok((w, h): (u32, u32)) -> bool {
+    (50..=MAX_SIDE).contains(&w) && (50..=MAX_SIDE).contains(&h)
+}
+
+/// Largest accepted picture side in pixels.
+pub(crate) const MAX_SIDE: u32 = 10_000;
 
 /// Whether `[a, b]` is resolvable in f64 tick arithmetic (relative span
 /// above 1e-9).

@@ -70,9 +70,10 @@ impl Figure {
     /// Total output size in pixels: the panel grid plus the title strip.
     pub fn size(&self) -> (u32, u32) {
         let (rows, cols) = self.grid();
+        let clamp = |v: u64| v.min(u32::MAX as u64) as u32;
         (
-            self.panel_size.0 * cols as u32,
-            self.panel_size.1 * rows as u32 + self.title_height(),
+            clamp(self.panel_size.0 as u64 * cols as u64),
+            clamp(self.panel_size.1 as u64 * rows as u64 + self.title_height() as u64),
         )
     }
 
@@ -81,6 +82,10 @@ impl Figure {
     pub fn validate(&self) -> Result<(), PlotError> {
         if self.panels.is_empty() {
             return Err(PlotError::EmptyChart);
+        }
+        let (width, height) = self.size();
+        if !super::chart::size_ok((width, height)) {
+            return Err(PlotError::InvalidSize { width, height });
         }
         for p in &self.panels {
             let mut p = p.clone();

@@ -85,7 +85,8 @@ pub enum PlotError {
         /// Upper bound (NaN if automatic).
         max: f64,
     },
-    /// The requested picture size is outside 50..=20000 px per side.
+    /// The requested picture size is outside 50..=10000 px per side
+    /// (for a [`Figure`]: its total size).
     #[error("invalid picture size {width}x{height}")]
     InvalidSize {
         /// Width in pixels.

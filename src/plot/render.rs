@@ -368,7 +368,7 @@ where
     let mut any_legend = false;
     for (i, (series, segs)) in chart.series.iter().zip(&prep.segments).enumerate() {
         let color = rgb(series.color.for_series(i));
-        let w = series.width;
+        let w = series.width.min(50);
         let style = ShapeStyle {
             color: color.to_rgba(),
             filled: false,
@@ -419,7 +419,7 @@ where
     let mut legend_seen: Vec<(String, MarkerShape, (u8, u8, u8))> = Vec::new();
     for (m, inside) in chart.markers.iter().zip(&prep.markers_inside) {
         let color = m.color.for_marker();
-        let r = m.size.max(1) as i32;
+        let r = m.size.clamp(1, 100) as i32;
         if *inside {
             let (shape, c) = (m.shape, rgb(color));
             ctx.draw_series(std::iter::once(Glyph {
