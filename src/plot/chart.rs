@@ -402,7 +402,7 @@ impl Chart {
         };
         let (y0, y1) = match self.y_range {
             Some((a, b)) => {
-                if !(a.is_finite() && b.is_finite() && a < b) || !wide_enough(a, b) {
+                if !(a.is_finite() && b.is_finite() && a < b && wide_enough(a, b)) {
                     return Err(PlotError::InvalidRange {
                         axis: 'y',
                         min: a,
