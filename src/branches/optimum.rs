@@ -1,0 +1,138 @@
+//! Optimum frequencies on a helical branch: `omega_v` (maximum `|V_z|`) and
+//! `omega_z` (maximum `|Delta z|`).
+//!
+//! For `h = 0` the branch is explicit in `delta` ([`super::helical`]):
+//! `V_z(delta) = n . T(delta) (omega(delta) n, 0)` along the closed-form
+//! states, so the optimum is a root of `dV_z/d delta` (or `d(V_z/omega)/d delta`),
+//! computed exactly with [`num_dual::Dual64`] and located by the bracketed
+//! root finder of [`super::solve`]. For `h != 0` the optimum is refined by a
+//! golden-section search in `omega` on a bracket taken from the branch samples.
+
+use super::branch::{helical_branch_by_delta, helical_point, helical_point_at_delta, Branch, BranchKind, BranchPoint};
+use super::error::BranchError;
+use super::helical::{HelicalClosedForm, Twin};
+use super::observables::equilibrium_vz;
+use super::solve::{find_root, RootTolerance};
+use crate::model::Swimmer;
+use num_dual::Dual64;
+use std::f64::consts::PI;
+
+/// What to maximise.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Quantity {
+    /// `|t_m V_z / l_1|`, maximised at `omega_v`.
+    Speed,
+    /// `|Delta z / l_1| = |2 pi V_z / omega|`, maximised at `omega_z`.
+    Pitch,
+}
+
+/// An optimum on a branch.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Optimum {
+    /// What was maximised.
+    pub quantity: Quantity,
+    /// `omega_v` or `omega_z`.
+    pub omega: f64,
+    /// The maximal value of `|V_z|` (units `l_1/t_m`) or `|Delta z|` (units `l_1`).
+    pub value: f64,
+    /// The branch point there.
+    pub point: BranchPoint,
+}
+
+fn value_of(p: &BranchPoint, q: Quantity) -> f64 {
+    match q {
+        Quantity::Speed => p.vz.abs(),
+        Quantity::Pitch => p.pitch.abs(),
+    }
+}
+
+/// `d/d delta` of `V_z` or `Delta z` along the closed-form branch (exact, dual numbers).
+fn closed_form_derivative(sw: &Swimmer, delta: f64, twin: Twin, q: Quantity) -> f64 {
+    let d = Dual64::from(delta).derivative();
+    let f = || -> Result<Dual64, BranchError> {
+        let cf = HelicalClosedForm::<Dual64>::new(sw, d, twin)?;
+        let omega = cf.omega();
+        let vz = equilibrium_vz(sw, &cf.state(), omega)?;
+        Ok(match q {
+            Quantity::Speed => vz,
+            Quantity::Pitch => vz * (2.0 * PI) / omega,
+        })
+    };
+    match f() {
+        Ok(v) => v.eps,
+        Err(_) => f64::NAN,
+    }
+}
+
+/// The optimum of `q` on the closed-form helical branch `{index twin}` (`h = 0`):
+/// scan 400 joint angles over the branch's component, then solve
+/// `d q / d delta = 0` (exact derivative) in the bracket around the best sample.
+pub fn helical_optimum(sw: &Swimmer, index: usize, twin: Twin, q: Quantity) -> Result<Optimum, BranchError> {
+    let b = helical_branch_by_delta(sw, index, twin, 400)?;
+    let pts = &b.points;
+    if pts.len() < 3 {
+        return Err(BranchError::NotAvailable { reason: "branch too short for an optimum" });
+    }
+    // points are sorted by omega; work in delta order instead
+    let mut by_delta: Vec<BranchPoint> = pts.clone();
+    by_delta.sort_by(|a, b| a.delta.total_cmp(&b.delta));
+    let (imax, _) = by_delta
+        .iter()
+        .enumerate()
+        .max_by(|a, b| value_of(a.1, q).total_cmp(&value_of(b.1, q)))
+        .ok_or(BranchError::NotAvailable { reason: "empty branch" })?;
+    if imax == 0 || imax + 1 >= by_delta.len() {
+        return Err(BranchError::NotAvailable { reason: "maximum at the end of the branch (no interior optimum)" });
+    }
+    let (a, c) = (by_delta[imax - 1].delta, by_delta[imax + 1].delta);
+    let d = find_root(|d| closed_form_derivative(sw, d, twin, q), a, c, RootTolerance::default())?;
+    let point = helical_point_at_delta(sw, d, twin)?;
+    Ok(Optimum { quantity: q, omega: point.omega, value: value_of(&point, q), point })
+}
+
+/// The optimum of `q` on a sampled branch (any `h`): the best sample's
+/// neighbours bracket it, and a golden-section search in `omega` refines it
+/// (each evaluation re-solves the branch point at that `omega`).
+pub fn optimum_on_branch(branch: &Branch, q: Quantity) -> Result<Optimum, BranchError> {
+    let (index, twin) = match branch.kind {
+        BranchKind::Helical { index, twin } => (index, twin),
+        BranchKind::Tumbling { .. } => return Err(BranchError::NotAvailable { reason: "tumbling does not swim (V_z = 0)" }),
+    };
+    let pts = &branch.points;
+    let (imax, _) = pts
+        .iter()
+        .enumerate()
+        .max_by(|a, b| value_of(a.1, q).total_cmp(&value_of(b.1, q)))
+        .ok_or(BranchError::NotAvailable { reason: "empty branch" })?;
+    if imax == 0 || imax + 1 >= pts.len() {
+        return Err(BranchError::NotAvailable { reason: "maximum at the end of the sampled range" });
+    }
+    let sw = branch.swimmer_at(pts[imax].omega)?;
+    let eval = |w: f64| helical_point(&sw, w, index, twin).map(|p| (value_of(&p, q), p));
+    let (mut a, mut b) = (pts[imax - 1].omega, pts[imax + 1].omega);
+    let g = 0.5 * (5f64.sqrt() - 1.0);
+    let mut x1 = b - g * (b - a);
+    let mut x2 = a + g * (b - a);
+    let mut f1 = eval(x1)?;
+    let mut f2 = eval(x2)?;
+    for _ in 0..200 {
+        if (b - a).abs() <= 1e-12 * b.abs() {
+            break;
+        }
+        if f1.0 > f2.0 {
+            b = x2;
+            x2 = x1;
+            f2 = f1;
+            x1 = b - g * (b - a);
+            f1 = eval(x1)?;
+        } else {
+            a = x1;
+            x1 = x2;
+            f1 = f2;
+            x2 = a + g * (b - a);
+            f2 = eval(x2)?;
+        }
+    }
+    let best = if f1.0 > f2.0 { f1 } else { f2 };
+    Ok(Optimum { quantity: q, omega: best.1.omega, value: best.0, point: best.1 })
+}
