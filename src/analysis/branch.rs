@@ -49,7 +49,7 @@ impl SwimmerPoint {
 }
 
 /// A located bifurcation on a swimmer branch.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct SwimmerBifurcation {
     /// Fold, branch point or Hopf.
     pub kind: BifurcationKind,
@@ -68,7 +68,7 @@ pub struct SwimmerBifurcation {
 }
 
 /// A continued branch of synchronous motions.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct SwimmerBranch {
     /// Points in continuation order.
     pub points: Vec<SwimmerPoint>,

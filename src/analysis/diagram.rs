@@ -91,7 +91,7 @@ impl StepOut {
 }
 
 /// A helical branch with the sense of its swimming.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct HelicalBranch {
     /// `+1` if it swims towards `+z` (V_z > 0), `-1` otherwise.
     pub twin: i8,
@@ -102,7 +102,7 @@ pub struct HelicalBranch {
 }
 
 /// The whole diagram at `h = 0`.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct Diagram {
     /// Planar tumbling from `omega_start` on (through its folds).
     pub tumbling: SwimmerBranch,
