@@ -8,7 +8,7 @@
 //! root finder of [`super::solve`]. For `h != 0` the optimum is refined by a
 //! golden-section search in `omega` on a bracket taken from the branch samples.
 
-use super::branch::{helical_branch_by_delta, helical_point, helical_point_at_delta, Branch, BranchKind, BranchPoint};
+use super::branch::{helical_components, helical_point, helical_point_at_delta, Branch, BranchKind, BranchPoint};
 use super::error::BranchError;
 use super::helical::{HelicalClosedForm, Twin};
 use super::observables::equilibrium_vz;
@@ -65,26 +65,43 @@ fn closed_form_derivative(sw: &Swimmer, delta: f64, twin: Twin, q: Quantity) -> 
 }
 
 /// The optimum of `q` on the closed-form helical branch `{index twin}` (`h = 0`):
-/// scan 400 joint angles over the branch's component, then solve
+/// scan joint angles over the branch's component (uniform plus geometric
+/// clusters at both ends), then solve
 /// `d q / d delta = 0` (exact derivative) in the bracket around the best sample.
 pub fn helical_optimum(sw: &Swimmer, index: usize, twin: Twin, q: Quantity) -> Result<Optimum, BranchError> {
-    let b = helical_branch_by_delta(sw, index, twin, 400)?;
-    let pts = &b.points;
-    if pts.len() < 3 {
-        return Err(BranchError::NotAvailable { reason: "branch too short for an optimum" });
-    }
-    // points are sorted by omega; work in delta order instead
-    let mut by_delta: Vec<BranchPoint> = pts.clone();
-    by_delta.sort_by(|a, b| a.delta.total_cmp(&b.delta));
-    let (imax, _) = by_delta
+    let comps = helical_components(sw)?;
+    let comp = comps
         .iter()
-        .enumerate()
-        .max_by(|a, b| value_of(a.1, q).total_cmp(&value_of(b.1, q)))
-        .ok_or(BranchError::NotAvailable { reason: "empty branch" })?;
-    if imax == 0 || imax + 1 >= by_delta.len() {
+        .find(|c| c.index == index)
+        .ok_or(BranchError::NotAvailable { reason: "no helical component with this index" })?;
+    let (lo, hi) = (comp.delta_lo, comp.delta_hi);
+    let w = hi - lo;
+    // uniform samples plus geometric clusters towards both ends (the optimum
+    // pitch sits very close to the junction with tumbling for large alpha)
+    let mut ds: Vec<f64> = (1..400).map(|i| lo + w * i as f64 / 400.0).collect();
+    for k in 0..240 {
+        let r = w * 0.5 * 10f64.powf(-(k as f64) / 20.0);
+        ds.push(lo + r);
+        ds.push(hi - r);
+    }
+    ds.retain(|d| *d > lo && *d < hi);
+    ds.sort_by(|a, b| a.total_cmp(b));
+    ds.dedup();
+    let vals: Vec<f64> = ds
+        .iter()
+        .map(|&d| helical_point_at_delta(sw, d, twin).map(|p| value_of(&p, q)).unwrap_or(f64::NAN))
+        .collect();
+    let mut imax = None;
+    for i in 0..vals.len() {
+        if vals[i].is_finite() && imax.map_or(true, |j: usize| vals[i] > vals[j]) {
+            imax = Some(i);
+        }
+    }
+    let imax = imax.ok_or(BranchError::NotAvailable { reason: "empty branch" })?;
+    if imax == 0 || imax + 1 >= ds.len() {
         return Err(BranchError::NotAvailable { reason: "maximum at the end of the branch (no interior optimum)" });
     }
-    let (a, c) = (by_delta[imax - 1].delta, by_delta[imax + 1].delta);
+    let (a, c) = (ds[imax - 1], ds[imax + 1]);
     let d = find_root(|d| closed_form_derivative(sw, d, twin, q), a, c, RootTolerance::default())?;
     let point = helical_point_at_delta(sw, d, twin)?;
     Ok(Optimum { quantity: q, omega: point.omega, value: value_of(&point, q), point })

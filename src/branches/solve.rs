@@ -49,7 +49,8 @@ impl Convergency<f64> for RelConv {
 
 /// A root of `f` in `[a, b]` (requires a sign change), with the relative
 /// tolerances of [`RootTolerance`] and a verified residual
-/// `|f(root)| <= f_rel max(|f(a)|, |f(b)|)`.
+/// `|f(root)| <= max(f_rel, 64 eps max(|a|,|b|)/|b - a|) max(|f(a)|, |f(b)|)`
+/// (the second term is the rounding floor of a continuous function).
 pub fn find_root<F: FnMut(f64) -> f64>(mut f: F, a: f64, b: f64, tol: RootTolerance) -> Result<f64, BranchError> {
     let (fa, fb) = (f(a), f(b));
     if !(fa.is_finite() && fb.is_finite()) {
@@ -65,7 +66,11 @@ pub fn find_root<F: FnMut(f64) -> f64>(mut f: F, a: f64, b: f64, tol: RootTolera
         return Err(BranchError::RootNotFound { a, b, residual: fa.abs().min(fb.abs()), reason: "no sign change" });
     }
     let f_scale = fa.abs().max(fb.abs());
-    let accept = tol.f_rel * f_scale;
+    // The best residual a continuous function can reach at a bracket converged
+    // to rounding is about |f'| ulp(x) ~ f_scale ulp(x) / |b - a|: accept that
+    // floor too (a jump or a pole leaves |f| ~ f_scale and is still rejected).
+    let floor = 64.0 * f64::EPSILON * a.abs().max(b.abs()) / (b - a).abs();
+    let accept = tol.f_rel.max(floor) * f_scale;
     let mut conv = RelConv { tol, f_scale };
     let brent = roots::find_root_brent(a, b, &mut f, &mut conv);
     if let Ok(x) = brent {
