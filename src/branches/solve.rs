@@ -32,12 +32,13 @@ impl Default for RootTolerance {
 
 struct RelConv {
     tol: RootTolerance,
-    f_scale: f64,
 }
 
 impl Convergency<f64> for RelConv {
     fn is_root_found(&mut self, y: f64) -> bool {
-        y == 0.0 || y.abs() <= self.tol.f_rel * self.f_scale * 1e-3
+        // only an exact zero stops early: a small |f| says nothing about x on
+        // a badly scaled function; the x test and the verification decide
+        y == 0.0
     }
     fn is_converged(&mut self, x1: f64, x2: f64) -> bool {
         (x1 - x2).abs() <= self.tol.x_rel * x1.abs().max(x2.abs()) + self.tol.x_abs
@@ -71,7 +72,7 @@ pub fn find_root<F: FnMut(f64) -> f64>(mut f: F, a: f64, b: f64, tol: RootTolera
     // floor too (a jump or a pole leaves |f| ~ f_scale and is still rejected).
     let floor = 64.0 * f64::EPSILON * a.abs().max(b.abs()) / (b - a).abs();
     let accept = tol.f_rel.max(floor) * f_scale;
-    let mut conv = RelConv { tol, f_scale };
+    let mut conv = RelConv { tol };
     let brent = roots::find_root_brent(a, b, &mut f, &mut conv);
     if let Ok(x) = brent {
         let fx = f(x);
