@@ -84,7 +84,7 @@ fn point(sw: &Swimmer, chart: &ExpChart, x: &Vector4<f64>, omega: f64, ev: Optio
     let q = chart.rotation(&Vector3::new(x[0], x[1], x[2]));
     let euler = EulerAngles::from_rotation(&q);
     let qa = Vector4::new(euler.first, euler.theta, euler.psi, x[3]);
-    let obs = observables(&sw.with_omega(omega)?, &qa, omega).map_err(|_| AnalysisError::Model(crate::model::ModelError::Singular { reason: "observables" }))?;
+    let obs = observables(&sw.with_omega(omega)?, &qa, omega)?;
     let eigenvalues = match ev {
         Some(e) => [e[0], e[1], e[2], e[3]],
         None => [Complex::new(f64::NAN, 0.0); 4],

@@ -6,7 +6,8 @@
 use super::branch::{continue_branch, start_from_guess, SwimmerBifurcation, SwimmerBranch};
 use super::error::AnalysisError;
 use crate::continuation::{switch_branch, BifurcationKind, ContinuationSettings, Side, StopReason};
-use crate::model::chart::rot_x;
+use crate::branches::{tumbling_delta, tumbling_phase, TumblingState};
+use crate::model::chart::{rot_x, rot_z};
 use crate::model::Swimmer;
 use nalgebra::Matrix3;
 
@@ -145,9 +146,10 @@ pub fn first_loss_of_stability(branch: &SwimmerBranch) -> StepOut {
     StepOut::NotFound { search_limit: branch.points.iter().map(|p| p.omega).fold(f64::NAN, f64::max) }
 }
 
-/// Initial guess of slow tumbling at small `omega`: `delta = omega R'_{delta z}(delta) / alpha`
-/// (two fixed-point sweeps) and `sin(psi - beta) = omega R'_{z z}`; orientation `R_x(pi) R_z(psi - beta)`.
-fn tumbling_guess(sw: &Swimmer, omega: f64) -> Result<(Matrix3<f64>, f64), AnalysisError> {
+/// Slow tumbling at small `omega` from the closed form (state A, the one
+/// that lags the field by less than a quarter turn): orientation
+/// `R_x(pi) R_z(psi - beta)` and joint angle.
+fn tumbling_start(sw: &Swimmer, omega: f64) -> Result<(Matrix3<f64>, f64), AnalysisError> {
     let p = sw.params();
     if p.h != 0.0 {
         return Err(AnalysisError::NoTumbling { reason: "an axial field h != 0 lifts the swimmer out of the plane" });
@@ -155,22 +157,15 @@ fn tumbling_guess(sw: &Swimmer, omega: f64) -> Result<(Matrix3<f64>, f64), Analy
     if p.alpha <= 0.0 {
         return Err(AnalysisError::NoTumbling { reason: "alpha = 0: no spring to hold a planar joint angle" });
     }
-    let mut delta = 0.1f64;
-    for _ in 0..3 {
-        let rr = sw.resistance(delta)?;
-        let rot = sw.rotation_coupling(&rr, delta);
-        delta = (omega * rot[(3, 2)] / p.alpha).clamp(1e-3, 3.0);
-    }
-    let rr = sw.resistance(delta)?;
-    let rot = sw.rotation_coupling(&rr, delta);
-    let s = (omega * rot[(2, 2)]).clamp(-1.0, 1.0);
-    Ok((rot_x(std::f64::consts::PI) * crate::model::chart::rot_z(s.asin()), delta))
+    let delta = tumbling_delta(sw, omega)?;
+    let phase = tumbling_phase(sw, delta, omega, TumblingState::A)?; // beta - psi
+    Ok((rot_x(std::f64::consts::PI) * rot_z(-phase), delta))
 }
 
 /// Tumbling, `omega_0`, the helical branches and the step-out, for `h = 0`.
 pub fn bifurcation_diagram(sw: &Swimmer, settings: &DiagramSettings) -> Result<Diagram, AnalysisError> {
     let cs = settings.validate()?;
-    let (q0, d0) = tumbling_guess(sw, settings.omega_start)?;
+    let (q0, d0) = tumbling_start(sw, settings.omega_start)?;
     let (chart, start) = start_from_guess(sw, &q0, d0, settings.omega_start, &cs)?;
     let tumbling = continue_branch(sw, chart, start, &cs)?;
     let omega_0 = tumbling

@@ -13,6 +13,9 @@ pub enum AnalysisError {
     /// The continuation engine failed (bad settings, Newton failure, ...).
     #[error(transparent)]
     Continuation(#[from] ContinuationError),
+    /// A closed-form branch computation failed.
+    #[error(transparent)]
+    Branch(#[from] crate::branches::BranchError),
     /// Invalid analysis settings.
     #[error("invalid analysis setting `{field}`: {reason}")]
     InvalidSettings {
