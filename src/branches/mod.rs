@@ -7,7 +7,7 @@
 //! * [`tumbling`]: planar tumbling (`theta = pi`, `h = 0`).
 //! * [`helical`]: spatial helical solutions in closed form (`h = 0`).
 //! * [`conic`]: helical solutions for any `h` via a scalar equation.
-//! * [`observables`]: speed, pitch, cone angles at a state.
+//! * [`observables`](mod@observables): speed, pitch, cone angles at a state.
 //! * [`branch`]: branches as values: [`Branch`], [`BranchPoint`].
 //! * [`optimum`]: optimum frequencies `omega_v`, `omega_z` on a branch.
 //! * [`solve`]: the bracketed root finder with relative tolerance.
