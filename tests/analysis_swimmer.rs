@@ -1,0 +1,181 @@
+//! The continuation engine on the swimmer: against the closed forms, a direct
+//! linearisation, and time integration.
+
+use nalgebra::{Complex, Matrix4, Vector3, Vector4};
+use nanoswim::analysis::{bifurcation_diagram, Diagram, DiagramSettings, StepOut, SwimmerPoint};
+use nanoswim::branches::{omega_0, tumbling_omega, tumbling_phase, HelicalClosedForm, TumblingState, Twin};
+use nanoswim::continuation::BifurcationKind;
+use nanoswim::model::chart::wrap_pi;
+use nanoswim::model::{ExpChart, ModelVariant, Params, Swimmer};
+
+fn diagram(alpha: f64, variant: ModelVariant, omega_max: f64) -> (Swimmer, Diagram) {
+    let sw = Swimmer::new(Params::paper_simplified(alpha, 1.0).unwrap(), variant).unwrap();
+    let s = DiagramSettings { omega_max, ..DiagramSettings::default() };
+    let d = bifurcation_diagram(&sw, &s).unwrap();
+    (sw, d)
+}
+
+/// Jacobian of the regular-chart field in a chart centred at the point itself
+/// (u = 0), by num-dual, and its eigenvalues sorted by real part.
+fn direct_eigenvalues(sw: &Swimmer, p: &SwimmerPoint) -> Vec<Complex<f64>> {
+    let chart = ExpChart::new(p.rotation);
+    let s = sw.with_omega(p.omega).unwrap();
+    let (f, j): (Vector4<f64>, Matrix4<f64>) = num_dual::jacobian(|x| s.regular_field(&chart, &x).unwrap(), &Vector4::new(0.0, 0.0, 0.0, p.delta));
+    assert!(f.norm() < 1e-9, "not an equilibrium: |f| = {}", f.norm());
+    sorted(j.complex_eigenvalues().iter().copied().collect())
+}
+
+fn sorted(mut v: Vec<Complex<f64>>) -> Vec<Complex<f64>> {
+    v.sort_by(|a, b| (a.re, a.im).partial_cmp(&(b.re, b.im)).unwrap());
+    v
+}
+
+#[test]
+fn tumbling_and_helical_match_the_closed_forms() {
+    for variant in ModelVariant::ALL {
+        for alpha in [0.4, 1.0] {
+            let (sw, d) = diagram(alpha, variant, 20.0);
+            assert!(d.tumbling.points.len() > 10);
+            for p in &d.tumbling.points {
+                // on tumbling theta = pi, and omega(delta), phase follow the closed form
+                assert!((p.euler.theta - std::f64::consts::PI).abs() < 1e-7, "theta = {}", p.euler.theta);
+                let w = tumbling_omega(&sw, p.delta).unwrap();
+                assert!((w - p.omega).abs() < 1e-10 * p.omega.max(1.0), "omega {} vs closed form {}", p.omega, w);
+                let phase = p.euler.planar_phase();
+                let a = tumbling_phase(&sw, p.delta, p.omega, TumblingState::A);
+                let b = tumbling_phase(&sw, p.delta, p.omega, TumblingState::B);
+                let close = |r: Result<f64, _>| r.map(|x| wrap_pi(x - phase).abs() < 1e-8).unwrap_or(false);
+                assert!(close(a) || close(b), "phase {phase} not a closed-form tumbling state");
+            }
+            assert!(d.helical.len() >= 2);
+            for h in &d.helical {
+                for p in h.branch.points.iter().skip(1) {
+                    let cf = HelicalClosedForm::<f64>::new(&sw, p.delta, Twin::Plus).unwrap();
+                    let other = HelicalClosedForm::<f64>::new(&sw, p.delta, Twin::Minus).unwrap();
+                    let (w1, w2) = (cf.omega(), other.omega());
+                    let err = (w1 - p.omega).abs().min((w2 - p.omega).abs());
+                    assert!(err < 1e-10 * p.omega.max(1.0), "helical omega {} vs closed form {} / {}", p.omega, w1, w2);
+                    let th = cf.theta().min(other.theta());
+                    assert!((p.euler.theta - cf.theta()).abs() < 1e-8 || (p.euler.theta - other.theta()).abs() < 1e-8, "theta {} vs {}", p.euler.theta, th);
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn pitchfork_is_the_closed_form_omega_0() {
+    for variant in ModelVariant::ALL {
+        for alpha in [0.266, 0.4, 1.0, 2.0] {
+            let (sw, d) = diagram(alpha, variant, 5.0);
+            let bp = d.omega_0.as_ref().expect("tumbling loses stability at a branch point");
+            assert_eq!(bp.kind, BifurcationKind::BranchPoint);
+            let j = omega_0(&sw).unwrap();
+            assert!((bp.point.omega - j.omega).abs() < 1e-8 * j.omega, "engine {} vs closed form {}", bp.point.omega, j.omega);
+            assert!((bp.point.delta - j.delta).abs() < 1e-7);
+            // both mirror twins are found by switching, with opposite speeds
+            let born: Vec<_> = d.helical.iter().filter(|h| (h.from_omega - bp.point.omega).abs() < 1e-12).collect();
+            assert_eq!(born.len(), 2);
+            let v: Vec<f64> = born.iter().map(|h| h.branch.points[5].vz).collect();
+            assert!((v[0] + v[1]).abs() < 1e-8 * v[0].abs() && v[0] * v[1] < 0.0);
+        }
+    }
+}
+
+#[test]
+fn eigenvalues_equal_a_direct_linearisation() {
+    let (sw, d) = diagram(1.0, ModelVariant::FirstPrinciples, 20.0);
+    let pts = d.tumbling.points.iter().chain(d.helical.iter().flat_map(|h| h.branch.points.iter()));
+    let mut n = 0;
+    for p in pts.step_by(3) {
+        let direct = direct_eigenvalues(&sw, p);
+        let engine = sorted(p.eigenvalues.to_vec());
+        let scale = direct.iter().map(|c| c.norm()).fold(1.0, f64::max);
+        for (a, b) in direct.iter().zip(engine.iter()) {
+            assert!((a - b).norm() < 1e-8 * scale, "{a} vs {b} at omega {}", p.omega);
+        }
+        let unstable = direct.iter().filter(|c| c.re > 1e-9).count();
+        assert_eq!(unstable, p.n_unstable);
+        n += 1;
+    }
+    assert!(n > 20);
+}
+
+/// RK4 on the regular-chart field, in a chart centred at the equilibrium.
+fn evolve(sw: &Swimmer, chart: &ExpChart, x0: Vector4<f64>, t: f64, dt: f64) -> Vector4<f64> {
+    let f = |x: &Vector4<f64>| sw.regular_field(chart, x).unwrap();
+    let mut x = x0;
+    let n = (t / dt).ceil() as usize;
+    let h = t / n as f64;
+    for _ in 0..n {
+        let k1 = f(&x);
+        let k2 = f(&(x + k1 * (h / 2.0)));
+        let k3 = f(&(x + k2 * (h / 2.0)));
+        let k4 = f(&(x + k3 * h));
+        x += (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0);
+    }
+    x
+}
+
+/// Growth factor of a small perturbation along the least stable eigenvector
+/// over a time T: below / above every stability change the continuation
+/// reports, decay / growth.
+#[test]
+fn time_integration_confirms_every_stability_change() {
+    let (sw, d) = diagram(1.0, ModelVariant::FirstPrinciples, 5.0);
+    let bp = d.omega_0.as_ref().unwrap();
+    let mut checked = 0;
+    for b in d.tumbling.bifurcations.iter().filter(|b| b.unstable_before != b.unstable_after) {
+        for (side, sign) in [(-1.0, -1.0), (1.0, 1.0)] {
+            // a point of the branch just before / after the change (tumbling: omega(delta) explicit)
+            let delta = b.point.delta + side * 0.02 * (if b.unstable_before.unwrap_or(0) < b.unstable_after.unwrap_or(0) { 1.0 } else { -1.0 }) * d.tumbling.points[1].delta.signum();
+            let w = tumbling_omega(&sw, delta).unwrap();
+            let s = sw.with_omega(w).unwrap();
+            let phase = b.point.euler.planar_phase();
+            // pick the closed-form state closest to the bifurcation's phase
+            let ph = [TumblingState::A, TumblingState::B]
+                .iter()
+                .filter_map(|st| tumbling_phase(&s, delta, w, *st).ok())
+                .min_by(|a, c| wrap_pi(a - phase).abs().partial_cmp(&wrap_pi(c - phase).abs()).unwrap())
+                .unwrap();
+            let q = nanoswim::model::chart::rot_x(std::f64::consts::PI) * nanoswim::model::chart::rot_z(-ph);
+            let chart = ExpChart::new(q);
+            let x_eq = Vector4::new(0.0, 0.0, 0.0, delta);
+            let (_, j): (Vector4<f64>, Matrix4<f64>) = num_dual::jacobian(|x| s.regular_field(&chart, &x).unwrap(), &x_eq);
+            let lead = j.complex_eigenvalues().iter().map(|c| c.re).fold(f64::NEG_INFINITY, f64::max);
+            let pert = Vector4::new(1e-6, 1e-6, 1e-6, 1e-6);
+            let t = 3.0 / lead.abs().max(0.05);
+            let x = evolve(&s, &chart, x_eq + pert, t, 0.005);
+            let ratio = (x - x_eq).norm() / pert.norm();
+            let expected_sign = if b.unstable_before.unwrap() < b.unstable_after.unwrap() { sign } else { -sign };
+            if expected_sign < 0.0 {
+                assert!(ratio < 0.5 && lead < 0.0, "omega {w}: expected decay, ratio {ratio}, lead {lead}");
+            } else {
+                assert!(ratio > 2.0 && lead > 0.0, "omega {w}: expected growth, ratio {ratio}, lead {lead}");
+            }
+            checked += 1;
+        }
+    }
+    assert!(checked >= 2, "checked {checked} (omega_0 = {})", bp.point.omega);
+}
+
+#[test]
+fn step_out_is_computed_not_assumed() {
+    for variant in ModelVariant::ALL {
+        let (_, d) = diagram(1.0, variant, 100.0);
+        let h = d.stable_helical().expect("a stable helical branch is born at omega_0");
+        assert!(h.branch.points.iter().any(|p| p.omega > 99.0) || !matches!(d.step_out, StepOut::NotFound { .. }));
+        match d.step_out {
+            StepOut::Hopf { omega, imag, .. } => {
+                // the branch is stable before and has an unstable complex pair after
+                assert!(omega > d.omega_0.as_ref().unwrap().point.omega && imag > 0.0);
+            }
+            StepOut::Fold { omega, .. } => assert!(omega > d.omega_0.as_ref().unwrap().point.omega),
+            StepOut::NotFound { search_limit } => {
+                assert!(search_limit >= 99.0);
+                assert!(h.branch.points.iter().all(|p| p.stable()));
+            }
+        }
+        let _ = Vector3::<f64>::zeros();
+    }
+}
