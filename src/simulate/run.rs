@@ -1,0 +1,215 @@
+//! A complete run: transient, analysis windows until the motion has settled,
+//! regime and mean velocity; plus the plain report the CLI prints.
+
+use super::error::{check_positive, SimError};
+use super::integrate::{integrate, Frame, IntegratorSettings, SolverStats, State, Trajectory};
+use super::regime::{classify, ClassifySettings, Evidence, PhaseKind, Regime};
+use crate::model::{ModelVariant, PhysicalParams, Swimmer, Units};
+use std::f64::consts::PI;
+
+/// Settings of a run ([`run_swimmer`]); validated by [`RunSettings::validate`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunSettings {
+    /// Start state (default: the paper's, [`State::paper_start`]).
+    pub start: State,
+    /// Which equations (default [`Frame::Rotating`]).
+    pub frame: Frame,
+    /// ODE solver settings.
+    pub integrator: IntegratorSettings,
+    /// Classification thresholds.
+    pub classify: ClassifySettings,
+    /// Minimum transient before the first window, `t_m` (default 100; rounded up to whole periods).
+    pub transient: f64,
+    /// Minimum window length in field periods (default 20).
+    pub window_periods: usize,
+    /// Minimum window length in `t_m` (default 30; the window is the larger, in whole periods).
+    pub window_time: f64,
+    /// Samples per field period in the window (default 32).
+    pub samples_per_period: usize,
+    /// Give up waiting for the spans to settle after this time, `t_m` (default 2000).
+    pub max_time: f64,
+    /// A window whose largest span is below `decay_ratio` times the previous
+    /// one is still decaying: integrate another window (default 0.8).
+    pub decay_ratio: f64,
+}
+
+impl Default for RunSettings {
+    fn default() -> Self {
+        RunSettings {
+            start: State::paper_start(),
+            frame: Frame::Rotating,
+            integrator: IntegratorSettings::default(),
+            classify: ClassifySettings::default(),
+            transient: 100.0,
+            window_periods: 20,
+            window_time: 30.0,
+            samples_per_period: 32,
+            max_time: 2000.0,
+            decay_ratio: 0.8,
+        }
+    }
+}
+
+impl RunSettings {
+    /// Check every field (`transient >= 0`, lengths and counts `> 0`, `max_time > transient`, `0 < decay_ratio < 1`).
+    pub fn validate(&self) -> Result<(), SimError> {
+        self.start.validate()?;
+        self.integrator.validate()?;
+        self.classify.validate()?;
+        if !(self.transient.is_finite() && self.transient >= 0.0) {
+            return Err(SimError::InvalidSetting { name: "transient", value: self.transient, reason: "must be finite and >= 0" });
+        }
+        check_positive("window_time", self.window_time)?;
+        check_positive("max_time", self.max_time)?;
+        if self.max_time <= self.transient {
+            return Err(SimError::InvalidSetting { name: "max_time", value: self.max_time, reason: "must exceed the transient" });
+        }
+        if self.window_periods == 0 {
+            return Err(SimError::InvalidSetting { name: "window_periods", value: 0.0, reason: "must be > 0" });
+        }
+        if self.samples_per_period < 4 {
+            return Err(SimError::InvalidSetting { name: "samples_per_period", value: self.samples_per_period as f64, reason: "must be >= 4" });
+        }
+        if !(self.decay_ratio > 0.0 && self.decay_ratio < 1.0) {
+            return Err(SimError::InvalidSetting { name: "decay_ratio", value: self.decay_ratio, reason: "must be in (0, 1)" });
+        }
+        Ok(())
+    }
+}
+
+/// Outcome of [`run_swimmer`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunResult {
+    /// The regime of the last window.
+    pub regime: Regime,
+    /// Its evidence.
+    pub evidence: Evidence,
+    /// False when `max_time` was reached while the spans were still shrinking
+    /// (the regime is then provisional: slow convergence near a bifurcation).
+    pub settled: bool,
+    /// The last analysis window (samples every `T / samples_per_period`).
+    pub window: Trajectory,
+    /// Solver work of the whole run.
+    pub stats: SolverStats,
+}
+
+/// Integrate `sw` from `settings.start` through the transient, then window
+/// after window of whole field periods until the motion is synchronous, or the
+/// spans stop shrinking (asynchronous), or `max_time` is reached; classify the last window.
+///
+/// Errors: those of [`integrate`] and [`classify`], [`SimError::StaticField`] for `omega = 0`.
+pub fn run_swimmer(sw: &Swimmer, settings: &RunSettings) -> Result<RunResult, SimError> {
+    settings.validate()?;
+    let omega = sw.params().omega;
+    if omega == 0.0 {
+        return Err(SimError::StaticField);
+    }
+    let period = 2.0 * PI / omega.abs();
+    let mut stats = SolverStats::default();
+    let mut state = settings.start;
+    let t0 = state.t;
+    let n_tr = (settings.transient / period).ceil();
+    if n_tr > 0.0 {
+        let tr = integrate(sw, settings.frame, &state, t0 + n_tr * period, period, &settings.integrator)?;
+        add(&mut stats, &tr.stats);
+        state = tr.last().ok_or(SimError::TooShort { reason: "empty transient" })?.state();
+    }
+    let n_win = (settings.window_periods as f64).max((settings.window_time / period).ceil());
+    let dt = period / settings.samples_per_period as f64;
+    let mut prev: Option<f64> = None;
+    loop {
+        let t_a = state.t;
+        let w = integrate(sw, settings.frame, &state, t_a + n_win * period, dt, &settings.integrator)?;
+        add(&mut stats, &w.stats);
+        let (regime, ev) = classify(&w, f64::NEG_INFINITY, &settings.classify)?;
+        let span = ev.max_span();
+        let decaying = prev.is_none_or(|p| span < settings.decay_ratio * p);
+        let at_limit = ev.t_end - t0 >= settings.max_time;
+        if regime.is_synchronous() || !decaying || at_limit {
+            let settled = regime.is_synchronous() || !decaying;
+            return Ok(RunResult { regime, evidence: ev, settled, window: w, stats });
+        }
+        prev = Some(span);
+        state = w.last().ok_or(SimError::TooShort { reason: "empty window" })?.state();
+    }
+}
+
+fn add(total: &mut SolverStats, s: &SolverStats) {
+    total.evaluations += s.evaluations;
+    total.accepted += s.accepted;
+    total.rejected += s.rejected;
+}
+
+/// The plain result of one simulation at a field frequency (what `nanoswim simulate` prints).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimulationReport {
+    /// Field frequency `f` (Hz).
+    pub f_hz: f64,
+    /// `omega = 2 pi f t_m` (dimensionless).
+    pub omega: f64,
+    /// The regime; [`Regime::name`] gives `"tumbling" | "helical" | "asynchronous"`.
+    pub regime: Regime,
+    /// Mean lab `V_z` over the analysis window (whole periods), um/s.
+    pub vz_um_s: f64,
+    /// The same, nondimensional `t_m V_z / l_1`.
+    pub vz: f64,
+    /// Slip frequency of the phase, Hz (signed: negative when lagging; ~0 when synchronous).
+    pub slip_hz: f64,
+    /// Final joint angle `delta` (rad).
+    pub delta: f64,
+    /// Final `theta` (rad) of the rotating-frame ZXZ angles.
+    pub theta: f64,
+    /// Final phase lag `beta = phi - Omega t` (rad, in `[-pi, pi)`); for tumbling
+    /// the in-plane phase `beta - psi` (the only physical combination at
+    /// `theta = pi`); `None` when asynchronous.
+    pub beta: Option<f64>,
+    /// Full evidence (nondimensional).
+    pub evidence: Evidence,
+    /// See [`RunResult::settled`].
+    pub settled: bool,
+    /// Solver work.
+    pub stats: SolverStats,
+}
+
+impl SimulationReport {
+    /// Build from a run and the units.
+    pub fn from_run(run: &RunResult, omega: f64, units: &Units) -> Self {
+        let ev = run.evidence;
+        SimulationReport {
+            f_hz: units.hz(omega),
+            omega,
+            regime: run.regime,
+            vz_um_s: units.um_per_s(ev.mean_velocity[2]),
+            vz: ev.mean_velocity[2],
+            slip_hz: ev.slip_rate / units.t_m,
+            delta: ev.final_delta,
+            theta: ev.final_theta,
+            beta: if run.regime.is_synchronous() {
+                Some(ev.final_phase)
+            } else {
+                None
+            },
+            evidence: ev,
+            settled: run.settled,
+            stats: run.stats,
+        }
+    }
+
+    /// Which angle `beta` reports (see [`SimulationReport::beta`]).
+    pub fn beta_kind(&self) -> PhaseKind {
+        self.evidence.phase_kind
+    }
+}
+
+/// Simulate the swimmer of physical parameters `physical` at field frequency
+/// `f_hz` (Hz, nonzero) with `variant`, from `settings.start`.
+///
+/// Errors: invalid physical parameters ([`SimError::Model`]), `f_hz = 0`
+/// ([`SimError::StaticField`]), and those of [`run_swimmer`].
+pub fn simulate(physical: &PhysicalParams, f_hz: f64, variant: ModelVariant, settings: &RunSettings) -> Result<SimulationReport, SimError> {
+    let params = physical.to_params(f_hz)?;
+    let units = physical.units()?;
+    let sw = Swimmer::new(params, variant)?;
+    let run = run_swimmer(&sw, settings)?;
+    Ok(SimulationReport::from_run(&run, params.omega, &units))
+}
