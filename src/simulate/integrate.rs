@@ -45,11 +45,12 @@ use std::cell::RefCell;
 /// Which Dormand-Prince method of `ode_solvers` to use.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub enum Method {
-    /// Order 5(4) with dense output of order 4 (`ode_solvers::Dopri5`).
-    Dopri5,
-    /// Order 8(5,3) with dense output of order 7 (`ode_solvers::Dop853`); the default
-    /// (fewer steps at the tight tolerances used here, see `docs/simulation.md`).
+    /// Order 5(4) with dense output of order 4 (`ode_solvers::Dopri5`); the default.
     #[default]
+    Dopri5,
+    /// Order 8(5,3) (`ode_solvers::Dop853`). Measured on this system (ode_solvers 0.6.2)
+    /// it takes 20 to 150 times more steps than [`Method::Dopri5`] and stalls at
+    /// `rtol <= 1e-9` (see `docs/simulation.md`); kept for comparison only.
     Dop853,
 }
 
@@ -218,7 +219,8 @@ pub struct Trajectory {
     pub omega: f64,
     /// Which equations produced it.
     pub frame: Frame,
-    /// Samples at `t0 + k dt_out` (the last one at `t_end` when the span is a whole number of steps).
+    /// Samples at `t0 + k dt_out`, `k = 0, 1, ...` up to `t_end` (the last one
+    /// is at `t_end` when the span is a whole number of output steps).
     pub samples: Vec<Sample>,
     /// Solver work.
     pub stats: SolverStats,
@@ -372,13 +374,18 @@ pub fn integrate(
     let q0 = matrix_quat(&m0);
     let y0 = V8::from_column_slice(&[q0[0], q0[1], q0[2], q0[3], start.delta, start.position[0], start.position[1], start.position[2]]);
     // ode_solvers' dense output compares |x|, so it is run in s = t - t0 >= 0.
+    // Its dense output at the very end point extrapolates from the previous
+    // step when the last step is short (ode_solvers 0.6.2), so the solver is run
+    // half an output step past `t_end` and every kept sample is interpolated
+    // inside an accepted step.
+    let s_end = span + 0.5 * dt_out;
     let rhs = Rhs { sw, frame, t0, error: RefCell::new(None) };
-    let h_max = settings.h_max.unwrap_or(span).min(span);
+    let h_max = settings.h_max.unwrap_or(s_end).min(s_end);
     let n_stiff = u32::MAX; // stiffness is handled by stability-limited steps; see docs/simulation.md
     let (res, xs, ys): (Result<_, IntegrationError>, Vec<f64>, Vec<V8>) = match settings.method {
         Method::Dopri5 => {
             let mut s = ode_solvers::Dopri5::from_param(
-                RhsRef(&rhs), 0.0, span, dt_out, y0, settings.rtol, settings.atol, 0.9, 0.04, 0.2, 10.0, h_max, 0.0,
+                RhsRef(&rhs), 0.0, s_end, dt_out, y0, settings.rtol, settings.atol, 0.9, 0.04, 0.2, 10.0, h_max, 0.0,
                 settings.max_steps, n_stiff, OutputType::Dense,
             );
             let r = s.integrate();
@@ -386,7 +393,7 @@ pub fn integrate(
         }
         Method::Dop853 => {
             let mut s = ode_solvers::Dop853::from_param(
-                RhsRef(&rhs), 0.0, span, dt_out, y0, settings.rtol, settings.atol, 0.9, 0.0, 0.333, 6.0, h_max, 0.0,
+                RhsRef(&rhs), 0.0, s_end, dt_out, y0, settings.rtol, settings.atol, 0.9, 0.0, 0.333, 6.0, h_max, 0.0,
                 settings.max_steps, n_stiff, OutputType::Dense,
             );
             let r = s.integrate();
@@ -407,17 +414,14 @@ pub fn integrate(
     let mut st = SolverStats::default();
     st.add(&stats);
     let mut samples = Vec::with_capacity(xs.len());
+    let eps = 1e-9 * dt_out;
     for (k, (s, y)) in xs.iter().zip(ys.iter()).enumerate() {
-        // index-based output times (the solver accumulates s += dt_out)
-        let tk = if (s - span).abs() <= 1e-9 * span.max(1.0) { t_end } else { t0 + k as f64 * dt_out };
-        samples.push(sample_of(tk, y, frame, omega));
-    }
-    // dedupe a doubled endpoint
-    if samples.len() >= 2 {
-        let n = samples.len();
-        if (samples[n - 1].t - samples[n - 2].t).abs() < 1e-12 * span.max(1.0) {
-            samples.pop();
+        if *s > span + eps {
+            break;
         }
+        // index-based output times (the solver accumulates s += dt_out)
+        let tk = if (s - span).abs() <= eps { t_end } else { t0 + k as f64 * dt_out };
+        samples.push(sample_of(tk, y, frame, omega));
     }
     Ok(Trajectory { omega, frame, samples, stats: st })
 }
