@@ -1,6 +1,6 @@
 //! Time integration of the swimmer and classification of its motion regimes.
 //!
-//! * [`integrate`]: the full 7-DOF motion in the lab frame (time-dependent
+//! * [`integrate()`]: the full 7-DOF motion in the lab frame (time-dependent
 //!   field) or in the frame rotating with the field, with the orientation as a
 //!   unit quaternion (regular everywhere, including the planar states
 //!   `theta = 0, pi` where the ZXZ Euler chart locks); output in Euler angles
@@ -10,7 +10,7 @@
 //!   field periods, with the evidence (spans, slip rate, mean velocity).
 //! * [`run_swimmer`] / [`simulate`]: transient + windows until settled; the
 //!   plain [`SimulationReport`] (regime, `V_z` in um/s, slip in Hz, final angles).
-//! * [`sweep`]: mean `V_z` and regime over a list of frequencies in parallel,
+//! * [`sweep()`]: mean `V_z` and regime over a list of frequencies in parallel,
 //!   transitions by [`bisect`]ion.
 //!
 //! Units: time `t_m`, length `l_1` (see [`crate::model::params`]); physical
