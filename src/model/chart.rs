@@ -99,14 +99,30 @@ pub fn hat<D: DualScalar>(u: &Vector3<D>) -> Matrix3<D> {
 }
 
 /// Coefficients `(sin t / t, (1 - cos t)/t^2, 1/t^2 - (1 + cos t)/(2 t sin t))`
-/// of `s = t^2`, smooth at `s = 0` (series below `s = 1e-4`).
+/// as functions of `s = t^2`, smooth at `s = 0`.
+///
+/// Below `s = 1/4` they are summed from their Taylor series (the last one from
+/// `(t/2) cot(t/2) = sum (-1)^n B_2n t^2n/(2n)!`, Bernoulli numbers), truncated
+/// where the next term is below 1e-15 relative: the closed forms lose digits to
+/// cancellation at small `t`, and their dual parts (the derivatives Newton and
+/// the stability analysis use) lose many more.
 fn so3_coefficients<D: DualScalar>(s: D) -> (D, D, D) {
-    if s.re() < 1e-4 {
-        let a = D::one() - s / c::<D>(6.0) + s * s / c::<D>(120.0) - s * s * s / c::<D>(5040.0);
-        let b = c::<D>(0.5) - s / c::<D>(24.0) + s * s / c::<D>(720.0) - s * s * s / c::<D>(40320.0);
-        let g = c::<D>(1.0 / 12.0) + s / c::<D>(720.0) + s * s / c::<D>(30240.0)
-            + s * s * s / c::<D>(1209600.0);
-        (a, b, g)
+    if s.re() < 0.25 {
+        // a = sum (-s)^n/(2n+1)!, b = sum (-s)^n/(2n+2)!
+        const A: [f64; 8] = [1.0, -1.0 / 6.0, 1.0 / 120.0, -1.0 / 5040.0, 1.0 / 362880.0, -1.0 / 39916800.0, 1.0 / 6227020800.0, -1.0 / 1307674368000.0];
+        const B: [f64; 8] = [0.5, -1.0 / 24.0, 1.0 / 720.0, -1.0 / 40320.0, 1.0 / 3628800.0, -1.0 / 479001600.0, 1.0 / 87178291200.0, -1.0 / 20922789888000.0];
+        // g = -sum_{n>=1} (-1)^n B_2n s^(n-1)/(2n)!
+        const G: [f64; 7] = [
+            1.0 / 12.0,
+            1.0 / 720.0,
+            1.0 / 30240.0,
+            1.0 / 1209600.0,
+            1.0 / 47900160.0,
+            691.0 / 1307674368000.0,
+            1.0 / 74724249600.0,
+        ];
+        let horner = |coef: &[f64]| coef.iter().rev().fold(D::zero(), |acc, &k| acc * s + c::<D>(k));
+        (horner(&A), horner(&B), horner(&G))
     } else {
         let t = s.sqrt();
         let (st, ct) = t.sin_cos();
@@ -158,8 +174,47 @@ impl ExpChart {
         self.base.map(c::<D>) * so3_exp(u)
     }
 
-    /// `u = log(Q_0^T Q)` (nalgebra's rotation logarithm), `|u| <= pi`.
+    /// `u = log(Q_0^T Q)` (nalgebra's rotation logarithm), `|u| <= pi`. `q`
+    /// must be a rotation matrix (it is not re-orthonormalised: nalgebra's
+    /// iterative projection started at the identity can converge to a wrong
+    /// rotation for arguments about `pi` away from it).
     pub fn coordinates(&self, q: &Matrix3<f64>) -> Vector3<f64> {
-        Rotation3::from_matrix(&(self.base.transpose() * q)).scaled_axis()
+        Rotation3::from_matrix_unchecked(self.base.transpose() * q).scaled_axis()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use num_dual::Dual64;
+
+    /// Series and closed form agree at the switch, in value and derivative
+    /// (the closed form is still accurate at t = 1/2).
+    #[test]
+    fn so3_coefficients_continuous_at_switch() {
+        let below = so3_coefficients(Dual64::new(0.25 - 1e-15, 1.0));
+        let above = so3_coefficients(Dual64::new(0.25 + 1e-15, 1.0));
+        for (x, y) in [(below.0, above.0), (below.1, above.1), (below.2, above.2)] {
+            assert!((x.re - y.re).abs() < 1e-14, "{} {}", x.re, y.re);
+            assert!((x.eps - y.eps).abs() < 1e-12, "{} {}", x.eps, y.eps);
+        }
+        // known values at t = 0: 1, 1/2, 1/12 with derivatives -1/6, -1/24, 1/720
+        let z = so3_coefficients(Dual64::new(0.0, 1.0));
+        assert!((z.2.eps - 1.0 / 720.0).abs() < 1e-16 && (z.1.eps + 1.0 / 24.0).abs() < 1e-16 && (z.0.eps + 1.0 / 6.0).abs() < 1e-16);
+    }
+
+    /// exp is a rotation, and J_r^{-1} inverts the right Jacobian
+    /// `J_r = I - (1 - cos t)/t^2 [u] + (t - sin t)/t^3 [u]^2`.
+    #[test]
+    fn exp_and_right_jacobian() {
+        for u in [Vector3::<f64>::new(0.3, -0.2, 0.1), Vector3::new(1e-5, 2e-5, 0.0), Vector3::new(1.2, 0.8, -1.5)] {
+            let r = so3_exp(&u);
+            assert!((r.transpose() * r - Matrix3::identity()).norm() < 1e-14);
+            assert!((r.determinant() - 1.0).abs() < 1e-14);
+            let t = u.norm();
+            let k = hat(&u);
+            let jr = Matrix3::identity() - k * ((1.0 - t.cos()) / (t * t)) + k * k * ((t - t.sin()) / (t * t * t));
+            assert!((so3_right_jacobian_inv(&u) * jr - Matrix3::identity()).norm() < 1e-9);
+        }
     }
 }
