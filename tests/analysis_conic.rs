@@ -77,6 +77,14 @@ fn conic_h02_and_h1_equilibria_and_closed_form() {
             println!("  {}: {n} points, closed form: max rel omega err {ew:.2e}, max rotation err {er:.2e}", f.label);
             assert!(ew < 1e-8 && er < 1e-8, "closed form mismatch: omega {ew:e}, rotation {er:e}");
         }
+        // symmetry lost: the + and - families swim at different |V_z| (measured at omega = 1, 3)
+        let plus = d.families.iter().find(|f| f.twin == nanoswim::branches::Twin::Plus).unwrap();
+        let minus = d.families.iter().find(|f| f.twin == nanoswim::branches::Twin::Minus).unwrap();
+        for w in [1.0, 3.0] {
+            let (a, b) = (nearest(&plus.branch.points, w).vz, nearest(&minus.branch.points, w).vz);
+            println!("  h {h}: |V_z| near omega {w}: + {:.5}, - {:.5}", a.abs(), b.abs());
+            assert!((a.abs() - b.abs()).abs() > 1e-3);
+        }
     }
 }
 
