@@ -25,3 +25,8 @@ pub mod continuation;
 pub mod model;
 pub mod plot;
 pub mod simulate;
+
+/// The README's code blocks, compiled and run as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;
