@@ -227,6 +227,8 @@ fn switch_branch_requires_branch_point() {
         unstable_before: None,
         unstable_after: None,
         test_value: 0.0,
+        located: true,
+        location_error: 0.0,
         hopf: None,
     };
     assert!(matches!(switch_branch(&Pitchfork, &fake, &s, Side::Positive), Err(ContinuationError::BranchSwitchFailed { .. })));

@@ -48,6 +48,11 @@ where
 /// 5. stability (eigenvalues of `f_x`) and the test functions
 ///    (see [`crate::continuation::detection`]) are evaluated, and every sign
 ///    change between `z₀` and `z` is located to `location_tol` in arclength.
+///    A bifurcation whose location fails (a correction next to a nearly
+///    singular bordered Jacobian does not converge) is still reported, with
+///    [`crate::continuation::Bifurcation::located`] `= false` and the bracket
+///    width; the run goes on. A Newton failure in a regular step only halves
+///    the step; the run ends only when `Δs < ds_min`.
 ///
 /// The first item is the corrected start point. The iterator ends after
 /// `max_steps` steps, after the first point outside `[p_min, p_max]`, or after

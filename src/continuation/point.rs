@@ -97,6 +97,14 @@ where
     pub unstable_after: Option<usize>,
     /// Value of the test function at the located point (≈ 0).
     pub test_value: f64,
+    /// `true` if the zero of the test function was bracketed to
+    /// `location_tol` in arclength. `false` if the location stopped early
+    /// (a correction failed next to a nearly singular bordered Jacobian, or the
+    /// sign change was not confirmed between the two points): then the point
+    /// is the best bracket end and `location_error` the bracket width.
+    pub located: bool,
+    /// Width (in arclength) of the final bracket around the zero.
+    pub location_error: f64,
     /// Frequency and first Lyapunov coefficient for a Hopf point.
     pub hopf: Option<HopfInfo>,
 }

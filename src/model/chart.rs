@@ -144,8 +144,21 @@ pub struct ExpChart {
 
 impl ExpChart {
     /// Chart centred at `base` (re-orthonormalised).
+    ///
+    /// Gram–Schmidt on the columns, then the nearest rotation from nalgebra's
+    /// iterative method *started at that guess*. (Started at the identity, as
+    /// `Rotation3::from_matrix` does, the iteration converges to a wrong
+    /// rotation for bases about `pi` away from the identity, e.g. next to
+    /// `R_x(pi)` — which broke chart re-centring on the helical branches.)
     pub fn new(base: Matrix3<f64>) -> Self {
-        ExpChart { base: Rotation3::from_matrix(&base).into_inner() }
+        let c0 = base.column(0).into_owned();
+        let c0 = c0 / c0.norm();
+        let c1 = base.column(1).into_owned();
+        let c1 = c1 - c0 * c0.dot(&c1);
+        let c1 = c1 / c1.norm();
+        let c2 = c0.cross(&c1);
+        let guess = Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[c0, c1, c2]));
+        ExpChart { base: Rotation3::from_matrix_eps(&base, f64::EPSILON, 20, guess).into_inner() }
     }
 
     /// Chart centred at the planar (tumbling) orientation `R_x(pi)`, i.e. `theta = pi`, `beta = psi = 0`.

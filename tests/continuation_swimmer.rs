@@ -1,0 +1,50 @@
+//! The engine on the swimmer: tumbling -> branch point omega_0 -> helical
+//! twins up to omega_max (the failure mode that stopped the lead's
+//! `scratch_cont`), and chart re-centring next to `R_x(pi)`.
+
+use nalgebra::{Matrix3, Vector3, Vector4};
+use nanoswim::analysis::*;
+use nanoswim::continuation::{BifurcationKind, Problem, StopReason};
+use nanoswim::model::chart::{rot_x, so3_exp};
+use nanoswim::model::*;
+
+#[test]
+fn recentred_chart_keeps_the_orientation() {
+    for u3 in [0.3, 1.0, 1.4531867863555232, 2.0, 3.0] {
+        let q: Matrix3<f64> = rot_x(std::f64::consts::PI) * so3_exp(&Vector3::new(1e-17, -3e-17, u3));
+        let chart = ExpChart::new(q);
+        assert!((chart.base - q).amax() < 1e-14, "u3 = {u3}: {:e}", (chart.base - q).amax());
+    }
+    let sw = Swimmer::new(Params::paper_simplified(0.4, 0.1).unwrap(), ModelVariant::ALL[0]).unwrap();
+    let pr = SwimmerProblem::new(sw, ExpChart::planar());
+    let x = Vector4::new(0.02, -0.01, 1.45, 1.2);
+    let (pr2, x2) = pr.recentred(&x);
+    let (f1, f2) = (pr.residual(&x, 1.2), pr2.residual(&x2, 1.2));
+    // same state, same |u'| up to the chart Jacobian at u = 0 vs u: compare delta'
+    assert!((f1[3] - f2[3]).abs() < 1e-12, "{f1:?} vs {f2:?}");
+}
+
+#[test]
+fn tumbling_branch_point_and_helical_twins() {
+    for variant in ModelVariant::ALL {
+        for alpha in [0.4, 1.0] {
+            let sw = Swimmer::new(Params::paper_simplified(alpha, 0.1).unwrap(), variant).unwrap();
+            let s = DiagramSettings::default();
+            let d = bifurcation_diagram(&sw, &s).unwrap();
+            assert!(!matches!(d.tumbling.stop, StopReason::Error(_)), "{variant:?} {alpha}: {:?}", d.tumbling.stop);
+            let w0 = d.omega_0.as_ref().expect("omega_0");
+            assert_eq!(w0.kind, BifurcationKind::BranchPoint);
+            assert!(w0.raw.located);
+            assert!(w0.point.omega > 0.5 && w0.point.omega < 1.2, "{}", w0.point.omega);
+            let twins: Vec<_> = d.helical.iter().filter(|h| (h.from_omega - w0.point.omega).abs() < 1e-9).collect();
+            assert_eq!(twins.len(), 2);
+            assert_eq!(twins[0].twin, -twins[1].twin);
+            for h in twins {
+                assert_eq!(h.branch.stop, StopReason::ParameterBound, "{variant:?} {alpha}");
+                assert!(h.branch.points.last().unwrap().omega >= s.omega_max);
+                // switched onto the crossing branch: out of the plane at once
+                assert!(h.branch.points[1].vz.abs() > 0.0);
+            }
+        }
+    }
+}
