@@ -1,0 +1,77 @@
+//! The engine on the swimmer (`SwimmerProblem`, alpha = 1, simplified
+//! parameters, first-principles variant): one continuation step with
+//! stability, one stability evaluation, the pieces of a step, and a whole
+//! helical branch from omega_0 to omega = 100.
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use nalgebra::{Const, Vector4};
+use nanoswim::analysis::*;
+use nanoswim::continuation::*;
+use nanoswim::model::*;
+use std::hint::black_box;
+use std::time::Duration;
+
+fn setup() -> (Swimmer, ContinuationSettings, SwimmerBifurcation) {
+    let sw = Swimmer::new(Params::paper_simplified(1.0, 0.1).unwrap(), ModelVariant::FirstPrinciples).unwrap();
+    let ds = DiagramSettings::default();
+    let d = bifurcation_diagram(&sw, &ds).unwrap();
+    let mut cs = ds.continuation.clone();
+    cs.p_min = 0.5 * ds.omega_start;
+    cs.p_max = ds.omega_max;
+    (sw, cs, d.omega_0.expect("omega_0"))
+}
+
+fn helical_start(sw: &Swimmer, cs: &ContinuationSettings, bp: &SwimmerBifurcation) -> (SwimmerProblem, StartPoint<Const<4>>) {
+    let problem = SwimmerProblem::new(*sw, bp.chart);
+    let st = switch_branch(&problem, &bp.raw, cs, Side::Positive).unwrap();
+    let st = if st.tangent_p < 0.0 { StartPoint { tangent_x: -st.tangent_x, tangent_p: -st.tangent_p, ..st } } else { st };
+    (problem, st)
+}
+
+fn bench(c: &mut Criterion) {
+    let (sw, cs, bp) = setup();
+    let (problem, start) = helical_start(&sw, &cs, &bp);
+    let mut g = c.benchmark_group("swimmer");
+    g.sample_size(20).measurement_time(Duration::from_secs(3)).warm_up_time(Duration::from_secs(1));
+
+    // Steps along the helical branch in one chart (restarted when the run ends).
+    let mut cont = Continuation::from_start(&problem, &start, cs.clone()).unwrap();
+    g.bench_function("continuation step (with stability)", |b| {
+        b.iter(|| match cont.next_point() {
+            Some(Ok(pt)) => black_box(pt.p),
+            _ => {
+                cont = Continuation::from_start(&problem, &start, cs.clone()).unwrap();
+                0.0
+            }
+        })
+    });
+
+    // A point on the helical branch a little above omega_0.
+    let run = Continuation::from_start(&problem, &start, ContinuationSettings { max_steps: 10, ..cs.clone() }).unwrap().run();
+    let pt = run.points.last().unwrap();
+    let (x, p): (Vector4<f64>, f64) = (pt.x, pt.p);
+    g.bench_function("stability (linearize + eigenvalues)", |b| {
+        b.iter(|| {
+            let lin = linearize(&problem, black_box(&x), black_box(p));
+            black_box(stability(&lin.fx, 1e-11).unwrap().n_unstable)
+        })
+    });
+    g.bench_function("linearize (f, f_x, f_p)", |b| b.iter(|| black_box(linearize(&problem, black_box(&x), black_box(p)).fx[(1, 0)])));
+    g.bench_function("residual (f64)", |b| b.iter(|| black_box(problem.residual(black_box(&x), black_box(p))[0])));
+    let lin = linearize(&problem, &x, p);
+    g.bench_function("eigenvalues (4x4)", |b| b.iter(|| black_box(stability(black_box(&lin.fx), 1e-11).unwrap().n_unstable)));
+    g.finish();
+
+    let mut g = c.benchmark_group("swimmer branch");
+    g.sample_size(10).measurement_time(Duration::from_secs(5)).warm_up_time(Duration::from_secs(1));
+    g.bench_function("helical branch omega_0 -> 100 (alpha = 1)", |b| {
+        b.iter(|| {
+            let br = continue_branch(&sw, bp.chart, start.clone(), &cs).unwrap();
+            black_box(br.points.len())
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
