@@ -113,6 +113,7 @@ fn eta_not_one_matches_the_pitchfork_diagram() {
         for f in &c.families {
             assert!((f.omega_range().0 - w0).abs() < 1e-2);
             if let Some(j) = f.junction {
+                println!("junction {j} vs omega_0 {w0}: {:e}", (j - w0) / w0);
                 assert!((j - w0).abs() < 1e-8 * w0, "junction {j} vs omega_0 {w0}");
             }
         }

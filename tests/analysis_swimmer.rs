@@ -117,46 +117,52 @@ fn evolve(sw: &Swimmer, chart: &ExpChart, x0: Vector4<f64>, t: f64, dt: f64) -> 
     x
 }
 
-/// Growth factor of a small perturbation along the least stable eigenvector
-/// over a time T: below / above every stability change the continuation
-/// reports, decay / growth.
+/// Below / above every stability change the continuation reports (on
+/// tumbling and on the helical branches, both variants, including the printed
+/// model's Hopf step-out), a time integration from the neighbouring continued
+/// equilibria shows decay / growth of a small perturbation, at the rate of the
+/// leading eigenvalue's sign.
 #[test]
 fn time_integration_confirms_every_stability_change() {
-    let (sw, d) = diagram(1.0, ModelVariant::FirstPrinciples, 5.0);
-    let bp = d.omega_0.as_ref().unwrap();
     let mut checked = 0;
-    for b in d.tumbling.bifurcations.iter().filter(|b| b.unstable_before != b.unstable_after) {
-        for (side, sign) in [(-1.0, -1.0), (1.0, 1.0)] {
-            // a point of the branch just before / after the change (tumbling: omega(delta) explicit)
-            let delta = b.point.delta + side * 0.02 * (if b.unstable_before.unwrap_or(0) < b.unstable_after.unwrap_or(0) { 1.0 } else { -1.0 }) * d.tumbling.points[1].delta.signum();
-            let w = tumbling_omega(&sw, delta).unwrap();
-            let s = sw.with_omega(w).unwrap();
-            let phase = b.point.euler.planar_phase();
-            // pick the closed-form state closest to the bifurcation's phase
-            let ph = [TumblingState::A, TumblingState::B]
-                .iter()
-                .filter_map(|st| tumbling_phase(&s, delta, w, *st).ok())
-                .min_by(|a, c| wrap_pi(a - phase).abs().partial_cmp(&wrap_pi(c - phase).abs()).unwrap())
-                .unwrap();
-            let q = nanoswim::model::chart::rot_x(std::f64::consts::PI) * nanoswim::model::chart::rot_z(-ph);
-            let chart = ExpChart::new(q);
-            let x_eq = Vector4::new(0.0, 0.0, 0.0, delta);
-            let (_, j): (Vector4<f64>, Matrix4<f64>) = num_dual::jacobian(|x| s.regular_field(&chart, &x).unwrap(), &x_eq);
-            let lead = j.complex_eigenvalues().iter().map(|c| c.re).fold(f64::NEG_INFINITY, f64::max);
-            let pert = Vector4::new(1e-6, 1e-6, 1e-6, 1e-6);
-            let t = 3.0 / lead.abs().max(0.05);
-            let x = evolve(&s, &chart, x_eq + pert, t, 0.005);
-            let ratio = (x - x_eq).norm() / pert.norm();
-            let expected_sign = if b.unstable_before.unwrap() < b.unstable_after.unwrap() { sign } else { -sign };
-            if expected_sign < 0.0 {
-                assert!(ratio < 0.5 && lead < 0.0, "omega {w}: expected decay, ratio {ratio}, lead {lead}");
-            } else {
-                assert!(ratio > 2.0 && lead > 0.0, "omega {w}: expected growth, ratio {ratio}, lead {lead}");
+    for (alpha, variant) in [(1.0, ModelVariant::FirstPrinciples), (0.266, ModelVariant::PaperPrinted)] {
+        let (sw, d) = diagram(alpha, variant, 40.0);
+        let branches = std::iter::once(&d.tumbling).chain(d.helical.iter().map(|h| &h.branch));
+        for br in branches {
+            let pts = &br.points;
+            for i in 0..pts.len().saturating_sub(1) {
+                if pts[i].n_unstable == pts[i + 1].n_unstable {
+                    continue;
+                }
+                // the nearest continued equilibria on each side whose leading rate is
+                // at least 1e-3 / t_m (a Hopf of the printed model is weak), same stability
+                let lead = |p: &SwimmerPoint| p.eigenvalues.iter().map(|c| c.re).fold(f64::NEG_INFINITY, f64::max);
+                let below = (0..=i).rev().take(60).take_while(|&k| pts[k].n_unstable == pts[i].n_unstable).find(|&k| lead(&pts[k]).abs() > 1e-3);
+                let above = (i + 1..pts.len()).take(60).take_while(|&k| pts[k].n_unstable == pts[i + 1].n_unstable).find(|&k| lead(&pts[k]).abs() > 1e-3);
+                for k in [below, above].into_iter().flatten() {
+                    let p = &pts[k];
+                    let s = sw.with_omega(p.omega).unwrap();
+                    let chart = ExpChart::new(p.rotation);
+                    let x_eq = Vector4::new(0.0, 0.0, 0.0, p.delta);
+                    let l = lead(p);
+                    let pert = Vector4::new(1e-7, -1e-7, 1e-7, 1e-7);
+                    let t = 3.0 / l.abs();
+                    let fast = p.eigenvalues.iter().map(|c| c.norm()).fold(1.0, f64::max);
+                    // RK4 damps an oscillation at rate ~ (h w)^6/(144 h): keep it far below the rates measured
+                    let x = evolve(&s, &chart, x_eq + pert, t, (0.15 / fast).min(0.02));
+                    let ratio = (x - x_eq).norm() / pert.norm();
+                    if p.stable() {
+                        assert!(ratio < 0.5, "{variant:?} omega {}: stable point, ratio {ratio}, lead {l}", p.omega);
+                    } else {
+                        assert!(ratio > 2.0, "{variant:?} omega {}: unstable point, ratio {ratio}, lead {l}", p.omega);
+                    }
+                    checked += 1;
+                }
             }
-            checked += 1;
         }
     }
-    assert!(checked >= 2, "checked {checked} (omega_0 = {})", bp.point.omega);
+    // tumbling's pitchfork and fold in both runs, and the printed model's Hopf on both twins
+    assert!(checked >= 10, "checked {checked}");
 }
 
 #[test]

@@ -146,6 +146,14 @@ pub fn continue_branch(
             out.charts += 1;
             continue;
         }
+        if run.stop_reason == StopReason::ParameterBound {
+            // the engine keeps the first point past the bound: a swimmer branch ends inside it
+            if let Some(last) = out.points.last() {
+                if last.omega < settings.p_min || last.omega > settings.p_max {
+                    out.points.pop();
+                }
+            }
+        }
         out.stop = run.stop_reason;
         return Ok(out);
     }

@@ -121,7 +121,7 @@ pub struct ConicFamily {
     pub changes: Vec<StabilityChange>,
     /// First loss of stability along the family (only if `stable_somewhere`).
     pub step_out: Option<StepOut>,
-    /// `omega` of a branch point at `theta = pi` (junction with tumbling, `h = 0`), if the family has one.
+    /// `omega` where the family meets tumbling at `theta = pi` (`h = 0`): its located fold there, else its branch point.
     pub junction: Option<f64>,
 }
 
@@ -345,10 +345,16 @@ fn family(branch: SwimmerBranch, twin: Twin, stops: (StopReason, StopReason)) ->
         })
         .collect();
     let step_out = stable_somewhere.then(|| first_loss_of_stability(&branch));
+    // Along a bent branch the pitchfork is also a turning point in omega
+    // (omega - omega_0 ~ s^2): the fold is located there precisely, while the
+    // determinant test of the coinciding branch point is degenerate. Prefer it.
+    let at_lock = |b: &&SwimmerBifurcation| b.raw.located && (b.point.euler.theta - std::f64::consts::PI).abs() < 1e-6;
     let junction = branch
         .bifurcations
         .iter()
-        .find(|b| b.kind == BifurcationKind::BranchPoint && (b.point.euler.theta - std::f64::consts::PI).abs() < 1e-6)
+        .filter(at_lock)
+        .find(|b| b.kind == BifurcationKind::Fold)
+        .or_else(|| branch.bifurcations.iter().filter(at_lock).find(|b| b.kind == BifurcationKind::BranchPoint))
         .map(|b| b.point.omega);
     let label = format!(
         "s={} V_z{}0{}",

@@ -92,6 +92,22 @@ pub fn wrap_pi(a: f64) -> f64 {
     (a + PI).rem_euclid(2.0 * PI) - PI
 }
 
+/// The rotation nearest to an (almost) orthogonal matrix `m`: Gram-Schmidt
+/// on the columns, then nalgebra's iterative projection *started at that
+/// guess*. (Started at the identity, as `Rotation3::from_matrix` does, the
+/// iteration converges to a wrong rotation for matrices about `pi` away from
+/// the identity, e.g. next to `R_x(pi)`.)
+pub fn nearest_rotation(m: &Matrix3<f64>) -> Rotation3<f64> {
+    let c0 = m.column(0).into_owned();
+    let c0 = c0 / c0.norm();
+    let c1 = m.column(1).into_owned();
+    let c1 = c1 - c0 * c0.dot(&c1);
+    let c1 = c1 / c1.norm();
+    let c2 = c0.cross(&c1);
+    let guess = Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[c0, c1, c2]));
+    Rotation3::from_matrix_eps(m, f64::EPSILON, 20, guess)
+}
+
 /// `[u]_x`, the cross-product matrix.
 pub fn hat<D: DualScalar>(u: &Vector3<D>) -> Matrix3<D> {
     let z = D::zero();
@@ -159,22 +175,9 @@ pub struct ExpChart {
 }
 
 impl ExpChart {
-    /// Chart centred at `base` (re-orthonormalised).
-    ///
-    /// Gram–Schmidt on the columns, then the nearest rotation from nalgebra's
-    /// iterative method *started at that guess*. (Started at the identity, as
-    /// `Rotation3::from_matrix` does, the iteration converges to a wrong
-    /// rotation for bases about `pi` away from the identity, e.g. next to
-    /// `R_x(pi)` — which broke chart re-centring on the helical branches.)
+    /// Chart centred at `base` (re-orthonormalised by [`nearest_rotation`]).
     pub fn new(base: Matrix3<f64>) -> Self {
-        let c0 = base.column(0).into_owned();
-        let c0 = c0 / c0.norm();
-        let c1 = base.column(1).into_owned();
-        let c1 = c1 - c0 * c0.dot(&c1);
-        let c1 = c1 / c1.norm();
-        let c2 = c0.cross(&c1);
-        let guess = Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[c0, c1, c2]));
-        ExpChart { base: Rotation3::from_matrix_eps(&base, f64::EPSILON, 20, guess).into_inner() }
+        ExpChart { base: nearest_rotation(&base).into_inner() }
     }
 
     /// Chart centred at the planar (tumbling) orientation `R_x(pi)`, i.e. `theta = pi`, `beta = psi = 0`.
@@ -187,12 +190,10 @@ impl ExpChart {
         self.base.map(c::<D>) * so3_exp(u)
     }
 
-    /// `u = log(Q_0^T Q)` (nalgebra's rotation logarithm), `|u| <= pi`. `q`
-    /// must be a rotation matrix (it is not re-orthonormalised: nalgebra's
-    /// iterative projection started at the identity can converge to a wrong
-    /// rotation for arguments about `pi` away from it).
+    /// `u = log(Q_0^T Q)` (nalgebra's rotation logarithm of the
+    /// [`nearest_rotation`]), `|u| <= pi`.
     pub fn coordinates(&self, q: &Matrix3<f64>) -> Vector3<f64> {
-        Rotation3::from_matrix_unchecked(self.base.transpose() * q).scaled_axis()
+        nearest_rotation(&(self.base.transpose() * q)).scaled_axis()
     }
 }
 
