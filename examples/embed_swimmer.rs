@@ -4,7 +4,6 @@
 use nanoswim::analysis::{bifurcation_diagram, conic_diagram, ConicSettings, DiagramSettings, StepOut, SwimmerPoint};
 use nanoswim::continuation::{ContinuationSettings, StopReason};
 use nanoswim::model::{PhysicalParams, Swimmer, Units};
-use std::error::Error;
 
 /// Fastest stable point: (|V_z| um/s, f Hz).
 fn v_max<'a>(points: impl Iterator<Item = &'a SwimmerPoint>, u: &Units) -> Option<(f64, f64)> {
@@ -18,7 +17,7 @@ fn print_step_out(s: &StepOut, u: &Units) {
     }
 }
 
-fn main() -> Result<(), Box<dyn Error>> {
+fn main() -> Result<(), Box<dyn std::error::Error>> {
     let phys = PhysicalParams::paper_nominal();
     let units = phys.units()?;
     let sw = Swimmer::first_principles(phys.to_params(1.0)?)?; // its omega is replaced by the continuation parameter
