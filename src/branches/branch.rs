@@ -23,7 +23,7 @@ use super::helical::{HelicalClosedForm, Twin};
 use super::observables::observables;
 use super::solve::{find_roots_in, RootTolerance};
 use super::tumbling::{require_planar, root, tumbling_delta, tumbling_omega, tumbling_phase, TumblingState, DELTA_MAX, DELTA_MIN};
-use crate::model::{euler_to_regular, ExpChart, ModelVariant, Params, Swimmer};
+use crate::model::{euler_to_regular, ExpChart, ModelVariant, Params, Swimmer, Units};
 use nalgebra::Vector4;
 use std::f64::consts::PI;
 
@@ -104,6 +104,22 @@ impl BranchPoint {
             gamma2: o.gamma2,
         })
     }
+
+    /// Frequency, speed and pitch in physical units (see [`PhysicalPoint`]).
+    pub fn in_units(&self, units: &Units) -> PhysicalPoint {
+        PhysicalPoint { f_hz: units.hz(self.omega), vz_um_s: units.um_per_s(self.vz), pitch_um: units.um(self.pitch) }
+    }
+}
+
+/// A [`BranchPoint`]'s observables in physical units ([`BranchPoint::in_units`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PhysicalPoint {
+    /// Field frequency `f = omega / (2 pi t_m)` (Hz).
+    pub f_hz: f64,
+    /// Swimming speed `V_z` (um/s, signed).
+    pub vz_um_s: f64,
+    /// Distance travelled per field cycle, `Delta z` (um per cycle, signed).
+    pub pitch_um: f64,
 }
 
 /// A branch: a kind, the model it belongs to, and its points (ascending `omega`).
@@ -358,4 +374,28 @@ pub fn helical_branch_by_delta(sw: &Swimmer, index: usize, twin: Twin, n: usize)
 pub fn coefficients_at(sw: &Swimmer, delta: f64) -> Result<Coefficients<f64>, BranchError> {
     check_delta(delta)?;
     Coefficients::new(sw, delta)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::PhysicalParams;
+
+    #[test]
+    fn in_units_matches_units() {
+        let phys = PhysicalParams::paper_nominal();
+        let units = phys.units().unwrap();
+        let sw = Swimmer::first_principles(phys.to_params(4.0).unwrap()).unwrap();
+        let omega = units.omega(4.0);
+        let pts = helical_at(&sw, omega).unwrap();
+        assert!(!pts.is_empty());
+        for (_, p) in pts {
+            let q = p.in_units(&units);
+            assert_eq!(q, PhysicalPoint { f_hz: units.hz(p.omega), vz_um_s: units.um_per_s(p.vz), pitch_um: units.um(p.pitch) });
+            assert!((q.f_hz - 4.0).abs() < 1e-12);
+            // pitch per cycle = V_z / f
+            assert!((q.pitch_um - q.vz_um_s / q.f_hz).abs() < 1e-9 * q.vz_um_s.abs().max(1.0), "{q:?}");
+            assert!(q.vz_um_s != 0.0);
+        }
+    }
 }
