@@ -78,6 +78,9 @@ pub struct SwimmerBranch {
     pub stop: StopReason,
     /// Number of orientation charts used.
     pub charts: usize,
+    /// The branch is a closed curve: the continuation came back to its start
+    /// (and stopped there).
+    pub closed: bool,
 }
 
 fn point(sw: &Swimmer, chart: &ExpChart, x: &Vector4<f64>, omega: f64, ev: Option<&nalgebra::Vector4<Complex<f64>>>, n_unstable: usize) -> Result<SwimmerPoint, AnalysisError> {
@@ -104,37 +107,56 @@ pub fn continue_branch(
     settings.validate()?;
     let mut problem = SwimmerProblem::new(*sw, chart);
     let mut start = start;
-    let mut out = SwimmerBranch { points: Vec::new(), bifurcations: Vec::new(), stop: StopReason::MaxSteps, charts: 1 };
+    let mut out = SwimmerBranch { points: Vec::new(), bifurcations: Vec::new(), stop: StopReason::MaxSteps, charts: 1, closed: false };
     let mut remaining = settings.max_steps;
+    let mut farthest = 0.0f64;
     loop {
         let mut s = settings.clone();
         s.max_steps = remaining.max(1);
-        let run = Continuation::from_start(&problem, &start, s)?.run();
-        let skip = usize::from(!out.points.is_empty()); // the start repeats the last point
-        for p in run.points.iter().skip(skip) {
-            let (ev, nu) = match &p.stability {
-                Some(st) => (Some(&st.eigenvalues), st.n_unstable),
-                None => (None, 0),
+        let mut cont = Continuation::from_start(&problem, &start, s)?;
+        let mut last: Option<crate::continuation::Point<Const<4>>> = None;
+        let mut taken = 0usize;
+        let mut stop = None;
+        while let Some(item) = cont.next_point() {
+            let p = match item {
+                Ok(p) => p,
+                Err(e) => {
+                    stop = Some(StopReason::Error(e));
+                    break;
+                }
             };
-            out.points.push(point(sw, &problem.chart, &p.x, p.p, ev, nu)?);
+            for b in &p.bifurcations {
+                let nu = b.unstable_after.unwrap_or(0);
+                out.bifurcations.push(SwimmerBifurcation {
+                    kind: b.kind,
+                    point: point(sw, &problem.chart, &b.x, b.p, b.eigenvalues.as_ref(), nu)?,
+                    unstable_before: b.unstable_before,
+                    unstable_after: b.unstable_after,
+                    hopf: b.hopf,
+                    raw: b.clone(),
+                    chart: problem.chart,
+                });
+            }
+            // the first point of a continued run repeats the last one
+            if !(taken == 0 && !out.points.is_empty()) {
+                let (ev, nu) = match &p.stability {
+                    Some(st) => (Some(&st.eigenvalues), st.n_unstable),
+                    None => (None, 0),
+                };
+                out.points.push(point(sw, &problem.chart, &p.x, p.p, ev, nu)?);
+            }
+            taken += 1;
+            last = Some(p);
+            if closes_loop(&out.points, &mut farthest) {
+                out.closed = true;
+                stop = Some(StopReason::MaxSteps);
+                break;
+            }
         }
-        for b in &run.bifurcations {
-            let ev = b.eigenvalues.as_ref();
-            let nu = b.unstable_after.unwrap_or(0);
-            out.bifurcations.push(SwimmerBifurcation {
-                kind: b.kind,
-                point: point(sw, &problem.chart, &b.x, b.p, ev, nu)?,
-                unstable_before: b.unstable_before,
-                unstable_after: b.unstable_after,
-                hopf: b.hopf,
-                raw: b.clone(),
-                chart: problem.chart,
-            });
-        }
-        remaining = remaining.saturating_sub(run.points.len().saturating_sub(1));
-        let left_chart = matches!(&run.stop_reason, StopReason::Error(ContinuationError::Domain(m)) if m.contains("chart"));
-        if left_chart && remaining > 0 && run.points.len() > 1 {
-            let last = run.points.last().expect("non-empty");
+        let stop = stop.or_else(|| cont.stop_reason().cloned()).unwrap_or(StopReason::MaxSteps);
+        remaining = remaining.saturating_sub(taken.saturating_sub(1));
+        let left_chart = matches!(&stop, StopReason::Error(ContinuationError::Domain(m)) if m.contains("chart"));
+        if let (true, true, Some(last)) = (left_chart, remaining > 0, last.as_ref().filter(|_| taken > 1)) {
             let x = last.x;
             // tangent in the new chart: du_new = J_r(u) du_old
             let u = Vector3::new(x[0], x[1], x[2]);
@@ -146,7 +168,7 @@ pub fn continue_branch(
             out.charts += 1;
             continue;
         }
-        if run.stop_reason == StopReason::ParameterBound {
+        if stop == StopReason::ParameterBound {
             // the engine keeps the first point past the bound: a swimmer branch ends inside it
             if let Some(last) = out.points.last() {
                 if last.omega < settings.p_min || last.omega > settings.p_max {
@@ -154,9 +176,35 @@ pub fn continue_branch(
                 }
             }
         }
-        out.stop = run.stop_reason;
+        out.stop = stop;
         return Ok(out);
     }
+}
+
+/// Distance between two synchronous states, `|d omega| + |d delta| + |d Q|_F`,
+/// minimised over the two descriptions of one physical state: `(Q, delta)` and
+/// `(Q R_x(pi), -delta)` (turning the body frame over about the head axis
+/// flips the joint axis and the sign of the joint angle).
+fn state_distance(a: &SwimmerPoint, b: &SwimmerPoint) -> f64 {
+    let flip = crate::model::chart::rot_x(std::f64::consts::PI);
+    let same = (a.delta - b.delta).abs() + (a.rotation - b.rotation).norm();
+    let flipped = (a.delta + b.delta).abs() + (a.rotation - b.rotation * flip).norm();
+    (a.omega - b.omega).abs() + same.min(flipped)
+}
+
+/// True once the newest point is back at the first one after the branch has
+/// been far away (more than 20 steps of the current size): the branch is a
+/// closed curve and continuing would go round it again.
+fn closes_loop(points: &[SwimmerPoint], farthest: &mut f64) -> bool {
+    let n = points.len();
+    if n < 3 {
+        return false;
+    }
+    let (first, last, prev) = (&points[0], &points[n - 1], &points[n - 2]);
+    let step = state_distance(last, prev);
+    let back = state_distance(last, first);
+    *farthest = farthest.max(back);
+    n > 10 && *farthest > 20.0 * step && back < 1.5 * step
 }
 
 /// Start data for [`continue_branch`] from an approximate equilibrium:

@@ -94,7 +94,7 @@ impl StepOut {
 /// A helical branch with the sense of its swimming.
 #[derive(Debug, Clone)]
 pub struct HelicalBranch {
-    /// `+1` if it swims towards `+z` (V_z > 0), `-1` otherwise.
+    /// `+1` if it swims towards `+z` (V_z > 0 just after the branch point), `-1` otherwise.
     pub twin: i8,
     /// Frequency of the branch point it was switched from.
     pub from_omega: f64,
@@ -118,13 +118,18 @@ pub struct Diagram {
 }
 
 impl Diagram {
-    /// The stable helical branch born at `omega_0` swimming towards `+z`, if any.
+    /// The stable helical branch born at `omega_0`, if any: the one swimming
+    /// towards `+z` when both twins are stable (at `h = 0` they are mirror images).
     pub fn stable_helical(&self) -> Option<&HelicalBranch> {
         let w0 = self.omega_0.as_ref()?.point.omega;
-        self.helical
+        let mut born: Vec<&HelicalBranch> = self
+            .helical
             .iter()
             .filter(|h| (h.from_omega - w0).abs() < 1e-9 * w0.max(1.0))
-            .find(|h| h.twin > 0 && h.branch.points.get(1).is_some_and(|p| p.stable()))
+            .filter(|h| h.branch.points.first().is_some_and(|p| p.stable()))
+            .collect();
+        born.sort_by_key(|h| -h.twin);
+        born.first().copied()
     }
 }
 
@@ -190,7 +195,7 @@ pub fn bifurcation_diagram(sw: &Swimmer, settings: &DiagramSettings) -> Result<D
                 start
             };
             let branch = continue_branch(sw, bp.chart, start, &s)?;
-            let twin = if branch.points.iter().skip(1).map(|p| p.vz).sum::<f64>() >= 0.0 { 1 } else { -1 };
+            let twin = if branch.points.first().map_or(0.0, |p| p.vz) >= 0.0 { 1 } else { -1 };
             helical.push(HelicalBranch { twin, from_omega: bp.point.omega, branch });
         }
     }
