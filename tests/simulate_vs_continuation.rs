@@ -8,6 +8,7 @@
 
 use nalgebra::{Complex, Matrix4, Vector3, Vector4};
 use nanoswim::analysis::{bifurcation_diagram, Diagram, DiagramSettings, StepOut, SwimmerBranch, SwimmerPoint};
+use nanoswim::continuation::BifurcationKind;
 use nanoswim::model::{ExpChart, ModelVariant, Params, PhysicalParams, Swimmer};
 use nanoswim::simulate::*;
 use rayon::prelude::*;
@@ -37,37 +38,57 @@ fn diagrams() -> Vec<(String, Swimmer, Diagram)> {
     cases().into_par_iter().map(|(n, sw, w)| { let d = diagram(&sw, w); (n, sw, d) }).collect()
 }
 
-/// An equilibrium of the continuation, in the chart centred at it.
+/// An equilibrium of the continuation, refined by Newton (num-dual Jacobian)
+/// in the chart centred at it: the continuation's points satisfy `|f| <=
+/// residual_tol`, which near a bifurcation displaces them along the slow mode
+/// by `|f| / |lambda|`, more than the perturbations used for the rates.
 struct Eq<'a> {
     p: &'a SwimmerPoint,
     sw: Swimmer,
     chart: ExpChart,
+    /// The refined equilibrium in `chart` (`|u| ~ 1e-15`).
+    xe: Vector4<f64>,
     jac: Matrix4<f64>,
 }
 
 impl<'a> Eq<'a> {
     fn new(sw: &Swimmer, p: &'a SwimmerPoint) -> Self {
         let sw = sw.with_omega(p.omega).unwrap();
-        let chart = ExpChart::new(p.rotation);
-        let x0 = Vector4::new(0.0, 0.0, 0.0, p.delta);
-        let (f, jac): (Vector4<f64>, Matrix4<f64>) = num_dual::jacobian(|x| sw.regular_field(&chart, &x).unwrap(), &x0);
-        assert!(f.norm() < 1e-9, "continuation point at omega {} is not an equilibrium: |f| = {:.2e}", p.omega, f.norm());
-        Eq { p, sw, chart, jac }
+        let fj = |chart: &ExpChart, x: &Vector4<f64>| -> (Vector4<f64>, Matrix4<f64>) { num_dual::jacobian(|y| sw.regular_field(chart, &y).unwrap(), x) };
+        let chart0 = ExpChart::new(p.rotation);
+        let mut x = Vector4::new(0.0, 0.0, 0.0, p.delta);
+        let (f0, _) = fj(&chart0, &x);
+        assert!(f0.norm() < 1e-8, "continuation point at omega {} is not an equilibrium: |f| = {:.2e}", p.omega, f0.norm());
+        for _ in 0..6 {
+            let (f, j) = fj(&chart0, &x);
+            x -= j.lu().solve(&f).unwrap();
+        }
+        // re-centre (ExpChart::new re-orthonormalises) and polish there
+        let chart = ExpChart::new(chart0.rotation(&Vector3::new(x[0], x[1], x[2])));
+        let mut xe = Vector4::new(0.0, 0.0, 0.0, x[3]);
+        for _ in 0..3 {
+            let (f, j) = fj(&chart, &xe);
+            xe -= j.lu().solve(&f).unwrap();
+        }
+        let (f, jac) = fj(&chart, &xe);
+        assert!(f.norm() < 1e-13 * (1.0 + p.omega) * 20.0, "refined residual {:.2e} at omega {}", f.norm(), p.omega);
+        Eq { p, sw, chart, xe, jac }
     }
 
     /// Start state `Q = Q_e exp([du]), delta_e + dd`.
     fn start(&self, dx: &Vector4<f64>) -> State {
-        let q = self.chart.rotation(&Vector3::new(dx[0], dx[1], dx[2]));
-        State::from_relative(0.0, self.p.omega, Vector3::zeros(), q, self.p.delta + dx[3])
+        let x = self.xe + dx;
+        let q = self.chart.rotation(&Vector3::new(x[0], x[1], x[2]));
+        State::from_relative(0.0, self.p.omega, Vector3::zeros(), q, x[3])
     }
 
     /// Chart coordinates of a sample minus those of the equilibrium.
     fn offset(&self, s: &Sample) -> Vector4<f64> {
         let u = self.chart.coordinates(&s.relative);
-        Vector4::new(u[0], u[1], u[2], s.delta - self.p.delta)
+        Vector4::new(u[0], u[1], u[2], s.delta) - self.xe
     }
 
-    /// `|Q - Q_e|_F + |delta - delta_e|`.
+    /// `|Q - Q_e|_F + |delta - delta_e|` against the continuation's point.
     fn state_error(&self, s: &Sample) -> f64 {
         (s.relative - self.p.rotation).norm() + (s.delta - self.p.delta).abs()
     }
@@ -82,7 +103,10 @@ impl<'a> Eq<'a> {
             v = lu.solve(&v).unwrap();
             v /= Complex::new(v.norm(), 0.0);
         }
-        v
+        // fix the arbitrary complex phase (a real eigenvector comes out real)
+        let k = (0..4).max_by(|&a, &b| v[a].norm().total_cmp(&v[b].norm())).unwrap();
+        let ph = v[k] / Complex::new(v[k].norm(), 0.0);
+        v.map(|c| c / ph)
     }
 }
 
@@ -104,10 +128,13 @@ fn measured_rate(eq: &Eq, lambda: Complex<f64>, eps: f64) -> (f64, f64) {
     let v = eq.eigenvector(lambda);
     let re = v.map(|c| c.re);
     let dx = re / re.norm() * eps;
-    let a = lambda.re.abs().max(1e-4);
+    // a faster-growing mode, seeded at round-off level, must stay negligible:
+    // window <= 8 / (Re lambda_max - Re lambda)
+    let gap = eq.jac.complex_eigenvalues().iter().map(|e| e.re - lambda.re).fold(0.0, f64::max);
+    let a = lambda.re.abs().max(1e-4).max(gap / 4.0);
     let (dt, n) = if lambda.im.abs() > 1e-9 {
         let half = std::f64::consts::PI / lambda.im.abs();
-        let total = (2.0 / a).clamp(2.0, 40.0).max(4.0 * half);
+        let total = (2.0 / a).clamp(2.0, 60.0).max(4.0 * half);
         let k = (total / half / 8.0).ceil().max(1.0);
         (k * half, ((total / (k * half)).ceil() as usize).max(4))
     } else {
@@ -189,4 +216,151 @@ fn converges_to_every_stable_equilibrium() {
         assert!(results.iter().any(|r| r.0.starts_with(&format!("{name} tumbling"))), "{name}: no tumbling point");
         assert!(results.iter().any(|r| r.0.starts_with(&format!("{name} helical"))), "{name}: no helical point");
     }
+}
+
+// ------------------------------------------------- 2. rates at stability changes
+
+/// The continuation points on either side of the stability change at
+/// `b_omega` along `branch`: the last point before / first after where
+/// `n_unstable` changes between `before` and `after`, moved outward while the
+/// crossing eigenvalue is below `4e-4` (complex) or `2e-3` (real) in real part (up to 30 points).
+fn sides<'a>(branch: &'a SwimmerBranch, before: usize, after: usize, b_omega: f64, hopf: bool) -> Option<(&'a SwimmerPoint, &'a SwimmerPoint)> {
+    let pts = &branch.points;
+    let i = (1..pts.len())
+        .filter(|&i| pts[i - 1].n_unstable == before && pts[i].n_unstable == after)
+        .min_by(|&a, &b| (pts[a].omega - b_omega).abs().total_cmp(&(pts[b].omega - b_omega).abs()))?;
+    let small = |p: &SwimmerPoint| crossing(p, hopf).re.abs() < if hopf { 4e-4 } else { 2e-3 };
+    let (mut lo, mut hi) = (i - 1, i);
+    while small(&pts[lo]) && lo > 0 && pts[lo - 1].n_unstable == before && i - lo < 30 {
+        lo -= 1;
+    }
+    while small(&pts[hi]) && hi + 1 < pts.len() && pts[hi + 1].n_unstable == after && hi - i < 30 {
+        hi += 1;
+    }
+    Some((&pts[lo], &pts[hi]))
+}
+
+/// The eigenvalue that crosses: the real one (fold, branch point) or the
+/// complex one (Hopf) nearest the imaginary axis.
+fn crossing(p: &SwimmerPoint, hopf: bool) -> Complex<f64> {
+    *p.eigenvalues
+        .iter()
+        .filter(|e| (e.im.abs() > 1e-9) == hopf)
+        .min_by(|a, b| a.re.abs().total_cmp(&b.re.abs()))
+        .unwrap()
+}
+
+struct RateCheck {
+    label: String,
+    omega: f64,
+    which: &'static str,
+    lambda: Complex<f64>,
+    measured: f64,
+    window: f64,
+}
+
+fn rate_checks(label: &str, sw: &Swimmer, p: &SwimmerPoint, hopf: bool) -> Vec<RateCheck> {
+    let eq = Eq::new(sw, p);
+    let mut ls = vec![("leading", lead(p))];
+    let c = crossing(p, hopf);
+    if (c - lead(p)).norm() > 1e-9 && (c.conj() - lead(p)).norm() > 1e-9 {
+        ls.push(("crossing", c));
+    }
+    ls.into_iter()
+        .map(|(which, lambda)| {
+            // the continuation's eigenvalue must be one of the direct Jacobian's
+            let direct = eq.jac.complex_eigenvalues();
+            let d = direct.iter().map(|e| (e - lambda).norm()).fold(f64::INFINITY, f64::min);
+            assert!(d < 1e-7 * lambda.norm().max(1.0), "{label}: eigenvalue {lambda} not in the Jacobian's {direct:?}");
+            // small enough that the quadratic terms (a fold's) do not bend the
+            // rate, large enough above round-off for the slow Hopf pairs
+            let eps = if lambda.im.abs() > 1e-9 { 1e-5 } else { (1e-3 * lambda.re.abs()).clamp(1e-8, 1e-6) };
+            let (measured, window) = measured_rate(&eq, lambda, eps);
+            RateCheck { label: label.to_string(), omega: p.omega, which, lambda, measured, window }
+        })
+        .collect()
+}
+
+#[test]
+fn rates_equal_eigenvalues_at_every_stability_change() {
+    let ds = diagrams();
+    let mut jobs: Vec<(String, Swimmer, &SwimmerPoint, bool)> = Vec::new();
+    for (name, sw, d) in &ds {
+        for b in d.tumbling.bifurcations.iter().filter(|b| b.unstable_before != b.unstable_after) {
+            let (nb, na) = (b.unstable_before.unwrap(), b.unstable_after.unwrap());
+            let hopf = b.kind == BifurcationKind::Hopf;
+            let (lo, hi) = sides(&d.tumbling, nb, na, b.point.omega, hopf).expect("points on both sides");
+            let l = format!("{name} tumbling {:?} {nb}->{na} at {:.5}", b.kind, b.point.omega);
+            jobs.push((format!("{l} below"), *sw, lo, hopf));
+            jobs.push((format!("{l} above"), *sw, hi, hopf));
+        }
+        if let Some(w) = d.step_out.omega() {
+            let h = d.stable_helical().unwrap();
+            let hopf = matches!(d.step_out, StepOut::Hopf { .. });
+            let after = h.branch.bifurcations.iter().find(|b| (b.point.omega - w).abs() < 1e-12).unwrap().unstable_after.unwrap();
+            let (lo, hi) = sides(&h.branch, 0, after, w, hopf).unwrap();
+            let l = format!("{name} step-out {} at {w:.5}", d.step_out.kind());
+            jobs.push((format!("{l} below"), *sw, lo, hopf));
+            jobs.push((format!("{l} above"), *sw, hi, hopf));
+        }
+    }
+    let checks: Vec<RateCheck> = jobs.par_iter().flat_map(|(l, sw, p, hopf)| rate_checks(l, sw, p, *hopf)).collect();
+    let mut worst: f64 = 0.0;
+    for c in &checks {
+        let rel = (c.measured - c.lambda.re).abs() / c.lambda.re.abs();
+        worst = worst.max(rel);
+        println!(
+            "rate {:<66} omega {:9.5} {:<8} lambda {:+.6}{:+.4}i measured {:+.6} (window {:5.1}) rel {rel:.1e}",
+            c.label, c.omega, c.which, c.lambda.re, c.lambda.im, c.measured, c.window
+        );
+    }
+    for c in &checks {
+        let rel = (c.measured - c.lambda.re).abs() / c.lambda.re.abs();
+        assert!(rel < 0.01, "{} ({}): measured {} vs Re lambda {}", c.label, c.which, c.measured, c.lambda.re);
+        assert_eq!(c.measured > 0.0, c.lambda.re > 0.0);
+    }
+    // every diagram has omega_0 and the tumbling fold; the printed-coupling
+    // simplified model and the nominal swimmer also step out
+    for (name, _, d) in &ds {
+        assert!(d.omega_0.is_some(), "{name}: no omega_0");
+        assert!(checks.iter().filter(|c| c.label.starts_with(&format!("{name} tumbling"))).count() >= 4);
+    }
+    println!("{} rate checks, worst relative difference {worst:.2e}", checks.len());
+}
+
+// ------------------------------------------------------------ 3. mean V_z
+
+#[test]
+fn mean_vz_of_synchronous_runs_equals_the_branch_value() {
+    let nominal = Swimmer::new(PhysicalParams::paper_nominal().to_params(1.0).unwrap(), ModelVariant::FirstPrinciples).unwrap();
+    let simplified = Swimmer::new(Params::paper_simplified(1.0, 1.0).unwrap(), ModelVariant::FirstPrinciples).unwrap();
+    let ds = [("nominal", nominal, diagram(&nominal, 30.0)), ("simplified alpha=1", simplified, diagram(&simplified, 30.0))];
+    let mut jobs = Vec::new();
+    for (name, sw, d) in &ds {
+        let h = d.stable_helical().unwrap();
+        let seg = stable_segments(&h.branch)[0];
+        for target in [2.0, 5.0, 8.0] {
+            let p = seg.iter().min_by(|a, b| (a.omega - target).abs().total_cmp(&(b.omega - target).abs())).unwrap();
+            jobs.push((*name, *sw, p));
+        }
+        let t = d.tumbling.points.iter().filter(|p| p.stable() && p.omega > 0.3).next().unwrap();
+        jobs.push((*name, *sw, t));
+    }
+    let res: Vec<(String, f64, f64, f64, Regime)> = jobs
+        .par_iter()
+        .map(|(name, sw, p)| {
+            let eq = Eq::new(sw, p);
+            let settings = RunSettings { start: eq.start(&Vector4::new(1e-4, -1e-4, 1e-4, 1e-4)), ..RunSettings::default() };
+            let run = run_swimmer(&eq.sw, &settings).unwrap();
+            (name.to_string(), p.omega, run.evidence.mean_velocity[2], p.vz, run.regime)
+        })
+        .collect();
+    for (n, w, vz, branch, regime) in &res {
+        println!("vz {n:<20} omega {w:8.4} {regime:<9} run {vz:+.12} branch {branch:+.12} diff {:.1e}", (vz - branch).abs());
+    }
+    for (n, w, vz, branch, regime) in &res {
+        assert!(regime.is_synchronous(), "{n} at {w}: {regime}");
+        assert!((vz - branch).abs() < 1e-6, "{n} at {w}: run {vz} vs branch {branch}");
+    }
+    assert!(res.iter().filter(|r| r.4 == Regime::Helical && r.3.abs() > 1e-3).count() >= 6);
 }
