@@ -34,8 +34,10 @@ fn diagram(sw: &Swimmer, omega_max: f64) -> Diagram {
     bifurcation_diagram(sw, &DiagramSettings { omega_max, ..DiagramSettings::default() }).unwrap()
 }
 
-fn diagrams() -> Vec<(String, Swimmer, Diagram)> {
-    cases().into_par_iter().map(|(n, sw, w)| { let d = diagram(&sw, w); (n, sw, d) }).collect()
+/// The six diagrams, computed once for all tests of this file.
+fn diagrams() -> &'static [(String, Swimmer, Diagram)] {
+    static D: std::sync::OnceLock<Vec<(String, Swimmer, Diagram)>> = std::sync::OnceLock::new();
+    D.get_or_init(|| cases().into_par_iter().map(|(n, sw, w)| { let d = diagram(&sw, w); (n, sw, d) }).collect())
 }
 
 /// An equilibrium of the continuation, refined by Newton (num-dual Jacobian)
@@ -165,7 +167,7 @@ fn converges_to_every_stable_equilibrium() {
     // (|Re lambda_1| >= LAMBDA_MIN, else convergence to 1e-6 takes too long)
     const LAMBDA_MIN: f64 = 0.02;
     let mut jobs = Vec::new();
-    for (name, sw, d) in &ds {
+    for (name, sw, d) in ds {
         let branches = std::iter::once(("tumbling".to_string(), &d.tumbling))
             .chain(d.helical.iter().map(|h| (format!("helical{:+}", h.twin), &h.branch)));
         // the nominal helical branch is a closed loop through both twins that
@@ -212,7 +214,7 @@ fn converges_to_every_stable_equilibrium() {
     }
     println!("{} stable equilibria, worst final state error {worst:.2e}", results.len());
     // every diagram contributed stable tumbling and stable helical points
-    for (name, _, _) in &ds {
+    for (name, _, _) in ds {
         assert!(results.iter().any(|r| r.0.starts_with(&format!("{name} tumbling"))), "{name}: no tumbling point");
         assert!(results.iter().any(|r| r.0.starts_with(&format!("{name} helical"))), "{name}: no helical point");
     }
@@ -285,7 +287,7 @@ fn rate_checks(label: &str, sw: &Swimmer, p: &SwimmerPoint, hopf: bool) -> Vec<R
 fn rates_equal_eigenvalues_at_every_stability_change() {
     let ds = diagrams();
     let mut jobs: Vec<(String, Swimmer, &SwimmerPoint, bool)> = Vec::new();
-    for (name, sw, d) in &ds {
+    for (name, sw, d) in ds {
         for b in d.tumbling.bifurcations.iter().filter(|b| b.unstable_before != b.unstable_after) {
             let (nb, na) = (b.unstable_before.unwrap(), b.unstable_after.unwrap());
             let hopf = b.kind == BifurcationKind::Hopf;
@@ -321,7 +323,7 @@ fn rates_equal_eigenvalues_at_every_stability_change() {
     }
     // every diagram has omega_0 and the tumbling fold; the printed-coupling
     // simplified model and the nominal swimmer also step out
-    for (name, _, d) in &ds {
+    for (name, _, d) in ds {
         assert!(d.omega_0.is_some(), "{name}: no omega_0");
         assert!(checks.iter().filter(|c| c.label.starts_with(&format!("{name} tumbling"))).count() >= 4);
     }
@@ -363,4 +365,93 @@ fn mean_vz_of_synchronous_runs_equals_the_branch_value() {
         assert!((vz - branch).abs() < 1e-6, "{n} at {w}: run {vz} vs branch {branch}");
     }
     assert!(res.iter().filter(|r| r.4 == Regime::Helical && r.3.abs() > 1e-3).count() >= 6);
+}
+
+// ------------------------------------------- 4. nominal step-out vs simulation
+
+/// The continuation's step-out of the nominal swimmer against time
+/// integration: the sweep from the paper's start (`docs/simulation.md`) put
+/// the helical -> asynchronous change at 14.31-14.50 Hz; the continuation's
+/// fold is above that bracket. Between the two, the stable helical state
+/// coexists with the asynchronous motion the paper's start falls into; a
+/// bisection started from the helical state itself brackets the fold; above
+/// the fold the swimmer jumps to asynchronous motion (no nearby stable state).
+#[test]
+fn nominal_step_out_agrees_with_simulation() {
+    let phys = PhysicalParams::paper_nominal();
+    let units = phys.units().unwrap();
+    let (_, sw, d) = diagrams().iter().find(|c| c.0 == "nominal first-principles").unwrap();
+    let StepOut::Fold { omega: w_s, .. } = d.step_out else { panic!("nominal step-out is {:?}", d.step_out) };
+    let f_s = units.hz(w_s);
+    let w0 = d.omega_0.as_ref().unwrap().point.omega;
+    println!("nominal first-principles: omega_0 = {w0:.6} ({:.4} Hz), step-out fold at omega = {w_s:.6} ({f_s:.4} Hz)", units.hz(w0));
+    assert!(f_s > 14.5 && f_s < 15.0);
+    // the helical state at the fold, as start for all runs below
+    let h = d.stable_helical().unwrap();
+    let seg = stable_segments(&h.branch)[0];
+    let near = |w: f64| seg.iter().min_by(|a, b| (a.omega - w).abs().total_cmp(&(b.omega - w).abs())).unwrap();
+    let fold_pt = near(w_s);
+    let settings = |q: nalgebra::Matrix3<f64>, delta: f64| RunSettings {
+        start: State::from_relative(0.0, 1.0, Vector3::zeros(), q, delta),
+        integrator: IntegratorSettings::default().with_tolerances(1e-9, 1e-12),
+        ..RunSettings::default()
+    };
+    let from_fold = settings(fold_pt.rotation, fold_pt.delta);
+    // State::from_relative at t = 0 does not depend on omega: R_1 = Q.
+    let f_mid = 14.6;
+    let p_mid = near(units.omega(f_mid));
+    let jobs: Vec<(&str, f64, RunSettings)> = vec![
+        ("paper start", f_mid, RunSettings { integrator: from_fold.integrator, ..RunSettings::default() }),
+        ("helical branch state", f_mid, settings(p_mid.rotation, p_mid.delta)),
+        ("helical state at the fold", f_s + 0.05, from_fold),
+    ];
+    let reports: Vec<SimulationReport> =
+        jobs.par_iter().map(|(_, f, s)| simulate(&phys, *f, ModelVariant::FirstPrinciples, s).unwrap()).collect();
+    for ((what, f, _), r) in jobs.iter().zip(&reports) {
+        println!("  {f:.4} Hz from {what:<26}: {} (settled {}), V_z {:+.6} um/s, slip {:+.4} Hz", r.regime, r.settled, r.vz_um_s, r.slip_hz);
+    }
+    assert_eq!(reports[0].regime, Regime::Asynchronous, "paper start at {f_mid} Hz");
+    assert_eq!(reports[1].regime, Regime::Helical, "helical start at {f_mid} Hz");
+    // the nearest branch point is within 0.05 of omega: V_z to a few percent
+    assert!((p_mid.omega - units.omega(f_mid)).abs() < 0.05 && (reports[1].vz - p_mid.vz).abs() < 0.05 * p_mid.vz.abs());
+    assert_eq!(reports[2].regime, Regime::Asynchronous, "just above the fold");
+    assert!(reports[2].slip_hz.abs() > 0.1);
+    // bisection from the fold state brackets the continuation's fold
+    let t = bisect(&phys, ModelVariant::FirstPrinciples, (f_mid, Regime::Helical), (f_s + 0.05, Regime::Asynchronous), &from_fold, 0.04).unwrap();
+    println!("  bisection from the fold state: {:.4}-{:.4} Hz; continuation fold {f_s:.4} Hz", t.bracket.0, t.bracket.1);
+    assert!(t.bracket.0 <= f_s && f_s <= t.bracket.1 + 1e-9, "bracket {:?} vs fold {f_s}", t.bracket);
+}
+
+/// Issue 5's open question: how much of the difference from the paper comes
+/// from the spheroid drag? omega_0 and the step-out in Hz (nominal t_m) for
+/// the nominal spheroid coefficients and for the simplified model at the
+/// nominal alpha, both variants. (Numbers only; quoted in docs/simulation.md.)
+#[test]
+fn drag_model_versus_simplified_at_nominal_alpha() {
+    let phys = PhysicalParams::paper_nominal();
+    let units = phys.units().unwrap();
+    let alpha = phys.alpha();
+    let simplified: Vec<(String, Swimmer, Diagram)> = ModelVariant::ALL
+        .par_iter()
+        .map(|v| {
+            let sw = Swimmer::new(Params::paper_simplified(alpha, 1.0).unwrap(), *v).unwrap();
+            (format!("simplified alpha={alpha:.5} {}", v.name()), sw, diagram(&sw, 400.0))
+        })
+        .collect();
+    let nominal = diagrams().iter().filter(|c| c.0.starts_with("nominal"));
+    let mut rows = Vec::new();
+    for (name, _, d) in nominal.chain(simplified.iter()) {
+        let w0 = d.omega_0.as_ref().expect("omega_0").point.omega;
+        let so = match &d.step_out {
+            StepOut::Hopf { omega, l1, imag, .. } => format!("Hopf omega {omega:.4} = {:.2} Hz (|Im| {imag:.3}, l1 {l1:?})", units.hz(*omega)),
+            StepOut::Fold { omega, .. } => format!("fold omega {omega:.4} = {:.2} Hz", units.hz(*omega)),
+            StepOut::NotFound { search_limit } => format!("none up to omega {search_limit:.1} = {:.0} Hz", units.hz(*search_limit)),
+        };
+        println!("{name:<44} omega_0 {w0:.5} = {:.4} Hz; step-out {so}", units.hz(w0));
+        rows.push((name.clone(), units.hz(w0), d.step_out.clone()));
+    }
+    // the drag model moves omega_0 by ~10 % only; both are far below the paper's 6.5 Hz
+    for r in &rows {
+        assert!(r.1 > 1.2 && r.1 < 1.5, "{}: omega_0 {} Hz", r.0, r.1);
+    }
 }
