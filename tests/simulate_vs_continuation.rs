@@ -345,7 +345,7 @@ fn mean_vz_of_synchronous_runs_equals_the_branch_value() {
             let p = seg.iter().min_by(|a, b| (a.omega - target).abs().total_cmp(&(b.omega - target).abs())).unwrap();
             jobs.push((*name, *sw, p));
         }
-        let t = d.tumbling.points.iter().filter(|p| p.stable() && p.omega > 0.3).next().unwrap();
+        let t = d.tumbling.points.iter().find(|p| p.stable() && p.omega > 0.3).unwrap();
         jobs.push((*name, *sw, t));
     }
     let res: Vec<(String, f64, f64, f64, Regime)> = jobs
@@ -380,7 +380,7 @@ fn mean_vz_of_synchronous_runs_equals_the_branch_value() {
 fn nominal_step_out_agrees_with_simulation() {
     let phys = PhysicalParams::paper_nominal();
     let units = phys.units().unwrap();
-    let (_, sw, d) = diagrams().iter().find(|c| c.0 == "nominal first-principles").unwrap();
+    let (_, _, d) = diagrams().iter().find(|c| c.0 == "nominal first-principles").unwrap();
     let StepOut::Fold { omega: w_s, .. } = d.step_out else { panic!("nominal step-out is {:?}", d.step_out) };
     let f_s = units.hz(w_s);
     let w0 = d.omega_0.as_ref().unwrap().point.omega;
