@@ -226,7 +226,7 @@ fn converges_to_every_stable_equilibrium() {
 /// `b_omega` along `branch`: the last point before / first after where
 /// `n_unstable` changes between `before` and `after`, moved outward while the
 /// crossing eigenvalue is below `4e-4` (complex) or `2e-3` (real) in real part (up to 30 points).
-fn sides<'a>(branch: &'a SwimmerBranch, before: usize, after: usize, b_omega: f64, hopf: bool) -> Option<(&'a SwimmerPoint, &'a SwimmerPoint)> {
+fn sides(branch: &SwimmerBranch, before: usize, after: usize, b_omega: f64, hopf: bool) -> Option<(&SwimmerPoint, &SwimmerPoint)> {
     let pts = &branch.points;
     let i = (1..pts.len())
         .filter(|&i| pts[i - 1].n_unstable == before && pts[i].n_unstable == after)
