@@ -1,12 +1,9 @@
 use nanoswim::analysis::*;
 use nanoswim::model::*;
 fn main() {
-    let ph = PhysicalParams::paper_nominal();
-    let u = ph.units().unwrap();
-    let sw = Swimmer::first_principles(ph.to_params(1.0).unwrap()).unwrap();
-    let d = bifurcation_diagram(&sw, &DiagramSettings { omega_max: 40.0, ..DiagramSettings::default() }).unwrap();
-    println!("w0 {:?} Hz {:?}  tumb stop {:?}", d.omega_0.as_ref().map(|b| b.point.omega), d.omega_0.as_ref().map(|b| u.hz(b.point.omega)), d.tumbling.stop);
-    for h in &d.helical { println!(" twin {} from {:.5} n={} stop={:?} first pts: {:?}", h.twin, h.from_omega, h.branch.points.len(), h.branch.stop, h.branch.points.iter().take(4).map(|p| (p.omega, p.delta, p.vz, p.n_unstable)).collect::<Vec<_>>());
-      for b in &h.branch.bifurcations { println!("    {:?} w={:.5} ({:.3} Hz) d={:.4} {:?}->{:?} {:?}", b.kind, b.point.omega, u.hz(b.point.omega), b.point.delta, b.unstable_before, b.unstable_after, b.hopf); } }
-    println!("step-out {:?}", d.step_out);
+    let sw = Swimmer::first_principles(Params::slender(1.0, 1.0, 2.0, 0.0).unwrap()).unwrap();
+    let w0 = nanoswim::branches::omega_0(&sw).unwrap().omega;
+    let c = conic_diagram(&sw, &ConicSettings { omega_start: 2.0*w0, omega_min: 0.05, omega_max: 10.0, ..ConicSettings::default() }).unwrap();
+    println!("w0 {w0:.12}");
+    for f in &c.families { println!("fam closed {} stops {:?}", f.branch.closed, f.stops); for b in &f.branch.bifurcations { println!("  conic bif {:?} w={:.12} located={} tv={:e} th={}", b.kind, b.point.omega, b.raw.located, b.raw.test_value, b.point.euler.theta); } }
 }

@@ -348,7 +348,7 @@ fn family(branch: SwimmerBranch, twin: Twin, stops: (StopReason, StopReason)) ->
     // Along a bent branch the pitchfork is also a turning point in omega
     // (omega - omega_0 ~ s^2): the fold is located there precisely, while the
     // determinant test of the coinciding branch point is degenerate. Prefer it.
-    let at_lock = |b: &&SwimmerBifurcation| b.raw.located && (b.point.euler.theta - std::f64::consts::PI).abs() < 1e-6;
+    let at_lock = |b: &&SwimmerBifurcation| b.raw.located && (b.point.euler.theta - std::f64::consts::PI).abs() < 1e-4;
     let junction = branch
         .bifurcations
         .iter()
