@@ -57,9 +57,14 @@ fn bench(c: &mut Criterion) {
         })
     });
     g.bench_function("linearize (f, f_x, f_p)", |b| b.iter(|| black_box(linearize(&problem, black_box(&x), black_box(p)).fx[(1, 0)])));
+    g.bench_function("linearize by one DualSVec64<5> pass", |b| b.iter(|| black_box(<Const<4> as StateDim>::linearize_vector_dual(&problem, black_box(&x), black_box(p)).fx[(1, 0)])));
     g.bench_function("residual (f64)", |b| b.iter(|| black_box(problem.residual(black_box(&x), black_box(p))[0])));
     let lin = linearize(&problem, &x, p);
     g.bench_function("eigenvalues (4x4)", |b| b.iter(|| black_box(stability(black_box(&lin.fx), 1e-11).unwrap().n_unstable)));
+    let dm = nalgebra::DMatrix::from_fn(4, 4, |i, j| lin.fx[(i, j)]);
+    g.bench_function("eigenvalues (4x4, hqr only)", |b| b.iter(|| black_box(nanoswim::continuation::linalg::eigenvalues_hqr(black_box(&lin.fx)).unwrap()[0])));
+    g.bench_function("eigenvalues (4x4, faer via Dyn)", |b| b.iter(|| black_box(<nalgebra::Dyn as StateDim>::eigenvalues(black_box(&dm)).unwrap()[0])));
+    g.bench_function("eigenvalues (4x4, nalgebra Schur with Q)", |b| b.iter(|| black_box(nalgebra::Schur::try_new(black_box(lin.fx), f64::EPSILON, 800).unwrap().complex_eigenvalues()[0])));
     g.finish();
 
     let mut g = c.benchmark_group("swimmer branch");

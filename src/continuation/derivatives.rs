@@ -1,7 +1,8 @@
 //! Exact derivatives of the vector field from forward-mode (hyper-)dual numbers.
 //!
-//! * [`linearize`]: `f`, `f_x`, `f_p` from `n + 1` `Dual64` sweeps (one per
-//!   column of `[f_x f_p]`), allocation-free for fixed-size states.
+//! * [`linearize`]: `f`, `f_x`, `f_p` from `n + 1` `Dual64` sweeps
+//!   ([`linearize_sweeps`], allocation-free for fixed sizes; one
+//!   `DualSVec64<n + 1>` pass, [`StateDim::linearize_vector_dual`], measured slower).
 //! * [`second_derivative`]: `B(u, v) = ∂²/∂s∂t f(z + s u + t v)|₀` in the extended
 //!   space `z = (x, p)`, from one `HyperDual64` evaluation.
 //! * [`third_derivative`]: `C(u, v, w) = ∂³/∂s∂t∂r f(x + s u + t v + r w, p)|₀`
@@ -47,10 +48,20 @@ where
     problem.residual(x, p)
 }
 
+/// `f`, `f_x` and `f_p` at `(x, p)`, exact, by [`StateDim::linearize`]
+/// (`n + 1` `Dual64` sweeps).
+#[inline]
+pub fn linearize<P: Problem>(problem: &P, x: &OVector<f64, P::N>, p: f64) -> Linearization<P::N>
+where
+    DefaultAllocator: DimAllocator<P::N>,
+{
+    <P::N as StateDim>::linearize(problem, x, p)
+}
+
 /// `f`, `f_x` and `f_p` at `(x, p)` by `n + 1` forward-mode `Dual64` sweeps:
 /// column `j` of `f_x` is `ε`-part of `f(x + ε e_j, p)`, and `f_p` is the
 /// `ε`-part of `f(x, p + ε)`.
-pub fn linearize<P: Problem>(problem: &P, x: &OVector<f64, P::N>, p: f64) -> Linearization<P::N>
+pub fn linearize_sweeps<P: Problem>(problem: &P, x: &OVector<f64, P::N>, p: f64) -> Linearization<P::N>
 where
     DefaultAllocator: DimAllocator<P::N>,
 {

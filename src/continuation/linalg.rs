@@ -226,3 +226,279 @@ where
     let x = OVector::<f64, N>::from_iterator_generic(nd, U1, z.iter().take(n).copied());
     (x, z[n])
 }
+
+/// All eigenvalues of a small real square matrix: reduction to upper
+/// Hessenberg form by stabilised elementary similarity transformations, then
+/// Francis double-shift QR without accumulating the transformations
+/// (the classic `elmhes` + `hqr` pair), exceptional shifts after 10 and 20
+/// iterations, at most 30 iterations per eigenvalue. Entries must be finite
+/// (checked by the caller). Returns `None` if the iteration cap is reached.
+#[allow(unused_assignments, clippy::too_many_lines)]
+pub fn eigenvalues_hqr<D: Dim>(m: &OMatrix<f64, D, D>) -> Option<OVector<nalgebra::Complex<f64>, D>>
+where
+    DefaultAllocator: Allocator<D, D> + Allocator<D>,
+{
+    let n = m.nrows() as isize;
+    let (rows, _) = m.shape_generic();
+    let mut out = OVector::<nalgebra::Complex<f64>, D>::from_element_generic(rows, U1, nalgebra::Complex::new(0.0, 0.0));
+    if n == 0 {
+        return Some(out);
+    }
+    let mut a = m.clone();
+    macro_rules! at {
+        ($i:expr, $j:expr) => {
+            a[(($i) as usize, ($j) as usize)]
+        };
+    }
+    // elmhes
+    for mm in 1..n - 1 {
+        let mut x = 0.0f64;
+        let mut i = mm;
+        for j in mm..n {
+            if at!(j, mm - 1).abs() > x.abs() {
+                x = at!(j, mm - 1);
+                i = j;
+            }
+        }
+        if i != mm {
+            for j in (mm - 1)..n {
+                let t = at!(i, j);
+                at!(i, j) = at!(mm, j);
+                at!(mm, j) = t;
+            }
+            for j in 0..n {
+                let t = at!(j, i);
+                at!(j, i) = at!(j, mm);
+                at!(j, mm) = t;
+            }
+        }
+        if x != 0.0 {
+            for i in mm + 1..n {
+                let mut y = at!(i, mm - 1);
+                if y != 0.0 {
+                    y /= x;
+                    at!(i, mm - 1) = y;
+                    for j in mm..n {
+                        let v = at!(mm, j);
+                        at!(i, j) -= y * v;
+                    }
+                    for j in 0..n {
+                        let v = at!(j, i);
+                        at!(j, mm) += y * v;
+                    }
+                }
+            }
+        }
+    }
+    for i in 0..n {
+        for j in 0..(i - 1).max(0) {
+            at!(i, j) = 0.0;
+        }
+    }
+    // hqr
+    let sign = |a: f64, b: f64| if b >= 0.0 { a.abs() } else { -a.abs() };
+    let mut anorm = 0.0;
+    for i in 0..n {
+        for j in (i - 1).max(0)..n {
+            anorm += at!(i, j).abs();
+        }
+    }
+    let mut nn = n - 1;
+    let mut t = 0.0;
+    let (mut p, mut q, mut r, mut s, mut w, mut x, mut y, mut z) = (0.0f64, 0.0f64, 0.0f64, 0.0f64, 0.0f64, 0.0f64, 0.0f64, 0.0f64);
+    while nn >= 0 {
+        let mut its = 0;
+        loop {
+            let mut l = nn;
+            while l >= 1 {
+                s = at!(l - 1, l - 1).abs() + at!(l, l).abs();
+                if s == 0.0 {
+                    s = anorm;
+                }
+                if at!(l, l - 1).abs() + s == s {
+                    at!(l, l - 1) = 0.0;
+                    break;
+                }
+                l -= 1;
+            }
+            x = at!(nn, nn);
+            if l == nn {
+                out[nn as usize] = nalgebra::Complex::new(x + t, 0.0);
+                nn -= 1;
+            } else {
+                y = at!(nn - 1, nn - 1);
+                w = at!(nn, nn - 1) * at!(nn - 1, nn);
+                if l == nn - 1 {
+                    p = 0.5 * (y - x);
+                    q = p * p + w;
+                    z = q.abs().sqrt();
+                    x += t;
+                    if q >= 0.0 {
+                        z = p + sign(z, p);
+                        let mut r2 = x + z;
+                        let r1 = x + z;
+                        if z != 0.0 {
+                            r2 = x - w / z;
+                        }
+                        out[(nn - 1) as usize] = nalgebra::Complex::new(r1, 0.0);
+                        out[nn as usize] = nalgebra::Complex::new(r2, 0.0);
+                    } else {
+                        out[(nn - 1) as usize] = nalgebra::Complex::new(x + p, -z);
+                        out[nn as usize] = nalgebra::Complex::new(x + p, z);
+                    }
+                    nn -= 2;
+                } else {
+                    if its >= 30 {
+                        return None;
+                    }
+                    if its == 10 || its == 20 {
+                        t += x;
+                        for i in 0..=nn {
+                            at!(i, i) -= x;
+                        }
+                        s = at!(nn, nn - 1).abs() + at!(nn - 1, nn - 2).abs();
+                        x = 0.75 * s;
+                        y = x;
+                        w = -0.4375 * s * s;
+                    }
+                    its += 1;
+                    let mut mm = nn - 2;
+                    while mm >= l {
+                        z = at!(mm, mm);
+                        r = x - z;
+                        s = y - z;
+                        p = (r * s - w) / at!(mm + 1, mm) + at!(mm, mm + 1);
+                        q = at!(mm + 1, mm + 1) - z - r - s;
+                        r = at!(mm + 2, mm + 1);
+                        s = p.abs() + q.abs() + r.abs();
+                        p /= s;
+                        q /= s;
+                        r /= s;
+                        if mm == l {
+                            break;
+                        }
+                        let u = at!(mm, mm - 1).abs() * (q.abs() + r.abs());
+                        let v = p.abs() * (at!(mm - 1, mm - 1).abs() + z.abs() + at!(mm + 1, mm + 1).abs());
+                        if u + v == v {
+                            break;
+                        }
+                        mm -= 1;
+                    }
+                    for i in mm + 2..=nn {
+                        at!(i, i - 2) = 0.0;
+                        if i != mm + 2 {
+                            at!(i, i - 3) = 0.0;
+                        }
+                    }
+                    let mut k = mm;
+                    while k <= nn - 1 {
+                        if k != mm {
+                            p = at!(k, k - 1);
+                            q = at!(k + 1, k - 1);
+                            r = 0.0;
+                            if k != nn - 1 {
+                                r = at!(k + 2, k - 1);
+                            }
+                            x = p.abs() + q.abs() + r.abs();
+                            if x != 0.0 {
+                                p /= x;
+                                q /= x;
+                                r /= x;
+                            }
+                        }
+                        s = sign((p * p + q * q + r * r).sqrt(), p);
+                        if s != 0.0 {
+                            if k == mm {
+                                if l != mm {
+                                    at!(k, k - 1) = -at!(k, k - 1);
+                                }
+                            } else {
+                                at!(k, k - 1) = -s * x;
+                            }
+                            p += s;
+                            x = p / s;
+                            y = q / s;
+                            z = r / s;
+                            q /= p;
+                            r /= p;
+                            for j in k..=nn {
+                                p = at!(k, j) + q * at!(k + 1, j);
+                                if k != nn - 1 {
+                                    p += r * at!(k + 2, j);
+                                    at!(k + 2, j) -= p * z;
+                                }
+                                at!(k + 1, j) -= p * y;
+                                at!(k, j) -= p * x;
+                            }
+                            let mmin = if nn < k + 3 { nn } else { k + 3 };
+                            for i in l..=mmin {
+                                p = x * at!(i, k) + y * at!(i, k + 1);
+                                if k != nn - 1 {
+                                    p += z * at!(i, k + 2);
+                                    at!(i, k + 2) -= p * r;
+                                }
+                                at!(i, k + 1) -= p * q;
+                                at!(i, k) -= p;
+                            }
+                        }
+                        k += 1;
+                    }
+                }
+            }
+            if l >= nn - 1 {
+                break;
+            }
+        }
+    }
+    if out.iter().any(|c| !c.re.is_finite() || !c.im.is_finite()) {
+        return None;
+    }
+    Some(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{Complex, SMatrix};
+
+    fn sorted(v: &[Complex<f64>]) -> Vec<Complex<f64>> {
+        let mut v = v.to_vec();
+        v.sort_by(|a, b| a.re.total_cmp(&b.re).then(a.im.total_cmp(&b.im)));
+        v
+    }
+
+    fn check<const N: usize>(m: SMatrix<f64, N, N>) {
+        let ours = eigenvalues_hqr(&m).expect("converged");
+        let dm = nalgebra::DMatrix::from_fn(N, N, |i, j| m[(i, j)]);
+        let refe = nalgebra::Schur::try_new(dm, f64::EPSILON, 10_000).unwrap().complex_eigenvalues();
+        let (a, b) = (sorted(ours.as_slice()), sorted(refe.as_slice()));
+        let scale = m.amax().max(1.0);
+        for (x, y) in a.iter().zip(b.iter()) {
+            assert!((x - y).norm() <= 1e-10 * scale, "{m}: {a:?} vs {b:?}");
+        }
+        // trace and determinant
+        let tr: f64 = a.iter().map(|c| c.re).sum();
+        assert!((tr - m.trace()).abs() <= 1e-12 * scale * N as f64);
+    }
+
+    #[test]
+    fn hqr_matches_nalgebra_schur() {
+        let mut seed = 12345u64;
+        let mut rnd = move || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            ((seed >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+        };
+        for _ in 0..200 {
+            check(SMatrix::<f64, 4, 4>::from_fn(|_, _| rnd()));
+            check(SMatrix::<f64, 7, 7>::from_fn(|_, _| rnd()));
+            check(SMatrix::<f64, 2, 2>::from_fn(|_, _| rnd()));
+            check(SMatrix::<f64, 1, 1>::from_fn(|_, _| rnd()));
+        }
+        // rotation blocks, repeated and zero eigenvalues, triangular, sparse
+        check(SMatrix::<f64, 4, 4>::new(0.0, -2.0, 0.0, 0.0, 2.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0, 1.0, 0.0));
+        check(SMatrix::<f64, 4, 4>::identity());
+        check(SMatrix::<f64, 4, 4>::zeros());
+        check(SMatrix::<f64, 4, 4>::new(1.0, 2.0, 3.0, 4.0, 0.0, 1.0, 5.0, 6.0, 0.0, 0.0, 1.0, 7.0, 0.0, 0.0, 0.0, 1.0));
+        check(SMatrix::<f64, 3, 3>::new(0.0, 0.0, 1.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0));
+    }
+}

@@ -1,6 +1,7 @@
 //! The user-facing problem definition: an autonomous vector field `x' = f(x, p)`
 //! written once, generically over a dual-number scalar.
 
+use super::derivatives::Linearization;
 use super::error::{ContinuationError, Result};
 use nalgebra::allocator::Allocator;
 use nalgebra::{Complex, Const, DefaultAllocator, Dim, Dyn, OMatrix, OVector};
@@ -26,7 +27,8 @@ impl<N: StateDim, A> DimAllocator<N> for A where
 /// storage, no heap allocation on the hot path) or `Dyn`.
 ///
 /// It knows the dimension `n + 1` of the extended unknown `z = (x, p)` and
-/// which eigenvalue routine to use (nalgebra's real Schur form for fixed
+/// which eigenvalue routine to use (an eigenvalues-only Hessenberg +
+/// Francis QR with nalgebra's real Schur form as fallback for fixed
 /// sizes, faer's dense nonsymmetric eigensolver for `Dyn`).
 pub trait StateDim: Dim {
     /// The dimension `n + 1` of `z = (x, p)` and of the bordered matrices.
@@ -39,6 +41,24 @@ pub trait StateDim: Dim {
     fn eigenvalues(a: &OMatrix<f64, Self, Self>) -> Result<OVector<Complex<f64>, Self>>
     where
         DefaultAllocator: Allocator<Self, Self> + Allocator<Self>;
+
+    /// `f`, `f_x`, `f_p` at `(x, p)`: `n + 1` `Dual64` sweeps
+    /// ([`crate::continuation::derivatives::linearize_sweeps`]), measured
+    /// faster than one `DualSVec64<n + 1>` pass ([`StateDim::linearize_vector_dual`]).
+    fn linearize<P: Problem<N = Self>>(problem: &P, x: &OVector<f64, Self>, p: f64) -> Linearization<Self>
+    where
+        Self: Sized,
+        DefaultAllocator: DimAllocator<Self>;
+
+    /// The same by one `DualSVec64<n + 1>` pass (fixed sizes; `Dyn` falls
+    /// back to the sweeps). Kept for comparison in the benchmarks.
+    fn linearize_vector_dual<P: Problem<N = Self>>(problem: &P, x: &OVector<f64, Self>, p: f64) -> Linearization<Self>
+    where
+        Self: Sized,
+        DefaultAllocator: DimAllocator<Self>,
+    {
+        Self::linearize(problem, x, p)
+    }
 }
 
 macro_rules! impl_state_dim {
@@ -51,12 +71,44 @@ macro_rules! impl_state_dim {
             }
             #[inline]
             fn eigenvalues(a: &OMatrix<f64, Self, Self>) -> Result<OVector<Complex<f64>, Self>> {
+                // Eigenvalues-only Hessenberg + Francis QR (no Q): ~4x faster
+                // than nalgebra's Schur on 4x4; nalgebra as the fallback.
+                if let Some(ev) = super::linalg::eigenvalues_hqr(a) {
+                    return Ok(ev);
+                }
                 let schur = nalgebra::Schur::try_new(*a, f64::EPSILON, 200 * $n).ok_or_else(|| {
                     ContinuationError::EigenFailed {
                         reason: "real Schur (Francis QR) iteration did not converge".into(),
                     }
                 })?;
                 Ok(schur.complex_eigenvalues())
+            }
+            #[inline]
+            fn linearize<P: Problem<N = Self>>(problem: &P, x: &OVector<f64, Self>, p: f64) -> Linearization<Self> {
+                // Measured on the swimmer (n = 4): 5 Dual64 sweeps 4.9 us,
+                // one DualSVec64<5> pass 7.3 us (its derivative is an
+                // Option<SVector>, checked at every operation).
+                super::derivatives::linearize_sweeps(problem, x, p)
+            }
+            #[inline]
+            fn linearize_vector_dual<P: Problem<N = Self>>(problem: &P, x: &OVector<f64, Self>, p: f64) -> Linearization<Self> {
+                type D = num_dual::DualSVec64<$m>;
+                let xd = OVector::<D, Const<$n>>::from_fn(|i, _| D::from_re(x[i]).derivative(i));
+                let pd = D::from_re(p).derivative($n);
+                let r = problem.residual(&xd, pd);
+                let mut f = OVector::<f64, Const<$n>>::zeros();
+                let mut fx = OMatrix::<f64, Const<$n>, Const<$n>>::zeros();
+                let mut fp = OVector::<f64, Const<$n>>::zeros();
+                for i in 0..$n {
+                    f[i] = r[i].re;
+                    if let Some(e) = &r[i].eps.0 {
+                        for j in 0..$n {
+                            fx[(i, j)] = e[j];
+                        }
+                        fp[i] = e[$n];
+                    }
+                }
+                Linearization { f, fx, fp }
             }
         }
     )*};
@@ -80,6 +132,9 @@ impl StateDim for Dyn {
             n,
             ev.into_iter().map(|c| Complex::new(c.re, c.im)),
         ))
+    }
+    fn linearize<P: Problem<N = Self>>(problem: &P, x: &OVector<f64, Self>, p: f64) -> Linearization<Self> {
+        super::derivatives::linearize_sweeps(problem, x, p)
     }
 }
 

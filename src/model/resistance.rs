@@ -19,7 +19,7 @@
 //! (3), and the tail's moment about the joint axis (1).
 
 use super::linalg;
-use super::params::{DragCoefficients, LinkDrag};
+use super::params::DragCoefficients;
 use super::scalar::{c, DualScalar};
 use nalgebra::{SMatrix, Vector3};
 
@@ -36,24 +36,24 @@ fn cross_matrix<D: DualScalar>(r: &Vector3<D>) -> SMatrix<D, 3, 3> {
     SMatrix::<D, 3, 3>::new(z, -r[2], r[1], r[2], z, -r[0], -r[1], r[0], z)
 }
 
-fn add_link<D: DualScalar>(
-    r: &mut SMatrix<D, 7, 7>,
-    j: &SMatrix<D, 6, 7>,
-    t: &Vector3<D>,
-    drag: &LinkDrag,
-    scale: f64,
-) {
-    let ct = link_matrix(t, drag.c_t, drag.c_n);
-    let dr = link_matrix(t, drag.d_t, drag.d_n);
-    let mut k = SMatrix::<D, 6, 6>::zeros();
-    k.fixed_view_mut::<3, 3>(0, 0).copy_from(&ct);
-    k.fixed_view_mut::<3, 3>(3, 3).copy_from(&dr);
-    *r += j.transpose() * k * j * c::<D>(scale);
+fn add_block<D: DualScalar, const R: usize, const C: usize>(r: &mut SMatrix<D, 7, 7>, i0: usize, j0: usize, m: &SMatrix<D, R, C>) {
+    for j in 0..C {
+        for i in 0..R {
+            r[(i0 + i, j0 + j)] += m[(i, j)];
+        }
+    }
 }
 
 /// The 7x7 generalised resistance matrix `R(delta)` of the articulated body
 /// (see the module documentation), in units of `c_t^1` (forces),
 /// `c_t^1 l_1` (force per angular rate, torque per velocity) and `c_t^1 l_1^2`.
+///
+/// `R = sum_i J_i^T K_i J_i` is assembled block by block (3x3 blocks of
+/// `v`, `w` and the joint column) rather than by dense 7x6x6x7 products:
+/// with `J_1 = [I_6 | 0]` the head adds `C_1`, `D_1` on the diagonal, and with
+/// `J_2 = [[I, A, d_v], [0, I, z']]`, `A = -[r_2]_x`, the tail adds
+/// `C_2`, `C_2 A`, `C_2 d_v`, `A^T C_2 A + D_2`, `A^T C_2 d_v + D_2 z'`,
+/// `d_v . C_2 d_v + (D_2)_zz` and their transposes.
 pub fn articulated_resistance<D: DualScalar>(
     drag: &DragCoefficients,
     eta: f64,
@@ -68,25 +68,32 @@ pub fn articulated_resistance<D: DualScalar>(
     let r2 = t1 * half + t2 * c::<D>(eta * 0.5);
     let mut r = SMatrix::<D, 7, 7>::zeros();
 
-    let mut j1 = SMatrix::<D, 6, 7>::zeros();
-    for i in 0..6 {
-        j1[(i, i)] = one;
-    }
-    add_link(&mut r, &j1, &t1, &drag.head, 1.0);
+    // head: J_1 = [I_6 | 0]
+    let c1 = link_matrix(&t1, drag.head.c_t, drag.head.c_n);
+    let d1 = link_matrix(&t1, drag.head.d_t, drag.head.d_n);
+    add_block(&mut r, 0, 0, &c1);
+    add_block(&mut r, 3, 3, &d1);
 
-    let mut j2 = SMatrix::<D, 6, 7>::zeros();
-    for i in 0..3 {
-        j2[(i, i)] = one;
-        j2[(3 + i, 3 + i)] = one;
-    }
-    let neg_r2x = -cross_matrix(&r2);
-    j2.fixed_view_mut::<3, 3>(0, 3).copy_from(&neg_r2x);
+    // tail: v_2 = v + A w + d_v delta', w_2 = w + z' delta'
+    let c2 = link_matrix(&t2, drag.tail.c_t, drag.tail.c_n);
+    let d2 = link_matrix(&t2, drag.tail.d_t, drag.tail.d_n);
+    let a = -cross_matrix(&r2);
     let dv = Vector3::new(-s, co, zero) * c::<D>(eta * 0.5); // z' x (eta/2) t_2
-    j2[(0, 6)] = dv[0];
-    j2[(1, 6)] = dv[1];
-    j2[(2, 6)] = dv[2];
-    j2[(5, 6)] = one;
-    add_link(&mut r, &j2, &t2, &drag.tail, 1.0);
+    let c2a = c2 * a;
+    let c2dv = c2 * dv;
+    let at = a.transpose();
+    let ww = at * c2a + d2;
+    let wd = at * c2dv + d2.column(2);
+    let dd = dv.dot(&c2dv) + d2[(2, 2)];
+    add_block(&mut r, 0, 0, &c2);
+    add_block(&mut r, 0, 3, &c2a);
+    add_block(&mut r, 3, 0, &c2a.transpose());
+    add_block(&mut r, 0, 6, &c2dv);
+    add_block(&mut r, 6, 0, &c2dv.transpose());
+    add_block(&mut r, 3, 3, &ww);
+    add_block(&mut r, 3, 6, &wd);
+    add_block(&mut r, 6, 3, &wd.transpose());
+    r[(6, 6)] += dd;
     r
 }
 
@@ -120,5 +127,56 @@ impl<D: DualScalar> ReducedResistance<D> {
         let translation = -x;
         let rotational = raa + rav * translation;
         Some(ReducedResistance { rotational, translation })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::params::LinkDrag;
+
+    /// The dense reference `R = sum_i J_i^T K_i J_i`.
+    fn dense(drag: &DragCoefficients, eta: f64, delta: f64) -> SMatrix<f64, 7, 7> {
+        fn add_link(r: &mut SMatrix<f64, 7, 7>, j: &SMatrix<f64, 6, 7>, t: &Vector3<f64>, d: &LinkDrag) {
+            let mut k = SMatrix::<f64, 6, 6>::zeros();
+            k.fixed_view_mut::<3, 3>(0, 0).copy_from(&link_matrix(t, d.c_t, d.c_n));
+            k.fixed_view_mut::<3, 3>(3, 3).copy_from(&link_matrix(t, d.d_t, d.d_n));
+            *r += j.transpose() * k * j;
+        }
+        let (s, co) = delta.sin_cos();
+        let t1 = Vector3::new(1.0, 0.0, 0.0);
+        let t2 = Vector3::new(co, s, 0.0);
+        let r2 = t1 * 0.5 + t2 * (eta * 0.5);
+        let mut r = SMatrix::<f64, 7, 7>::zeros();
+        let mut j1 = SMatrix::<f64, 6, 7>::zeros();
+        for i in 0..6 {
+            j1[(i, i)] = 1.0;
+        }
+        add_link(&mut r, &j1, &t1, &drag.head);
+        let mut j2 = SMatrix::<f64, 6, 7>::zeros();
+        for i in 0..3 {
+            j2[(i, i)] = 1.0;
+            j2[(3 + i, 3 + i)] = 1.0;
+        }
+        j2.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-cross_matrix(&r2)));
+        let dv = Vector3::new(-s, co, 0.0) * (eta * 0.5);
+        for i in 0..3 {
+            j2[(i, 6)] = dv[i];
+        }
+        j2[(5, 6)] = 1.0;
+        add_link(&mut r, &j2, &t2, &drag.tail);
+        r
+    }
+
+    #[test]
+    fn block_assembly_matches_dense_products() {
+        let p = crate::model::Params::paper_simplified(1.0, 0.1).unwrap();
+        for eta in [0.5, 1.0, 2.3] {
+            for delta in [-2.5, -0.3, 0.0, 0.1, 1.0, 3.0] {
+                let a = articulated_resistance(&p.drag, eta, delta);
+                let b = dense(&p.drag, eta, delta);
+                assert!((a - b).amax() <= 1e-14 * b.amax(), "eta {eta} delta {delta}: {:e}", (a - b).amax());
+            }
+        }
     }
 }
