@@ -113,8 +113,50 @@ pub struct ReducedResistance<D: DualScalar> {
 impl<D: DualScalar> ReducedResistance<D> {
     /// Eliminate the translation from [`articulated_resistance`]. Returns
     /// `None` if `R_vv` is singular (it never is for positive `c_t`, `c_n`).
+    ///
+    /// Uses the parity structure of the planar body (both link axes in the
+    /// `x'y'` plane): `R` is block diagonal between `{v_x, v_y, w_z, delta'}`
+    /// and `{v_z, w_x, w_y}` (the off-block entries are exact zeros), so
+    /// `R_vv^{-1}` splits into a 2x2 and a 1x1 inverse and only the non-zero
+    /// blocks of `T` and `R'` are formed. Same result as
+    /// [`ReducedResistance::from_full`] up to rounding.
     pub fn new(drag: &DragCoefficients, eta: f64, delta: D) -> Option<Self> {
-        Self::from_full(&articulated_resistance(drag, eta, delta))
+        let r = articulated_resistance(drag, eta, delta);
+        // in-plane block: v = (v_x, v_y) [rows 0, 1], a = (w_z, delta') [cols 5, 6]
+        let (a11, a12, a21, a22) = (r[(0, 0)], r[(0, 1)], r[(1, 0)], r[(1, 1)]);
+        let det = a11 * a22 - a12 * a21;
+        let rzz = r[(2, 2)];
+        if det.re() == 0.0 || !det.re().is_finite() || rzz.re() == 0.0 || !rzz.re().is_finite() {
+            return Self::from_full(&r);
+        }
+        let idet = det.recip();
+        let mut translation = SMatrix::<D, 3, 4>::zeros();
+        for (k, col) in [(2usize, 5usize), (3, 6)] {
+            let (b1, b2) = (r[(0, col)], r[(1, col)]);
+            translation[(0, k)] = -(a22 * b1 - a12 * b2) * idet;
+            translation[(1, k)] = -(a11 * b2 - a21 * b1) * idet;
+        }
+        // out-of-plane block: v_z [row 2], (w_x, w_y) [cols 3, 4]
+        let irzz = rzz.recip();
+        for (k, col) in [(0usize, 3usize), (1, 4)] {
+            translation[(2, k)] = -r[(2, col)] * irzz;
+        }
+        let mut rotational: SMatrix<D, 4, 4> = r.fixed_view::<4, 4>(3, 3).into_owned();
+        // R' = R_aa + R_av T, R_av = rows 3..7, cols 0..3
+        for i in 0..4 {
+            for k in 0..4 {
+                let mut acc = rotational[(i, k)];
+                for j in 0..3 {
+                    let t = translation[(j, k)];
+                    let rav = r[(3 + i, j)];
+                    if t.re() != 0.0 || t != D::zero() {
+                        acc += rav * t;
+                    }
+                }
+                rotational[(i, k)] = acc;
+            }
+        }
+        Some(ReducedResistance { rotational, translation })
     }
 
     /// The Schur complement of a given 7x7 resistance.
@@ -166,6 +208,19 @@ mod tests {
         j2[(5, 6)] = 1.0;
         add_link(&mut r, &j2, &t2, &drag.tail);
         r
+    }
+
+    #[test]
+    fn parity_reduction_matches_schur_complement() {
+        let p = crate::model::Params::paper_simplified(1.0, 0.1).unwrap();
+        for eta in [0.5, 1.0, 2.3] {
+            for delta in [-2.5f64, -0.3, 0.0, 0.1, 1.0, 3.0] {
+                let a = ReducedResistance::new(&p.drag, eta, delta).unwrap();
+                let b = ReducedResistance::from_full(&articulated_resistance(&p.drag, eta, delta)).unwrap();
+                assert!((a.rotational - b.rotational).amax() <= 1e-14 * b.rotational.amax(), "{eta} {delta}");
+                assert!((a.translation - b.translation).amax() <= 1e-14 * b.translation.amax().max(1.0), "{eta} {delta}");
+            }
+        }
     }
 
     #[test]

@@ -122,7 +122,7 @@ impl Swimmer {
         check_finite("delta", delta.re())?;
         let rr = self.resistance(delta)?;
         let rhs = self.body_rhs_at(&rr, q, delta, omega);
-        let x: SVector<D, 4> = linalg::solve_vec(&rr.rotational, &rhs)
+        let x: SVector<D, 4> = solve_rotational(&rr.rotational, &rhs)
             .ok_or(ModelError::Singular { reason: "rotational resistance R' (aligned links with d_t = 0?)" })?;
         let w_rel = Vector3::new(x[0], x[1], x[2]);
         let n = Vector3::new(q[(2, 0)], q[(2, 1)], q[(2, 2)]) * omega;
@@ -130,6 +130,33 @@ impl Swimmer {
         let v_body = rr.translation * Vector4::new(w_lab[0], w_lab[1], w_lab[2], x[3]);
         Ok(BodyRates { w_rel, delta_dot: x[3], v_body })
     }
+}
+
+/// `R' x = b` using the parity structure of `R'`: block diagonal between
+/// `(w_x, w_y)` and `(w_z, delta')` (the off-block entries are exact zeros for
+/// the planar body, see [`ReducedResistance::new`]), i.e. two 2x2 solves
+/// (Cramer, the blocks are well conditioned symmetric-like resistances);
+/// the general pivoted 4x4 elimination otherwise or if a block is singular.
+fn solve_rotational<D: DualScalar>(m: &SMatrix<D, 4, 4>, b: &SVector<D, 4>) -> Option<SVector<D, 4>> {
+    let z = D::zero();
+    let off_zero = [(0, 2), (0, 3), (1, 2), (1, 3), (2, 0), (2, 1), (3, 0), (3, 1)]
+        .iter()
+        .all(|&(i, j)| m[(i, j)] == z);
+    if off_zero {
+        let solve2 = |i: usize, j: usize| -> Option<(D, D)> {
+            let det = m[(i, i)] * m[(j, j)] - m[(i, j)] * m[(j, i)];
+            let scale = (m[(i, i)].re().abs() + m[(i, j)].re().abs()) * (m[(j, i)].re().abs() + m[(j, j)].re().abs());
+            if !(det.re().is_finite() && det.re().abs() > 1e-12 * scale) {
+                return None;
+            }
+            let id = det.recip();
+            Some(((m[(j, j)] * b[i] - m[(i, j)] * b[j]) * id, (m[(i, i)] * b[j] - m[(j, i)] * b[i]) * id))
+        };
+        if let (Some((x0, x1)), Some((x2, x3))) = (solve2(0, 1), solve2(2, 3)) {
+            return Some(SVector::<D, 4>::new(x0, x1, x2, x3));
+        }
+    }
+    linalg::solve_vec(m, b)
 }
 
 pub(crate) fn check_finite(name: &'static str, value: f64) -> Result<(), ModelError> {
