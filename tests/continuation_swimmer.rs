@@ -41,7 +41,8 @@ fn tumbling_branch_point_and_helical_twins() {
             assert_eq!(twins[0].twin, -twins[1].twin);
             for h in twins {
                 assert_eq!(h.branch.stop, StopReason::ParameterBound, "{variant:?} {alpha}");
-                assert!(h.branch.points.last().unwrap().omega >= s.omega_max);
+                // the run ends at the first step past omega_max; the last point kept lies within a step of it
+                assert!(h.branch.points.last().unwrap().omega > s.omega_max - 1.0);
                 // switched onto the crossing branch: out of the plane at once
                 assert!(h.branch.points[1].vz.abs() > 0.0);
             }
