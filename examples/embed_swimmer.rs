@@ -2,7 +2,7 @@
 //! `omega_0`, step-out and best speed out, in Hz and um/s.
 //! Run: `cargo run --release --example embed_swimmer`
 use nanoswim::analysis::{bifurcation_diagram, conic_diagram, ConicSettings, DiagramSettings, StepOut, SwimmerPoint};
-use nanoswim::continuation::{ContinuationSettings, StopReason};
+use nanoswim::continuation::StopReason;
 use nanoswim::model::{PhysicalParams, Swimmer, Units};
 
 /// Fastest stable point: (|V_z| um/s, f Hz).
@@ -22,14 +22,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let units = phys.units()?;
     let sw = Swimmer::first_principles(phys.to_params(1.0)?)?; // its omega is replaced by the continuation parameter
     println!("t_m = {:.6e} s, alpha = {:.6}", units.t_m, phys.alpha());
-    let mut settings = DiagramSettings { omega_max: units.omega(40.0), ..DiagramSettings::default() };
-    let mut d = bifurcation_diagram(&sw, &settings)?;
-    if let StopReason::Error(e) = &d.tumbling.stop {
-        // known engine limitation near the pitchfork (being fixed): retry with smaller steps
-        println!("note: tumbling stopped early ({e}); retrying with ds_max = 0.05");
-        settings.continuation = ContinuationSettings { ds_max: 0.05, max_steps: 8000, newton_tol: 1e-9, newton_max_iter: 20, ..settings.continuation };
-        d = bifurcation_diagram(&sw, &settings)?;
-    }
+    let settings = DiagramSettings { omega_max: units.omega(40.0), ..DiagramSettings::default() };
+    let d = bifurcation_diagram(&sw, &settings)?;
     match &d.omega_0 {
         Some(b) => println!("omega_0 = {:.6} Hz (omega = {:.6})", units.hz(b.point.omega), b.point.omega),
         None => println!("omega_0: not found (tumbling stop: {:?})", d.tumbling.stop),

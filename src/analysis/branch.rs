@@ -185,7 +185,7 @@ pub fn continue_branch(
 /// minimised over the two descriptions of one physical state: `(Q, delta)` and
 /// `(Q R_x(pi), -delta)` (turning the body frame over about the head axis
 /// flips the joint axis and the sign of the joint angle).
-fn state_distance(a: &SwimmerPoint, b: &SwimmerPoint) -> f64 {
+pub(crate) fn state_distance(a: &SwimmerPoint, b: &SwimmerPoint) -> f64 {
     let flip = crate::model::chart::rot_x(std::f64::consts::PI);
     let same = (a.delta - b.delta).abs() + (a.rotation - b.rotation).norm();
     let flipped = (a.delta + b.delta).abs() + (a.rotation - b.rotation * flip).norm();

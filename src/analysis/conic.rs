@@ -269,6 +269,22 @@ fn join(down: SwimmerBranch, up: SwimmerBranch, lo: f64, hi: f64) -> Curve {
     Curve { points, all, bifs, stops: (down.stop, up.stop), charts: down.charts + up.charts }
 }
 
+/// `g` already contains `f`: same twin, and (nearly) every point of `f` is
+/// within a small state distance of a point of `g` or of one of its segments.
+fn covers(g: &ConicFamily, f: &ConicFamily) -> bool {
+    if g.twin != f.twin || f.branch.points.is_empty() {
+        return false;
+    }
+    let near = |p: &SwimmerPoint| {
+        g.branch.points.windows(2).any(|w| {
+            let seg = super::branch::state_distance(&w[0], &w[1]);
+            super::branch::state_distance(&w[0], p) + super::branch::state_distance(p, &w[1]) - seg < 1e-3 * (1.0 + seg)
+        })
+    };
+    let inside = f.branch.points.iter().filter(|p| near(p)).count();
+    inside as f64 >= 0.9 * f.branch.points.len() as f64
+}
+
 /// Does the curve cross `omega` at a state whose nearest root (among `roots`) is `j`?
 fn passes_through(points: &[SwimmerPoint], omega: f64, roots: &[(Matrix3<f64>, f64)], j: usize) -> bool {
     points.windows(2).any(|w| {
@@ -396,9 +412,14 @@ pub fn conic_diagram(sw: &Swimmer, settings: &ConicSettings) -> Result<ConicDiag
             let _ = &keys;
         }
     }
-    let mut families = Vec::new();
+    let mut families: Vec<ConicFamily> = Vec::new();
     for c in curves {
-        families.extend(cut_into_families(sw, c));
+        for f in cut_into_families(sw, c) {
+            // the same family reached from two seeds: keep the first
+            if !families.iter().any(|g| covers(g, &f)) {
+                families.push(f);
+            }
+        }
     }
     for r in roots.iter_mut() {
         let key = [(euler_zxz(r.point.qa[0], r.point.qa[1], r.point.qa[2]), r.point.delta)];

@@ -3,7 +3,7 @@
 //! switching there (without being told where they are), and the step-out of
 //! the stable helical branch.
 
-use super::branch::{continue_branch, start_from_guess, SwimmerBifurcation, SwimmerBranch};
+use super::branch::{continue_branch, start_from_guess, state_distance, SwimmerBifurcation, SwimmerBranch};
 use super::error::AnalysisError;
 use crate::continuation::{switch_branch, BifurcationKind, ContinuationSettings, Side, StopReason};
 use crate::branches::{tumbling_delta, tumbling_phase, TumblingState};
@@ -133,22 +133,60 @@ impl Diagram {
     }
 }
 
-/// First loss of stability along `branch`, or `NotFound` up to its last point.
+/// Loss of stability with increasing `omega` of the first stable stretch of
+/// `branch` (in the order of its points): the end of that stretch with the
+/// larger `omega`; `NotFound` when the stretch reaches the end of the branch
+/// there (up to its largest `omega`).
+///
+/// The kind (Hopf or fold) is that of the located bifurcation on the segment
+/// where the stretch ends; the stretch is read from the points' eigenvalue
+/// counts, not from the bifurcations' before/after bookkeeping, so that it
+/// does not depend on the direction in which the segment was continued
+/// (a branch may come back down in `omega` after a fold).
 pub fn first_loss_of_stability(branch: &SwimmerBranch) -> StepOut {
-    for b in &branch.bifurcations {
-        if b.unstable_before == Some(0) && b.unstable_after.is_some_and(|n| n > 0) {
-            match b.kind {
-                BifurcationKind::Hopf => {
-                    let h = b.hopf.as_ref();
-                    return StepOut::Hopf { omega: b.point.omega, delta: b.point.delta, imag: h.map_or(f64::NAN, |h| h.omega), l1: h.and_then(|h| h.l1) };
-                }
-                BifurcationKind::Fold | BifurcationKind::BranchPoint => {
-                    return StepOut::Fold { omega: b.point.omega, delta: b.point.delta };
-                }
+    let pts = &branch.points;
+    let search_limit = pts.iter().map(|p| p.omega).fold(f64::NAN, f64::max);
+    let not_found = StepOut::NotFound { search_limit };
+    let Some(i0) = pts.iter().position(|p| p.stable()) else { return not_found };
+    let i1 = pts[i0..].iter().position(|p| !p.stable()).map_or(pts.len() - 1, |k| k + i0 - 1);
+    // the boundary segment (last stable, first unstable) at the upper-omega end
+    let (a, b) = if pts[i1].omega >= pts[i0].omega {
+        if i1 + 1 >= pts.len() {
+            return not_found;
+        }
+        (&pts[i1], &pts[i1 + 1])
+    } else {
+        if i0 == 0 {
+            return not_found;
+        }
+        (&pts[i0], &pts[i0 - 1])
+    };
+    let on_segment = |x: &SwimmerBifurcation| state_distance(a, &x.point) + state_distance(&x.point, b) - state_distance(a, b);
+    let located = branch
+        .bifurcations
+        .iter()
+        .filter(|x| x.kind != BifurcationKind::BranchPoint || x.point.omega.is_finite())
+        .min_by(|x, y| on_segment(x).total_cmp(&on_segment(y)))
+        .filter(|x| on_segment(x) < 0.5 * state_distance(a, b) + 1e-9);
+    match located {
+        Some(x) if x.kind == BifurcationKind::Hopf => {
+            let h = x.hopf.as_ref();
+            StepOut::Hopf { omega: x.point.omega, delta: x.point.delta, imag: h.map_or(f64::NAN, |h| h.omega), l1: h.and_then(|h| h.l1) }
+        }
+        Some(x) => StepOut::Fold { omega: x.point.omega, delta: x.point.delta },
+        None => {
+            // not located: classify by the eigenvalues that became unstable
+            let complex = b.eigenvalues.iter().any(|c| c.re > 0.0 && c.im.abs() > 1e-9);
+            let omega = 0.5 * (a.omega + b.omega);
+            let delta = 0.5 * (a.delta + b.delta);
+            if complex {
+                let imag = b.eigenvalues.iter().filter(|c| c.re > 0.0).map(|c| c.im.abs()).fold(0.0, f64::max);
+                StepOut::Hopf { omega, delta, imag, l1: None }
+            } else {
+                StepOut::Fold { omega, delta }
             }
         }
     }
-    StepOut::NotFound { search_limit: branch.points.iter().map(|p| p.omega).fold(f64::NAN, f64::max) }
 }
 
 /// Slow tumbling at small `omega` from the closed form (state A, the one
