@@ -3,19 +3,9 @@
 use nalgebra::{allocator::Allocator, Const, DVector, DefaultAllocator, Dyn, Matrix2, OVector, Vector1, Vector2};
 use nanoswim::continuation::*;
 
-struct Pitchfork;
-impl Problem for Pitchfork {
-    type N = Const<1>;
-    fn dim(&self) -> Const<1> {
-        Const::<1>
-    }
-    fn residual<D: DualScalar>(&self, x: &OVector<D, Const<1>>, p: D) -> OVector<D, Const<1>>
-    where
-        DefaultAllocator: Allocator<Const<1>>,
-    {
-        OVector::<D, Const<1>>::new(p * x[0] - x[0] * x[0] * x[0])
-    }
-}
+mod common;
+use common::problems::*;
+
 
 /// x' = x² + 1 + p²: no real equilibria at all.
 struct NoBranch;

@@ -6,6 +6,9 @@
 use nalgebra::{allocator::Allocator, Const, DefaultAllocator, OVector, Vector1, Vector2};
 use nanoswim::continuation::*;
 
+mod common;
+use common::problems::*;
+
 /// A pitchfork on a *curved* trivial branch, in distorted coordinates:
 /// `a = x0 - 0.3 x1²`, `b = x1`, `a' = p a - a³ + 0.5 a b`, `b' = p + p² - b`.
 /// Trivial branch `a = 0, b = p + p²`; branch point at `p = 0` (and `p = -3`).
@@ -28,19 +31,6 @@ impl Problem for CurvedPitchfork {
     }
 }
 
-struct Cusp;
-impl Problem for Cusp {
-    type N = Const<1>;
-    fn dim(&self) -> Const<1> {
-        Const::<1>
-    }
-    fn residual<D: DualScalar>(&self, x: &OVector<D, Const<1>>, p: D) -> OVector<D, Const<1>>
-    where
-        DefaultAllocator: Allocator<Const<1>>,
-    {
-        OVector::<D, Const<1>>::new(p + x[0] - x[0] * x[0] * x[0])
-    }
-}
 
 #[test]
 fn branch_point_on_curved_branch_with_large_steps() {

@@ -3,33 +3,10 @@
 use nalgebra::{allocator::Allocator, Const, DVector, DefaultAllocator, Dyn, OVector, Vector1, Vector2, Vector3};
 use nanoswim::continuation::*;
 
-struct Cusp;
-impl Problem for Cusp {
-    type N = Const<1>;
-    fn dim(&self) -> Const<1> {
-        Const::<1>
-    }
-    fn residual<D: DualScalar>(&self, x: &OVector<D, Const<1>>, p: D) -> OVector<D, Const<1>>
-    where
-        DefaultAllocator: Allocator<Const<1>>,
-    {
-        OVector::<D, Const<1>>::new(p + x[0] - x[0] * x[0] * x[0])
-    }
-}
+mod common;
+use common::problems::*;
 
-struct Pitchfork;
-impl Problem for Pitchfork {
-    type N = Const<1>;
-    fn dim(&self) -> Const<1> {
-        Const::<1>
-    }
-    fn residual<D: DualScalar>(&self, x: &OVector<D, Const<1>>, p: D) -> OVector<D, Const<1>>
-    where
-        DefaultAllocator: Allocator<Const<1>>,
-    {
-        OVector::<D, Const<1>>::new(p * x[0] - x[0] * x[0] * x[0])
-    }
-}
+
 
 struct Brusselator {
     a: f64,

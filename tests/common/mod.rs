@@ -1,6 +1,8 @@
 //! Shared test helpers.
 #![allow(dead_code)]
 
+pub mod problems;
+
 /// Small deterministic generator (SplitMix64) so tests are reproducible without a dependency.
 pub struct Rng(u64);
 
