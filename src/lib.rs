@@ -24,4 +24,5 @@ pub mod scalar;
 pub mod continuation;
 pub mod model;
 pub mod plot;
+pub mod report;
 pub mod simulate;

@@ -1,0 +1,279 @@
+//! `nanoswim`: the command-line front door of the crate (see `nanoswim --help`).
+//!
+//! Every number comes from the library (`nanoswim::analysis`,
+//! `nanoswim::branches`), every table, record and picture from
+//! `nanoswim::report`. Bad arguments give a one-line error and exit code 2;
+//! a failed computation exits with code 1.
+
+use clap::{Args, Parser, Subcommand};
+use nanoswim::model::physical::Magnetism;
+use nanoswim::model::{ModelVariant, Params, PhysicalParams, Swimmer};
+use nanoswim::report::{self, Resolution};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Parser, Debug)]
+#[command(name = "nanoswim", version, about = "Two-link magnetic nano-swimmer: bifurcations, step-out, speed and pitch", long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// The paper's numbers beside the paper's claims, and its figures (SVG + PNG) in DIR.
+    Paper {
+        /// Output directory for the pictures.
+        #[arg(long, default_value = "out")]
+        out: PathBuf,
+        /// Samples per closed-form curve in the figures (fewer: faster).
+        #[arg(long, default_value_t = 200, value_parser = clap::value_parser!(u32).range(10..=5000))]
+        samples: u32,
+    },
+    /// Key numbers of one dimensionless parameter set.
+    Summary {
+        #[command(flatten)]
+        dimless: Dimless,
+        /// Print one JSON object.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Key numbers from physical parameters (defaults: the paper's nominal set), in Hz, um/s, um.
+    Physical {
+        #[command(flatten)]
+        phys: Physical,
+        /// Print one JSON object.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Every continued point of the bifurcation diagram as CSV (h = 0).
+    Branch {
+        #[command(flatten)]
+        dimless: Dimless,
+        /// Output CSV file ("-" for standard output).
+        #[arg(long)]
+        csv: PathBuf,
+    },
+    // Issue 5 (`nanoswim::simulate`, not merged yet): `simulate --f-hz F [physical flags]
+    // [--model ...] [--json]` and `sweep --f-min --f-max --n [--csv FILE]` go here,
+    // as variants `Simulate { f_hz, phys: Physical, json }` and `Sweep { ... }`.
+}
+
+fn parse_model(s: &str) -> Result<ModelVariant, String> {
+    ModelVariant::from_name(s).ok_or_else(|| format!("unknown model `{s}` (expected first-principles or paper-printed)"))
+}
+
+fn finite(s: &str) -> Result<f64, String> {
+    let v: f64 = s.trim().parse().map_err(|_| format!("`{s}` is not a number"))?;
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(format!("`{s}` is not finite"))
+    }
+}
+
+fn positive(s: &str) -> Result<f64, String> {
+    let v = finite(s)?;
+    if v > 0.0 {
+        Ok(v)
+    } else {
+        Err(format!("`{s}` must be > 0"))
+    }
+}
+
+fn non_negative(s: &str) -> Result<f64, String> {
+    let v = finite(s)?;
+    if v >= 0.0 {
+        Ok(v)
+    } else {
+        Err(format!("`{s}` must be >= 0"))
+    }
+}
+
+/// Common options of the commands that run the step-out search.
+#[derive(Args, Debug, Clone)]
+struct Search {
+    /// Step-out search limit in omega = Omega t_m (default: the library's).
+    #[arg(long, value_parser = positive)]
+    omega_max: Option<f64>,
+}
+
+#[derive(Args, Debug, Clone)]
+struct Dimless {
+    /// Stiffness alpha = k/(b m) (> 0).
+    #[arg(long, value_parser = positive)]
+    alpha: f64,
+    /// Tail-to-head length ratio eta = l2/l1 (slender links).
+    #[arg(long, default_value_t = 1.0, value_parser = positive)]
+    eta: f64,
+    /// Axial field component h (field b (cos, sin, h)).
+    #[arg(long, default_value_t = 0.0, value_parser = finite, allow_negative_numbers = true)]
+    h: f64,
+    /// Model variant.
+    #[arg(long, default_value = "first-principles", value_parser = parse_model)]
+    model: ModelVariant,
+    #[command(flatten)]
+    search: Search,
+}
+
+#[derive(Args, Debug, Clone)]
+struct Physical {
+    /// Joint stiffness k (N m / rad).
+    #[arg(long, value_parser = non_negative)]
+    k: Option<f64>,
+    /// Field amplitude b (T).
+    #[arg(long, value_parser = positive)]
+    b: Option<f64>,
+    /// Head magnetisation M (A/m).
+    #[arg(long, value_parser = positive, conflicts_with = "moment")]
+    magnetization: Option<f64>,
+    /// Head magnetic moment m (A m^2), instead of --magnetization.
+    #[arg(long, value_parser = positive)]
+    moment: Option<f64>,
+    /// Head length l1 (m).
+    #[arg(long, value_parser = positive)]
+    l1: Option<f64>,
+    /// Tail length l2 (m).
+    #[arg(long, value_parser = positive)]
+    l2: Option<f64>,
+    /// Minor radius of both links (m).
+    #[arg(long, value_parser = positive)]
+    radius: Option<f64>,
+    /// Viscosity mu (Pa s).
+    #[arg(long, value_parser = positive)]
+    mu: Option<f64>,
+    /// Axial field component h.
+    #[arg(long, value_parser = finite, allow_negative_numbers = true)]
+    h: Option<f64>,
+    /// Model variant.
+    #[arg(long, default_value = "first-principles", value_parser = parse_model)]
+    model: ModelVariant,
+    #[command(flatten)]
+    search: Search,
+}
+
+impl Physical {
+    fn params(&self) -> PhysicalParams {
+        let mut p = PhysicalParams::paper_nominal();
+        if let Some(v) = self.k {
+            p.k = v;
+        }
+        if let Some(v) = self.b {
+            p.b = v;
+        }
+        if let Some(v) = self.magnetization {
+            p.magnetism = Magnetism::Magnetization(v);
+        }
+        if let Some(v) = self.moment {
+            p.magnetism = Magnetism::Moment(v);
+        }
+        if let Some(v) = self.l1 {
+            p.l1 = v;
+        }
+        if let Some(v) = self.l2 {
+            p.l2 = v;
+        }
+        if let Some(v) = self.radius {
+            p.radius1 = v;
+            p.radius2 = v;
+        }
+        if let Some(v) = self.mu {
+            p.mu = v;
+        }
+        if let Some(v) = self.h {
+            p.h = v;
+        }
+        p
+    }
+}
+
+fn resolution(search: &Search) -> Resolution {
+    let r = Resolution::default();
+    match search.omega_max {
+        Some(w) => r.with_omega_max(w),
+        None => r,
+    }
+}
+
+fn dimless_swimmer(d: &Dimless) -> Result<Swimmer, String> {
+    let p = Params::slender(d.alpha, 1.0, d.eta, d.h).map_err(|e| format!("invalid parameters: {e}"))?;
+    Swimmer::new(p, d.model).map_err(|e| format!("invalid parameters: {e}"))
+}
+
+fn run(cli: Cli) -> Result<(), String> {
+    match cli.command {
+        Command::Paper { out, samples } => {
+            let res = Resolution { samples: samples as usize, ..Resolution::default() };
+            report::paper::run(&out, &res, &mut std::io::stdout(), &mut |m| eprintln!("{m}")).map(|_| ()).map_err(|e| e.to_string())
+        }
+        Command::Summary { dimless, json } => {
+            let sw = dimless_swimmer(&dimless)?;
+            let s = report::summarize(&sw, &resolution(&dimless.search)).map_err(|e| e.to_string())?;
+            if json {
+                println!("{}", report::json::summary_json(&s));
+            } else {
+                print!("{}", report::paper::summary_text(&s));
+            }
+            for n in &s.notes {
+                eprintln!("note: {n}");
+            }
+            Ok(())
+        }
+        Command::Physical { phys, json } => {
+            let pp = phys.params();
+            let s = report::summarize_physical(&pp, phys.model, &resolution(&phys.search)).map_err(|e| e.to_string())?;
+            if json {
+                println!("{}", report::json::physical_json(&s));
+            } else {
+                print!("{}", report::paper::physical_text(&s));
+            }
+            for n in &s.summary.notes {
+                eprintln!("note: {n}");
+            }
+            Ok(())
+        }
+        Command::Branch { dimless, csv } => {
+            let sw = dimless_swimmer(&dimless)?;
+            if sw.params().h != 0.0 {
+                return Err("branch: continued branches need h = 0 (no planar tumbling to start from otherwise)".into());
+            }
+            let (d, notes) = report::diagram_robust(&sw, &resolution(&dimless.search)).map_err(|e| e.to_string())?;
+            for n in &notes {
+                eprintln!("note: {n}");
+            }
+            let text = report::csv::diagram_csv(&d);
+            if csv.as_os_str() == "-" {
+                print!("{text}");
+            } else {
+                std::fs::write(&csv, text).map_err(|e| format!("cannot write {}: {e}", csv.display()))?;
+                eprintln!("wrote {}", csv.display());
+            }
+            Ok(())
+        }
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            use clap::error::ErrorKind;
+            if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand) {
+                let _ = e.print();
+                return if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand { ExitCode::from(2) } else { ExitCode::SUCCESS };
+            }
+            // one line: clap's first line ("error: ...")
+            let msg = e.to_string();
+            let first = msg.lines().next().unwrap_or("error: bad arguments");
+            eprintln!("{first} (see nanoswim --help)");
+            return ExitCode::from(2);
+        }
+    };
+    match run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {}", e.lines().next().unwrap_or("failed"));
+            ExitCode::from(1)
+        }
+    }
+}

@@ -1,0 +1,47 @@
+//! Every continued point of a [`Diagram`] as one CSV row (`nanoswim branch --csv`).
+//!
+//! Columns: `branch` (`tumbling`, `helical+@<omega>` / `helical-@<omega>`
+//! with the frequency of the branch point it was switched from), `omega`
+//! (`1/t_m`), `beta`, `theta`, `psi`, `delta` (rad), `gimbal_locked`,
+//! `stable`, `n_unstable`, `ev1_re, ev1_im, ..., ev4_re, ev4_im` (`1/t_m`),
+//! `vz` (`l_1/t_m`), `pitch` (`l_1`), `gamma1`, `gamma2` (rad).
+
+use crate::analysis::{Diagram, SwimmerBranch};
+use std::fmt::Write as _;
+
+/// The header line (without newline).
+pub fn header() -> String {
+    let mut h = String::from("branch,omega,beta,theta,psi,delta,gimbal_locked,stable,n_unstable");
+    for i in 1..=4 {
+        let _ = write!(h, ",ev{i}_re,ev{i}_im");
+    }
+    h.push_str(",vz,pitch,gamma1,gamma2");
+    h
+}
+
+/// The labelled branches of a diagram: tumbling first, then the helical ones.
+pub fn labelled_branches(d: &Diagram) -> Vec<(String, &SwimmerBranch)> {
+    let mut out = vec![("tumbling".to_string(), &d.tumbling)];
+    for h in &d.helical {
+        let twin = if h.twin > 0 { "+" } else { "-" };
+        out.push((format!("helical{twin}@{:.6}", h.from_omega), &h.branch));
+    }
+    out
+}
+
+/// The whole CSV document (header and one row per continued point).
+pub fn diagram_csv(d: &Diagram) -> String {
+    let mut s = header();
+    s.push('\n');
+    for (label, b) in labelled_branches(d) {
+        for p in &b.points {
+            let e = &p.euler;
+            let _ = write!(s, "{label},{},{},{},{},{},{},{},{}", p.omega, e.first, e.theta, e.psi, p.delta, e.gimbal_locked, p.stable(), p.n_unstable);
+            for ev in &p.eigenvalues {
+                let _ = write!(s, ",{},{}", ev.re, ev.im);
+            }
+            let _ = writeln!(s, ",{},{},{},{}", p.vz, p.pitch, p.gamma1, p.gamma2);
+        }
+    }
+    s
+}

@@ -1,0 +1,55 @@
+//! JSON records of [`Summary`] and [`PhysicalSummary`]. Missing values
+//! (no tumbling, no step-out, non-finite numbers) are `null`.
+
+use super::{PhysicalSummary, Summary};
+use serde_json::{json, Value};
+
+fn num(x: Option<f64>) -> Value {
+    match x {
+        Some(v) if v.is_finite() => json!(v),
+        _ => Value::Null,
+    }
+}
+
+/// The `nanoswim summary --json` object, with exactly the keys `alpha`,
+/// `eta`, `h`, `model`, `omega_0`, `delta_at_omega_0`, `step_out` (`null` or
+/// `{omega, kind, delta, imag}`), `omega_v`, `v_max`, `omega_z`, `pitch_max`,
+/// `search_limit` (nondimensional: `1/t_m`, `l_1/t_m`, `l_1`, rad).
+pub fn summary_json(s: &Summary) -> Value {
+    let step_out = match &s.step_out {
+        None => Value::Null,
+        Some(so) => json!({ "omega": num(Some(so.omega)), "kind": so.kind, "delta": num(Some(so.delta)), "imag": num(so.imag) }),
+    };
+    json!({
+        "alpha": num(Some(s.alpha)),
+        "eta": num(Some(s.eta)),
+        "h": num(Some(s.h)),
+        "model": s.model.name(),
+        "omega_0": num(s.omega_0),
+        "delta_at_omega_0": num(s.delta_at_omega_0),
+        "step_out": step_out,
+        "omega_v": num(s.omega_v),
+        "v_max": num(s.v_max),
+        "omega_z": num(s.omega_z),
+        "pitch_max": num(s.pitch_max),
+        "search_limit": num(Some(s.search_limit)),
+    })
+}
+
+/// The `nanoswim physical --json` object, with exactly the keys `alpha`,
+/// `t_m_s` (s), `f_0_hz`, `step_out_hz` (`null` if none), `step_out_kind`
+/// (`"hopf"`, `"fold"`, `"none"`), `v_max_um_s` (um/s), `f_v_hz`,
+/// `pitch_max_um` (um per field cycle), `f_z_hz`.
+pub fn physical_json(p: &PhysicalSummary) -> Value {
+    json!({
+        "alpha": num(Some(p.summary.alpha)),
+        "t_m_s": num(Some(p.t_m_s())),
+        "f_0_hz": num(p.f_0_hz()),
+        "step_out_hz": num(p.step_out_hz()),
+        "step_out_kind": p.step_out_kind(),
+        "v_max_um_s": num(p.v_max_um_s()),
+        "f_v_hz": num(p.f_v_hz()),
+        "pitch_max_um": num(p.pitch_max_um()),
+        "f_z_hz": num(p.f_z_hz()),
+    })
+}

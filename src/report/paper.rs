@@ -1,0 +1,201 @@
+//! `nanoswim paper`: the paper's numbers for its nominal physical parameters,
+//! both model variants, beside the paper's own claims, and its figures.
+
+use super::summary::{simplified_swimmer, summarize, summarize_physical, PhysicalSummary, Resolution, Summary};
+use super::ReportError;
+use crate::model::{ModelVariant, PhysicalParams};
+use std::fmt::Write as _;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// The paper's claims for its nominal parameters (simplified model).
+pub mod claims {
+    /// Onset of helical swimming `f_0` (Hz).
+    pub const F_0_HZ: f64 = 6.5;
+    /// Step-out frequency (Hz).
+    pub const STEP_OUT_HZ: f64 = 210.0;
+    /// Largest speed (um/s).
+    pub const V_MAX_UM_S: f64 = 21.2;
+    /// Its frequency (Hz).
+    pub const F_V_HZ: f64 = 26.8;
+    /// Largest pitch (um per cycle).
+    pub const PITCH_MAX_UM: f64 = 1.63;
+    /// Its frequency (Hz).
+    pub const F_Z_HZ: f64 = 9.27;
+}
+
+fn opt(x: Option<f64>, prec: usize) -> String {
+    match x {
+        Some(v) if v.is_finite() => format!("{v:.prec$}"),
+        _ => "-".into(),
+    }
+}
+
+/// A human-readable block of a [`Summary`] (nondimensional units).
+pub fn summary_text(s: &Summary) -> String {
+    let mut o = String::new();
+    let _ = writeln!(o, "model {}   alpha = {}   eta = {}   h = {}", s.model.name(), s.alpha, s.eta, s.h);
+    let _ = writeln!(o, "  omega_0            = {}   (delta = {} rad)", opt(s.omega_0, 5), opt(s.delta_at_omega_0, 5));
+    match &s.step_out {
+        Some(so) => {
+            let _ = writeln!(o, "  step-out omega_s   = {:.5}   ({}, delta = {:.5} rad, |Im lambda| = {})", so.omega, so.kind, so.delta, opt(so.imag, 5));
+        }
+        None => {
+            let _ = writeln!(o, "  step-out           = none up to omega = {:.4}", s.search_limit);
+        }
+    }
+    let _ = writeln!(o, "  V_max t_m/l_1      = {}   at omega_v = {}", opt(s.v_max, 5), opt(s.omega_v, 5));
+    let _ = writeln!(o, "  pitch_max / l_1    = {}   at omega_z = {}", opt(s.pitch_max, 5), opt(s.omega_z, 5));
+    o
+}
+
+/// A human-readable block of a [`PhysicalSummary`] (Hz, um/s, um per cycle).
+pub fn physical_text(p: &PhysicalSummary) -> String {
+    let mut o = summary_text(&p.summary);
+    let _ = writeln!(o, "  t_m = {:.5} s", p.t_m_s());
+    let _ = writeln!(o, "  f_0 = {} Hz", opt(p.f_0_hz(), 3));
+    match p.step_out_hz() {
+        Some(f) => {
+            let _ = writeln!(o, "  step-out = {f:.2} Hz ({})", p.step_out_kind());
+        }
+        None => {
+            let _ = writeln!(o, "  step-out = none up to {:.1} Hz", p.search_limit_hz());
+        }
+    }
+    let _ = writeln!(o, "  V_max = {} um/s at {} Hz", opt(p.v_max_um_s(), 3), opt(p.f_v_hz(), 3));
+    let _ = writeln!(o, "  pitch_max = {} um/cycle at {} Hz", opt(p.pitch_max_um(), 4), opt(p.f_z_hz(), 3));
+    o
+}
+
+fn rel(ours: Option<f64>, paper: f64) -> String {
+    match ours {
+        Some(v) if v.is_finite() => format!("{:+.1} %", 100.0 * (v - paper) / paper),
+        _ => "-".into(),
+    }
+}
+
+/// The comparison table: one row per quantity, the paper's claim, then for
+/// each column (label, summary) the value in physical units and its
+/// deviation from the claim.
+pub fn comparison_table(cols: &[(String, &PhysicalSummary)]) -> String {
+    let mut o = String::new();
+    let _ = write!(o, "{:<24}{:>12}", "quantity", "paper");
+    for (label, _) in cols {
+        let _ = write!(o, " | {:>26}", label);
+    }
+    o.push('\n');
+    let _ = writeln!(o, "{}", "-".repeat(36 + 29 * cols.len()));
+    let step_out_cell = |p: &PhysicalSummary| match p.step_out_hz() {
+        Some(f) => (format!("{f:.1} ({})", p.step_out_kind()), Some(f)),
+        None => (format!("none <= {:.0}", p.search_limit_hz()), None),
+    };
+    type Getter = fn(&PhysicalSummary) -> Option<f64>;
+    let rows: [(&str, f64, Getter, usize); 5] = [
+        ("f_0 (Hz)", claims::F_0_HZ, |p| p.f_0_hz(), 3),
+        ("V_max (um/s)", claims::V_MAX_UM_S, |p| p.v_max_um_s(), 3),
+        ("f_v (Hz)", claims::F_V_HZ, |p| p.f_v_hz(), 2),
+        ("pitch_max (um/cycle)", claims::PITCH_MAX_UM, |p| p.pitch_max_um(), 4),
+        ("f_z (Hz)", claims::F_Z_HZ, |p| p.f_z_hz(), 3),
+    ];
+    // alpha, t_m first (no claim)
+    let _ = write!(o, "{:<24}{:>12}", "alpha", "-");
+    for (_, p) in cols {
+        let _ = write!(o, " | {:>26}", format!("{:.5}", p.summary.alpha));
+    }
+    o.push('\n');
+    let _ = write!(o, "{:<24}{:>12}", "t_m (s)", "-");
+    for (_, p) in cols {
+        let _ = write!(o, " | {:>26}", format!("{:.5}", p.t_m_s()));
+    }
+    o.push('\n');
+    let line = |o: &mut String, name: &str, claim: f64, cells: Vec<(String, Option<f64>)>| {
+        let _ = write!(o, "{:<24}{:>12}", name, claim);
+        for (text, v) in cells {
+            let _ = write!(o, " | {:>16} {:>9}", text, rel(v, claim));
+        }
+        o.push('\n');
+    };
+    for (i, (name, claim, get, prec)) in rows.iter().enumerate() {
+        let cells = cols.iter().map(|(_, p)| (opt(get(p), *prec), get(p))).collect();
+        line(&mut o, name, *claim, cells);
+        if i == 0 {
+            let cells = cols.iter().map(|(_, p)| step_out_cell(p)).collect();
+            line(&mut o, "step-out (Hz)", claims::STEP_OUT_HZ, cells);
+        }
+    }
+    let _ = write!(o, "{:<24}{:>12}", "omega_0, omega_s", "-");
+    for (_, p) in cols {
+        let s = &p.summary;
+        let so = s.step_out.map_or(format!("none<={:.1}", s.search_limit), |x| format!("{:.3}", x.omega));
+        let _ = write!(o, " | {:>26}", format!("{} , {}", opt(s.omega_0, 4), so));
+    }
+    o.push('\n');
+    let _ = write!(o, "{:<24}{:>12}", "omega_v, omega_z", "-");
+    for (_, p) in cols {
+        let s = &p.summary;
+        let _ = write!(o, " | {:>26}", format!("{} , {}", opt(s.omega_v, 4), opt(s.omega_z, 4)));
+    }
+    o.push('\n');
+    let _ = write!(o, "{:<24}{:>12}", "V_max t_m/l1, pitch/l1", "-");
+    for (_, p) in cols {
+        let s = &p.summary;
+        let _ = write!(o, " | {:>26}", format!("{} , {}", opt(s.v_max, 4), opt(s.pitch_max, 4)));
+    }
+    o.push('\n');
+    o
+}
+
+/// Everything `nanoswim paper` computes.
+pub struct PaperRun {
+    /// Nominal physical parameters (spheroid drag), per variant.
+    pub physical: Vec<PhysicalSummary>,
+    /// Simplified model (slender links, `eta = 1`) at the nominal `alpha`,
+    /// in the nominal units, per variant.
+    pub simplified: Vec<PhysicalSummary>,
+    /// Files written.
+    pub files: Vec<PathBuf>,
+}
+
+/// Run the whole paper report: compute, print the tables on `out`, write the
+/// figures to `dir`; `progress` receives a message before each step.
+pub fn run(dir: &Path, res: &Resolution, out: &mut dyn Write, progress: &mut dyn FnMut(&str)) -> Result<PaperRun, ReportError> {
+    let pp = PhysicalParams::paper_nominal();
+    let units = pp.units()?;
+    let io = |e: std::io::Error| ReportError::Io { path: PathBuf::from("<stdout>"), source: e };
+    let mut physical = Vec::new();
+    let mut simplified = Vec::new();
+    for v in ModelVariant::ALL {
+        progress(&format!("[paper] nominal physical parameters, {}: continuing tumbling and helical branches ...", v.name()));
+        physical.push(summarize_physical(&pp, v, res)?);
+    }
+    for v in ModelVariant::ALL {
+        progress(&format!("[paper] simplified model at alpha = {:.4}, {} ...", pp.alpha(), v.name()));
+        let sw = simplified_swimmer(pp.alpha(), v)?;
+        let summary = summarize(&sw, res)?;
+        simplified.push(PhysicalSummary { physical: pp, units, summary });
+    }
+    writeln!(out, "nanoswim paper: nominal parameters k = {:e} N m, b = {} T, M = 9000 A/m, l1 = l2 = {} um, r = {} um, mu = {} Pa s", pp.k, pp.b, pp.l1 * 1e6, pp.radius1 * 1e6, pp.mu).map_err(io)?;
+    writeln!(out, "\n(1) physical parameters (prolate-spheroid drag via PhysicalParams::to_params), t_m from the head's drag:").map_err(io)?;
+    let cols: Vec<(String, &PhysicalSummary)> = physical.iter().map(|p| (p.summary.model.name().to_string(), p)).collect();
+    write!(out, "{}", comparison_table(&cols)).map_err(io)?;
+    writeln!(out, "\n(2) the paper's simplified model (slender links c_n = 2 c_t, eta = 1) at the nominal alpha, same t_m:").map_err(io)?;
+    let cols: Vec<(String, &PhysicalSummary)> = simplified.iter().map(|p| (p.summary.model.name().to_string(), p)).collect();
+    write!(out, "{}", comparison_table(&cols)).map_err(io)?;
+    let mut notes = Vec::new();
+    for (block, list) in [("(1)", &physical), ("(2)", &simplified)] {
+        for p in list.iter() {
+            for n in &p.summary.notes {
+                notes.push(format!("{block} {}: {n}", p.summary.model.name()));
+            }
+        }
+    }
+    if !notes.is_empty() {
+        writeln!(out, "\nnotes:").map_err(io)?;
+        for n in notes {
+            writeln!(out, "  {n}").map_err(io)?;
+        }
+    }
+    let files = super::figures::write_all(dir, &physical, &simplified, res, progress)?;
+    writeln!(out, "\nwrote {} files to {}", files.len(), dir.display()).map_err(io)?;
+    Ok(PaperRun { physical, simplified, files })
+}
