@@ -10,7 +10,7 @@
 //! and [`crate::branches::optimum_on_branch`], without stability.
 
 use super::ReportError;
-use crate::analysis::{bifurcation_diagram, Diagram, DiagramSettings, StepOut};
+use crate::analysis::{bifurcation_diagram, continue_branch, first_loss_of_stability, start_from_guess, Diagram, DiagramSettings, StepOut, SwimmerBranch};
 use crate::branches::{self, Quantity, Twin};
 use crate::continuation::StopReason;
 use crate::model::{ModelVariant, Params, PhysicalParams, Swimmer, Units};
@@ -43,11 +43,7 @@ pub struct Fallback {
 
 impl Default for Resolution {
     fn default() -> Self {
-        let fallback = vec![
-            Fallback { ds_max: 0.2, residual_tol: 1e-10, newton_max_iter: 10 },
-            Fallback { ds_max: 0.2, residual_tol: 1e-8, newton_max_iter: 25 },
-            Fallback { ds_max: 0.1, residual_tol: 1e-8, newton_max_iter: 25 },
-        ];
+        let fallback = vec![Fallback { ds_max: 0.2, residual_tol: 1e-10, newton_max_iter: 10 }];
         Resolution { diagram: DiagramSettings::default(), samples: 300, fallback }
     }
 }
@@ -106,6 +102,29 @@ pub struct Summary {
     pub notes: Vec<String>,
     /// The diagram (for `h = 0`), for figures and CSV.
     pub diagram: Option<Diagram>,
+    /// The stable helical branch the step-out was read from: the diagram's
+    /// [`Diagram::stable_helical`], or (workaround) [`helical_from_closed_form`].
+    pub stable_helical: Option<SwimmerBranch>,
+    /// Where `omega_0` came from: `"continuation"` (branch point on tumbling)
+    /// or `"closed form"` ([`branches::omega_0`], when the continuation missed it).
+    pub omega_0_source: &'static str,
+}
+
+/// WORKAROUND (report-local helper, remove when the engine continues
+/// tumbling through `omega_0`): the stable helical branch `{1+}` continued
+/// from its closed-form point at `1.05 omega_0` ([`branches::helical_point`],
+/// [`start_from_guess`], [`continue_branch`]) up to `omega_max`, with the
+/// continuation settings of `res` (`p_min`, `p_max` set here).
+pub fn helical_from_closed_form(sw: &Swimmer, omega_0: f64, res: &Resolution) -> Result<SwimmerBranch, ReportError> {
+    let w = 1.05 * omega_0;
+    let p = branches::helical_point(sw, w, 1, Twin::Plus)?;
+    let rot = crate::model::chart::euler_zxz(p.beta, p.theta, p.psi);
+    let mut cs = res.diagram.continuation.clone();
+    cs.p_min = 0.5 * omega_0;
+    cs.p_max = res.diagram.omega_max;
+    cs.direction = crate::continuation::Direction::Forward;
+    let (chart, start) = start_from_guess(sw, &rot, p.delta, w, &cs)?;
+    Ok(continue_branch(sw, chart, start, &cs)?)
 }
 
 /// A continuation that ended on an error before the search limit.
@@ -224,6 +243,8 @@ pub fn summarize(sw: &Swimmer, res: &Resolution) -> Result<Summary, ReportError>
         search_limit: res.diagram.omega_max,
         notes: Vec::new(),
         diagram: None,
+        stable_helical: None,
+        omega_0_source: "continuation",
     };
     if p.h == 0.0 {
         let (d, notes) = diagram_robust(sw, res)?;
@@ -235,6 +256,28 @@ pub fn summarize(sw: &Swimmer, res: &Resolution) -> Result<Summary, ReportError>
             StepOut::NotFound { search_limit } => search_limit,
             _ => d.search_limit,
         };
+        s.stable_helical = d.stable_helical().map(|h| h.branch.clone());
+        if s.omega_0.is_none() {
+            // WORKAROUND: the continuation stopped before omega_0
+            let j = branches::omega_0(sw)?;
+            s.omega_0 = Some(j.omega);
+            s.delta_at_omega_0 = Some(j.delta);
+            s.omega_0_source = "closed form";
+            s.notes.push(format!("omega_0 from the closed form (the continuation of tumbling stopped at omega = {:.4})", d.search_limit));
+            match helical_from_closed_form(sw, j.omega, res) {
+                Ok(b) => {
+                    let so = first_loss_of_stability(&b);
+                    s.step_out = step_out_info(&so);
+                    s.search_limit = b.points.iter().map(|p| p.omega).fold(0.0, f64::max);
+                    if let StopReason::Error(e) = &b.stop {
+                        s.notes.push(format!("helical branch from the closed form stopped at omega = {:.4}: {e}", s.search_limit));
+                    }
+                    s.notes.push("step-out from the helical branch {1+} continued from its closed form at 1.05 omega_0".into());
+                    s.stable_helical = Some(b);
+                }
+                Err(e) => s.notes.push(format!("helical continuation from the closed form failed: {e}")),
+            }
+        }
         s.diagram = Some(d);
     } else {
         s.notes.push("h != 0: no planar tumbling; helical branches from the conic closed forms, stability not computed".into());
