@@ -45,6 +45,9 @@ enum Command {
         /// Print one JSON object.
         #[arg(long)]
         json: bool,
+        /// Also write every continued point as CSV (same columns as `branch`).
+        #[arg(long)]
+        csv: Option<PathBuf>,
     },
     /// Every continued point of the bifurcation diagram as CSV (h = 0).
     Branch {
@@ -200,6 +203,17 @@ fn dimless_swimmer(d: &Dimless) -> Result<Swimmer, String> {
     Swimmer::new(p, d.model).map_err(|e| format!("invalid parameters: {e}"))
 }
 
+/// Write `text` to `path` ("-": standard output).
+fn write_out(path: &std::path::Path, text: &str) -> Result<(), String> {
+    if path.as_os_str() == "-" {
+        print!("{text}");
+    } else {
+        std::fs::write(path, text).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        eprintln!("wrote {}", path.display());
+    }
+    Ok(())
+}
+
 fn run(cli: Cli) -> Result<(), String> {
     match cli.command {
         Command::Paper { out, samples } => {
@@ -219,9 +233,12 @@ fn run(cli: Cli) -> Result<(), String> {
             }
             Ok(())
         }
-        Command::Physical { phys, json } => {
+        Command::Physical { phys, json, csv } => {
             let pp = phys.params();
             let s = report::summarize_physical(&pp, phys.model, &resolution(&phys.search)).map_err(|e| e.to_string())?;
+            if let Some(path) = csv {
+                write_out(&path, &report::csv::summary_csv(&s.summary))?;
+            }
             if json {
                 println!("{}", report::json::physical_json(&s));
             } else {
@@ -237,18 +254,11 @@ fn run(cli: Cli) -> Result<(), String> {
             if sw.params().h != 0.0 {
                 return Err("branch: continued branches need h = 0 (no planar tumbling to start from otherwise)".into());
             }
-            let (d, notes) = report::diagram_robust(&sw, &resolution(&dimless.search)).map_err(|e| e.to_string())?;
-            for n in &notes {
+            let s = report::summarize(&sw, &resolution(&dimless.search)).map_err(|e| e.to_string())?;
+            for n in &s.notes {
                 eprintln!("note: {n}");
             }
-            let text = report::csv::diagram_csv(&d);
-            if csv.as_os_str() == "-" {
-                print!("{text}");
-            } else {
-                std::fs::write(&csv, text).map_err(|e| format!("cannot write {}: {e}", csv.display()))?;
-                eprintln!("wrote {}", csv.display());
-            }
-            Ok(())
+            write_out(&csv, &report::csv::summary_csv(&s))
         }
     }
 }

@@ -6,6 +6,7 @@
 //! `stable`, `n_unstable`, `ev1_re, ev1_im, ..., ev4_re, ev4_im` (`1/t_m`),
 //! `vz` (`l_1/t_m`), `pitch` (`l_1`), `gamma1`, `gamma2` (rad).
 
+use super::Summary;
 use crate::analysis::{Diagram, SwimmerBranch};
 use std::fmt::Write as _;
 
@@ -31,9 +32,30 @@ pub fn labelled_branches(d: &Diagram) -> Vec<(String, &SwimmerBranch)> {
 
 /// The whole CSV document (header and one row per continued point).
 pub fn diagram_csv(d: &Diagram) -> String {
+    branches_csv(&labelled_branches(d))
+}
+
+/// The CSV document of a [`Summary`]: the diagram's branches and, when the
+/// stable helical branch was continued separately (workaround, see
+/// [`super::summary::helical_from_closed_form`]), that branch labelled `helical{1+}`.
+pub fn summary_csv(s: &Summary) -> String {
+    let mut list = match &s.diagram {
+        Some(d) => labelled_branches(d),
+        None => Vec::new(),
+    };
+    if s.omega_0_source != "continuation" {
+        if let Some(b) = &s.stable_helical {
+            list.push(("helical{1+}".to_string(), b));
+        }
+    }
+    branches_csv(&list)
+}
+
+/// CSV of labelled branches.
+pub fn branches_csv(list: &[(String, &SwimmerBranch)]) -> String {
     let mut s = header();
     s.push('\n');
-    for (label, b) in labelled_branches(d) {
+    for (label, b) in list.iter().map(|(l, b)| (l.as_str(), *b)) {
         for p in &b.points {
             let e = &p.euler;
             let _ = write!(s, "{label},{},{},{},{},{},{},{},{}", p.omega, e.first, e.theta, e.psi, p.delta, e.gimbal_locked, p.stable(), p.n_unstable);

@@ -174,7 +174,7 @@ pub fn run(dir: &Path, res: &Resolution, out: &mut dyn Write, progress: &mut dyn
         let summary = summarize(&sw, res)?;
         simplified.push(PhysicalSummary { physical: pp, units, summary });
     }
-    writeln!(out, "nanoswim paper: nominal parameters k = {:e} N m, b = {} T, M = 9000 A/m, l1 = l2 = {} um, r = {} um, mu = {} Pa s", pp.k, pp.b, pp.l1 * 1e6, pp.radius1 * 1e6, pp.mu).map_err(io)?;
+    writeln!(out, "nanoswim paper: nominal parameters k = {:e} N m, b = {} T, M = 9000 A/m, l1 = l2 = {:.2} um, r = {:.2} um, mu = {} Pa s", pp.k, pp.b, pp.l1 * 1e6, pp.radius1 * 1e6, pp.mu).map_err(io)?;
     writeln!(out, "\n(1) physical parameters (prolate-spheroid drag via PhysicalParams::to_params), t_m from the head's drag:").map_err(io)?;
     let cols: Vec<(String, &PhysicalSummary)> = physical.iter().map(|p| (p.summary.model.name().to_string(), p)).collect();
     write!(out, "{}", comparison_table(&cols)).map_err(io)?;

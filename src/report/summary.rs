@@ -112,18 +112,18 @@ pub struct Summary {
 
 /// WORKAROUND (report-local helper, remove when the engine continues
 /// tumbling through `omega_0`): the stable helical branch `{1+}` continued
-/// from its closed-form point at `1.05 omega_0` ([`branches::helical_point`],
-/// [`start_from_guess`], [`continue_branch`]) up to `omega_max`, with the
-/// continuation settings of `res` (`p_min`, `p_max` set here).
-pub fn helical_from_closed_form(sw: &Swimmer, omega_0: f64, res: &Resolution) -> Result<SwimmerBranch, ReportError> {
-    let w = 1.05 * omega_0;
-    let p = branches::helical_point(sw, w, 1, Twin::Plus)?;
+/// from its closed-form point just off the junction with tumbling
+/// ([`branches::helical_point_at_delta`] at `0.97 delta_0`,
+/// [`start_from_guess`], [`continue_branch`]) towards larger `omega`, up to
+/// `omega_max`, with the continuation settings of `res` (`p_min`, `p_max` set here).
+pub fn helical_from_closed_form(sw: &Swimmer, junction: &branches::Junction, res: &Resolution) -> Result<SwimmerBranch, ReportError> {
+    let p = branches::helical_point_at_delta(sw, 0.97 * junction.delta, Twin::Plus)?;
     let rot = crate::model::chart::euler_zxz(p.beta, p.theta, p.psi);
     let mut cs = res.diagram.continuation.clone();
-    cs.p_min = 0.5 * omega_0;
+    cs.p_min = 0.5 * junction.omega;
     cs.p_max = res.diagram.omega_max;
-    cs.direction = crate::continuation::Direction::Forward;
-    let (chart, start) = start_from_guess(sw, &rot, p.delta, w, &cs)?;
+    cs.direction = if p.omega >= junction.omega { crate::continuation::Direction::Forward } else { crate::continuation::Direction::Backward };
+    let (chart, start) = start_from_guess(sw, &rot, p.delta, p.omega, &cs)?;
     Ok(continue_branch(sw, chart, start, &cs)?)
 }
 
@@ -194,6 +194,29 @@ pub fn diagram_robust(sw: &Swimmer, res: &Resolution) -> Result<(Diagram, Vec<St
     }
 }
 
+/// WORKAROUND (report-local helper; belongs in `analysis::first_loss_of_stability`):
+/// the first point of `branch` where it turns from stable to unstable, read off
+/// the stability recorded at the continued points, when the engine located no
+/// bifurcation there. Kind: `"fold"` if `omega` turns back within two points,
+/// else `"hopf"` when a complex pair became unstable (`imag` = its `|Im|`),
+/// else `"fold"`. The location is that of the first unstable point (accuracy: one step).
+pub fn stability_loss_from_points(branch: &SwimmerBranch) -> Option<StepOutInfo> {
+    let pts = &branch.points;
+    let i = (1..pts.len()).find(|&i| pts[i - 1].stable() && !pts[i].stable())?;
+    let (a, b) = (&pts[i - 1], &pts[i]);
+    let dir = (b.omega - a.omega).signum();
+    let turns = pts[i..pts.len().min(i + 3)].windows(2).any(|w| (w[1].omega - w[0].omega).signum() != dir);
+    let pair = b.eigenvalues.iter().filter(|e| e.re > 0.0 && e.im.abs() > 1e-9).map(|e| e.im.abs()).fold(None, |m: Option<f64>, v| Some(m.map_or(v, |m| m.max(v))));
+    let (kind, imag, at) = if turns || pair.is_none() {
+        // the fold is where omega is extremal
+        let j = (i.saturating_sub(1)..pts.len().min(i + 3)).max_by(|&x, &y| (pts[x].omega * dir).total_cmp(&(pts[y].omega * dir))).unwrap_or(i);
+        ("fold", None, &pts[j])
+    } else {
+        ("hopf", pair, b)
+    };
+    Some(StepOutInfo { omega: at.omega, kind, delta: at.delta, imag })
+}
+
 fn step_out_info(s: &StepOut) -> Option<StepOutInfo> {
     match *s {
         StepOut::Hopf { omega, delta, imag, .. } => Some(StepOutInfo { omega, kind: "hopf", delta, imag: imag.is_finite().then_some(imag) }),
@@ -257,6 +280,12 @@ pub fn summarize(sw: &Swimmer, res: &Resolution) -> Result<Summary, ReportError>
             _ => d.search_limit,
         };
         s.stable_helical = d.stable_helical().map(|h| h.branch.clone());
+        if s.step_out.is_none() {
+            if let Some(so) = s.stable_helical.as_ref().and_then(stability_loss_from_points) {
+                s.notes.push(format!("step-out read off the stability of the continued points ({} near omega = {:.4}); the engine located no bifurcation there", so.kind, so.omega));
+                s.step_out = Some(so);
+            }
+        }
         if s.omega_0.is_none() {
             // WORKAROUND: the continuation stopped before omega_0
             let j = branches::omega_0(sw)?;
@@ -264,15 +293,21 @@ pub fn summarize(sw: &Swimmer, res: &Resolution) -> Result<Summary, ReportError>
             s.delta_at_omega_0 = Some(j.delta);
             s.omega_0_source = "closed form";
             s.notes.push(format!("omega_0 from the closed form (the continuation of tumbling stopped at omega = {:.4})", d.search_limit));
-            match helical_from_closed_form(sw, j.omega, res) {
+            match helical_from_closed_form(sw, &j, res) {
                 Ok(b) => {
                     let so = first_loss_of_stability(&b);
                     s.step_out = step_out_info(&so);
+                    if s.step_out.is_none() {
+                        if let Some(so) = stability_loss_from_points(&b) {
+                            s.notes.push(format!("step-out read off the stability of the continued points ({} near omega = {:.4}); the engine located no bifurcation there", so.kind, so.omega));
+                            s.step_out = Some(so);
+                        }
+                    }
                     s.search_limit = b.points.iter().map(|p| p.omega).fold(0.0, f64::max);
                     if let StopReason::Error(e) = &b.stop {
                         s.notes.push(format!("helical branch from the closed form stopped at omega = {:.4}: {e}", s.search_limit));
                     }
-                    s.notes.push("step-out from the helical branch {1+} continued from its closed form at 1.05 omega_0".into());
+                    s.notes.push("step-out from the helical branch {1+} continued from its closed form next to omega_0".into());
                     s.stable_helical = Some(b);
                 }
                 Err(e) => s.notes.push(format!("helical continuation from the closed form failed: {e}")),
