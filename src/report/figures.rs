@@ -149,7 +149,7 @@ fn log_grid_range(s: &Summary) -> (f64, f64) {
 /// Fig. DeltaStab: `delta` vs `omega` with stability.
 pub fn delta_stab(s: &Summary, sw: &Swimmer, res: &Resolution) -> Chart {
     let (x0, x1) = log_grid_range(s);
-    let title = format!("Joint angle of synchronous states — {} model, α = {:.4}", s.model.name(), s.alpha);
+    let title = format!("Joint angle of synchronous states — {}, α = {:.3}", s.model.name(), s.alpha);
     let mut c = Chart::new(title, format!("{OMEGA} (log scale)"), "joint angle δ (rad)").log_x(true).x_range(x0, x1).legend(LegendPosition::UpperLeft);
     // closed forms underneath, thin dotted
     c = add_series(c, Series::new("tumbling, closed form", closed_tumbling(sw, x1, res.samples)).dotted().color(Color::Rgb(120, 120, 120)).width(2));
@@ -183,7 +183,12 @@ fn quantity_chart(s: &Summary, sw: &Swimmer, res: &Resolution, which: Quantity2)
         Quantity2::Pitch => |p| p.pitch.abs(),
     };
     let xmax = axis_max(s);
-    let mut c = Chart::new(format!("{title} (simplified model, α = {:.4})", s.alpha), OMEGA, ylabel).x_range(0.0, xmax).legend(LegendPosition::UpperRight);
+    let mut c = Chart::new(format!("{title} (simplified model, α = {:.3})", s.alpha), OMEGA, ylabel).x_range(0.0, xmax).legend(LegendPosition::UpperRight);
+    if let Some(so) = &s.step_out {
+        if so.omega < xmax {
+            c = c.with_band(crate::plot::Band::new(so.omega, xmax).label(format!("beyond step-out (ω = {:.2})", so.omega)));
+        }
+    }
     if let Some(h) = closed_helical(sw, Twin::Plus, res.samples) {
         let pts = h.points.iter().filter(|p| p.omega <= xmax * 1.2).map(|p| (p.omega, match which { Quantity2::Vz => p.vz.abs(), Quantity2::Pitch => p.pitch.abs() })).collect();
         c = add_series(c, Series::new("helical {1±}, closed form", pts).dotted().color(Color::Rgb(60, 60, 60)).width(2));
@@ -214,7 +219,10 @@ fn axis_max(s: &Summary) -> f64 {
     let base = s.omega_v.unwrap_or(1.0).max(s.omega_0.unwrap_or(0.0));
     let mut x = 5.0 * base;
     if let Some(so) = &s.step_out {
-        x = x.max(1.1 * so.omega).min(20.0 * base);
+        // show a nearby step-out, but do not squash the optimum for a far one
+        if so.omega < 8.0 * base {
+            x = x.max(1.1 * so.omega);
+        }
     }
     x.min(s.search_limit.max(1.0))
 }
@@ -237,8 +245,17 @@ fn physical_quantity_chart(p: &PhysicalSummary, sw: &Swimmer, res: &Resolution, 
         Quantity2::Vz => u.um_per_s(pt.vz.abs()),
         Quantity2::Pitch => u.um(pt.pitch.abs()),
     };
-    let fmax = u.hz(axis_max(s));
+    let claim_f = match which {
+        Quantity2::Vz => super::paper::claims::F_V_HZ,
+        Quantity2::Pitch => super::paper::claims::F_Z_HZ,
+    };
+    let fmax = u.hz(axis_max(s)).max(1.15 * claim_f);
     let mut c = Chart::new(format!("{title} ({})", s.model.name()), "field frequency f (Hz)", ylabel).x_range(0.0, fmax);
+    if let Some(f) = p.step_out_hz() {
+        if f < fmax {
+            c = c.with_band(crate::plot::Band::new(f, fmax).label(format!("beyond step-out ({:.1} Hz)", f)));
+        }
+    }
     if let Some(h) = closed_helical(sw, Twin::Plus, res.samples) {
         let pts = h
             .points
@@ -272,7 +289,7 @@ fn physical_quantity_chart(p: &PhysicalSummary, sw: &Swimmer, res: &Resolution, 
 /// Fig. Cone: cone angles of head and tail on the helical branch.
 pub fn cone(s: &Summary, sw: &Swimmer, res: &Resolution) -> Chart {
     let xmax = axis_max(s);
-    let mut c = Chart::new(format!("Cone angles on helical branch {{1+}} — {} model", s.model.name()), OMEGA, "cone angle (deg)").x_range(0.0, xmax).legend(LegendPosition::LowerRight);
+    let mut c = Chart::new(format!("Cone angles on helical branch {{1+}} — {} model", s.model.name()), OMEGA, "cone angle (deg)").x_range(0.0, xmax).legend(LegendPosition::UpperRight);
     let deg = 180.0 / std::f64::consts::PI;
     if let Some(h) = closed_helical(sw, Twin::Plus, res.samples) {
         let f = |g: fn(&branches::BranchPoint) -> f64| -> Vec<(f64, f64)> { h.points.iter().filter(|p| p.omega <= xmax * 1.2).map(|p| (p.omega, g(p) * deg)).collect() };
@@ -313,9 +330,9 @@ pub fn w_to_del_planar(alpha: f64, n: usize) -> Result<Chart, ReportError> {
 /// Fig. SolEta: `delta` vs `omega` on tumbling and helical branch `{1+}`
 /// for each `eta` of [`ETA_FAMILY`] (closed forms, stability not computed).
 pub fn sol_eta(alpha: f64, v: ModelVariant, res: &Resolution) -> Result<Chart, ReportError> {
-    let mut c = Chart::new(format!("Tail-length family — {} model, α = {alpha:.4} (closed forms, stability not computed)", v.name()), format!("{OMEGA} (log scale)"), "joint angle δ (rad)")
+    let mut c = Chart::new(format!("η family, closed forms (no stability) — {}, α = {alpha:.3}", v.name()), format!("{OMEGA} (log scale)"), "joint angle δ (rad)")
         .log_x(true)
-        .legend(LegendPosition::UpperLeft);
+        .legend(LegendPosition::UpperRight);
     let mut xmax: f64 = 1.0;
     for (i, &eta) in ETA_FAMILY.iter().enumerate() {
         let sw = Swimmer::new(Params::slender(alpha, 1.0, eta, 0.0)?, v)?;
@@ -331,7 +348,7 @@ pub fn sol_eta(alpha: f64, v: ModelVariant, res: &Resolution) -> Result<Chart, R
             c = c.with_marker(Marker::new(j.omega, j.delta).color(Color::Palette(i)).size(5));
         }
     }
-    Ok(c.x_range(0.05, xmax.clamp(2.0, 200.0)))
+    Ok(c.x_range(0.01, xmax.clamp(2.0, 200.0)))
 }
 
 /// Helical branches for an axial field `h` (conic closed forms, all
@@ -348,7 +365,7 @@ fn kind_label(k: &BranchKind) -> String {
 /// Figs. DeltaCOnic02 / DeltaCOnic1: `delta` vs `omega` at axial field `h`.
 pub fn delta_conic(alpha: f64, h: f64, v: ModelVariant, omega_max: f64, res: &Resolution) -> Result<Chart, ReportError> {
     let bs = conic_branches(alpha, h, v, omega_max, res)?;
-    let mut c = Chart::new(format!("Axial field h = {h} — {} model, α = {alpha:.4} (conic closed form, stability not computed)", v.name()), OMEGA, "joint angle δ (rad)")
+    let mut c = Chart::new(format!("Axial field h = {h}, conic closed form (no stability) — {}", v.name()), OMEGA, "joint angle δ (rad)")
         .x_range(0.0, omega_max)
         .legend(LegendPosition::UpperRight);
     for (i, b) in bs.iter().enumerate() {
@@ -365,7 +382,7 @@ pub fn delta_conic(alpha: f64, h: f64, v: ModelVariant, omega_max: f64, res: &Re
 /// Figs. DZ01 / DZ00: pitch vs `omega` at axial field `h` (`h = 0`: closed
 /// form of branch `{1+}`; else conic).
 pub fn dz_conic(alpha: f64, h: f64, v: ModelVariant, omega_max: f64, res: &Resolution) -> Result<Chart, ReportError> {
-    let mut c = Chart::new(format!("Pitch at axial field h = {h} — {} model, α = {alpha:.4} (closed forms, stability not computed)", v.name()), OMEGA, "pitch Δz / l₁ per field turn")
+    let mut c = Chart::new(format!("Pitch at h = {h}, closed form (no stability) — {}", v.name()), OMEGA, "pitch Δz / l₁ per field turn")
         .x_range(0.0, omega_max)
         .legend(LegendPosition::UpperRight);
     let bs = if h == 0.0 {

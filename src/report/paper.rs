@@ -181,6 +181,17 @@ pub fn run(dir: &Path, res: &Resolution, out: &mut dyn Write, progress: &mut dyn
     writeln!(out, "\n(2) the paper's simplified model (slender links c_n = 2 c_t, eta = 1) at the nominal alpha, same t_m:").map_err(io)?;
     let cols: Vec<(String, &PhysicalSummary)> = simplified.iter().map(|p| (p.summary.model.name().to_string(), p)).collect();
     write!(out, "{}", comparison_table(&cols)).map_err(io)?;
+    if let Some(w0) = simplified.first().and_then(|p| p.summary.omega_0) {
+        let t = w0 / (2.0 * std::f64::consts::PI * claims::F_0_HZ);
+        writeln!(
+            out,
+            "    (reading aid: the t_m that maps this omega_0 onto the paper's {} Hz is {:.5} s, {:.2} x the nominal t_m; frequencies scale as 1/t_m, speeds as 1/t_m, pitch not at all)",
+            claims::F_0_HZ,
+            t,
+            t / units.t_m
+        )
+        .map_err(io)?;
+    }
     let mut notes = Vec::new();
     for (block, list) in [("(1)", &physical), ("(2)", &simplified)] {
         for p in list.iter() {
