@@ -97,17 +97,17 @@ fn non_negative(s: &str) -> Result<f64, String> {
 #[derive(Args, Debug, Clone)]
 struct Search {
     /// Step-out search limit in omega = Omega t_m (default: the library's).
-    #[arg(long, value_parser = positive)]
+    #[arg(long, value_parser = positive, allow_negative_numbers = true)]
     omega_max: Option<f64>,
 }
 
 #[derive(Args, Debug, Clone)]
 struct Dimless {
     /// Stiffness alpha = k/(b m) (> 0).
-    #[arg(long, value_parser = positive)]
+    #[arg(long, value_parser = positive, allow_negative_numbers = true)]
     alpha: f64,
     /// Tail-to-head length ratio eta = l2/l1 (slender links).
-    #[arg(long, default_value_t = 1.0, value_parser = positive)]
+    #[arg(long, default_value_t = 1.0, value_parser = positive, allow_negative_numbers = true)]
     eta: f64,
     /// Axial field component h (field b (cos, sin, h)).
     #[arg(long, default_value_t = 0.0, value_parser = finite, allow_negative_numbers = true)]
@@ -122,28 +122,28 @@ struct Dimless {
 #[derive(Args, Debug, Clone)]
 struct Physical {
     /// Joint stiffness k (N m / rad).
-    #[arg(long, value_parser = non_negative)]
+    #[arg(long, value_parser = non_negative, allow_negative_numbers = true)]
     k: Option<f64>,
     /// Field amplitude b (T).
-    #[arg(long, value_parser = positive)]
+    #[arg(long, value_parser = positive, allow_negative_numbers = true)]
     b: Option<f64>,
     /// Head magnetisation M (A/m).
-    #[arg(long, value_parser = positive, conflicts_with = "moment")]
+    #[arg(long, value_parser = positive, conflicts_with = "moment", allow_negative_numbers = true)]
     magnetization: Option<f64>,
     /// Head magnetic moment m (A m^2), instead of --magnetization.
-    #[arg(long, value_parser = positive)]
+    #[arg(long, value_parser = positive, allow_negative_numbers = true)]
     moment: Option<f64>,
     /// Head length l1 (m).
-    #[arg(long, value_parser = positive)]
+    #[arg(long, value_parser = positive, allow_negative_numbers = true)]
     l1: Option<f64>,
     /// Tail length l2 (m).
-    #[arg(long, value_parser = positive)]
+    #[arg(long, value_parser = positive, allow_negative_numbers = true)]
     l2: Option<f64>,
     /// Minor radius of both links (m).
-    #[arg(long, value_parser = positive)]
+    #[arg(long, value_parser = positive, allow_negative_numbers = true)]
     radius: Option<f64>,
     /// Viscosity mu (Pa s).
-    #[arg(long, value_parser = positive)]
+    #[arg(long, value_parser = positive, allow_negative_numbers = true)]
     mu: Option<f64>,
     /// Axial field component h.
     #[arg(long, value_parser = finite, allow_negative_numbers = true)]
@@ -272,10 +272,16 @@ fn main() -> ExitCode {
                 let _ = e.print();
                 return if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand { ExitCode::from(2) } else { ExitCode::SUCCESS };
             }
-            // one line: clap's first line ("error: ...")
+            // one line: clap's message up to its usage/tip section, joined
             let msg = e.to_string();
-            let first = msg.lines().next().unwrap_or("error: bad arguments");
-            eprintln!("{first} (see nanoswim --help)");
+            let line: Vec<&str> = msg
+                .lines()
+                .map(str::trim)
+                .take_while(|l| !l.starts_with("Usage:") && !l.starts_with("tip:") && !l.starts_with("For more information"))
+                .filter(|l| !l.is_empty())
+                .collect();
+            let line = if line.is_empty() { "error: bad arguments".to_string() } else { line.join(" ") };
+            eprintln!("{line} (see nanoswim --help)");
             return ExitCode::from(2);
         }
     };
