@@ -32,10 +32,13 @@ pub const ETA_FAMILY: [f64; 6] = [0.5, 0.8, 1.0, 1.5, 2.0, 3.0];
 /// Axis caption of the dimensionless frequency.
 const OMEGA: &str = "ω = Ω t_m";
 
+/// Points of one curve, `(x, y)`; NaN marks a gap.
+pub type Polyline = Vec<(f64, f64)>;
+
 /// Split `(x, y, stable)` samples into a stable and an unstable polyline
 /// (NaN gaps where the other applies; the points where stability changes
 /// belong to both, so the curve is continuous).
-pub fn split_by_stability(pts: &[(f64, f64, bool)]) -> (Vec<(f64, f64)>, Vec<(f64, f64)>) {
+pub fn split_by_stability(pts: &[(f64, f64, bool)]) -> (Polyline, Polyline) {
     let gap = (f64::NAN, f64::NAN);
     let mut st = Vec::with_capacity(pts.len());
     let mut un = Vec::with_capacity(pts.len());
@@ -283,7 +286,12 @@ fn physical_quantity_chart(p: &PhysicalSummary, sw: &Swimmer, res: &Resolution, 
     if let (Some(f), Some(v)) = ours {
         c = c.with_marker(Marker::new(f, v).shape(MarkerShape::Square).legend(format!("max {v:.3} at {f:.2} Hz")).size(7).color(Color::Palette(1)));
     }
-    c.with_marker(Marker::new(claim.0, claim.1).shape(MarkerShape::Cross).legend(format!("paper: {} at {} Hz", claim.1, claim.0)).size(8).color(Color::Palette(3)))
+    // room above the data for the legend, the paper's point included
+    let ymax = ours.1.unwrap_or(0.0).max(claim.1);
+    if ymax.is_finite() && ymax > 0.0 {
+        c = c.y_range(-0.04 * ymax, 1.5 * ymax);
+    }
+    c.legend(LegendPosition::UpperLeft).with_marker(Marker::new(claim.0, claim.1).shape(MarkerShape::Cross).legend(format!("paper: {} at {} Hz", claim.1, claim.0)).size(8).color(Color::Palette(3)))
 }
 
 /// Fig. Cone: cone angles of head and tail on the helical branch.
