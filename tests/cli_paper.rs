@@ -36,6 +36,23 @@ fn paper_writes_every_picture() {
         let info = reader.info();
         assert!(info.width >= 600 && info.height >= 400, "{stem}.png is {}x{}", info.width, info.height);
     }
+    // the tables: text as printed, JSON records, continued points
+    let txt = std::fs::read_to_string(dir.join("paper.txt")).unwrap();
+    assert!(stdout.starts_with(&txt), "paper.txt is not what was printed");
+    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("paper.json")).unwrap()).unwrap();
+    assert_eq!(v["claims"]["f_0_hz"], 6.5);
+    for block in ["nominal_physical", "simplified"] {
+        for model in ["first-principles", "paper-printed"] {
+            let r = &v[block][model];
+            assert!(r["physical"]["t_m_s"].as_f64().unwrap() > 0.0, "{block}/{model}");
+            assert_eq!(r["summary"]["model"], model);
+        }
+    }
+    for name in nanoswim::report::paper::TABLE_FILES.iter().filter(|n| n.ends_with(".csv")) {
+        let csv = std::fs::read_to_string(dir.join(name)).unwrap();
+        assert!(csv.starts_with("branch,omega,"), "{name}");
+        assert!(csv.lines().count() > 10, "{name} has few rows");
+    }
     let n = std::fs::read_dir(&dir).unwrap().count();
-    assert_eq!(n, 2 * stems.len(), "unexpected files in {}", dir.display());
+    assert_eq!(n, 2 * stems.len() + nanoswim::report::paper::TABLE_FILES.len(), "unexpected files in {}", dir.display());
 }

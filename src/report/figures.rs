@@ -36,26 +36,17 @@ const OMEGA: &str = "ω = Ω t_m";
 pub type Polyline = Vec<(f64, f64)>;
 
 /// Split `(x, y, stable)` samples into a stable and an unstable polyline
-/// (NaN gaps where the other applies; the points where stability changes
-/// belong to both, so the curve is continuous).
+/// (NaN gaps elsewhere). Each segment is drawn exactly once, in the style of
+/// its first point: the segment from a stable to an unstable point is solid,
+/// from an unstable to a stable point dashed, so the curve is continuous.
 pub fn split_by_stability(pts: &[(f64, f64, bool)]) -> (Polyline, Polyline) {
     let gap = (f64::NAN, f64::NAN);
     let mut st = Vec::with_capacity(pts.len());
     let mut un = Vec::with_capacity(pts.len());
     for (i, &(x, y, s)) in pts.iter().enumerate() {
         let prev = i.checked_sub(1).map(|j| pts[j].2);
-        let next = pts.get(i + 1).map(|p| p.2);
-        let edge = prev.is_some_and(|p| p != s) || next.is_some_and(|n| n != s);
-        if s || edge {
-            st.push((x, y));
-        } else {
-            st.push(gap);
-        }
-        if !s || edge {
-            un.push((x, y));
-        } else {
-            un.push(gap);
-        }
+        st.push(if s || prev == Some(true) { (x, y) } else { gap });
+        un.push(if !s || prev == Some(false) { (x, y) } else { gap });
     }
     let drawable = |v: &Vec<(f64, f64)>| v.iter().any(|p| p.0.is_finite() && p.1.is_finite());
     (if drawable(&st) { st } else { Vec::new() }, if drawable(&un) { un } else { Vec::new() })
@@ -460,4 +451,26 @@ pub fn write_all(dir: &Path, physical: &[PhysicalSummary], simplified: &[Physica
         save_chart(&dz_conic(s.alpha, 0.0, v, wmax, res)?, dir, &format!("dz00_{name}"), &mut files)?;
     }
     Ok(files)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::split_by_stability;
+
+    #[test]
+    fn stability_split_shares_the_change_points() {
+        let pts = [(0.0, 0.0, true), (1.0, 1.0, true), (2.0, 2.0, false), (3.0, 3.0, false), (4.0, 4.0, true)];
+        let (st, un) = split_by_stability(&pts);
+        assert_eq!(st.len(), 5);
+        assert_eq!(un.len(), 5);
+        // solid: 0-1, 1-2 (stable to unstable); dashed: 2-3, 3-4 (unstable to stable)
+        assert_eq!(&st[..3], &[(0.0, 0.0), (1.0, 1.0), (2.0, 2.0)]);
+        assert!(st[3].0.is_nan());
+        assert!(un[0].0.is_nan() && un[1].0.is_nan());
+        assert_eq!(&un[2..], &[(2.0, 2.0), (3.0, 3.0), (4.0, 4.0)]);
+        let all_stable = [(0.0, 0.0, true), (1.0, 1.0, true)];
+        let (st, un) = split_by_stability(&all_stable);
+        assert_eq!(st.len(), 2);
+        assert!(un.is_empty());
+    }
 }

@@ -145,6 +145,39 @@ pub fn comparison_table(cols: &[(String, &PhysicalSummary)]) -> String {
     o
 }
 
+/// The extra (non-picture) files `nanoswim paper` writes to its directory.
+pub const TABLE_FILES: [&str; 6] = [
+    "paper.txt",
+    "paper.json",
+    "branches_physical_first-principles.csv",
+    "branches_physical_paper-printed.csv",
+    "branches_simplified_first-principles.csv",
+    "branches_simplified_paper-printed.csv",
+];
+
+/// `paper.json`: the paper's claims and, per block (`nominal_physical`:
+/// spheroid drag; `simplified`: the paper's simplified model at the nominal
+/// `alpha`, in the nominal units) and model variant, the
+/// [`super::json::physical_json`] record (`physical`) and the nondimensional
+/// [`super::json::summary_json`] record (`summary`).
+pub fn paper_json(physical: &[PhysicalSummary], simplified: &[PhysicalSummary]) -> serde_json::Value {
+    let block = |list: &[PhysicalSummary]| {
+        let mut m = serde_json::Map::new();
+        for p in list {
+            m.insert(p.summary.model.name().to_string(), serde_json::json!({ "physical": super::json::physical_json(p), "summary": super::json::summary_json(&p.summary) }));
+        }
+        serde_json::Value::Object(m)
+    };
+    serde_json::json!({
+        "claims": {
+            "f_0_hz": claims::F_0_HZ, "step_out_hz": claims::STEP_OUT_HZ, "v_max_um_s": claims::V_MAX_UM_S,
+            "f_v_hz": claims::F_V_HZ, "pitch_max_um": claims::PITCH_MAX_UM, "f_z_hz": claims::F_Z_HZ
+        },
+        "nominal_physical": block(physical),
+        "simplified": block(simplified),
+    })
+}
+
 /// Everything `nanoswim paper` computes.
 pub struct PaperRun {
     /// Nominal physical parameters (spheroid drag), per variant.
@@ -174,23 +207,23 @@ pub fn run(dir: &Path, res: &Resolution, out: &mut dyn Write, progress: &mut dyn
         let summary = summarize(&sw, res)?;
         simplified.push(PhysicalSummary { physical: pp, units, summary });
     }
-    writeln!(out, "nanoswim paper: nominal parameters k = {:e} N m, b = {} T, M = 9000 A/m, l1 = l2 = {:.2} um, r = {:.2} um, mu = {} Pa s", pp.k, pp.b, pp.l1 * 1e6, pp.radius1 * 1e6, pp.mu).map_err(io)?;
-    writeln!(out, "\n(1) physical parameters (prolate-spheroid drag via PhysicalParams::to_params), t_m from the head's drag:").map_err(io)?;
+    let mut text = String::new();
+    let _ = writeln!(text, "nanoswim paper: nominal parameters k = {:e} N m, b = {} T, M = 9000 A/m, l1 = l2 = {:.2} um, r = {:.2} um, mu = {} Pa s", pp.k, pp.b, pp.l1 * 1e6, pp.radius1 * 1e6, pp.mu);
+    let _ = writeln!(text, "\n(1) physical parameters (prolate-spheroid drag via PhysicalParams::to_params), t_m from the head's drag:");
     let cols: Vec<(String, &PhysicalSummary)> = physical.iter().map(|p| (p.summary.model.name().to_string(), p)).collect();
-    write!(out, "{}", comparison_table(&cols)).map_err(io)?;
-    writeln!(out, "\n(2) the paper's simplified model (slender links c_n = 2 c_t, eta = 1) at the nominal alpha, same t_m:").map_err(io)?;
+    let _ = write!(text, "{}", comparison_table(&cols));
+    let _ = writeln!(text, "\n(2) the paper's simplified model (slender links c_n = 2 c_t, eta = 1) at the nominal alpha, same t_m:");
     let cols: Vec<(String, &PhysicalSummary)> = simplified.iter().map(|p| (p.summary.model.name().to_string(), p)).collect();
-    write!(out, "{}", comparison_table(&cols)).map_err(io)?;
+    let _ = write!(text, "{}", comparison_table(&cols));
     if let Some(w0) = simplified.first().and_then(|p| p.summary.omega_0) {
         let t = w0 / (2.0 * std::f64::consts::PI * claims::F_0_HZ);
-        writeln!(
-            out,
+        let _ = writeln!(
+            text,
             "    (reading aid: the t_m that maps this omega_0 onto the paper's {} Hz is {:.5} s, {:.2} x the nominal t_m; frequencies scale as 1/t_m, speeds as 1/t_m, pitch not at all)",
             claims::F_0_HZ,
             t,
             t / units.t_m
-        )
-        .map_err(io)?;
+        );
     }
     let mut notes = Vec::new();
     for (block, list) in [("(1)", &physical), ("(2)", &simplified)] {
@@ -201,12 +234,27 @@ pub fn run(dir: &Path, res: &Resolution, out: &mut dyn Write, progress: &mut dyn
         }
     }
     if !notes.is_empty() {
-        writeln!(out, "\nnotes:").map_err(io)?;
+        let _ = writeln!(text, "\nnotes:");
         for n in notes {
-            writeln!(out, "  {n}").map_err(io)?;
+            let _ = writeln!(text, "  {n}");
         }
     }
-    let files = super::figures::write_all(dir, &physical, &simplified, res, progress)?;
+    out.write_all(text.as_bytes()).map_err(io)?;
+    let mut files = super::figures::write_all(dir, &physical, &simplified, res, progress)?;
+    progress("[paper] tables: paper.txt, paper.json, branches_*.csv");
+    let mut put = |name: &str, content: &str| -> Result<(), ReportError> {
+        let path = dir.join(name);
+        std::fs::write(&path, content).map_err(|source| ReportError::Io { path: path.clone(), source })?;
+        files.push(path);
+        Ok(())
+    };
+    put("paper.txt", &text)?;
+    put("paper.json", &format!("{:#}\n", paper_json(&physical, &simplified)))?;
+    for (block, list) in [("physical", &physical), ("simplified", &simplified)] {
+        for p in list.iter() {
+            put(&format!("branches_{block}_{}.csv", p.summary.model.name()), &super::csv::summary_csv(&p.summary))?;
+        }
+    }
     writeln!(out, "\nwrote {} files to {}", files.len(), dir.display()).map_err(io)?;
     Ok(PaperRun { physical, simplified, files })
 }
