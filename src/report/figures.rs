@@ -144,7 +144,7 @@ fn log_grid_range(s: &Summary) -> (f64, f64) {
 pub fn delta_stab(s: &Summary, sw: &Swimmer, res: &Resolution) -> Chart {
     let (x0, x1) = log_grid_range(s);
     let title = format!("Joint angle of synchronous states — {}, α = {:.3}", s.model.name(), s.alpha);
-    let mut c = Chart::new(title, format!("{OMEGA} (log scale)"), "joint angle δ (rad)").log_x(true).x_range(x0, x1).legend(LegendPosition::UpperLeft);
+    let mut c = Chart::new(title, format!("{OMEGA} (log scale)"), "joint angle δ (rad)").log_x(true).x_range(x0, x1).legend(LegendPosition::UpperRight);
     // closed forms underneath, thin dotted
     c = add_series(c, Series::new("tumbling, closed form", closed_tumbling(sw, x1, res.samples)).dotted().color(Color::Rgb(120, 120, 120)).width(2));
     if let Some(h) = closed_helical(sw, Twin::Plus, res.samples) {

@@ -190,11 +190,17 @@ pub struct PaperRun {
 }
 
 /// Run the whole paper report: compute, print the tables on `out`, write the
-/// figures to `dir`; `progress` receives a message before each step.
+/// figures and tables to `dir`; `progress` receives a message before each step.
+///
+/// The step-out search runs up to `res.diagram.omega_max` or 1.5 times the
+/// paper's step-out frequency in the nominal units, whichever is larger.
 pub fn run(dir: &Path, res: &Resolution, out: &mut dyn Write, progress: &mut dyn FnMut(&str)) -> Result<PaperRun, ReportError> {
     let pp = PhysicalParams::paper_nominal();
     let units = pp.units()?;
     let io = |e: std::io::Error| ReportError::Io { path: PathBuf::from("<stdout>"), source: e };
+    // the step-out search covers the paper's claim with a margin
+    let omega_max = res.diagram.omega_max.max(units.omega(1.5 * claims::STEP_OUT_HZ));
+    let res = &res.clone().with_omega_max(omega_max);
     let mut physical = Vec::new();
     let mut simplified = Vec::new();
     for v in ModelVariant::ALL {

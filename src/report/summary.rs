@@ -175,14 +175,14 @@ pub fn diagram_robust(sw: &Swimmer, res: &Resolution) -> Result<(Diagram, Vec<St
                     return Ok((d, notes));
                 }
                 Some(why) => {
-                    notes.push(format!("diagram try {} incomplete: {why}", i + 1));
+                    notes.push(format!("{}: {why}", try_name(i, s)));
                     if best.is_none() {
                         best = Some(d);
                     }
                 }
             },
             Err(e) => {
-                notes.push(format!("diagram try {} failed: {e}", i + 1));
+                notes.push(format!("{}: {e}", try_name(i, s)));
                 last_err = Some(e);
             }
         }
@@ -215,6 +215,14 @@ pub fn stability_loss_from_points(branch: &SwimmerBranch) -> Option<StepOutInfo>
         ("hopf", pair, b)
     };
     Some(StepOutInfo { omega: at.omega, kind, delta: at.delta, imag })
+}
+
+fn try_name(i: usize, s: &DiagramSettings) -> String {
+    if i == 0 {
+        "diagram (default settings)".into()
+    } else {
+        format!("diagram retry {i} (ds_max = {})", s.continuation.ds_max)
+    }
 }
 
 fn step_out_info(s: &StepOut) -> Option<StepOutInfo> {
