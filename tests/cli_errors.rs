@@ -3,19 +3,32 @@
 use std::process::Command;
 
 fn run(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_nanoswim")).args(args).output().expect("binary runs");
-    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stdout).into_owned(), String::from_utf8_lossy(&out.stderr).into_owned())
+    let out = Command::new(env!("CARGO_BIN_EXE_nanoswim"))
+        .args(args)
+        .output()
+        .expect("binary runs");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
 }
 
 fn assert_fails(args: &[&str], expect: &str) {
     let (code, stdout, stderr) = run(args);
     assert_ne!(code, 0, "{args:?} succeeded: {stdout}");
-    assert!(code == 1 || code == 2, "{args:?}: exit code {code} (a panic is 101)");
+    assert!(
+        code == 1 || code == 2,
+        "{args:?}: exit code {code} (a panic is 101)"
+    );
     assert!(!stderr.contains("panicked"), "{args:?} panicked: {stderr}");
     let lines: Vec<&str> = stderr.lines().filter(|l| !l.trim().is_empty()).collect();
     assert_eq!(lines.len(), 1, "{args:?}: not one line: {stderr:?}");
     assert!(lines[0].starts_with("error:"), "{args:?}: {stderr:?}");
-    assert!(lines[0].contains(expect), "{args:?}: {stderr:?} lacks {expect:?}");
+    assert!(
+        lines[0].contains(expect),
+        "{args:?}: {stderr:?} lacks {expect:?}"
+    );
 }
 
 #[test]
@@ -27,24 +40,45 @@ fn bad_arguments_fail_with_one_line() {
     assert_fails(&["summary", "--alpha", "inf"], "not finite");
     assert_fails(&["summary", "--alpha", "0.4", "--h", "nan"], "not finite");
     assert_fails(&["summary", "--alpha", "0.4", "--eta", "0"], "must be > 0");
-    assert_fails(&["summary", "--alpha", "0.4", "--model", "foo"], "unknown model");
-    assert_fails(&["summary", "--alpha", "0.4", "--frobnicate"], "--frobnicate");
+    assert_fails(
+        &["summary", "--alpha", "0.4", "--model", "foo"],
+        "unknown model",
+    );
+    assert_fails(
+        &["summary", "--alpha", "0.4", "--frobnicate"],
+        "--frobnicate",
+    );
     assert_fails(&["frobnicate"], "frobnicate");
     assert_fails(&["physical", "--l1", "0"], "must be > 0");
     assert_fails(&["physical", "--k", "-3"], "must be >= 0");
-    assert_fails(&["physical", "--magnetization", "1", "--moment", "1"], "cannot be used");
+    assert_fails(
+        &["physical", "--magnetization", "1", "--moment", "1"],
+        "cannot be used",
+    );
     // valid syntax, invalid physics: the library's typed error, exit 1
     assert_fails(&["physical", "--radius", "1e-5"], "radius");
-    assert_fails(&["branch", "--alpha", "0.4", "--h", "0.2", "--csv", "-"], "h = 0");
+    assert_fails(
+        &["branch", "--alpha", "0.4", "--h", "0.2", "--csv", "-"],
+        "h = 0",
+    );
     assert_fails(&["branch", "--alpha", "0.4"], "--csv");
     assert_fails(&["paper", "--samples", "3"], "samples");
 }
 
 #[test]
 fn unwritable_output_is_an_error_not_a_panic() {
-    let (code, _, stderr) = run(&["branch", "--alpha", "0.4", "--csv", "/nonexistent-dir/x/y.csv"]);
+    let (code, _, stderr) = run(&[
+        "branch",
+        "--alpha",
+        "0.4",
+        "--csv",
+        "/nonexistent-dir/x/y.csv",
+    ]);
     assert_eq!(code, 1);
-    assert!(stderr.lines().any(|l| l.starts_with("error: cannot write")), "{stderr}");
+    assert!(
+        stderr.lines().any(|l| l.starts_with("error: cannot write")),
+        "{stderr}"
+    );
     assert!(!stderr.contains("panicked"));
 }
 

@@ -7,8 +7,15 @@ use serde_json::Value;
 use std::process::Command;
 
 fn run(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_nanoswim")).args(args).output().expect("binary runs");
-    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stdout).into_owned(), String::from_utf8_lossy(&out.stderr).into_owned())
+    let out = Command::new(env!("CARGO_BIN_EXE_nanoswim"))
+        .args(args)
+        .output()
+        .expect("binary runs");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
 }
 
 fn json(args: &[&str]) -> Value {
@@ -27,12 +34,32 @@ fn f(v: &Value, k: &str) -> Option<f64> {
     v.get(k).and_then(Value::as_f64)
 }
 
-const SUMMARY_KEYS: [&str; 12] = ["alpha", "delta_at_omega_0", "eta", "h", "model", "omega_0", "omega_v", "omega_z", "pitch_max", "search_limit", "step_out", "v_max"];
+const SUMMARY_KEYS: [&str; 12] = [
+    "alpha",
+    "delta_at_omega_0",
+    "eta",
+    "h",
+    "model",
+    "omega_0",
+    "omega_v",
+    "omega_z",
+    "pitch_max",
+    "search_limit",
+    "step_out",
+    "v_max",
+];
 
 #[test]
 fn summary_json_equals_library() {
     for model in ModelVariant::ALL {
-        let v = json(&["summary", "--alpha", "0.4", "--model", model.name(), "--json"]);
+        let v = json(&[
+            "summary",
+            "--alpha",
+            "0.4",
+            "--model",
+            model.name(),
+            "--json",
+        ]);
         assert_eq!(keys(&v), SUMMARY_KEYS.to_vec());
         assert_eq!(v["model"], model.name());
         assert_eq!(f(&v, "alpha"), Some(0.4));
@@ -53,7 +80,11 @@ fn summary_json_equals_library() {
         assert!(f(&v, "v_max").unwrap() > 0.0);
         let j = branches::omega_0(&sw).unwrap();
         let w0 = f(&v, "omega_0").expect("omega_0 for h = 0");
-        assert!((w0 - j.omega).abs() <= 1e-6 * j.omega, "omega_0 {w0} vs closed form {}", j.omega);
+        assert!(
+            (w0 - j.omega).abs() <= 1e-6 * j.omega,
+            "omega_0 {w0} vs closed form {}",
+            j.omega
+        );
         let d0 = f(&v, "delta_at_omega_0").unwrap();
         assert!((d0 - j.delta).abs() <= 1e-5, "delta_0 {d0} vs {}", j.delta);
         let so = &v["step_out"];
@@ -77,7 +108,11 @@ fn summary_json_axial_field_has_no_tumbling() {
     assert!(v["delta_at_omega_0"].is_null());
     assert!(v["step_out"].is_null());
     assert_eq!(f(&v, "h"), Some(0.2));
-    let sw = Swimmer::new(Params::slender(0.4, 1.0, 1.0, 0.2).unwrap(), ModelVariant::FirstPrinciples).unwrap();
+    let sw = Swimmer::new(
+        Params::slender(0.4, 1.0, 1.0, 0.2).unwrap(),
+        ModelVariant::FirstPrinciples,
+    )
+    .unwrap();
     let b = report::summary::conic_branch_1(&sw, &Resolution::default()).unwrap();
     let speed = branches::optimum_on_branch(&b, Quantity::Speed).unwrap();
     assert_eq!(f(&v, "omega_v"), Some(speed.omega));
@@ -89,13 +124,24 @@ fn physical_json_defaults_are_the_nominal_set() {
     let v = json(&["physical", "--json"]);
     assert_eq!(
         keys(&v),
-        vec!["alpha", "f_0_hz", "f_v_hz", "f_z_hz", "pitch_max_um", "step_out_hz", "step_out_kind", "t_m_s", "v_max_um_s"]
+        vec![
+            "alpha",
+            "f_0_hz",
+            "f_v_hz",
+            "f_z_hz",
+            "pitch_max_um",
+            "step_out_hz",
+            "step_out_kind",
+            "t_m_s",
+            "v_max_um_s"
+        ]
     );
     let pp = PhysicalParams::paper_nominal();
     let units = pp.units().unwrap();
     assert_eq!(f(&v, "alpha"), Some(pp.alpha()));
     assert_eq!(f(&v, "t_m_s"), Some(units.t_m));
-    let s = report::summarize_physical(&pp, ModelVariant::FirstPrinciples, &Resolution::default()).unwrap();
+    let s = report::summarize_physical(&pp, ModelVariant::FirstPrinciples, &Resolution::default())
+        .unwrap();
     assert_eq!(v, report::json::physical_json(&s));
     let sw = Swimmer::new(pp.to_params(1.0).unwrap(), ModelVariant::FirstPrinciples).unwrap();
     let speed = branches::helical_optimum(&sw, 1, Twin::Plus, Quantity::Speed).unwrap();
@@ -122,7 +168,20 @@ fn branch_csv_has_every_point() {
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
     assert_eq!(header.len(), 9 + 8 + 4);
-    assert_eq!(&header[..9], &["branch", "omega", "beta", "theta", "psi", "delta", "gimbal_locked", "stable", "n_unstable"]);
+    assert_eq!(
+        &header[..9],
+        &[
+            "branch",
+            "omega",
+            "beta",
+            "theta",
+            "psi",
+            "delta",
+            "gimbal_locked",
+            "stable",
+            "n_unstable"
+        ]
+    );
     assert_eq!(&header[17..], &["vz", "pitch", "gamma1", "gamma2"]);
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
     assert!(rows.len() > 20);
@@ -137,8 +196,15 @@ fn branch_csv_has_every_point() {
         assert_eq!(r[7] == "true", n == 0);
     }
     // the number of rows is the number of continued points
-    let sw = Swimmer::new(Params::paper_simplified(0.4, 1.0).unwrap(), ModelVariant::FirstPrinciples).unwrap();
+    let sw = Swimmer::new(
+        Params::paper_simplified(0.4, 1.0).unwrap(),
+        ModelVariant::FirstPrinciples,
+    )
+    .unwrap();
     let s = report::summarize(&sw, &Resolution::default()).unwrap();
-    let n: usize = report::figures::continued_branches(&s).iter().map(|(_, b)| b.points.len()).sum();
+    let n: usize = report::figures::continued_branches(&s)
+        .iter()
+        .map(|(_, b)| b.points.len())
+        .sum();
     assert_eq!(rows.len(), n);
 }

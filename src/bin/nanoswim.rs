@@ -63,11 +63,15 @@ enum Command {
 }
 
 fn parse_model(s: &str) -> Result<ModelVariant, String> {
-    ModelVariant::from_name(s).ok_or_else(|| format!("unknown model `{s}` (expected first-principles or paper-printed)"))
+    ModelVariant::from_name(s)
+        .ok_or_else(|| format!("unknown model `{s}` (expected first-principles or paper-printed)"))
 }
 
 fn finite(s: &str) -> Result<f64, String> {
-    let v: f64 = s.trim().parse().map_err(|_| format!("`{s}` is not a number"))?;
+    let v: f64 = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{s}` is not a number"))?;
     if v.is_finite() {
         Ok(v)
     } else {
@@ -199,7 +203,8 @@ fn resolution(search: &Search) -> Resolution {
 }
 
 fn dimless_swimmer(d: &Dimless) -> Result<Swimmer, String> {
-    let p = Params::slender(d.alpha, 1.0, d.eta, d.h).map_err(|e| format!("invalid parameters: {e}"))?;
+    let p = Params::slender(d.alpha, 1.0, d.eta, d.h)
+        .map_err(|e| format!("invalid parameters: {e}"))?;
     Swimmer::new(p, d.model).map_err(|e| format!("invalid parameters: {e}"))
 }
 
@@ -217,12 +222,20 @@ fn write_out(path: &std::path::Path, text: &str) -> Result<(), String> {
 fn run(cli: Cli) -> Result<(), String> {
     match cli.command {
         Command::Paper { out, samples } => {
-            let res = Resolution { samples: samples as usize, ..Resolution::default() };
-            report::paper::run(&out, &res, &mut std::io::stdout(), &mut |m| eprintln!("{m}")).map(|_| ()).map_err(|e| e.to_string())
+            let res = Resolution {
+                samples: samples as usize,
+                ..Resolution::default()
+            };
+            report::paper::run(&out, &res, &mut std::io::stdout(), &mut |m| {
+                eprintln!("{m}")
+            })
+            .map(|_| ())
+            .map_err(|e| e.to_string())
         }
         Command::Summary { dimless, json } => {
             let sw = dimless_swimmer(&dimless)?;
-            let s = report::summarize(&sw, &resolution(&dimless.search)).map_err(|e| e.to_string())?;
+            let s =
+                report::summarize(&sw, &resolution(&dimless.search)).map_err(|e| e.to_string())?;
             if json {
                 println!("{}", report::json::summary_json(&s));
             } else {
@@ -235,7 +248,8 @@ fn run(cli: Cli) -> Result<(), String> {
         }
         Command::Physical { phys, json, csv } => {
             let pp = phys.params();
-            let s = report::summarize_physical(&pp, phys.model, &resolution(&phys.search)).map_err(|e| e.to_string())?;
+            let s = report::summarize_physical(&pp, phys.model, &resolution(&phys.search))
+                .map_err(|e| e.to_string())?;
             if let Some(path) = csv {
                 write_out(&path, &report::csv::summary_csv(&s.summary))?;
             }
@@ -254,7 +268,8 @@ fn run(cli: Cli) -> Result<(), String> {
             if sw.params().h != 0.0 {
                 return Err("branch: continued branches need h = 0 (no planar tumbling to start from otherwise)".into());
             }
-            let s = report::summarize(&sw, &resolution(&dimless.search)).map_err(|e| e.to_string())?;
+            let s =
+                report::summarize(&sw, &resolution(&dimless.search)).map_err(|e| e.to_string())?;
             for n in &s.notes {
                 eprintln!("note: {n}");
             }
@@ -268,19 +283,36 @@ fn main() -> ExitCode {
         Ok(c) => c,
         Err(e) => {
             use clap::error::ErrorKind;
-            if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand) {
+            if matches!(
+                e.kind(),
+                ErrorKind::DisplayHelp
+                    | ErrorKind::DisplayVersion
+                    | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
+            ) {
                 let _ = e.print();
-                return if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand { ExitCode::from(2) } else { ExitCode::SUCCESS };
+                return if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
+                    ExitCode::from(2)
+                } else {
+                    ExitCode::SUCCESS
+                };
             }
             // one line: clap's message up to its usage/tip section, joined
             let msg = e.to_string();
             let line: Vec<&str> = msg
                 .lines()
                 .map(str::trim)
-                .take_while(|l| !l.starts_with("Usage:") && !l.starts_with("tip:") && !l.starts_with("For more information"))
+                .take_while(|l| {
+                    !l.starts_with("Usage:")
+                        && !l.starts_with("tip:")
+                        && !l.starts_with("For more information")
+                })
                 .filter(|l| !l.is_empty())
                 .collect();
-            let line = if line.is_empty() { "error: bad arguments".to_string() } else { line.join(" ") };
+            let line = if line.is_empty() {
+                "error: bad arguments".to_string()
+            } else {
+                line.join(" ")
+            };
             eprintln!("{line} (see nanoswim --help)");
             return ExitCode::from(2);
         }

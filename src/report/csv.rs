@@ -58,7 +58,18 @@ pub fn branches_csv(list: &[(String, &SwimmerBranch)]) -> String {
     for (label, b) in list.iter().map(|(l, b)| (l.as_str(), *b)) {
         for p in &b.points {
             let e = &p.euler;
-            let _ = write!(s, "{label},{},{},{},{},{},{},{},{}", p.omega, e.first, e.theta, e.psi, p.delta, e.gimbal_locked, p.stable(), p.n_unstable);
+            let _ = write!(
+                s,
+                "{label},{},{},{},{},{},{},{},{}",
+                p.omega,
+                e.first,
+                e.theta,
+                e.psi,
+                p.delta,
+                e.gimbal_locked,
+                p.stable(),
+                p.n_unstable
+            );
             for ev in &p.eigenvalues {
                 let _ = write!(s, ",{},{}", ev.re, ev.im);
             }

@@ -46,24 +46,46 @@ pub fn split_by_stability(pts: &[(f64, f64, bool)]) -> (Polyline, Polyline) {
     for (i, &(x, y, s)) in pts.iter().enumerate() {
         let prev = i.checked_sub(1).map(|j| pts[j].2);
         st.push(if s || prev == Some(true) { (x, y) } else { gap });
-        un.push(if !s || prev == Some(false) { (x, y) } else { gap });
+        un.push(if !s || prev == Some(false) {
+            (x, y)
+        } else {
+            gap
+        });
     }
     let drawable = |v: &Vec<(f64, f64)>| v.iter().any(|p| p.0.is_finite() && p.1.is_finite());
-    (if drawable(&st) { st } else { Vec::new() }, if drawable(&un) { un } else { Vec::new() })
+    (
+        if drawable(&st) { st } else { Vec::new() },
+        if drawable(&un) { un } else { Vec::new() },
+    )
 }
 
 fn finite_any(v: &[(f64, f64)], log_x: bool) -> bool {
-    v.iter().any(|p| p.0.is_finite() && p.1.is_finite() && (!log_x || p.0 > 0.0))
+    v.iter()
+        .any(|p| p.0.is_finite() && p.1.is_finite() && (!log_x || p.0 > 0.0))
 }
 
 /// Add `pts` to `chart` as a stable (solid) and an unstable (dashed) series of colour `c`.
-fn add_stability_series(mut chart: Chart, label: &str, pts: &[(f64, f64, bool)], c: usize) -> Chart {
+fn add_stability_series(
+    mut chart: Chart,
+    label: &str,
+    pts: &[(f64, f64, bool)],
+    c: usize,
+) -> Chart {
     let (st, un) = split_by_stability(pts);
     if finite_any(&st, chart.log_x) {
-        chart = chart.with_series(Series::new(format!("{label}, stable"), st).color(Color::Palette(c)).width(3));
+        chart = chart.with_series(
+            Series::new(format!("{label}, stable"), st)
+                .color(Color::Palette(c))
+                .width(3),
+        );
     }
     if finite_any(&un, chart.log_x) {
-        chart = chart.with_series(Series::new(format!("{label}, unstable"), un).dashed().color(Color::Palette(c)).width(2));
+        chart = chart.with_series(
+            Series::new(format!("{label}, unstable"), un)
+                .dashed()
+                .color(Color::Palette(c))
+                .width(2),
+        );
     }
     chart
 }
@@ -85,14 +107,23 @@ fn bif_markers(mut chart: Chart, b: &SwimmerBranch, y: fn(&SwimmerPoint) -> f64)
         };
         let (x, yv) = (bf.point.omega, y(&bf.point));
         if x.is_finite() && yv.is_finite() && (!chart.log_x || x > 0.0) {
-            chart = chart.with_marker(Marker::new(x, yv).shape(shape).legend(legend).label(text).size(6));
+            chart = chart.with_marker(
+                Marker::new(x, yv)
+                    .shape(shape)
+                    .legend(legend)
+                    .label(text)
+                    .size(6),
+            );
         }
     }
     chart
 }
 
 fn branch_pts(b: &SwimmerBranch, y: fn(&SwimmerPoint) -> f64) -> Vec<(f64, f64, bool)> {
-    b.points.iter().map(|p| (p.omega, y(p), p.stable())).collect()
+    b.points
+        .iter()
+        .map(|p| (p.omega, y(p), p.stable()))
+        .collect()
 }
 
 /// The continued branches of a summary: `(label, branch)` with tumbling
@@ -103,7 +134,10 @@ pub fn continued_branches(s: &Summary) -> Vec<(String, &SwimmerBranch)> {
     if let Some(d) = &s.diagram {
         out.push(("tumbling".to_string(), &d.tumbling));
         for h in &d.helical {
-            out.push((format!("helical {}", if h.twin > 0 { "+" } else { "−" }), &h.branch));
+            out.push((
+                format!("helical {}", if h.twin > 0 { "+" } else { "−" }),
+                &h.branch,
+            ));
         }
     }
     if s.omega_0_source != "continuation" {
@@ -126,7 +160,9 @@ fn closed_helical(sw: &Swimmer, twin: Twin, n: usize) -> Option<Branch> {
 /// on a geometric grid of joint angles up to the end of existence
 /// ([`branches::tumbling_existence`]), restricted to `omega <= omega_max`.
 fn closed_tumbling(sw: &Swimmer, omega_max: f64, n: usize) -> Vec<(f64, f64)> {
-    let Ok((_, d_max)) = branches::tumbling_existence(sw) else { return Vec::new() };
+    let Ok((_, d_max)) = branches::tumbling_existence(sw) else {
+        return Vec::new();
+    };
     let n = n.max(10);
     let d_min = 1e-3f64;
     (0..=n)
@@ -143,12 +179,37 @@ fn log_grid_range(s: &Summary) -> (f64, f64) {
 /// Fig. DeltaStab: `delta` vs `omega` with stability.
 pub fn delta_stab(s: &Summary, sw: &Swimmer, res: &Resolution) -> Chart {
     let (x0, x1) = log_grid_range(s);
-    let title = format!("Joint angle of synchronous states — {}, α = {:.3}", s.model.name(), s.alpha);
-    let mut c = Chart::new(title, format!("{OMEGA} (log scale)"), "joint angle δ (rad)").log_x(true).x_range(x0, x1).legend(LegendPosition::UpperRight);
+    let title = format!(
+        "Joint angle of synchronous states — {}, α = {:.3}",
+        s.model.name(),
+        s.alpha
+    );
+    let mut c = Chart::new(title, format!("{OMEGA} (log scale)"), "joint angle δ (rad)")
+        .log_x(true)
+        .x_range(x0, x1)
+        .legend(LegendPosition::UpperRight);
     // closed forms underneath, thin dotted
-    c = add_series(c, Series::new("tumbling, closed form", closed_tumbling(sw, x1, res.samples)).dotted().color(Color::Rgb(120, 120, 120)).width(2));
+    c = add_series(
+        c,
+        Series::new(
+            "tumbling, closed form (unstable past ω₀)",
+            closed_tumbling(sw, x1, res.samples),
+        )
+        .dotted()
+        .color(Color::Rgb(120, 120, 120))
+        .width(2),
+    );
     if let Some(h) = closed_helical(sw, Twin::Plus, res.samples) {
-        c = add_series(c, Series::new("helical {1±}, closed form", h.points.iter().map(|p| (p.omega, p.delta)).collect()).dotted().color(Color::Rgb(60, 60, 60)).width(2));
+        c = add_series(
+            c,
+            Series::new(
+                "helical {1±}, closed form",
+                h.points.iter().map(|p| (p.omega, p.delta)).collect(),
+            )
+            .dotted()
+            .color(Color::Rgb(60, 60, 60))
+            .width(2),
+        );
     }
     for (i, (label, b)) in continued_branches(s).into_iter().enumerate() {
         c = add_stability_series(c, label.as_str(), &branch_pts(b, |p| p.delta), i % 6);
@@ -159,10 +220,24 @@ pub fn delta_stab(s: &Summary, sw: &Swimmer, res: &Resolution) -> Chart {
 
 fn special_markers(mut c: Chart, s: &Summary) -> Chart {
     if let (Some(w), Some(d)) = (s.omega_0, s.delta_at_omega_0) {
-        c = c.with_marker(Marker::new(w, d).shape(MarkerShape::Circle).label("ω₀").legend(format!("ω₀ = {w:.3} ({})", s.omega_0_source)).size(7).color(Color::Palette(6)));
+        c = c.with_marker(
+            Marker::new(w, d)
+                .shape(MarkerShape::Circle)
+                .label("ω₀")
+                .legend(format!("ω₀ = {w:.3} ({})", s.omega_0_source))
+                .size(7)
+                .color(Color::Palette(6)),
+        );
     }
     if let Some(so) = &s.step_out {
-        c = c.with_marker(Marker::new(so.omega, so.delta).shape(MarkerShape::Triangle).label("ωs").legend(format!("step-out ({}) ω = {:.3}", so.kind, so.omega)).size(8).color(Color::Palette(1)));
+        c = c.with_marker(
+            Marker::new(so.omega, so.delta)
+                .shape(MarkerShape::Triangle)
+                .label("ωs")
+                .legend(format!("step-out ({}) ω = {:.3}", so.kind, so.omega))
+                .size(8)
+                .color(Color::Palette(1)),
+        );
     }
     c
 }
@@ -177,15 +252,43 @@ fn quantity_chart(s: &Summary, sw: &Swimmer, res: &Resolution, which: Quantity2)
         Quantity2::Pitch => |p| p.pitch.abs(),
     };
     let xmax = axis_max(s);
-    let mut c = Chart::new(format!("{title} (simplified model, α = {:.3})", s.alpha), OMEGA, ylabel).x_range(0.0, xmax).legend(LegendPosition::UpperRight);
+    let mut c = Chart::new(
+        format!("{title} (simplified model, α = {:.3})", s.alpha),
+        OMEGA,
+        ylabel,
+    )
+    .x_range(0.0, xmax)
+    .legend(LegendPosition::UpperRight);
     if let Some(so) = &s.step_out {
         if so.omega < xmax {
-            c = c.with_band(crate::plot::Band::new(so.omega, xmax).label(format!("beyond step-out (ω = {:.2})", so.omega)));
+            c = c.with_band(
+                crate::plot::Band::new(so.omega, xmax)
+                    .label(format!("beyond step-out (ω = {:.2})", so.omega)),
+            );
         }
     }
     if let Some(h) = closed_helical(sw, Twin::Plus, res.samples) {
-        let pts = h.points.iter().filter(|p| p.omega <= xmax * 1.2).map(|p| (p.omega, match which { Quantity2::Vz => p.vz.abs(), Quantity2::Pitch => p.pitch.abs() })).collect();
-        c = add_series(c, Series::new("helical {1±}, closed form", pts).dotted().color(Color::Rgb(60, 60, 60)).width(2));
+        let pts = h
+            .points
+            .iter()
+            .filter(|p| p.omega <= xmax * 1.2)
+            .map(|p| {
+                (
+                    p.omega,
+                    match which {
+                        Quantity2::Vz => p.vz.abs(),
+                        Quantity2::Pitch => p.pitch.abs(),
+                    },
+                )
+            })
+            .collect();
+        c = add_series(
+            c,
+            Series::new("helical {1±}, closed form", pts)
+                .dotted()
+                .color(Color::Rgb(60, 60, 60))
+                .width(2),
+        );
     }
     for (i, (label, b)) in continued_branches(s).into_iter().enumerate() {
         if label == "tumbling" {
@@ -199,10 +302,24 @@ fn quantity_chart(s: &Summary, sw: &Swimmer, res: &Resolution, which: Quantity2)
         Quantity2::Pitch => (s.omega_z, s.pitch_max, "ω_z"),
     };
     if let (Some(w), Some(v)) = (w, v) {
-        c = c.with_marker(Marker::new(w, v).shape(MarkerShape::Square).label(name).legend(format!("max {v:.4} at {name} = {w:.3}")).size(7).color(Color::Palette(1)));
+        c = c.with_marker(
+            Marker::new(w, v)
+                .shape(MarkerShape::Square)
+                .label(name)
+                .legend(format!("max {v:.4} at {name} = {w:.3}"))
+                .size(7)
+                .color(Color::Palette(1)),
+        );
     }
     if let Some(w0) = s.omega_0 {
-        c = c.with_marker(Marker::new(w0, 0.0).shape(MarkerShape::Circle).label("ω₀").legend(format!("ω₀ = {w0:.3}")).size(6).color(Color::Palette(6)));
+        c = c.with_marker(
+            Marker::new(w0, 0.0)
+                .shape(MarkerShape::Circle)
+                .label("ω₀")
+                .legend(format!("ω₀ = {w0:.3}"))
+                .size(6)
+                .color(Color::Palette(6)),
+        );
     }
     c
 }
@@ -228,12 +345,20 @@ enum Quantity2 {
 }
 
 /// The physical panel of Figs. Vz / Dz: speed (um/s) or pitch (um/cycle) vs `f` (Hz).
-fn physical_quantity_chart(p: &PhysicalSummary, sw: &Swimmer, res: &Resolution, which: Quantity2) -> Chart {
+fn physical_quantity_chart(
+    p: &PhysicalSummary,
+    sw: &Swimmer,
+    res: &Resolution,
+    which: Quantity2,
+) -> Chart {
     let u = p.units;
     let s = &p.summary;
     let (ylabel, title) = match which {
         Quantity2::Vz => ("speed V_z (μm/s)", "Speed, nominal physical parameters"),
-        Quantity2::Pitch => ("pitch Δz (μm per cycle)", "Pitch, nominal physical parameters"),
+        Quantity2::Pitch => (
+            "pitch Δz (μm per cycle)",
+            "Pitch, nominal physical parameters",
+        ),
     };
     let conv = move |pt: &SwimmerPoint| match which {
         Quantity2::Vz => u.um_per_s(pt.vz.abs()),
@@ -244,10 +369,17 @@ fn physical_quantity_chart(p: &PhysicalSummary, sw: &Swimmer, res: &Resolution, 
         Quantity2::Pitch => super::paper::claims::F_Z_HZ,
     };
     let fmax = u.hz(axis_max(s)).max(1.15 * claim_f);
-    let mut c = Chart::new(format!("{title} ({})", s.model.name()), "field frequency f (Hz)", ylabel).x_range(0.0, fmax);
+    let mut c = Chart::new(
+        format!("{title} ({})", s.model.name()),
+        "field frequency f (Hz)",
+        ylabel,
+    )
+    .x_range(0.0, fmax);
     if let Some(f) = p.step_out_hz() {
         if f < fmax {
-            c = c.with_band(crate::plot::Band::new(f, fmax).label(format!("beyond step-out ({:.1} Hz)", f)));
+            c = c.with_band(
+                crate::plot::Band::new(f, fmax).label(format!("beyond step-out ({:.1} Hz)", f)),
+            );
         }
     }
     if let Some(h) = closed_helical(sw, Twin::Plus, res.samples) {
@@ -255,54 +387,131 @@ fn physical_quantity_chart(p: &PhysicalSummary, sw: &Swimmer, res: &Resolution, 
             .points
             .iter()
             .filter(|q| q.omega <= axis_max(s) * 1.2)
-            .map(|q| (u.hz(q.omega), match which { Quantity2::Vz => u.um_per_s(q.vz.abs()), Quantity2::Pitch => u.um(q.pitch.abs()) }))
+            .map(|q| {
+                (
+                    u.hz(q.omega),
+                    match which {
+                        Quantity2::Vz => u.um_per_s(q.vz.abs()),
+                        Quantity2::Pitch => u.um(q.pitch.abs()),
+                    },
+                )
+            })
             .collect();
-        c = add_series(c, Series::new("helical {1±}, closed form", pts).dotted().color(Color::Rgb(60, 60, 60)).width(2));
+        c = add_series(
+            c,
+            Series::new("helical {1±}, closed form", pts)
+                .dotted()
+                .color(Color::Rgb(60, 60, 60))
+                .width(2),
+        );
     }
     for (i, (label, b)) in continued_branches(s).into_iter().enumerate() {
         if label == "tumbling" {
             continue;
         }
-        let pts: Vec<(f64, f64, bool)> = b.points.iter().map(|q| (u.hz(q.omega), conv(q), q.stable())).collect();
+        let pts: Vec<(f64, f64, bool)> = b
+            .points
+            .iter()
+            .map(|q| (u.hz(q.omega), conv(q), q.stable()))
+            .collect();
         c = add_stability_series(c, &label, &pts, i % 6);
     }
     let claim = match which {
-        Quantity2::Vz => (super::paper::claims::F_V_HZ, super::paper::claims::V_MAX_UM_S),
-        Quantity2::Pitch => (super::paper::claims::F_Z_HZ, super::paper::claims::PITCH_MAX_UM),
+        Quantity2::Vz => (
+            super::paper::claims::F_V_HZ,
+            super::paper::claims::V_MAX_UM_S,
+        ),
+        Quantity2::Pitch => (
+            super::paper::claims::F_Z_HZ,
+            super::paper::claims::PITCH_MAX_UM,
+        ),
     };
     let ours = match which {
         Quantity2::Vz => (p.f_v_hz(), p.v_max_um_s()),
         Quantity2::Pitch => (p.f_z_hz(), p.pitch_max_um()),
     };
     if let (Some(f), Some(v)) = ours {
-        c = c.with_marker(Marker::new(f, v).shape(MarkerShape::Square).legend(format!("max {v:.3} at {f:.2} Hz")).size(7).color(Color::Palette(1)));
+        c = c.with_marker(
+            Marker::new(f, v)
+                .shape(MarkerShape::Square)
+                .legend(format!("max {v:.3} at {f:.2} Hz"))
+                .size(7)
+                .color(Color::Palette(1)),
+        );
     }
     // room above the data for the legend, the paper's point included
     let ymax = ours.1.unwrap_or(0.0).max(claim.1);
     if ymax.is_finite() && ymax > 0.0 {
         c = c.y_range(-0.04 * ymax, 1.5 * ymax);
     }
-    c.legend(LegendPosition::UpperLeft).with_marker(Marker::new(claim.0, claim.1).shape(MarkerShape::Cross).legend(format!("paper: {} at {} Hz", claim.1, claim.0)).size(8).color(Color::Palette(3)))
+    c.legend(LegendPosition::UpperLeft).with_marker(
+        Marker::new(claim.0, claim.1)
+            .shape(MarkerShape::Cross)
+            .legend(format!("paper: {} at {} Hz", claim.1, claim.0))
+            .size(8)
+            .color(Color::Palette(3)),
+    )
 }
 
 /// Fig. Cone: cone angles of head and tail on the helical branch.
 pub fn cone(s: &Summary, sw: &Swimmer, res: &Resolution) -> Chart {
     let xmax = axis_max(s);
-    let mut c = Chart::new(format!("Cone angles on helical branch {{1+}} — {} model", s.model.name()), OMEGA, "cone angle (deg)").x_range(0.0, xmax).legend(LegendPosition::UpperRight);
+    let mut c = Chart::new(
+        format!(
+            "Cone angles on helical branch {{1+}} — {} model",
+            s.model.name()
+        ),
+        OMEGA,
+        "cone angle (deg)",
+    )
+    .x_range(0.0, xmax)
+    .legend(LegendPosition::UpperRight);
     let deg = 180.0 / std::f64::consts::PI;
     if let Some(h) = closed_helical(sw, Twin::Plus, res.samples) {
-        let f = |g: fn(&branches::BranchPoint) -> f64| -> Vec<(f64, f64)> { h.points.iter().filter(|p| p.omega <= xmax * 1.2).map(|p| (p.omega, g(p) * deg)).collect() };
-        c = add_series(c, Series::new("γ₁ head, closed form", f(|p| p.gamma1)).dotted().color(Color::Palette(0)).width(2));
-        c = add_series(c, Series::new("γ₂ tail, closed form", f(|p| p.gamma2)).dotted().color(Color::Palette(1)).width(2));
+        let f = |g: fn(&branches::BranchPoint) -> f64| -> Vec<(f64, f64)> {
+            h.points
+                .iter()
+                .filter(|p| p.omega <= xmax * 1.2)
+                .map(|p| (p.omega, g(p) * deg))
+                .collect()
+        };
+        c = add_series(
+            c,
+            Series::new("γ₁ head, closed form", f(|p| p.gamma1))
+                .dotted()
+                .color(Color::Palette(0))
+                .width(2),
+        );
+        c = add_series(
+            c,
+            Series::new("γ₂ tail, closed form", f(|p| p.gamma2))
+                .dotted()
+                .color(Color::Palette(1))
+                .width(2),
+        );
     }
     if let Some(b) = s.stable_helical.as_ref() {
-        let g1: Vec<(f64, f64, bool)> = b.points.iter().map(|p| (p.omega, p.gamma1 * deg, p.stable())).collect();
-        let g2: Vec<(f64, f64, bool)> = b.points.iter().map(|p| (p.omega, p.gamma2 * deg, p.stable())).collect();
+        let g1: Vec<(f64, f64, bool)> = b
+            .points
+            .iter()
+            .map(|p| (p.omega, p.gamma1 * deg, p.stable()))
+            .collect();
+        let g2: Vec<(f64, f64, bool)> = b
+            .points
+            .iter()
+            .map(|p| (p.omega, p.gamma2 * deg, p.stable()))
+            .collect();
         c = add_stability_series(c, "γ₁ head", &g1, 0);
         c = add_stability_series(c, "γ₂ tail", &g2, 1);
     }
     if let Some(w0) = s.omega_0 {
-        c = c.with_marker(Marker::new(w0, 90.0).label("ω₀").legend(format!("ω₀ = {w0:.3} (planar: 90°)")).size(6).color(Color::Palette(6)));
+        c = c.with_marker(
+            Marker::new(w0, 90.0)
+                .label("ω₀")
+                .legend(format!("ω₀ = {w0:.3} (planar: 90°)"))
+                .size(6)
+                .color(Color::Palette(6)),
+        );
     }
     c
 }
@@ -310,17 +519,33 @@ pub fn cone(s: &Summary, sw: &Swimmer, res: &Resolution) -> Chart {
 /// Fig. WtoDelPlanar: `omega / alpha = delta / r_dz(delta)` on planar
 /// tumbling ([`branches::tumbling_omega`]), both variants.
 pub fn w_to_del_planar(alpha: f64, n: usize) -> Result<Chart, ReportError> {
-    let mut c = Chart::new("Planar tumbling: frequency over stiffness vs joint angle", "joint angle δ (rad)", "ω / α").legend(LegendPosition::UpperLeft);
+    let mut c = Chart::new(
+        "Planar tumbling: frequency over stiffness vs joint angle",
+        "joint angle δ (rad)",
+        "ω / α",
+    )
+    .legend(LegendPosition::UpperLeft);
     for (i, v) in ModelVariant::ALL.into_iter().enumerate() {
         let sw = simplified_swimmer(alpha, v)?;
         let pts: Vec<(f64, f64)> = (1..n)
             .map(|k| std::f64::consts::PI * k as f64 / n as f64)
-            .map(|d| (d, branches::tumbling_omega(&sw, d).map_or(f64::NAN, |w| w / alpha)))
+            .map(|d| {
+                (
+                    d,
+                    branches::tumbling_omega(&sw, d).map_or(f64::NAN, |w| w / alpha),
+                )
+            })
             .collect();
         let s = Series::new(v.name(), pts).color(Color::Palette(i)).width(3);
         c = add_series(c, if i == 1 { s.dashed() } else { s });
         if let Ok(j) = branches::omega_0(&sw) {
-            c = c.with_marker(Marker::new(j.delta, j.omega / alpha).label("ω₀").legend(format!("ω₀/α, {}", v.name())).color(Color::Palette(i)).size(6));
+            c = c.with_marker(
+                Marker::new(j.delta, j.omega / alpha)
+                    .label("ω₀")
+                    .legend(format!("ω₀/α, {}", v.name()))
+                    .color(Color::Palette(i))
+                    .size(6),
+            );
         }
     }
     Ok(c)
@@ -329,22 +554,42 @@ pub fn w_to_del_planar(alpha: f64, n: usize) -> Result<Chart, ReportError> {
 /// Fig. SolEta: `delta` vs `omega` on tumbling and helical branch `{1+}`
 /// for each `eta` of [`ETA_FAMILY`] (closed forms, stability not computed).
 pub fn sol_eta(alpha: f64, v: ModelVariant, res: &Resolution) -> Result<Chart, ReportError> {
-    let mut c = Chart::new(format!("η family, closed forms (no stability) — {}, α = {alpha:.3}", v.name()), format!("{OMEGA} (log scale)"), "joint angle δ (rad)")
-        .log_x(true)
-        .legend(LegendPosition::UpperRight);
+    let mut c = Chart::new(
+        format!(
+            "η family, closed forms (no stability) — {}, α = {alpha:.3}",
+            v.name()
+        ),
+        format!("{OMEGA} (log scale)"),
+        "joint angle δ (rad)",
+    )
+    .log_x(true)
+    .legend(LegendPosition::UpperRight);
     let mut xmax: f64 = 1.0;
     for (i, &eta) in ETA_FAMILY.iter().enumerate() {
         let sw = Swimmer::new(Params::slender(alpha, 1.0, eta, 0.0)?, v)?;
         if let Some(h) = closed_helical(&sw, Twin::Plus, res.samples) {
             let pts: Vec<(f64, f64)> = h.points.iter().map(|p| (p.omega, p.delta)).collect();
             xmax = xmax.max(pts.iter().map(|p| p.0).fold(0.0, f64::max).min(200.0));
-            c = add_series(c, Series::new(format!("η = {eta}, helical"), pts).color(Color::Palette(i)).width(3));
+            c = add_series(
+                c,
+                Series::new(format!("η = {eta}, helical"), pts)
+                    .color(Color::Palette(i))
+                    .width(3),
+            );
         }
         if let Ok(j) = branches::omega_0(&sw) {
             let pts = closed_tumbling(&sw, j.omega, res.samples / 2);
-            let ser = if i == 0 { Series::new("tumbling (dashed, each η)", pts) } else { Series::unlabeled(pts) };
+            let ser = if i == 0 {
+                Series::new("tumbling (dashed, each η)", pts)
+            } else {
+                Series::unlabeled(pts)
+            };
             c = add_series(c, ser.dashed().color(Color::Palette(i)).width(2));
-            c = c.with_marker(Marker::new(j.omega, j.delta).color(Color::Palette(i)).size(5));
+            c = c.with_marker(
+                Marker::new(j.omega, j.delta)
+                    .color(Color::Palette(i))
+                    .size(5),
+            );
         }
     }
     Ok(c.x_range(0.01, xmax.clamp(2.0, 200.0)))
@@ -352,9 +597,19 @@ pub fn sol_eta(alpha: f64, v: ModelVariant, res: &Resolution) -> Result<Chart, R
 
 /// Helical branches for an axial field `h` (conic closed forms, all
 /// branches found in `(omega_start, omega_max)`), both twins.
-fn conic_branches(alpha: f64, h: f64, v: ModelVariant, omega_max: f64, res: &Resolution) -> Result<Vec<Branch>, ReportError> {
+fn conic_branches(
+    alpha: f64,
+    h: f64,
+    v: ModelVariant,
+    omega_max: f64,
+    res: &Resolution,
+) -> Result<Vec<Branch>, ReportError> {
     let sw = Swimmer::new(Params::slender(alpha, 1.0, 1.0, h)?, v)?;
-    Ok(branches::helical_branches(&sw, (0.05, omega_max), res.samples)?)
+    Ok(branches::helical_branches(
+        &sw,
+        (0.05, omega_max),
+        res.samples,
+    )?)
 }
 
 fn kind_label(k: &BranchKind) -> String {
@@ -362,47 +617,113 @@ fn kind_label(k: &BranchKind) -> String {
 }
 
 /// Figs. DeltaCOnic02 / DeltaCOnic1: `delta` vs `omega` at axial field `h`.
-pub fn delta_conic(alpha: f64, h: f64, v: ModelVariant, omega_max: f64, res: &Resolution) -> Result<Chart, ReportError> {
+pub fn delta_conic(
+    alpha: f64,
+    h: f64,
+    v: ModelVariant,
+    omega_max: f64,
+    res: &Resolution,
+) -> Result<Chart, ReportError> {
     let bs = conic_branches(alpha, h, v, omega_max, res)?;
-    let mut c = Chart::new(format!("Axial field h = {h}, conic closed form (no stability) — {}", v.name()), OMEGA, "joint angle δ (rad)")
-        .x_range(0.0, omega_max)
-        .legend(LegendPosition::UpperRight);
+    let mut c = Chart::new(
+        format!(
+            "Axial field h = {h}, conic closed form (no stability) — {}",
+            v.name()
+        ),
+        OMEGA,
+        "joint angle δ (rad)",
+    )
+    .x_range(0.0, omega_max)
+    .legend(LegendPosition::UpperRight);
     for (i, b) in bs.iter().enumerate() {
-        let s = Series::new(kind_label(&b.kind), b.points.iter().map(|p| (p.omega, p.delta)).collect()).color(Color::Palette(i)).width(3);
-        let minus = matches!(b.kind, BranchKind::Helical { twin: Twin::Minus, .. });
+        let s = Series::new(
+            kind_label(&b.kind),
+            b.points.iter().map(|p| (p.omega, p.delta)).collect(),
+        )
+        .color(Color::Palette(i))
+        .width(3);
+        let minus = matches!(
+            b.kind,
+            BranchKind::Helical {
+                twin: Twin::Minus,
+                ..
+            }
+        );
         c = add_series(c, if minus { s.dashed() } else { s });
     }
     if c.series.is_empty() {
-        c = c.with_marker(Marker::new(0.5 * omega_max, 1.5).label("no helical solution found").size(1));
+        c = c.with_marker(
+            Marker::new(0.5 * omega_max, 1.5)
+                .label("no helical solution found")
+                .size(1),
+        );
     }
     Ok(c)
 }
 
 /// Figs. DZ01 / DZ00: pitch vs `omega` at axial field `h` (`h = 0`: closed
 /// form of branch `{1+}`; else conic).
-pub fn dz_conic(alpha: f64, h: f64, v: ModelVariant, omega_max: f64, res: &Resolution) -> Result<Chart, ReportError> {
-    let mut c = Chart::new(format!("Pitch at h = {h}, closed form (no stability) — {}", v.name()), OMEGA, "pitch Δz / l₁ per field turn")
-        .x_range(0.0, omega_max)
-        .legend(LegendPosition::UpperRight);
+pub fn dz_conic(
+    alpha: f64,
+    h: f64,
+    v: ModelVariant,
+    omega_max: f64,
+    res: &Resolution,
+) -> Result<Chart, ReportError> {
+    let mut c = Chart::new(
+        format!(
+            "Pitch at h = {h}, closed form (no stability) — {}",
+            v.name()
+        ),
+        OMEGA,
+        "pitch Δz / l₁ per field turn",
+    )
+    .x_range(0.0, omega_max)
+    .legend(LegendPosition::UpperRight);
     let bs = if h == 0.0 {
         let sw = simplified_swimmer(alpha, v)?;
-        Twin::BOTH.into_iter().filter_map(|t| closed_helical(&sw, t, res.samples)).collect()
+        Twin::BOTH
+            .into_iter()
+            .filter_map(|t| closed_helical(&sw, t, res.samples))
+            .collect()
     } else {
         conic_branches(alpha, h, v, omega_max, res)?
     };
     for (i, b) in bs.iter().enumerate() {
-        let pts: Vec<(f64, f64)> = b.points.iter().filter(|p| p.omega <= 1.2 * omega_max).map(|p| (p.omega, p.pitch)).collect();
-        let s = Series::new(kind_label(&b.kind), pts).color(Color::Palette(i)).width(3);
-        let minus = matches!(b.kind, BranchKind::Helical { twin: Twin::Minus, .. });
+        let pts: Vec<(f64, f64)> = b
+            .points
+            .iter()
+            .filter(|p| p.omega <= 1.2 * omega_max)
+            .map(|p| (p.omega, p.pitch))
+            .collect();
+        let s = Series::new(kind_label(&b.kind), pts)
+            .color(Color::Palette(i))
+            .width(3);
+        let minus = matches!(
+            b.kind,
+            BranchKind::Helical {
+                twin: Twin::Minus,
+                ..
+            }
+        );
         c = add_series(c, if minus { s.dashed() } else { s });
     }
     if c.series.is_empty() {
-        c = c.with_marker(Marker::new(0.5 * omega_max, 0.0).label("no helical solution found").size(1));
+        c = c.with_marker(
+            Marker::new(0.5 * omega_max, 0.0)
+                .label("no helical solution found")
+                .size(1),
+        );
     }
     Ok(c)
 }
 
-fn save_chart(c: &Chart, dir: &Path, stem: &str, files: &mut Vec<PathBuf>) -> Result<(), ReportError> {
+fn save_chart(
+    c: &Chart,
+    dir: &Path,
+    stem: &str,
+    files: &mut Vec<PathBuf>,
+) -> Result<(), ReportError> {
     files.extend(c.save(dir, stem)?);
     Ok(())
 }
@@ -411,7 +732,17 @@ fn save_chart(c: &Chart, dir: &Path, stem: &str, files: &mut Vec<PathBuf>) -> Re
 pub fn figure_stems() -> Vec<String> {
     let mut v = vec!["w_to_del_planar".to_string()];
     for m in ModelVariant::ALL {
-        for s in ["delta_stab", "vz", "dz", "cone", "sol_eta", "delta_conic02", "delta_conic1", "dz01", "dz00"] {
+        for s in [
+            "delta_stab",
+            "vz",
+            "dz",
+            "cone",
+            "sol_eta",
+            "delta_conic02",
+            "delta_conic1",
+            "dz01",
+            "dz00",
+        ] {
             v.push(format!("{s}_{}", m.name()));
         }
     }
@@ -420,35 +751,92 @@ pub fn figure_stems() -> Vec<String> {
 
 /// Write every figure (see the module documentation) to `dir`: `simplified`
 /// and `physical` hold one summary per variant, in [`ModelVariant::ALL`] order.
-pub fn write_all(dir: &Path, physical: &[PhysicalSummary], simplified: &[PhysicalSummary], res: &Resolution, progress: &mut dyn FnMut(&str)) -> Result<Vec<PathBuf>, ReportError> {
+pub fn write_all(
+    dir: &Path,
+    physical: &[PhysicalSummary],
+    simplified: &[PhysicalSummary],
+    res: &Resolution,
+    progress: &mut dyn FnMut(&str),
+) -> Result<Vec<PathBuf>, ReportError> {
     let mut files = Vec::new();
-    let alpha = simplified.first().map_or(physical.first().map_or(0.4, |p| p.summary.alpha), |p| p.summary.alpha);
+    let alpha = simplified
+        .first()
+        .map_or(physical.first().map_or(0.4, |p| p.summary.alpha), |p| {
+            p.summary.alpha
+        });
     progress("[paper] figure w_to_del_planar");
-    save_chart(&w_to_del_planar(alpha, res.samples)?, dir, "w_to_del_planar", &mut files)?;
+    save_chart(
+        &w_to_del_planar(alpha, res.samples)?,
+        dir,
+        "w_to_del_planar",
+        &mut files,
+    )?;
     for (ps, ss) in physical.iter().zip(simplified) {
         let v = ss.summary.model;
         let name = v.name();
         let s = &ss.summary;
         let sw = simplified_swimmer(s.alpha, v)?;
         let (psw, _) = physical_swimmer(&ps.physical, v)?;
-        progress(&format!("[paper] figures for the {name} model: DeltaStab, Vz, Dz, Cone"));
-        save_chart(&delta_stab(s, &sw, res), dir, &format!("delta_stab_{name}"), &mut files)?;
+        progress(&format!(
+            "[paper] figures for the {name} model: DeltaStab, Vz, Dz, Cone"
+        ));
+        save_chart(
+            &delta_stab(s, &sw, res),
+            dir,
+            &format!("delta_stab_{name}"),
+            &mut files,
+        )?;
         for (q, stem) in [(Quantity2::Vz, "vz"), (Quantity2::Pitch, "dz")] {
             let fig = Figure::new(2)
-                .title(format!("{} — {} model", if stem == "vz" { "Swimming speed V_z" } else { "Pitch Δz per field turn" }, name))
+                .title(format!(
+                    "{} — {} model",
+                    if stem == "vz" {
+                        "Swimming speed V_z"
+                    } else {
+                        "Pitch Δz per field turn"
+                    },
+                    name
+                ))
                 .panel_size(760, 520)
                 .with_panel(quantity_chart(s, &sw, res, q))
                 .with_panel(physical_quantity_chart(ps, &psw, res, q));
             files.extend(fig.save(dir, &format!("{stem}_{name}"))?);
         }
         save_chart(&cone(s, &sw, res), dir, &format!("cone_{name}"), &mut files)?;
-        progress(&format!("[paper] figures for the {name} model: SolEta, conic h = 0.2, h = 1, DZ h = 0.1, h = 0"));
-        save_chart(&sol_eta(s.alpha, v, res)?, dir, &format!("sol_eta_{name}"), &mut files)?;
+        progress(&format!(
+            "[paper] figures for the {name} model: SolEta, conic h = 0.2, h = 1, DZ h = 0.1, h = 0"
+        ));
+        save_chart(
+            &sol_eta(s.alpha, v, res)?,
+            dir,
+            &format!("sol_eta_{name}"),
+            &mut files,
+        )?;
         let wmax = 5.0 * s.omega_v.unwrap_or(2.0).max(1.0);
-        save_chart(&delta_conic(s.alpha, 0.2, v, wmax, res)?, dir, &format!("delta_conic02_{name}"), &mut files)?;
-        save_chart(&delta_conic(s.alpha, 1.0, v, wmax, res)?, dir, &format!("delta_conic1_{name}"), &mut files)?;
-        save_chart(&dz_conic(s.alpha, 0.1, v, wmax, res)?, dir, &format!("dz01_{name}"), &mut files)?;
-        save_chart(&dz_conic(s.alpha, 0.0, v, wmax, res)?, dir, &format!("dz00_{name}"), &mut files)?;
+        save_chart(
+            &delta_conic(s.alpha, 0.2, v, wmax, res)?,
+            dir,
+            &format!("delta_conic02_{name}"),
+            &mut files,
+        )?;
+        save_chart(
+            &delta_conic(s.alpha, 1.0, v, wmax, res)?,
+            dir,
+            &format!("delta_conic1_{name}"),
+            &mut files,
+        )?;
+        save_chart(
+            &dz_conic(s.alpha, 0.1, v, wmax, res)?,
+            dir,
+            &format!("dz01_{name}"),
+            &mut files,
+        )?;
+        save_chart(
+            &dz_conic(s.alpha, 0.0, v, wmax, res)?,
+            dir,
+            &format!("dz00_{name}"),
+            &mut files,
+        )?;
     }
     Ok(files)
 }
@@ -459,7 +847,13 @@ mod tests {
 
     #[test]
     fn stability_split_shares_the_change_points() {
-        let pts = [(0.0, 0.0, true), (1.0, 1.0, true), (2.0, 2.0, false), (3.0, 3.0, false), (4.0, 4.0, true)];
+        let pts = [
+            (0.0, 0.0, true),
+            (1.0, 1.0, true),
+            (2.0, 2.0, false),
+            (3.0, 3.0, false),
+            (4.0, 4.0, true),
+        ];
         let (st, un) = split_by_stability(&pts);
         assert_eq!(st.len(), 5);
         assert_eq!(un.len(), 5);

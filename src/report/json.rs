@@ -18,7 +18,9 @@ fn num(x: Option<f64>) -> Value {
 pub fn summary_json(s: &Summary) -> Value {
     let step_out = match &s.step_out {
         None => Value::Null,
-        Some(so) => json!({ "omega": num(Some(so.omega)), "kind": so.kind, "delta": num(Some(so.delta)), "imag": num(so.imag) }),
+        Some(so) => {
+            json!({ "omega": num(Some(so.omega)), "kind": so.kind, "delta": num(Some(so.delta)), "imag": num(so.imag) })
+        }
     };
     json!({
         "alpha": num(Some(s.alpha)),

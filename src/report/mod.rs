@@ -20,7 +20,10 @@ pub mod json;
 pub mod paper;
 pub mod summary;
 
-pub use summary::{diagram_robust, summarize, summarize_physical, PhysicalSummary, Resolution, StepOutInfo, Summary};
+pub use summary::{
+    diagram_robust, summarize, summarize_physical, PhysicalSummary, Resolution, StepOutInfo,
+    Summary,
+};
 
 use thiserror::Error;
 

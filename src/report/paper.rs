@@ -1,7 +1,9 @@
 //! `nanoswim paper`: the paper's numbers for its nominal physical parameters,
 //! both model variants, beside the paper's own claims, and its figures.
 
-use super::summary::{simplified_swimmer, summarize, summarize_physical, PhysicalSummary, Resolution, Summary};
+use super::summary::{
+    simplified_swimmer, summarize, summarize_physical, PhysicalSummary, Resolution, Summary,
+};
 use super::ReportError;
 use crate::model::{ModelVariant, PhysicalParams};
 use std::fmt::Write as _;
@@ -34,18 +36,51 @@ fn opt(x: Option<f64>, prec: usize) -> String {
 /// A human-readable block of a [`Summary`] (nondimensional units).
 pub fn summary_text(s: &Summary) -> String {
     let mut o = String::new();
-    let _ = writeln!(o, "model {}   alpha = {}   eta = {}   h = {}", s.model.name(), s.alpha, s.eta, s.h);
-    let _ = writeln!(o, "  omega_0            = {}   (delta = {} rad)", opt(s.omega_0, 5), opt(s.delta_at_omega_0, 5));
+    let _ = writeln!(
+        o,
+        "model {}   alpha = {}   eta = {}   h = {}",
+        s.model.name(),
+        s.alpha,
+        s.eta,
+        s.h
+    );
+    let _ = writeln!(
+        o,
+        "  omega_0            = {}   (delta = {} rad)",
+        opt(s.omega_0, 5),
+        opt(s.delta_at_omega_0, 5)
+    );
     match &s.step_out {
         Some(so) => {
-            let _ = writeln!(o, "  step-out omega_s   = {:.5}   ({}, delta = {:.5} rad, |Im lambda| = {})", so.omega, so.kind, so.delta, opt(so.imag, 5));
+            let _ = writeln!(
+                o,
+                "  step-out omega_s   = {:.5}   ({}, delta = {:.5} rad, |Im lambda| = {})",
+                so.omega,
+                so.kind,
+                so.delta,
+                opt(so.imag, 5)
+            );
         }
         None => {
-            let _ = writeln!(o, "  step-out           = none up to omega = {:.4}", s.search_limit);
+            let _ = writeln!(
+                o,
+                "  step-out           = none up to omega = {:.4}",
+                s.search_limit
+            );
         }
     }
-    let _ = writeln!(o, "  V_max t_m/l_1      = {}   at omega_v = {}", opt(s.v_max, 5), opt(s.omega_v, 5));
-    let _ = writeln!(o, "  pitch_max / l_1    = {}   at omega_z = {}", opt(s.pitch_max, 5), opt(s.omega_z, 5));
+    let _ = writeln!(
+        o,
+        "  V_max t_m/l_1      = {}   at omega_v = {}",
+        opt(s.v_max, 5),
+        opt(s.omega_v, 5)
+    );
+    let _ = writeln!(
+        o,
+        "  pitch_max / l_1    = {}   at omega_z = {}",
+        opt(s.pitch_max, 5),
+        opt(s.omega_z, 5)
+    );
     o
 }
 
@@ -62,8 +97,18 @@ pub fn physical_text(p: &PhysicalSummary) -> String {
             let _ = writeln!(o, "  step-out = none up to {:.1} Hz", p.search_limit_hz());
         }
     }
-    let _ = writeln!(o, "  V_max = {} um/s at {} Hz", opt(p.v_max_um_s(), 3), opt(p.f_v_hz(), 3));
-    let _ = writeln!(o, "  pitch_max = {} um/cycle at {} Hz", opt(p.pitch_max_um(), 4), opt(p.f_z_hz(), 3));
+    let _ = writeln!(
+        o,
+        "  V_max = {} um/s at {} Hz",
+        opt(p.v_max_um_s(), 3),
+        opt(p.f_v_hz(), 3)
+    );
+    let _ = writeln!(
+        o,
+        "  pitch_max = {} um/cycle at {} Hz",
+        opt(p.pitch_max_um(), 4),
+        opt(p.f_z_hz(), 3)
+    );
     o
 }
 
@@ -94,7 +139,12 @@ pub fn comparison_table(cols: &[(String, &PhysicalSummary)]) -> String {
         ("f_0 (Hz)", claims::F_0_HZ, |p| p.f_0_hz(), 3),
         ("V_max (um/s)", claims::V_MAX_UM_S, |p| p.v_max_um_s(), 3),
         ("f_v (Hz)", claims::F_V_HZ, |p| p.f_v_hz(), 2),
-        ("pitch_max (um/cycle)", claims::PITCH_MAX_UM, |p| p.pitch_max_um(), 4),
+        (
+            "pitch_max (um/cycle)",
+            claims::PITCH_MAX_UM,
+            |p| p.pitch_max_um(),
+            4,
+        ),
         ("f_z (Hz)", claims::F_Z_HZ, |p| p.f_z_hz(), 3),
     ];
     // alpha, t_m first (no claim)
@@ -116,7 +166,10 @@ pub fn comparison_table(cols: &[(String, &PhysicalSummary)]) -> String {
         o.push('\n');
     };
     for (i, (name, claim, get, prec)) in rows.iter().enumerate() {
-        let cells = cols.iter().map(|(_, p)| (opt(get(p), *prec), get(p))).collect();
+        let cells = cols
+            .iter()
+            .map(|(_, p)| (opt(get(p), *prec), get(p)))
+            .collect();
         line(&mut o, name, *claim, cells);
         if i == 0 {
             let cells = cols.iter().map(|(_, p)| step_out_cell(p)).collect();
@@ -126,20 +179,32 @@ pub fn comparison_table(cols: &[(String, &PhysicalSummary)]) -> String {
     let _ = write!(o, "{:<24}{:>12}", "omega_0, omega_s", "-");
     for (_, p) in cols {
         let s = &p.summary;
-        let so = s.step_out.map_or(format!("none<={:.1}", s.search_limit), |x| format!("{:.3}", x.omega));
+        let so = s
+            .step_out
+            .map_or(format!("none<={:.1}", s.search_limit), |x| {
+                format!("{:.3}", x.omega)
+            });
         let _ = write!(o, " | {:>26}", format!("{} , {}", opt(s.omega_0, 4), so));
     }
     o.push('\n');
     let _ = write!(o, "{:<24}{:>12}", "omega_v, omega_z", "-");
     for (_, p) in cols {
         let s = &p.summary;
-        let _ = write!(o, " | {:>26}", format!("{} , {}", opt(s.omega_v, 4), opt(s.omega_z, 4)));
+        let _ = write!(
+            o,
+            " | {:>26}",
+            format!("{} , {}", opt(s.omega_v, 4), opt(s.omega_z, 4))
+        );
     }
     o.push('\n');
     let _ = write!(o, "{:<24}{:>12}", "V_max t_m/l1, pitch/l1", "-");
     for (_, p) in cols {
         let s = &p.summary;
-        let _ = write!(o, " | {:>26}", format!("{} , {}", opt(s.v_max, 4), opt(s.pitch_max, 4)));
+        let _ = write!(
+            o,
+            " | {:>26}",
+            format!("{} , {}", opt(s.v_max, 4), opt(s.pitch_max, 4))
+        );
     }
     o.push('\n');
     o
@@ -160,7 +225,10 @@ pub const TABLE_FILES: [&str; 6] = [
 /// `alpha`, in the nominal units) and model variant, the
 /// [`super::json::physical_json`] record (`physical`) and the nondimensional
 /// [`super::json::summary_json`] record (`summary`).
-pub fn paper_json(physical: &[PhysicalSummary], simplified: &[PhysicalSummary]) -> serde_json::Value {
+pub fn paper_json(
+    physical: &[PhysicalSummary],
+    simplified: &[PhysicalSummary],
+) -> serde_json::Value {
     let block = |list: &[PhysicalSummary]| {
         let mut m = serde_json::Map::new();
         for p in list {
@@ -194,32 +262,60 @@ pub struct PaperRun {
 ///
 /// The step-out search runs up to `res.diagram.omega_max` or 1.5 times the
 /// paper's step-out frequency in the nominal units, whichever is larger.
-pub fn run(dir: &Path, res: &Resolution, out: &mut dyn Write, progress: &mut dyn FnMut(&str)) -> Result<PaperRun, ReportError> {
+pub fn run(
+    dir: &Path,
+    res: &Resolution,
+    out: &mut dyn Write,
+    progress: &mut dyn FnMut(&str),
+) -> Result<PaperRun, ReportError> {
     let pp = PhysicalParams::paper_nominal();
     let units = pp.units()?;
-    let io = |e: std::io::Error| ReportError::Io { path: PathBuf::from("<stdout>"), source: e };
+    let io = |e: std::io::Error| ReportError::Io {
+        path: PathBuf::from("<stdout>"),
+        source: e,
+    };
     // the step-out search covers the paper's claim with a margin
-    let omega_max = res.diagram.omega_max.max(units.omega(1.5 * claims::STEP_OUT_HZ));
+    let omega_max = res
+        .diagram
+        .omega_max
+        .max(units.omega(1.5 * claims::STEP_OUT_HZ));
     let res = &res.clone().with_omega_max(omega_max);
     let mut physical = Vec::new();
     let mut simplified = Vec::new();
     for v in ModelVariant::ALL {
-        progress(&format!("[paper] nominal physical parameters, {}: continuing tumbling and helical branches ...", v.name()));
+        progress(&format!(
+            "[paper] nominal physical parameters, {}: continuing tumbling and helical branches ...",
+            v.name()
+        ));
         physical.push(summarize_physical(&pp, v, res)?);
     }
     for v in ModelVariant::ALL {
-        progress(&format!("[paper] simplified model at alpha = {:.4}, {} ...", pp.alpha(), v.name()));
+        progress(&format!(
+            "[paper] simplified model at alpha = {:.4}, {} ...",
+            pp.alpha(),
+            v.name()
+        ));
         let sw = simplified_swimmer(pp.alpha(), v)?;
         let summary = summarize(&sw, res)?;
-        simplified.push(PhysicalSummary { physical: pp, units, summary });
+        simplified.push(PhysicalSummary {
+            physical: pp,
+            units,
+            summary,
+        });
     }
     let mut text = String::new();
     let _ = writeln!(text, "nanoswim paper: nominal parameters k = {:e} N m, b = {} T, M = 9000 A/m, l1 = l2 = {:.2} um, r = {:.2} um, mu = {} Pa s", pp.k, pp.b, pp.l1 * 1e6, pp.radius1 * 1e6, pp.mu);
     let _ = writeln!(text, "\n(1) physical parameters (prolate-spheroid drag via PhysicalParams::to_params), t_m from the head's drag:");
-    let cols: Vec<(String, &PhysicalSummary)> = physical.iter().map(|p| (p.summary.model.name().to_string(), p)).collect();
+    let cols: Vec<(String, &PhysicalSummary)> = physical
+        .iter()
+        .map(|p| (p.summary.model.name().to_string(), p))
+        .collect();
     let _ = write!(text, "{}", comparison_table(&cols));
     let _ = writeln!(text, "\n(2) the paper's simplified model (slender links c_n = 2 c_t, eta = 1) at the nominal alpha, same t_m:");
-    let cols: Vec<(String, &PhysicalSummary)> = simplified.iter().map(|p| (p.summary.model.name().to_string(), p)).collect();
+    let cols: Vec<(String, &PhysicalSummary)> = simplified
+        .iter()
+        .map(|p| (p.summary.model.name().to_string(), p))
+        .collect();
     let _ = write!(text, "{}", comparison_table(&cols));
     if let Some(w0) = simplified.first().and_then(|p| p.summary.omega_0) {
         let t = w0 / (2.0 * std::f64::consts::PI * claims::F_0_HZ);
@@ -250,17 +346,30 @@ pub fn run(dir: &Path, res: &Resolution, out: &mut dyn Write, progress: &mut dyn
     progress("[paper] tables: paper.txt, paper.json, branches_*.csv");
     let mut put = |name: &str, content: &str| -> Result<(), ReportError> {
         let path = dir.join(name);
-        std::fs::write(&path, content).map_err(|source| ReportError::Io { path: path.clone(), source })?;
+        std::fs::write(&path, content).map_err(|source| ReportError::Io {
+            path: path.clone(),
+            source,
+        })?;
         files.push(path);
         Ok(())
     };
     put("paper.txt", &text)?;
-    put("paper.json", &format!("{:#}\n", paper_json(&physical, &simplified)))?;
+    put(
+        "paper.json",
+        &format!("{:#}\n", paper_json(&physical, &simplified)),
+    )?;
     for (block, list) in [("physical", &physical), ("simplified", &simplified)] {
         for p in list.iter() {
-            put(&format!("branches_{block}_{}.csv", p.summary.model.name()), &super::csv::summary_csv(&p.summary))?;
+            put(
+                &format!("branches_{block}_{}.csv", p.summary.model.name()),
+                &super::csv::summary_csv(&p.summary),
+            )?;
         }
     }
     writeln!(out, "\nwrote {} files to {}", files.len(), dir.display()).map_err(io)?;
-    Ok(PaperRun { physical, simplified, files })
+    Ok(PaperRun {
+        physical,
+        simplified,
+        files,
+    })
 }

@@ -10,7 +10,10 @@
 //! and [`crate::branches::optimum_on_branch`], without stability.
 
 use super::ReportError;
-use crate::analysis::{bifurcation_diagram, continue_branch, first_loss_of_stability, start_from_guess, Diagram, DiagramSettings, StepOut, SwimmerBranch};
+use crate::analysis::{
+    bifurcation_diagram, continue_branch, first_loss_of_stability, start_from_guess, Diagram,
+    DiagramSettings, StepOut, SwimmerBranch,
+};
 use crate::branches::{self, Quantity, Twin};
 use crate::continuation::StopReason;
 use crate::model::{ModelVariant, Params, PhysicalParams, Swimmer, Units};
@@ -43,8 +46,16 @@ pub struct Fallback {
 
 impl Default for Resolution {
     fn default() -> Self {
-        let fallback = vec![Fallback { ds_max: 0.2, residual_tol: 1e-10, newton_max_iter: 10 }];
-        Resolution { diagram: DiagramSettings::default(), samples: 300, fallback }
+        let fallback = vec![Fallback {
+            ds_max: 0.2,
+            residual_tol: 1e-10,
+            newton_max_iter: 10,
+        }];
+        Resolution {
+            diagram: DiagramSettings::default(),
+            samples: 300,
+            fallback,
+        }
     }
 }
 
@@ -116,13 +127,21 @@ pub struct Summary {
 /// ([`branches::helical_point_at_delta`] at `0.97 delta_0`,
 /// [`start_from_guess`], [`continue_branch`]) towards larger `omega`, up to
 /// `omega_max`, with the continuation settings of `res` (`p_min`, `p_max` set here).
-pub fn helical_from_closed_form(sw: &Swimmer, junction: &branches::Junction, res: &Resolution) -> Result<SwimmerBranch, ReportError> {
+pub fn helical_from_closed_form(
+    sw: &Swimmer,
+    junction: &branches::Junction,
+    res: &Resolution,
+) -> Result<SwimmerBranch, ReportError> {
     let p = branches::helical_point_at_delta(sw, 0.97 * junction.delta, Twin::Plus)?;
     let rot = crate::model::chart::euler_zxz(p.beta, p.theta, p.psi);
     let mut cs = res.diagram.continuation.clone();
     cs.p_min = 0.5 * junction.omega;
     cs.p_max = res.diagram.omega_max;
-    cs.direction = if p.omega >= junction.omega { crate::continuation::Direction::Forward } else { crate::continuation::Direction::Backward };
+    cs.direction = if p.omega >= junction.omega {
+        crate::continuation::Direction::Forward
+    } else {
+        crate::continuation::Direction::Backward
+    };
     let (chart, start) = start_from_guess(sw, &rot, p.delta, p.omega, &cs)?;
     Ok(continue_branch(sw, chart, start, &cs)?)
 }
@@ -149,7 +168,10 @@ fn stopped_early(d: &Diagram) -> Option<String> {
 /// again with each `ds_max` of `res.fallback_ds_max` (smaller steps) and the
 /// first complete diagram is kept. With a robust engine the first run is
 /// complete and the fallback never runs. Returns the diagram and notes.
-pub fn diagram_robust(sw: &Swimmer, res: &Resolution) -> Result<(Diagram, Vec<String>), ReportError> {
+pub fn diagram_robust(
+    sw: &Swimmer,
+    res: &Resolution,
+) -> Result<(Diagram, Vec<String>), ReportError> {
     let mut notes = Vec::new();
     let mut best: Option<Diagram> = None;
     let mut tries = vec![res.diagram.clone()];
@@ -205,16 +227,30 @@ pub fn stability_loss_from_points(branch: &SwimmerBranch) -> Option<StepOutInfo>
     let i = (1..pts.len()).find(|&i| pts[i - 1].stable() && !pts[i].stable())?;
     let (a, b) = (&pts[i - 1], &pts[i]);
     let dir = (b.omega - a.omega).signum();
-    let turns = pts[i..pts.len().min(i + 3)].windows(2).any(|w| (w[1].omega - w[0].omega).signum() != dir);
-    let pair = b.eigenvalues.iter().filter(|e| e.re > 0.0 && e.im.abs() > 1e-9).map(|e| e.im.abs()).fold(None, |m: Option<f64>, v| Some(m.map_or(v, |m| m.max(v))));
+    let turns = pts[i..pts.len().min(i + 3)]
+        .windows(2)
+        .any(|w| (w[1].omega - w[0].omega).signum() != dir);
+    let pair = b
+        .eigenvalues
+        .iter()
+        .filter(|e| e.re > 0.0 && e.im.abs() > 1e-9)
+        .map(|e| e.im.abs())
+        .fold(None, |m: Option<f64>, v| Some(m.map_or(v, |m| m.max(v))));
     let (kind, imag, at) = if turns || pair.is_none() {
         // the fold is where omega is extremal
-        let j = (i.saturating_sub(1)..pts.len().min(i + 3)).max_by(|&x, &y| (pts[x].omega * dir).total_cmp(&(pts[y].omega * dir))).unwrap_or(i);
+        let j = (i.saturating_sub(1)..pts.len().min(i + 3))
+            .max_by(|&x, &y| (pts[x].omega * dir).total_cmp(&(pts[y].omega * dir)))
+            .unwrap_or(i);
         ("fold", None, &pts[j])
     } else {
         ("hopf", pair, b)
     };
-    Some(StepOutInfo { omega: at.omega, kind, delta: at.delta, imag })
+    Some(StepOutInfo {
+        omega: at.omega,
+        kind,
+        delta: at.delta,
+        imag,
+    })
 }
 
 fn try_name(i: usize, s: &DiagramSettings) -> String {
@@ -227,8 +263,20 @@ fn try_name(i: usize, s: &DiagramSettings) -> String {
 
 fn step_out_info(s: &StepOut) -> Option<StepOutInfo> {
     match *s {
-        StepOut::Hopf { omega, delta, imag, .. } => Some(StepOutInfo { omega, kind: "hopf", delta, imag: imag.is_finite().then_some(imag) }),
-        StepOut::Fold { omega, delta } => Some(StepOutInfo { omega, kind: "fold", delta, imag: None }),
+        StepOut::Hopf {
+            omega, delta, imag, ..
+        } => Some(StepOutInfo {
+            omega,
+            kind: "hopf",
+            delta,
+            imag: imag.is_finite().then_some(imag),
+        }),
+        StepOut::Fold { omega, delta } => Some(StepOutInfo {
+            omega,
+            kind: "fold",
+            delta,
+            imag: None,
+        }),
         StepOut::NotFound { .. } => None,
     }
 }
@@ -252,7 +300,13 @@ pub fn conic_branch_1(sw: &Swimmer, res: &Resolution) -> Result<branches::Branch
     let range = (res.diagram.omega_start, res.diagram.omega_max);
     let bs = branches::helical_branches(sw, range, res.samples.max(3))?;
     bs.into_iter()
-        .find(|b| b.kind == branches::BranchKind::Helical { index: 1, twin: Twin::Plus })
+        .find(|b| {
+            b.kind
+                == branches::BranchKind::Helical {
+                    index: 1,
+                    twin: Twin::Plus,
+                }
+        })
         .ok_or_else(|| ReportError::Invalid("no helical branch {1+} in the frequency range".into()))
 }
 
@@ -289,7 +343,11 @@ pub fn summarize(sw: &Swimmer, res: &Resolution) -> Result<Summary, ReportError>
         };
         s.stable_helical = d.stable_helical().map(|h| h.branch.clone());
         if s.step_out.is_none() {
-            if let Some(so) = s.stable_helical.as_ref().and_then(stability_loss_from_points) {
+            if let Some(so) = s
+                .stable_helical
+                .as_ref()
+                .and_then(stability_loss_from_points)
+            {
                 s.notes.push(format!("step-out read off the stability of the continued points ({} near omega = {:.4}); the engine located no bifurcation there", so.kind, so.omega));
                 s.step_out = Some(so);
             }
@@ -313,12 +371,17 @@ pub fn summarize(sw: &Swimmer, res: &Resolution) -> Result<Summary, ReportError>
                     }
                     s.search_limit = b.points.iter().map(|p| p.omega).fold(0.0, f64::max);
                     if let StopReason::Error(e) = &b.stop {
-                        s.notes.push(format!("helical branch from the closed form stopped at omega = {:.4}: {e}", s.search_limit));
+                        s.notes.push(format!(
+                            "helical branch from the closed form stopped at omega = {:.4}: {e}",
+                            s.search_limit
+                        ));
                     }
                     s.notes.push("step-out from the helical branch {1+} continued from its closed form next to omega_0".into());
                     s.stable_helical = Some(b);
                 }
-                Err(e) => s.notes.push(format!("helical continuation from the closed form failed: {e}")),
+                Err(e) => s.notes.push(format!(
+                    "helical continuation from the closed form failed: {e}"
+                )),
             }
         }
         s.diagram = Some(d);
@@ -330,7 +393,10 @@ pub fn summarize(sw: &Swimmer, res: &Resolution) -> Result<Summary, ReportError>
             Ok((w, v)) => {
                 if let Some(so) = &s.step_out {
                     if w > so.omega {
-                        s.notes.push(format!("the {} optimum (omega = {w:.4}) lies beyond the step-out (unstable)", qname(q)));
+                        s.notes.push(format!(
+                            "the {} optimum (omega = {w:.4}) lies beyond the step-out (unstable)",
+                            qname(q)
+                        ));
                     }
                 }
                 match q {
@@ -403,16 +469,27 @@ impl PhysicalSummary {
 
 /// The swimmer of physical parameters `pp` (spheroid drag via
 /// [`PhysicalParams::to_params`]) and its units.
-pub fn physical_swimmer(pp: &PhysicalParams, model: ModelVariant) -> Result<(Swimmer, Units), ReportError> {
+pub fn physical_swimmer(
+    pp: &PhysicalParams,
+    model: ModelVariant,
+) -> Result<(Swimmer, Units), ReportError> {
     let units = pp.units()?;
     let params = pp.to_params(1.0)?;
     Ok((Swimmer::new(params, model)?, units))
 }
 
 /// [`summarize`] for physical parameters, in physical units.
-pub fn summarize_physical(pp: &PhysicalParams, model: ModelVariant, res: &Resolution) -> Result<PhysicalSummary, ReportError> {
+pub fn summarize_physical(
+    pp: &PhysicalParams,
+    model: ModelVariant,
+    res: &Resolution,
+) -> Result<PhysicalSummary, ReportError> {
     let (sw, units) = physical_swimmer(pp, model)?;
-    Ok(PhysicalSummary { physical: *pp, units, summary: summarize(&sw, res)? })
+    Ok(PhysicalSummary {
+        physical: *pp,
+        units,
+        summary: summarize(&sw, res)?,
+    })
 }
 
 /// The paper's simplified model (`eta = 1`, `h = 0`, slender links) at `alpha`.
