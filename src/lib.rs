@@ -26,3 +26,8 @@ pub mod model;
 pub mod plot;
 pub mod report;
 pub mod simulate;
+
+/// The README's code blocks, compiled and run as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;
