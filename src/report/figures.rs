@@ -11,8 +11,8 @@
 //! | `dz_<v>` | Dz | pitch `Delta z` per field turn, same two panels, `omega_z` marked |
 //! | `cone_<v>` | Cone | cone angles `gamma_1`, `gamma_2` of head and tail on helical branch `{1+}` |
 //! | `sol_eta_<v>` | SolEta | `delta` vs `omega` for `eta` = 0.5, 0.8, 1, 1.5, 2, 3 (closed forms; stability not computed) |
-//! | `delta_conic02_<v>`, `delta_conic1_<v>` | DeltaCOnic02, DeltaCOnic1 | `delta` vs `omega` for `h = 0.2`, `h = 1` (conic closed forms; stability not computed) |
-//! | `dz01_<v>`, `dz00_<v>` | DZ01, DZ00 | pitch vs `omega` for `h = 0.1` (conic) and `h = 0` (closed form) |
+//! | `delta_conic02_<v>`, `delta_conic1_<v>` | DeltaCOnic02, DeltaCOnic1 | `delta` vs `omega` for `h = 0.2`, `h = 1`: families continued by [`crate::analysis::conic_diagram`] with stability, conic closed forms dotted (closed forms only, "no stability", if the continuation fails) |
+//! | `dz01_<v>`, `dz00_<v>` | DZ01, DZ00 | pitch vs `omega` for `h = 0.1` and `h = 0`, same sources |
 //!
 //! and, for both variants in one chart, `w_to_del_planar` (Fig. WtoDelPlanar):
 //! `omega / alpha = delta / r_dz(delta)` on planar tumbling.
@@ -612,6 +612,49 @@ fn conic_branches(
     )?)
 }
 
+/// The helical families at axial field `h` continued by
+/// [`crate::analysis::conic_diagram`] (stability from the eigenvalues),
+/// drawn as `delta` (`pitch = false`) or pitch vs `omega`, stable solid,
+/// unstable dashed, located bifurcations and step-outs marked; the conic
+/// closed forms ([`branches::helical_branches`]) dotted underneath.
+/// `None` if the continuation fails or finds no family.
+fn conic_continued_chart(alpha: f64, h: f64, v: ModelVariant, omega_max: f64, res: &Resolution, pitch: bool) -> Option<Chart> {
+    let sw = Swimmer::new(Params::slender(alpha, 1.0, 1.0, h).ok()?, v).ok()?;
+    let settings = crate::analysis::ConicSettings { omega_start: (0.25 * omega_max).min(2.0), omega_min: 0.05, omega_max, ..Default::default() };
+    let d = crate::analysis::conic_diagram(&sw, &settings).ok()?;
+    if d.families.is_empty() {
+        return None;
+    }
+    let (title, ylabel) = if pitch {
+        (format!("Pitch at axial field h = {h} — {}, α = {alpha:.3}", v.name()), "pitch Δz / l₁ per field turn")
+    } else {
+        (format!("Axial field h = {h} — {}, α = {alpha:.3}", v.name()), "joint angle δ (rad)")
+    };
+    let y: fn(&SwimmerPoint) -> f64 = if pitch { |p| p.pitch } else { |p| p.delta };
+    let mut c = Chart::new(title, OMEGA, ylabel).x_range(0.0, omega_max).legend(LegendPosition::UpperRight);
+    if let Ok(bs) = branches::helical_branches(&sw, (0.05, omega_max), res.samples) {
+        for (i, b) in bs.iter().enumerate() {
+            let pts = b.points.iter().map(|p| (p.omega, if pitch { p.pitch } else { p.delta })).collect();
+            let ser = if i == 0 { Series::new("closed form", pts) } else { Series::unlabeled(pts) };
+            c = add_series(c, ser.dotted().color(Color::Rgb(90, 90, 90)).width(2));
+        }
+    }
+    for (i, f) in d.families.iter().enumerate() {
+        let label = format!("s = {}, V_z {} 0", f.twin.symbol(), if f.sense > 0 { ">" } else { "<" });
+        c = add_stability_series(c, &label, &branch_pts(&f.branch, y), i % 6);
+        c = bif_markers(c, &f.branch, y);
+        if let Some(so) = &f.step_out {
+            if let Some(w) = so.omega() {
+                let yv = f.branch.points.iter().min_by(|a, b| (a.omega - w).abs().total_cmp(&(b.omega - w).abs())).map(y);
+                if let Some(yv) = yv {
+                    c = c.with_marker(Marker::new(w, yv).shape(MarkerShape::Triangle).legend(format!("step-out ({})", so.kind())).size(8).color(Color::Palette(1)));
+                }
+            }
+        }
+    }
+    Some(c)
+}
+
 fn kind_label(k: &BranchKind) -> String {
     k.name()
 }
@@ -624,6 +667,9 @@ pub fn delta_conic(
     omega_max: f64,
     res: &Resolution,
 ) -> Result<Chart, ReportError> {
+    if let Some(c) = conic_continued_chart(alpha, h, v, omega_max, res, false) {
+        return Ok(c);
+    }
     let bs = conic_branches(alpha, h, v, omega_max, res)?;
     let mut c = Chart::new(
         format!(
@@ -670,6 +716,9 @@ pub fn dz_conic(
     omega_max: f64,
     res: &Resolution,
 ) -> Result<Chart, ReportError> {
+    if let Some(c) = conic_continued_chart(alpha, h, v, omega_max, res, true) {
+        return Ok(c);
+    }
     let mut c = Chart::new(
         format!(
             "Pitch at h = {h}, closed form (no stability) — {}",
