@@ -7,7 +7,8 @@
 //! branches, step-out) and [`crate::branches::helical_optimum`] (closed-form
 //! `omega_v`, `omega_z` on helical branch `{1+}`); `h != 0` (no planar
 //! tumbling) uses the conic closed forms [`crate::branches::helical_branches`]
-//! and [`crate::branches::optimum_on_branch`], without stability.
+//! and [`crate::branches::optimum_on_branch`] for the optima, and the stable
+//! helical family of [`crate::analysis::conic_diagram`] for the step-out.
 
 use super::ReportError;
 use crate::analysis::{
@@ -119,6 +120,10 @@ pub struct Summary {
     /// Where `omega_0` came from: `"continuation"` (branch point on tumbling)
     /// or `"closed form"` ([`branches::omega_0`], when the continuation missed it).
     pub omega_0_source: &'static str,
+    /// Mirror twin of the helical branch the optima are taken on: `+` for
+    /// `h = 0` (both twins have the same `|V_z|`), that of the stable
+    /// family of [`crate::analysis::conic_diagram`] for `h != 0`.
+    pub twin: Twin,
 }
 
 /// WORKAROUND (report-local helper, remove when the engine continues
@@ -281,33 +286,28 @@ fn step_out_info(s: &StepOut) -> Option<StepOutInfo> {
     }
 }
 
-/// `(omega, value)` of the optimum of `q` on helical branch `{1+}`:
-/// closed form for `h = 0`, sampled conic branch for `h != 0`.
-fn optimum(sw: &Swimmer, q: Quantity, res: &Resolution) -> Result<(f64, f64), ReportError> {
+/// `(omega, value)` of the optimum of `q` on helical branch `{1 twin}`:
+/// closed form for `h = 0` (both twins have the same `|V_z|`), sampled conic
+/// branch for `h != 0`.
+fn optimum(sw: &Swimmer, q: Quantity, res: &Resolution, twin: Twin) -> Result<(f64, f64), ReportError> {
     if sw.params().h == 0.0 {
-        let o = branches::helical_optimum(sw, 1, Twin::Plus, q)?;
+        let o = branches::helical_optimum(sw, 1, twin, q)?;
         Ok((o.omega, o.value))
     } else {
-        let b = conic_branch_1(sw, res)?;
+        let b = conic_branch_1(sw, res, twin)?;
         let o = branches::optimum_on_branch(&b, q)?;
         Ok((o.omega, o.value))
     }
 }
 
-/// Helical branch `{1+}` for `h != 0` sampled at `res.samples` frequencies up
-/// to `res.diagram.omega_max` ([`branches::helical_branches`]).
-pub fn conic_branch_1(sw: &Swimmer, res: &Resolution) -> Result<branches::Branch, ReportError> {
+/// Helical branch `{1 twin}` for `h != 0` sampled at `res.samples`
+/// frequencies up to `res.diagram.omega_max` ([`branches::helical_branches`]).
+pub fn conic_branch_1(sw: &Swimmer, res: &Resolution, twin: Twin) -> Result<branches::Branch, ReportError> {
     let range = (res.diagram.omega_start, res.diagram.omega_max);
     let bs = branches::helical_branches(sw, range, res.samples.max(3))?;
     bs.into_iter()
-        .find(|b| {
-            b.kind
-                == branches::BranchKind::Helical {
-                    index: 1,
-                    twin: Twin::Plus,
-                }
-        })
-        .ok_or_else(|| ReportError::Invalid("no helical branch {1+} in the frequency range".into()))
+        .find(|b| b.kind == branches::BranchKind::Helical { index: 1, twin })
+        .ok_or_else(|| ReportError::Invalid(format!("no helical branch {{1{}}} in the frequency range", twin.symbol())))
 }
 
 /// The key numbers of `sw` (see [`Summary`]).
@@ -330,6 +330,7 @@ pub fn summarize(sw: &Swimmer, res: &Resolution) -> Result<Summary, ReportError>
         diagram: None,
         stable_helical: None,
         omega_0_source: "continuation",
+        twin: Twin::Plus,
     };
     if p.h == 0.0 {
         let (d, notes) = diagram_robust(sw, res)?;
@@ -386,10 +387,28 @@ pub fn summarize(sw: &Swimmer, res: &Resolution) -> Result<Summary, ReportError>
         }
         s.diagram = Some(d);
     } else {
-        s.notes.push("h != 0: no planar tumbling; helical branches from the conic closed forms, stability not computed".into());
+        // no planar tumbling: the helical families of analysis::conic_diagram
+        let settings = crate::analysis::ConicSettings { omega_max: res.diagram.omega_max, continuation: res.diagram.continuation.clone(), ..Default::default() };
+        match crate::analysis::conic_diagram(sw, &settings) {
+            Ok(cd) => {
+                // the stable family swimming towards +z, else any stable family
+                let fam = cd.stable_families().find(|f| f.sense > 0).or_else(|| cd.stable_families().next());
+                match fam {
+                    Some(f) => {
+                        s.search_limit = f.omega_range().1;
+                        s.step_out = f.step_out.as_ref().and_then(step_out_info);
+                        s.notes.push(format!("h != 0: no planar tumbling; step-out of the stable helical family `{}` (analysis::conic_diagram)", f.label));
+                        s.stable_helical = Some(f.branch.clone());
+                        s.twin = f.twin;
+                    }
+                    None => s.notes.push("h != 0: no stable helical family found (analysis::conic_diagram)".into()),
+                }
+            }
+            Err(e) => s.notes.push(format!("h != 0: conic continuation failed ({e}); step-out not computed")),
+        }
     }
     for q in [Quantity::Speed, Quantity::Pitch] {
-        match optimum(sw, q, res) {
+        match optimum(sw, q, res, s.twin) {
             Ok((w, v)) => {
                 if let Some(so) = &s.step_out {
                     if w > so.omega {
