@@ -108,7 +108,11 @@ fn summary_json_axial_field_has_no_tumbling_but_a_step_out() {
     assert!(v["delta_at_omega_0"].is_null());
     assert_eq!(f(&v, "h"), Some(0.2));
     // the step-out of the stable family of analysis::conic_diagram
-    let sw0 = Swimmer::new(Params::slender(0.4, 1.0, 1.0, 0.2).unwrap(), ModelVariant::FirstPrinciples).unwrap();
+    let sw0 = Swimmer::new(
+        Params::slender(0.4, 1.0, 1.0, 0.2).unwrap(),
+        ModelVariant::FirstPrinciples,
+    )
+    .unwrap();
     let s = report::summarize(&sw0, &Resolution::default()).unwrap();
     assert_eq!(v, report::json::summary_json(&s));
     if !v["step_out"].is_null() {
@@ -117,8 +121,19 @@ fn summary_json_axial_field_has_no_tumbling_but_a_step_out() {
         assert!(f(&v["step_out"], "omega").unwrap() <= f(&v, "search_limit").unwrap());
     }
     // the optima: on the closed-form branch of the stable family's twin
-    let cd = nanoswim::analysis::conic_diagram(&sw0, &nanoswim::analysis::ConicSettings { omega_max: 100.0, ..Default::default() }).unwrap();
-    let fam = cd.stable_families().find(|f| f.sense > 0).or_else(|| cd.stable_families().next()).expect("a stable family");
+    let cd = nanoswim::analysis::conic_diagram(
+        &sw0,
+        &nanoswim::analysis::ConicSettings {
+            omega_max: 100.0,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let fam = cd
+        .stable_families()
+        .find(|f| f.sense > 0)
+        .or_else(|| cd.stable_families().next())
+        .expect("a stable family");
     assert_eq!(fam.twin, s.twin);
     let b = report::summary::conic_branch_1(&sw0, &Resolution::default(), fam.twin).unwrap();
     let speed = branches::optimum_on_branch(&b, Quantity::Speed).unwrap();

@@ -1,7 +1,9 @@
 //! `nanoswim`: the command-line front door of the crate (see `nanoswim --help`).
 //!
-//! Every number comes from the library (`nanoswim::analysis`,
-//! `nanoswim::branches`), every table, record and picture from
+//! Commands: `paper`, `summary`, `physical`, `branch` (continuation and
+//! closed forms) and `simulate`, `sweep` (time integration). Every number
+//! comes from the library (`nanoswim::analysis`, `nanoswim::branches`,
+//! `nanoswim::simulate`), every table, record and picture from
 //! `nanoswim::report`. Bad arguments give a one-line error and exit code 2;
 //! a failed computation exits with code 1.
 
@@ -42,6 +44,8 @@ enum Command {
     Physical {
         #[command(flatten)]
         phys: Physical,
+        #[command(flatten)]
+        search: Search,
         /// Print one JSON object.
         #[arg(long)]
         json: bool,
@@ -57,9 +61,37 @@ enum Command {
         #[arg(long)]
         csv: PathBuf,
     },
-    // Issue 5 (`nanoswim::simulate`, not merged yet): `simulate --f-hz F [physical flags]
-    // [--model ...] [--json]` and `sweep --f-min --f-max --n [--csv FILE]` go here,
-    // as variants `Simulate { f_hz, phys: Physical, json }` and `Sweep { ... }`.
+    /// Time integration at one field frequency (physical parameters): regime, V_z, slip.
+    Simulate {
+        /// Field frequency f (Hz, > 0).
+        #[arg(long, value_parser = positive, allow_negative_numbers = true)]
+        f_hz: f64,
+        #[command(flatten)]
+        phys: Physical,
+        /// Print one JSON object (keys regime, vz_um_s, slip_hz, delta, theta, beta).
+        #[arg(long)]
+        json: bool,
+    },
+    /// Time integration over a range of frequencies (in parallel), regime transitions by bisection.
+    Sweep {
+        /// Lowest frequency (Hz, > 0).
+        #[arg(long, value_parser = positive, allow_negative_numbers = true)]
+        f_min: f64,
+        /// Highest frequency (Hz, > f-min).
+        #[arg(long, value_parser = positive, allow_negative_numbers = true)]
+        f_max: f64,
+        /// Number of frequencies (>= 2).
+        #[arg(long, value_parser = clap::value_parser!(u32).range(2..=10000))]
+        n: u32,
+        /// Bisection tolerance of the transitions (Hz).
+        #[arg(long, default_value_t = 0.1, value_parser = positive, allow_negative_numbers = true)]
+        tol_hz: f64,
+        #[command(flatten)]
+        phys: Physical,
+        /// Write one row per frequency as CSV ("-": standard output).
+        #[arg(long)]
+        csv: Option<PathBuf>,
+    },
 }
 
 fn parse_model(s: &str) -> Result<ModelVariant, String> {
@@ -155,8 +187,6 @@ struct Physical {
     /// Model variant.
     #[arg(long, default_value = "first-principles", value_parser = parse_model)]
     model: ModelVariant,
-    #[command(flatten)]
-    search: Search,
 }
 
 impl Physical {
@@ -246,9 +276,14 @@ fn run(cli: Cli) -> Result<(), String> {
             }
             Ok(())
         }
-        Command::Physical { phys, json, csv } => {
+        Command::Physical {
+            phys,
+            search,
+            json,
+            csv,
+        } => {
             let pp = phys.params();
-            let s = report::summarize_physical(&pp, phys.model, &resolution(&phys.search))
+            let s = report::summarize_physical(&pp, phys.model, &resolution(&search))
                 .map_err(|e| e.to_string())?;
             if let Some(path) = csv {
                 write_out(&path, &report::csv::summary_csv(&s.summary))?;
@@ -260,6 +295,54 @@ fn run(cli: Cli) -> Result<(), String> {
             }
             for n in &s.summary.notes {
                 eprintln!("note: {n}");
+            }
+            Ok(())
+        }
+        Command::Simulate { f_hz, phys, json } => {
+            let pp = phys.params();
+            let r = nanoswim::simulate::simulate(
+                &pp,
+                f_hz,
+                phys.model,
+                &nanoswim::simulate::RunSettings::default(),
+            )
+            .map_err(|e| e.to_string())?;
+            if json {
+                println!("{}", report::json::simulation_json(&r));
+            } else {
+                print!("{}", report::paper::simulation_text(&r));
+            }
+            Ok(())
+        }
+        Command::Sweep {
+            f_min,
+            f_max,
+            n,
+            tol_hz,
+            phys,
+            csv,
+        } => {
+            if f_max <= f_min {
+                return Err(format!("--f-max ({f_max}) must exceed --f-min ({f_min})"));
+            }
+            let pp = phys.params();
+            let freqs = nanoswim::simulate::linear_frequencies(f_min, f_max, n as usize)
+                .map_err(|e| e.to_string())?;
+            eprintln!(
+                "[sweep] simulating {} frequencies in {f_min} .. {f_max} Hz ...",
+                freqs.len()
+            );
+            let sw = nanoswim::simulate::sweep(
+                &pp,
+                phys.model,
+                &freqs,
+                &nanoswim::simulate::RunSettings::default(),
+                tol_hz,
+            )
+            .map_err(|e| e.to_string())?;
+            print!("{}", report::paper::sweep_text(&sw));
+            if let Some(path) = csv {
+                write_out(&path, &report::csv::sweep_csv(&sw))?;
             }
             Ok(())
         }

@@ -78,3 +78,27 @@ pub fn branches_csv(list: &[(String, &SwimmerBranch)]) -> String {
     }
     s
 }
+
+/// One row per simulated frequency of a [`crate::simulate::Sweep`]:
+/// `f_hz, omega, regime, vz_um_s, slip_hz, delta, theta, beta, settled`
+/// (`beta` empty where not defined).
+pub fn sweep_csv(sw: &crate::simulate::Sweep) -> String {
+    let mut s = String::from("f_hz,omega,regime,vz_um_s,slip_hz,delta,theta,beta,settled\n");
+    for p in &sw.points {
+        let beta = p.beta.map_or(String::new(), |b| b.to_string());
+        let _ = writeln!(
+            s,
+            "{},{},{},{},{},{},{},{},{}",
+            p.f_hz,
+            p.omega,
+            p.regime.name(),
+            p.vz_um_s,
+            p.slip_hz,
+            p.delta,
+            p.theta,
+            beta,
+            p.settled
+        );
+    }
+    s
+}

@@ -74,9 +74,10 @@ fn add_stability_series(
     let (st, un) = split_by_stability(pts);
     if finite_any(&st, chart.log_x) {
         chart = chart.with_series(
+            // later branches thinner: mirror twins share delta and stay visible
             Series::new(format!("{label}, stable"), st)
                 .color(Color::Palette(c))
-                .width(3),
+                .width(4 - c.min(2) as u32),
         );
     }
     if finite_any(&un, chart.log_x) {
@@ -618,36 +619,82 @@ fn conic_branches(
 /// unstable dashed, located bifurcations and step-outs marked; the conic
 /// closed forms ([`branches::helical_branches`]) dotted underneath.
 /// `None` if the continuation fails or finds no family.
-fn conic_continued_chart(alpha: f64, h: f64, v: ModelVariant, omega_max: f64, res: &Resolution, pitch: bool) -> Option<Chart> {
+fn conic_continued_chart(
+    alpha: f64,
+    h: f64,
+    v: ModelVariant,
+    omega_max: f64,
+    res: &Resolution,
+    pitch: bool,
+) -> Option<Chart> {
     let sw = Swimmer::new(Params::slender(alpha, 1.0, 1.0, h).ok()?, v).ok()?;
-    let settings = crate::analysis::ConicSettings { omega_start: (0.25 * omega_max).min(2.0), omega_min: 0.05, omega_max, ..Default::default() };
+    let settings = crate::analysis::ConicSettings {
+        omega_start: (0.25 * omega_max).min(2.0),
+        omega_min: 0.05,
+        omega_max,
+        ..Default::default()
+    };
     let d = crate::analysis::conic_diagram(&sw, &settings).ok()?;
     if d.families.is_empty() {
         return None;
     }
     let (title, ylabel) = if pitch {
-        (format!("Pitch at axial field h = {h} — {}, α = {alpha:.3}", v.name()), "pitch Δz / l₁ per field turn")
+        (
+            format!(
+                "Pitch at axial field h = {h} — {}, α = {alpha:.3}",
+                v.name()
+            ),
+            "pitch Δz / l₁ per field turn",
+        )
     } else {
-        (format!("Axial field h = {h} — {}, α = {alpha:.3}", v.name()), "joint angle δ (rad)")
+        (
+            format!("Axial field h = {h} — {}, α = {alpha:.3}", v.name()),
+            "joint angle δ (rad)",
+        )
     };
     let y: fn(&SwimmerPoint) -> f64 = if pitch { |p| p.pitch } else { |p| p.delta };
-    let mut c = Chart::new(title, OMEGA, ylabel).x_range(0.0, omega_max).legend(LegendPosition::UpperRight);
+    let mut c = Chart::new(title, OMEGA, ylabel)
+        .x_range(0.0, omega_max)
+        .legend(LegendPosition::UpperRight);
     if let Ok(bs) = branches::helical_branches(&sw, (0.05, omega_max), res.samples) {
         for (i, b) in bs.iter().enumerate() {
-            let pts = b.points.iter().map(|p| (p.omega, if pitch { p.pitch } else { p.delta })).collect();
-            let ser = if i == 0 { Series::new("closed form", pts) } else { Series::unlabeled(pts) };
+            let pts = b
+                .points
+                .iter()
+                .map(|p| (p.omega, if pitch { p.pitch } else { p.delta }))
+                .collect();
+            let ser = if i == 0 {
+                Series::new("closed form", pts)
+            } else {
+                Series::unlabeled(pts)
+            };
             c = add_series(c, ser.dotted().color(Color::Rgb(90, 90, 90)).width(2));
         }
     }
     for (i, f) in d.families.iter().enumerate() {
-        let label = format!("s = {}, V_z {} 0", f.twin.symbol(), if f.sense > 0 { ">" } else { "<" });
+        let label = format!(
+            "s = {}, V_z {} 0",
+            f.twin.symbol(),
+            if f.sense > 0 { ">" } else { "<" }
+        );
         c = add_stability_series(c, &label, &branch_pts(&f.branch, y), i % 6);
         c = bif_markers(c, &f.branch, y);
         if let Some(so) = &f.step_out {
             if let Some(w) = so.omega() {
-                let yv = f.branch.points.iter().min_by(|a, b| (a.omega - w).abs().total_cmp(&(b.omega - w).abs())).map(y);
+                let yv = f
+                    .branch
+                    .points
+                    .iter()
+                    .min_by(|a, b| (a.omega - w).abs().total_cmp(&(b.omega - w).abs()))
+                    .map(y);
                 if let Some(yv) = yv {
-                    c = c.with_marker(Marker::new(w, yv).shape(MarkerShape::Triangle).legend(format!("step-out ({})", so.kind())).size(8).color(Color::Palette(1)));
+                    c = c.with_marker(
+                        Marker::new(w, yv)
+                            .shape(MarkerShape::Triangle)
+                            .legend(format!("step-out ({})", so.kind()))
+                            .size(8)
+                            .color(Color::Palette(1)),
+                    );
                 }
             }
         }

@@ -2,6 +2,7 @@
 //! (no tumbling, no step-out, non-finite numbers) are `null`.
 
 use super::{PhysicalSummary, Summary};
+use crate::simulate::SimulationReport;
 use serde_json::{json, Value};
 
 fn num(x: Option<f64>) -> Value {
@@ -53,5 +54,21 @@ pub fn physical_json(p: &PhysicalSummary) -> Value {
         "f_v_hz": num(p.f_v_hz()),
         "pitch_max_um": num(p.pitch_max_um()),
         "f_z_hz": num(p.f_z_hz()),
+    })
+}
+
+/// The `nanoswim simulate --json` object (issue 5), with exactly the keys
+/// `regime` (`"tumbling"`, `"helical"`, `"asynchronous"`), `vz_um_s` (mean
+/// swimming speed, um/s), `slip_hz` (phase slip rate, Hz), `delta`, `theta`
+/// (final joint angle and tilt, rad) and `beta` (final phase, rad; `null`
+/// where it is not defined), as reported by [`crate::simulate::simulate`].
+pub fn simulation_json(r: &SimulationReport) -> Value {
+    json!({
+        "regime": r.regime.name(),
+        "vz_um_s": num(Some(r.vz_um_s)),
+        "slip_hz": num(Some(r.slip_hz)),
+        "delta": num(Some(r.delta)),
+        "theta": num(Some(r.theta)),
+        "beta": num(r.beta),
     })
 }

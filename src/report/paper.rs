@@ -373,3 +373,61 @@ pub fn run(
         files,
     })
 }
+
+/// A human-readable block of one simulation ([`crate::simulate::simulate`]).
+pub fn simulation_text(r: &crate::simulate::SimulationReport) -> String {
+    let mut o = String::new();
+    let _ = writeln!(
+        o,
+        "f = {} Hz (omega = {:.5}): {}{}",
+        r.f_hz,
+        r.omega,
+        r.regime.name(),
+        if r.settled { "" } else { " (not settled)" }
+    );
+    let _ = writeln!(
+        o,
+        "  V_z = {:.4} um/s   slip = {:.4} Hz",
+        r.vz_um_s, r.slip_hz
+    );
+    let _ = writeln!(
+        o,
+        "  delta = {:.5} rad   theta = {:.5} rad   beta = {}",
+        r.delta,
+        r.theta,
+        opt(r.beta, 5)
+    );
+    o
+}
+
+/// A table of a frequency sweep ([`crate::simulate::sweep`]) and its transitions.
+pub fn sweep_text(sw: &crate::simulate::Sweep) -> String {
+    let mut o = String::new();
+    let _ = writeln!(
+        o,
+        "{:>10} {:>14} {:>12} {:>10}",
+        "f (Hz)", "regime", "V_z (um/s)", "slip (Hz)"
+    );
+    for p in &sw.points {
+        let _ = writeln!(
+            o,
+            "{:>10.4} {:>14} {:>12.4} {:>10.4}",
+            p.f_hz,
+            p.regime.name(),
+            p.vz_um_s,
+            p.slip_hz
+        );
+    }
+    for t in &sw.transitions {
+        let _ = writeln!(
+            o,
+            "transition {} -> {} at {:.3} Hz (bracket {:.3} .. {:.3})",
+            t.from.name(),
+            t.to.name(),
+            t.f_hz,
+            t.bracket.0,
+            t.bracket.1
+        );
+    }
+    o
+}

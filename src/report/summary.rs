@@ -289,7 +289,12 @@ fn step_out_info(s: &StepOut) -> Option<StepOutInfo> {
 /// `(omega, value)` of the optimum of `q` on helical branch `{1 twin}`:
 /// closed form for `h = 0` (both twins have the same `|V_z|`), sampled conic
 /// branch for `h != 0`.
-fn optimum(sw: &Swimmer, q: Quantity, res: &Resolution, twin: Twin) -> Result<(f64, f64), ReportError> {
+fn optimum(
+    sw: &Swimmer,
+    q: Quantity,
+    res: &Resolution,
+    twin: Twin,
+) -> Result<(f64, f64), ReportError> {
     if sw.params().h == 0.0 {
         let o = branches::helical_optimum(sw, 1, twin, q)?;
         Ok((o.omega, o.value))
@@ -302,12 +307,21 @@ fn optimum(sw: &Swimmer, q: Quantity, res: &Resolution, twin: Twin) -> Result<(f
 
 /// Helical branch `{1 twin}` for `h != 0` sampled at `res.samples`
 /// frequencies up to `res.diagram.omega_max` ([`branches::helical_branches`]).
-pub fn conic_branch_1(sw: &Swimmer, res: &Resolution, twin: Twin) -> Result<branches::Branch, ReportError> {
+pub fn conic_branch_1(
+    sw: &Swimmer,
+    res: &Resolution,
+    twin: Twin,
+) -> Result<branches::Branch, ReportError> {
     let range = (res.diagram.omega_start, res.diagram.omega_max);
     let bs = branches::helical_branches(sw, range, res.samples.max(3))?;
     bs.into_iter()
         .find(|b| b.kind == branches::BranchKind::Helical { index: 1, twin })
-        .ok_or_else(|| ReportError::Invalid(format!("no helical branch {{1{}}} in the frequency range", twin.symbol())))
+        .ok_or_else(|| {
+            ReportError::Invalid(format!(
+                "no helical branch {{1{}}} in the frequency range",
+                twin.symbol()
+            ))
+        })
 }
 
 /// The key numbers of `sw` (see [`Summary`]).
@@ -388,11 +402,18 @@ pub fn summarize(sw: &Swimmer, res: &Resolution) -> Result<Summary, ReportError>
         s.diagram = Some(d);
     } else {
         // no planar tumbling: the helical families of analysis::conic_diagram
-        let settings = crate::analysis::ConicSettings { omega_max: res.diagram.omega_max, continuation: res.diagram.continuation.clone(), ..Default::default() };
+        let settings = crate::analysis::ConicSettings {
+            omega_max: res.diagram.omega_max,
+            continuation: res.diagram.continuation.clone(),
+            ..Default::default()
+        };
         match crate::analysis::conic_diagram(sw, &settings) {
             Ok(cd) => {
                 // the stable family swimming towards +z, else any stable family
-                let fam = cd.stable_families().find(|f| f.sense > 0).or_else(|| cd.stable_families().next());
+                let fam = cd
+                    .stable_families()
+                    .find(|f| f.sense > 0)
+                    .or_else(|| cd.stable_families().next());
                 match fam {
                     Some(f) => {
                         s.search_limit = f.omega_range().1;
@@ -401,10 +422,14 @@ pub fn summarize(sw: &Swimmer, res: &Resolution) -> Result<Summary, ReportError>
                         s.stable_helical = Some(f.branch.clone());
                         s.twin = f.twin;
                     }
-                    None => s.notes.push("h != 0: no stable helical family found (analysis::conic_diagram)".into()),
+                    None => s.notes.push(
+                        "h != 0: no stable helical family found (analysis::conic_diagram)".into(),
+                    ),
                 }
             }
-            Err(e) => s.notes.push(format!("h != 0: conic continuation failed ({e}); step-out not computed")),
+            Err(e) => s.notes.push(format!(
+                "h != 0: conic continuation failed ({e}); step-out not computed"
+            )),
         }
     }
     for q in [Quantity::Speed, Quantity::Pitch] {
