@@ -188,8 +188,25 @@ pub fn delta_stab(s: &Summary, sw: &Swimmer, res: &Resolution) -> Chart {
     let mut c = Chart::new(title, format!("{OMEGA} (log scale)"), "joint angle δ (rad)")
         .log_x(true)
         .x_range(x0, x1)
-        .legend(LegendPosition::UpperRight);
-    // closed forms underneath, thin dotted
+        .legend(LegendPosition::UpperRight)
+        .size(1100, 720);
+    let d_max = continued_branches(s)
+        .iter()
+        .flat_map(|(_, b)| b.points.iter().map(|p| p.delta))
+        .chain(s.delta_at_omega_0)
+        .filter(|d| d.is_finite())
+        .fold(0.0, f64::max);
+    if d_max > 0.0 {
+        c = c.y_range(0.0, 1.5 * d_max);
+    }
+    // closed forms underneath, thin dotted, where the continuation needed them
+    if s.omega_0_source == "continuation" {
+        for (i, (label, b)) in continued_branches(s).into_iter().enumerate() {
+            c = add_stability_series(c, label.as_str(), &branch_pts(b, |p| p.delta), i % 6);
+            c = bif_markers(c, b, |p| p.delta);
+        }
+        return special_markers(c, s);
+    }
     c = add_series(
         c,
         Series::new(
