@@ -400,7 +400,7 @@ pub fn simulation_text(r: &crate::simulate::SimulationReport) -> String {
     o
 }
 
-/// A table of a frequency sweep ([`crate::simulate::sweep`]) and its transitions.
+/// A table of a frequency sweep ([`crate::simulate::sweep()`]) and its transitions.
 pub fn sweep_text(sw: &crate::simulate::Sweep) -> String {
     let mut o = String::new();
     let _ = writeln!(
