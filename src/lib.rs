@@ -24,6 +24,7 @@ pub mod scalar;
 pub mod continuation;
 pub mod model;
 pub mod plot;
+pub mod report;
 pub mod simulate;
 
 /// The README's code blocks, compiled and run as doctests.

@@ -1,0 +1,104 @@
+//! Every continued point of a [`Diagram`] as one CSV row (`nanoswim branch --csv`).
+//!
+//! Columns: `branch` (`tumbling`, `helical+@<omega>` / `helical-@<omega>`
+//! with the frequency of the branch point it was switched from), `omega`
+//! (`1/t_m`), `beta`, `theta`, `psi`, `delta` (rad), `gimbal_locked`,
+//! `stable`, `n_unstable`, `ev1_re, ev1_im, ..., ev4_re, ev4_im` (`1/t_m`),
+//! `vz` (`l_1/t_m`), `pitch` (`l_1`), `gamma1`, `gamma2` (rad).
+
+use super::Summary;
+use crate::analysis::{Diagram, SwimmerBranch};
+use std::fmt::Write as _;
+
+/// The header line (without newline).
+pub fn header() -> String {
+    let mut h = String::from("branch,omega,beta,theta,psi,delta,gimbal_locked,stable,n_unstable");
+    for i in 1..=4 {
+        let _ = write!(h, ",ev{i}_re,ev{i}_im");
+    }
+    h.push_str(",vz,pitch,gamma1,gamma2");
+    h
+}
+
+/// The labelled branches of a diagram: tumbling first, then the helical ones.
+pub fn labelled_branches(d: &Diagram) -> Vec<(String, &SwimmerBranch)> {
+    let mut out = vec![("tumbling".to_string(), &d.tumbling)];
+    for h in &d.helical {
+        let twin = if h.twin > 0 { "+" } else { "-" };
+        out.push((format!("helical{twin}@{:.6}", h.from_omega), &h.branch));
+    }
+    out
+}
+
+/// The whole CSV document (header and one row per continued point).
+pub fn diagram_csv(d: &Diagram) -> String {
+    branches_csv(&labelled_branches(d))
+}
+
+/// The CSV document of a [`Summary`]: the diagram's branches and, when the
+/// stable helical branch was continued separately (workaround, see
+/// [`super::summary::helical_from_closed_form`]), that branch labelled `helical{1+}`.
+pub fn summary_csv(s: &Summary) -> String {
+    let mut list = match &s.diagram {
+        Some(d) => labelled_branches(d),
+        None => Vec::new(),
+    };
+    if s.omega_0_source != "continuation" {
+        if let Some(b) = &s.stable_helical {
+            list.push(("helical{1+}".to_string(), b));
+        }
+    }
+    branches_csv(&list)
+}
+
+/// CSV of labelled branches.
+pub fn branches_csv(list: &[(String, &SwimmerBranch)]) -> String {
+    let mut s = header();
+    s.push('\n');
+    for (label, b) in list.iter().map(|(l, b)| (l.as_str(), *b)) {
+        for p in &b.points {
+            let e = &p.euler;
+            let _ = write!(
+                s,
+                "{label},{},{},{},{},{},{},{},{}",
+                p.omega,
+                e.first,
+                e.theta,
+                e.psi,
+                p.delta,
+                e.gimbal_locked,
+                p.stable(),
+                p.n_unstable
+            );
+            for ev in &p.eigenvalues {
+                let _ = write!(s, ",{},{}", ev.re, ev.im);
+            }
+            let _ = writeln!(s, ",{},{},{},{}", p.vz, p.pitch, p.gamma1, p.gamma2);
+        }
+    }
+    s
+}
+
+/// One row per simulated frequency of a [`crate::simulate::Sweep`]:
+/// `f_hz, omega, regime, vz_um_s, slip_hz, delta, theta, beta, settled`
+/// (`beta` empty where not defined).
+pub fn sweep_csv(sw: &crate::simulate::Sweep) -> String {
+    let mut s = String::from("f_hz,omega,regime,vz_um_s,slip_hz,delta,theta,beta,settled\n");
+    for p in &sw.points {
+        let beta = p.beta.map_or(String::new(), |b| b.to_string());
+        let _ = writeln!(
+            s,
+            "{},{},{},{},{},{},{},{},{}",
+            p.f_hz,
+            p.omega,
+            p.regime.name(),
+            p.vz_um_s,
+            p.slip_hz,
+            p.delta,
+            p.theta,
+            beta,
+            p.settled
+        );
+    }
+    s
+}
