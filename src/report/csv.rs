@@ -35,19 +35,12 @@ pub fn diagram_csv(d: &Diagram) -> String {
     branches_csv(&labelled_branches(d))
 }
 
-/// The CSV document of a [`Summary`]: the diagram's branches and, when the
-/// stable helical branch was continued separately (workaround, see
-/// [`super::summary::helical_from_closed_form`]), that branch labelled `helical{1+}`.
+/// The CSV document of a [`Summary`]: the diagram's branches.
 pub fn summary_csv(s: &Summary) -> String {
-    let mut list = match &s.diagram {
+    let list = match &s.diagram {
         Some(d) => labelled_branches(d),
         None => Vec::new(),
     };
-    if s.omega_0_source != "continuation" {
-        if let Some(b) = &s.stable_helical {
-            list.push(("helical{1+}".to_string(), b));
-        }
-    }
     branches_csv(&list)
 }
 

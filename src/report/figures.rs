@@ -128,8 +128,7 @@ fn branch_pts(b: &SwimmerBranch, y: fn(&SwimmerPoint) -> f64) -> Vec<(f64, f64, 
 }
 
 /// The continued branches of a summary: `(label, branch)` with tumbling
-/// first, then each helical branch of the diagram, then the workaround's
-/// stable helical branch if it is not one of them.
+/// first, then each helical branch of the diagram.
 pub fn continued_branches(s: &Summary) -> Vec<(String, &SwimmerBranch)> {
     let mut out = Vec::new();
     if let Some(d) = &s.diagram {
@@ -139,11 +138,6 @@ pub fn continued_branches(s: &Summary) -> Vec<(String, &SwimmerBranch)> {
                 format!("helical {}", if h.twin > 0 { "+" } else { "−" }),
                 &h.branch,
             ));
-        }
-    }
-    if s.omega_0_source != "continuation" {
-        if let Some(b) = &s.stable_helical {
-            out.push(("helical {1+}".to_string(), b));
         }
     }
     out
@@ -178,7 +172,7 @@ fn log_grid_range(s: &Summary) -> (f64, f64) {
 }
 
 /// Fig. DeltaStab: `delta` vs `omega` with stability.
-pub fn delta_stab(s: &Summary, sw: &Swimmer, res: &Resolution) -> Chart {
+pub fn delta_stab(s: &Summary) -> Chart {
     let (x0, x1) = log_grid_range(s);
     let title = format!(
         "Joint angle of synchronous states — {}, α = {:.3}",
@@ -199,36 +193,6 @@ pub fn delta_stab(s: &Summary, sw: &Swimmer, res: &Resolution) -> Chart {
     if d_max > 0.0 {
         c = c.y_range(0.0, 1.5 * d_max);
     }
-    // closed forms underneath, thin dotted, where the continuation needed them
-    if s.omega_0_source == "continuation" {
-        for (i, (label, b)) in continued_branches(s).into_iter().enumerate() {
-            c = add_stability_series(c, label.as_str(), &branch_pts(b, |p| p.delta), i % 6);
-            c = bif_markers(c, b, |p| p.delta);
-        }
-        return special_markers(c, s);
-    }
-    c = add_series(
-        c,
-        Series::new(
-            "tumbling, closed form (unstable past ω₀)",
-            closed_tumbling(sw, x1, res.samples),
-        )
-        .dotted()
-        .color(Color::Rgb(120, 120, 120))
-        .width(2),
-    );
-    if let Some(h) = closed_helical(sw, Twin::Plus, res.samples) {
-        c = add_series(
-            c,
-            Series::new(
-                "helical {1±}, closed form",
-                h.points.iter().map(|p| (p.omega, p.delta)).collect(),
-            )
-            .dotted()
-            .color(Color::Rgb(60, 60, 60))
-            .width(2),
-        );
-    }
     for (i, (label, b)) in continued_branches(s).into_iter().enumerate() {
         c = add_stability_series(c, label.as_str(), &branch_pts(b, |p| p.delta), i % 6);
         c = bif_markers(c, b, |p| p.delta);
@@ -242,7 +206,7 @@ fn special_markers(mut c: Chart, s: &Summary) -> Chart {
             Marker::new(w, d)
                 .shape(MarkerShape::Circle)
                 .label("ω₀")
-                .legend(format!("ω₀ = {w:.3} ({})", s.omega_0_source))
+                .legend(format!("ω₀ = {w:.3} (continuation)"))
                 .size(7)
                 .color(Color::Palette(6)),
         );
@@ -894,7 +858,7 @@ pub fn write_all(
             "[paper] figures for the {name} model: DeltaStab, Vz, Dz, Cone"
         ));
         save_chart(
-            &delta_stab(s, &sw, res),
+            &delta_stab(s),
             dir,
             &format!("delta_stab_{name}"),
             &mut files,

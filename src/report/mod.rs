@@ -21,7 +21,7 @@ pub mod paper;
 pub mod summary;
 
 pub use summary::{
-    diagram_robust, summarize, summarize_physical, PhysicalSummary, Resolution, StepOutInfo,
+    summarize, summarize_physical, PhysicalSummary, Resolution, StepOutInfo,
     Summary,
 };
 

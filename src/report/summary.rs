@@ -12,11 +12,10 @@
 
 use super::ReportError;
 use crate::analysis::{
-    bifurcation_diagram, continue_branch, first_loss_of_stability, start_from_guess, Diagram,
+    bifurcation_diagram, Diagram,
     DiagramSettings, StepOut, SwimmerBranch,
 };
 use crate::branches::{self, Quantity, Twin};
-use crate::continuation::StopReason;
 use crate::model::{ModelVariant, Params, PhysicalParams, Swimmer, Units};
 
 /// How much work a report does: the continuation settings of the diagram and
@@ -27,35 +26,13 @@ pub struct Resolution {
     pub diagram: DiagramSettings,
     /// Samples per closed-form curve (figures, `h != 0` branches).
     pub samples: usize,
-    /// Fallbacks tried in order when a diagram stops early with a
-    /// continuation error (see [`diagram_robust`]).
-    pub fallback: Vec<Fallback>,
-}
-
-/// A retry of the diagram with smaller steps and looser Newton tolerances
-/// (a workaround for early `NewtonFailed` stops near branch points; with a
-/// robust engine it never runs).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Fallback {
-    /// Largest continuation step.
-    pub ds_max: f64,
-    /// Newton residual tolerance `|f|_inf`.
-    pub residual_tol: f64,
-    /// Newton iteration limit.
-    pub newton_max_iter: usize,
 }
 
 impl Default for Resolution {
     fn default() -> Self {
-        let fallback = vec![Fallback {
-            ds_max: 0.2,
-            residual_tol: 1e-10,
-            newton_max_iter: 10,
-        }];
         Resolution {
             diagram: DiagramSettings::default(),
             samples: 300,
-            fallback,
         }
     }
 }
@@ -114,156 +91,13 @@ pub struct Summary {
     pub notes: Vec<String>,
     /// The diagram (for `h = 0`), for figures and CSV.
     pub diagram: Option<Diagram>,
-    /// The stable helical branch the step-out was read from: the diagram's
-    /// [`Diagram::stable_helical`], or (workaround) [`helical_from_closed_form`].
+    /// The stable helical branch the step-out was read from
+    /// ([`Diagram::stable_helical`]).
     pub stable_helical: Option<SwimmerBranch>,
-    /// Where `omega_0` came from: `"continuation"` (branch point on tumbling)
-    /// or `"closed form"` ([`branches::omega_0`], when the continuation missed it).
-    pub omega_0_source: &'static str,
     /// Mirror twin of the helical branch the optima are taken on: `+` for
     /// `h = 0` (both twins have the same `|V_z|`), that of the stable
     /// family of [`crate::analysis::conic_diagram`] for `h != 0`.
     pub twin: Twin,
-}
-
-/// WORKAROUND (report-local helper, remove when the engine continues
-/// tumbling through `omega_0`): the stable helical branch `{1+}` continued
-/// from its closed-form point just off the junction with tumbling
-/// ([`branches::helical_point_at_delta`] at `0.97 delta_0`,
-/// [`start_from_guess`], [`continue_branch`]) towards larger `omega`, up to
-/// `omega_max`, with the continuation settings of `res` (`p_min`, `p_max` set here).
-pub fn helical_from_closed_form(
-    sw: &Swimmer,
-    junction: &branches::Junction,
-    res: &Resolution,
-) -> Result<SwimmerBranch, ReportError> {
-    let p = branches::helical_point_at_delta(sw, 0.97 * junction.delta, Twin::Plus)?;
-    let rot = crate::model::chart::euler_zxz(p.beta, p.theta, p.psi);
-    let mut cs = res.diagram.continuation.clone();
-    cs.p_min = 0.5 * junction.omega;
-    cs.p_max = res.diagram.omega_max;
-    cs.direction = if p.omega >= junction.omega {
-        crate::continuation::Direction::Forward
-    } else {
-        crate::continuation::Direction::Backward
-    };
-    let (chart, start) = start_from_guess(sw, &rot, p.delta, p.omega, &cs)?;
-    Ok(continue_branch(sw, chart, start, &cs)?)
-}
-
-/// A continuation that ended on an error before the search limit.
-fn stopped_early(d: &Diagram) -> Option<String> {
-    let mut bad = Vec::new();
-    if let StopReason::Error(e) = &d.tumbling.stop {
-        bad.push(format!("tumbling: {e}"));
-    }
-    if d.omega_0.is_none() {
-        bad.push("no omega_0 found".into());
-    }
-    if let Some(h) = d.stable_helical() {
-        if let StopReason::Error(e) = &h.branch.stop {
-            bad.push(format!("stable helical branch: {e}"));
-        }
-    }
-    (!bad.is_empty()).then(|| bad.join("; "))
-}
-
-/// [`bifurcation_diagram`] with `res.diagram`; if that fails or a branch
-/// stops early on a continuation error (or `omega_0` is missing), it is run
-/// again with each `ds_max` of `res.fallback_ds_max` (smaller steps) and the
-/// first complete diagram is kept. With a robust engine the first run is
-/// complete and the fallback never runs. Returns the diagram and notes.
-pub fn diagram_robust(
-    sw: &Swimmer,
-    res: &Resolution,
-) -> Result<(Diagram, Vec<String>), ReportError> {
-    let mut notes = Vec::new();
-    let mut best: Option<Diagram> = None;
-    let mut tries = vec![res.diagram.clone()];
-    for f in &res.fallback {
-        let mut s = res.diagram.clone();
-        s.continuation.ds_max = f.ds_max.min(s.continuation.ds_max);
-        s.continuation.ds = s.continuation.ds.min(s.continuation.ds_max);
-        s.continuation.residual_tol = f.residual_tol.max(s.continuation.residual_tol);
-        s.continuation.newton_max_iter = f.newton_max_iter.max(s.continuation.newton_max_iter);
-        tries.push(s);
-    }
-    let mut last_err = None;
-    for (i, s) in tries.iter().enumerate() {
-        match bifurcation_diagram(sw, s) {
-            Ok(d) => match stopped_early(&d) {
-                None => {
-                    if i > 0 {
-                        notes.push(format!(
-                            "continuation retried with ds_max = {}, residual_tol = {:e}, newton_max_iter = {} (workaround for an early stop)",
-                            s.continuation.ds_max, s.continuation.residual_tol, s.continuation.newton_max_iter
-                        ));
-                    }
-                    return Ok((d, notes));
-                }
-                Some(why) => {
-                    notes.push(format!("{}: {why}", try_name(i, s)));
-                    if best.is_none() {
-                        best = Some(d);
-                    }
-                }
-            },
-            Err(e) => {
-                notes.push(format!("{}: {e}", try_name(i, s)));
-                last_err = Some(e);
-            }
-        }
-    }
-    match (best, last_err) {
-        (Some(d), _) => Ok((d, notes)),
-        (None, Some(e)) => Err(e.into()),
-        (None, None) => Err(ReportError::Invalid("no diagram settings to try".into())),
-    }
-}
-
-/// WORKAROUND (report-local helper; belongs in `analysis::first_loss_of_stability`):
-/// the first point of `branch` where it turns from stable to unstable, read off
-/// the stability recorded at the continued points, when the engine located no
-/// bifurcation there. Kind: `"fold"` if `omega` turns back within two points,
-/// else `"hopf"` when a complex pair became unstable (`imag` = its `|Im|`),
-/// else `"fold"`. The location is that of the first unstable point (accuracy: one step).
-pub fn stability_loss_from_points(branch: &SwimmerBranch) -> Option<StepOutInfo> {
-    let pts = &branch.points;
-    let i = (1..pts.len()).find(|&i| pts[i - 1].stable() && !pts[i].stable())?;
-    let (a, b) = (&pts[i - 1], &pts[i]);
-    let dir = (b.omega - a.omega).signum();
-    let turns = pts[i..pts.len().min(i + 3)]
-        .windows(2)
-        .any(|w| (w[1].omega - w[0].omega).signum() != dir);
-    let pair = b
-        .eigenvalues
-        .iter()
-        .filter(|e| e.re > 0.0 && e.im.abs() > 1e-9)
-        .map(|e| e.im.abs())
-        .fold(None, |m: Option<f64>, v| Some(m.map_or(v, |m| m.max(v))));
-    let (kind, imag, at) = if turns || pair.is_none() {
-        // the fold is where omega is extremal
-        let j = (i.saturating_sub(1)..pts.len().min(i + 3))
-            .max_by(|&x, &y| (pts[x].omega * dir).total_cmp(&(pts[y].omega * dir)))
-            .unwrap_or(i);
-        ("fold", None, &pts[j])
-    } else {
-        ("hopf", pair, b)
-    };
-    Some(StepOutInfo {
-        omega: at.omega,
-        kind,
-        delta: at.delta,
-        imag,
-    })
-}
-
-fn try_name(i: usize, s: &DiagramSettings) -> String {
-    if i == 0 {
-        "diagram (default settings)".into()
-    } else {
-        format!("diagram retry {i} (ds_max = {})", s.continuation.ds_max)
-    }
 }
 
 fn step_out_info(s: &StepOut) -> Option<StepOutInfo> {
@@ -351,12 +185,10 @@ pub fn summarize(sw: &Swimmer, res: &Resolution) -> Result<Summary, ReportError>
         notes: Vec::new(),
         diagram: None,
         stable_helical: None,
-        omega_0_source: "continuation",
         twin: Twin::Plus,
     };
     if p.h == 0.0 {
-        let (d, notes) = diagram_robust(sw, res)?;
-        s.notes = notes;
+        let d = bifurcation_diagram(sw, &res.diagram)?;
         s.omega_0 = d.omega_0.as_ref().map(|b| b.point.omega);
         s.delta_at_omega_0 = d.omega_0.as_ref().map(|b| b.point.delta);
         s.step_out = step_out_info(&d.step_out);
@@ -365,47 +197,8 @@ pub fn summarize(sw: &Swimmer, res: &Resolution) -> Result<Summary, ReportError>
             _ => d.search_limit,
         };
         s.stable_helical = d.stable_helical().map(|h| h.branch.clone());
-        if s.step_out.is_none() {
-            if let Some(so) = s
-                .stable_helical
-                .as_ref()
-                .and_then(stability_loss_from_points)
-            {
-                s.notes.push(format!("step-out read off the stability of the continued points ({} near omega = {:.4}); the engine located no bifurcation there", so.kind, so.omega));
-                s.step_out = Some(so);
-            }
-        }
         if s.omega_0.is_none() {
-            // WORKAROUND: the continuation stopped before omega_0
-            let j = branches::omega_0(sw)?;
-            s.omega_0 = Some(j.omega);
-            s.delta_at_omega_0 = Some(j.delta);
-            s.omega_0_source = "closed form";
-            s.notes.push(format!("omega_0 from the closed form (the continuation of tumbling stopped at omega = {:.4})", d.search_limit));
-            match helical_from_closed_form(sw, &j, res) {
-                Ok(b) => {
-                    let so = first_loss_of_stability(&b);
-                    s.step_out = step_out_info(&so);
-                    if s.step_out.is_none() {
-                        if let Some(so) = stability_loss_from_points(&b) {
-                            s.notes.push(format!("step-out read off the stability of the continued points ({} near omega = {:.4}); the engine located no bifurcation there", so.kind, so.omega));
-                            s.step_out = Some(so);
-                        }
-                    }
-                    s.search_limit = b.points.iter().map(|p| p.omega).fold(0.0, f64::max);
-                    if let StopReason::Error(e) = &b.stop {
-                        s.notes.push(format!(
-                            "helical branch from the closed form stopped at omega = {:.4}: {e}",
-                            s.search_limit
-                        ));
-                    }
-                    s.notes.push("step-out from the helical branch {1+} continued from its closed form next to omega_0".into());
-                    s.stable_helical = Some(b);
-                }
-                Err(e) => s.notes.push(format!(
-                    "helical continuation from the closed form failed: {e}"
-                )),
-            }
+            s.notes.push(format!("no branch point found on tumbling up to omega = {:.4} (tumbling stop: {:?})", d.search_limit, d.tumbling.stop));
         }
         s.diagram = Some(d);
     } else {
