@@ -101,8 +101,18 @@ pub fn helical_optimum(sw: &Swimmer, index: usize, twin: Twin, q: Quantity) -> R
     if imax == 0 || imax + 1 >= ds.len() {
         return Err(BranchError::NotAvailable { reason: "maximum at the end of the branch (no interior optimum)" });
     }
-    let (a, c) = (ds[imax - 1], ds[imax + 1]);
-    let d = find_root(|d| closed_form_derivative(sw, d, twin, q), a, c, RootTolerance::default())?;
+    // bracket the stationary point: the neighbours of the best sample, widened
+    // until the exact derivative changes sign (samples can be uneven there)
+    let deriv = |d: f64| closed_form_derivative(sw, d, twin, q);
+    let (mut a, mut c) = (ds[imax - 1], ds[imax + 1]);
+    for k in 2..=16 {
+        if deriv(a) * deriv(c) <= 0.0 {
+            break;
+        }
+        a = ds[imax.saturating_sub(k)];
+        c = ds[(imax + k).min(ds.len() - 1)];
+    }
+    let d = find_root(deriv, a, c, RootTolerance::default())?;
     let point = helical_point_at_delta(sw, d, twin)?;
     Ok(Optimum { quantity: q, omega: point.omega, value: value_of(&point, q), point })
 }

@@ -130,16 +130,8 @@ fn optimum(
     twin: Twin,
 ) -> Result<(f64, f64), ReportError> {
     if sw.params().h == 0.0 {
-        match branches::helical_optimum(sw, 1, twin, q) {
-            Ok(o) => Ok((o.omega, o.value)),
-            Err(e) => {
-                // WORKAROUND: the closed-form optimum's root finding failed; the same
-                // optimum from the sampled branch (golden section on helical_point)
-                let b = branches::helical_branch_by_delta(sw, 1, twin, res.samples.max(50))?;
-                let o = branches::optimum_on_branch(&b, q).map_err(|e2| ReportError::Invalid(format!("{e}; sampled branch: {e2}")))?;
-                Ok((o.omega, o.value))
-            }
-        }
+        let o = branches::helical_optimum(sw, 1, twin, q)?;
+        Ok((o.omega, o.value))
     } else {
         let b = conic_branch_1(sw, res, twin)?;
         let o = branches::optimum_on_branch(&b, q)?;
