@@ -157,3 +157,22 @@ fn conic_branches_lose_mirror_symmetry() {
     println!("h = 0.2 {{1+}}: omega_v = {:.5}, |V|max = {:.5}", o.omega, o.value);
     assert!(o.value >= p.points.iter().map(|q| q.vz.abs()).fold(0.0, f64::max) - 1e-12);
 }
+
+/// The mirror twins have the same optimum (both variants, several alpha; at
+/// alpha = 0.39912 the twin + search once bracketed the wrong interval).
+#[test]
+fn optimum_is_the_same_for_both_twins() {
+    use nanoswim::branches::{helical_optimum, Quantity, Twin};
+    use nanoswim::model::{ModelVariant, Params, Swimmer};
+    for variant in ModelVariant::ALL {
+        for alpha in [0.266, 0.39912, 1.0] {
+            let sw = Swimmer::new(Params::paper_simplified(alpha, 1.0).unwrap(), variant).unwrap();
+            for q in [Quantity::Speed, Quantity::Pitch] {
+                let a = helical_optimum(&sw, 1, Twin::Plus, q).unwrap();
+                let b = helical_optimum(&sw, 1, Twin::Minus, q).unwrap();
+                assert!((a.omega - b.omega).abs() < 1e-8 * a.omega, "{variant:?} {alpha} {q:?}: {} vs {}", a.omega, b.omega);
+                assert!((a.value - b.value).abs() < 1e-10 * a.value);
+            }
+        }
+    }
+}
