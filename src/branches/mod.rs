@@ -11,7 +11,7 @@
 //! * [`branch`]: branches as values: [`Branch`], [`BranchPoint`].
 //! * [`optimum`]: optimum frequencies `omega_v`, `omega_z` on a branch.
 //! * [`solve`]: the bracketed root finder with relative tolerance.
-//! * [`error`]: [`BranchError`].
+//! * [`error`]: the error type, [`BranchError`].
 
 pub mod branch;
 pub mod coefficients;

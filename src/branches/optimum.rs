@@ -93,7 +93,7 @@ pub fn helical_optimum(sw: &Swimmer, index: usize, twin: Twin, q: Quantity) -> R
         .collect();
     let mut imax = None;
     for i in 0..vals.len() {
-        if vals[i].is_finite() && imax.map_or(true, |j: usize| vals[i] > vals[j]) {
+        if vals[i].is_finite() && imax.is_none_or(|j: usize| vals[i] > vals[j]) {
             imax = Some(i);
         }
     }
