@@ -56,7 +56,8 @@ fn bench(c: &mut Criterion) {
             black_box(stability(&lin.fx, 1e-11).unwrap().n_unstable)
         })
     });
-    g.bench_function("linearize (f, f_x, f_p)", |b| b.iter(|| black_box(linearize(&problem, black_box(&x), black_box(p)).fx[(1, 0)])));
+    g.bench_function("linearize (f, f_x, f_p; SwimmerProblem hook)", |b| b.iter(|| black_box(linearize(&problem, black_box(&x), black_box(p)).fx[(1, 0)])));
+    g.bench_function("linearize, generic 5 Dual64 sweeps", |b| b.iter(|| black_box(<Const<4> as StateDim>::linearize(&problem, black_box(&x), black_box(p)).fx[(1, 0)])));
     g.bench_function("linearize by one DualSVec64<5> pass", |b| b.iter(|| black_box(<Const<4> as StateDim>::linearize_vector_dual(&problem, black_box(&x), black_box(p)).fx[(1, 0)])));
     g.bench_function("residual (f64)", |b| b.iter(|| black_box(problem.residual(black_box(&x), black_box(p))[0])));
     let lin = linearize(&problem, &x, p);

@@ -1,9 +1,9 @@
 //! The swimmer as a continuation [`Problem`]: the rotating-frame vector field
 //! in exponential coordinates, continued in the field frequency `omega`.
 
-use crate::continuation::{DualScalar, Problem};
+use crate::continuation::{DualScalar, Linearization, Problem};
 use crate::model::{ExpChart, Swimmer};
-use nalgebra::{allocator::Allocator, Const, DefaultAllocator, OVector, Vector3, Vector4};
+use nalgebra::{allocator::Allocator, Const, DefaultAllocator, Matrix4, OVector, Vector3, Vector4};
 
 /// Largest `|u|` accepted in a chart before the run stops (re-centre the chart there).
 pub const CHART_RADIUS: f64 = 1.5;
@@ -53,6 +53,17 @@ impl Problem for SwimmerProblem {
         self.swimmer
             .regular_field_at(&self.chart, x, p)
             .unwrap_or_else(|_| Vector4::repeat(D::from(f64::NAN)))
+    }
+
+    /// Exact `f`, `f_x`, `f_omega` by the chain rule through the body balance
+    /// ([`Swimmer::regular_linearization`]: the resistance, a function of
+    /// `delta` only, in one `Dual64` pass instead of five); NaN where the
+    /// model is undefined, as for the residual.
+    fn linearize(&self, x: &OVector<f64, Const<4>>, p: f64) -> Linearization<Const<4>> {
+        match self.swimmer.regular_linearization(&self.chart, x, p) {
+            Ok((f, fx, fp)) => Linearization { f, fx, fp },
+            Err(_) => Linearization { f: Vector4::repeat(f64::NAN), fx: Matrix4::repeat(f64::NAN), fp: Vector4::repeat(f64::NAN) },
+        }
     }
 
     fn validate(&self, x: &OVector<f64, Const<4>>, p: f64) -> Result<(), String>

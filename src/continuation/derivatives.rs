@@ -48,14 +48,14 @@ where
     problem.residual(x, p)
 }
 
-/// `f`, `f_x` and `f_p` at `(x, p)`, exact, by [`StateDim::linearize`]
-/// (`n + 1` `Dual64` sweeps).
+/// `f`, `f_x` and `f_p` at `(x, p)`, exact, by [`Problem::linearize`]
+/// (default: [`StateDim::linearize`], `n + 1` `Dual64` sweeps).
 #[inline]
 pub fn linearize<P: Problem>(problem: &P, x: &OVector<f64, P::N>, p: f64) -> Linearization<P::N>
 where
     DefaultAllocator: DimAllocator<P::N>,
 {
-    <P::N as StateDim>::linearize(problem, x, p)
+    problem.linearize(x, p)
 }
 
 /// `f`, `f_x` and `f_p` at `(x, p)` by `n + 1` forward-mode `Dual64` sweeps:

@@ -178,6 +178,21 @@ pub trait Problem {
     where
         DefaultAllocator: Allocator<Self::N>;
 
+    /// `f`, `f_x`, `f_p` at `(x, p)`, exact (the engine's only source of
+    /// first derivatives). Default: the generic dual-number sweeps
+    /// ([`StateDim::linearize`], `n + 1` `Dual64` passes of
+    /// [`Problem::residual`]). Override with a problem-specific exact
+    /// linearisation (e.g. the chain rule around sub-expressions that depend on
+    /// few variables); it must agree with the derivatives of `residual`, and
+    /// return non-finite entries where the residual is undefined.
+    fn linearize(&self, x: &OVector<f64, Self::N>, p: f64) -> Linearization<Self::N>
+    where
+        Self: Sized,
+        DefaultAllocator: DimAllocator<Self::N>,
+    {
+        <Self::N as StateDim>::linearize(self, x, p)
+    }
+
     /// Domain check called on every corrected point (default: accept all).
     /// Return `Err(message)` to stop the continuation with
     /// [`ContinuationError::Domain`].

@@ -156,6 +156,16 @@ pub fn so3_exp<D: DualScalar>(u: &Vector3<D>) -> Matrix3<D> {
     Matrix3::identity() + k * a + k * k * b
 }
 
+/// [`so3_exp`] and [`so3_right_jacobian_inv`] of the same `u` in one go
+/// (the coefficients and `[u]_x^2` shared; the same operations, so the same
+/// values bit for bit).
+pub fn so3_exp_and_right_jacobian_inv<D: DualScalar>(u: &Vector3<D>) -> (Matrix3<D>, Matrix3<D>) {
+    let (a, b, g) = so3_coefficients(u.dot(u));
+    let k = hat(u);
+    let kk = k * k;
+    (Matrix3::identity() + k * a + kk * b, Matrix3::identity() + k * c::<D>(0.5) + kk * g)
+}
+
 /// Inverse of the right Jacobian of SO(3):
 /// if `Q = Q_0 exp([u])` and `Q' = Q [w]` (body angular velocity `w`) then
 /// `u' = J_r^{-1}(u) w`, `J_r^{-1} = I + [u]/2 + g(|u|) [u]^2`.

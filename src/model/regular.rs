@@ -7,11 +7,12 @@
 //! `sin(theta)`: the field is finite and smooth through `theta = pi`, so planar
 //! tumbling can be integrated and linearised honestly (ERRATA item 13).
 
-use super::chart::{so3_right_jacobian_inv, EulerAngles, ExpChart};
+use super::chart::{so3_exp_and_right_jacobian_inv, EulerAngles, ExpChart};
 use super::error::ModelError;
-use super::scalar::DualScalar;
-use super::swimmer::Swimmer;
-use nalgebra::{Vector3, Vector4};
+use super::scalar::{c, DualScalar};
+use super::swimmer::{check_finite, solve_rotational, Swimmer};
+use nalgebra::{Matrix3, Matrix4, Vector3, Vector4};
+use num_dual::Dual64;
 
 impl Swimmer {
     /// `x' = f(x)` in exponential coordinates about `chart.base` (units `1/t_m`).
@@ -23,10 +24,99 @@ impl Swimmer {
     /// scalar: the continuation parameter.
     pub fn regular_field_at<D: DualScalar>(&self, chart: &ExpChart, x: &Vector4<D>, omega: D) -> Result<Vector4<D>, ModelError> {
         let u = Vector3::new(x[0], x[1], x[2]);
-        let q = chart.rotation(&u);
+        // Q = Q_0 exp([u]) and J_r^{-1}(u) share their coefficients.
+        let (e, jinv) = so3_exp_and_right_jacobian_inv(&u);
+        let q = chart.base.map(c::<D>) * e;
         let r = self.body_rates_at(&q, x[3], omega)?;
-        let ud = so3_right_jacobian_inv(&u) * r.w_rel;
+        let ud = jinv * r.w_rel;
         Ok(Vector4::new(ud[0], ud[1], ud[2], r.delta_dot))
+    }
+
+    /// `f = regular_field_at(chart, x, omega)` with its exact Jacobian
+    /// `f_x` and `f_omega`, by the chain rule through the body balance
+    /// `R'(delta) (w_rel, delta') = g(Q(u), delta, omega)`:
+    ///
+    /// * the reduced resistance `R'`, `R_rot` (functions of `delta` only) in
+    ///   one `Dual64` pass in `delta`: value and `d/d delta`;
+    /// * `Q(u)`, `J_r^{-1}(u)` in three `Dual64` passes in `u_j`;
+    /// * then in `f64`: `x = R'^{-1} g`, `dx = R'^{-1} (dg - dR' x)` for each of
+    ///   the five directions, `d(J_r^{-1} w) = dJ_r^{-1} w + J_r^{-1} dw`.
+    ///
+    /// The same derivatives as five `Dual64` sweeps of the field (up to
+    /// rounding), without recomputing the resistance in the four directions it
+    /// does not depend on. Returns `(f, f_x, f_omega)`.
+    pub fn regular_linearization(
+        &self,
+        chart: &ExpChart,
+        x: &Vector4<f64>,
+        omega: f64,
+    ) -> Result<(Vector4<f64>, Matrix4<f64>, Vector4<f64>), ModelError> {
+        check_finite("omega", omega)?;
+        for v in x.iter().take(3) {
+            check_finite("orientation", *v)?;
+        }
+        let delta = x[3];
+        check_finite("delta", delta)?;
+        // resistance: value and delta-derivative
+        let dd = Dual64::new(delta, 1.0);
+        let rr = self.resistance(dd)?;
+        let rrot_d = self.rotation_coupling(&rr, dd);
+        let rp = rr.rotational.map(|v| v.re);
+        let rp_d = rr.rotational.map(|v| v.eps);
+        let rrot = rrot_d.map(|v| v.re);
+        let rrot_dd = rrot_d.map(|v| v.eps);
+        // orientation: value and u-derivatives
+        let base = chart.base.map(Dual64::from_re);
+        let mut q = Matrix3::<f64>::zeros();
+        let mut jinv = Matrix3::<f64>::zeros();
+        let mut dq = [Matrix3::<f64>::zeros(); 3];
+        let mut djinv = [Matrix3::<f64>::zeros(); 3];
+        for j in 0..3 {
+            let mut ud = Vector3::new(Dual64::from_re(x[0]), Dual64::from_re(x[1]), Dual64::from_re(x[2]));
+            ud[j].eps = 1.0;
+            let (e, ji) = so3_exp_and_right_jacobian_inv(&ud);
+            let qd = base * e;
+            if j == 0 {
+                q = qd.map(|v| v.re);
+                jinv = ji.map(|v| v.re);
+            }
+            dq[j] = qd.map(|v| v.eps);
+            djinv[j] = ji.map(|v| v.eps);
+        }
+        for v in q.iter() {
+            check_finite("orientation", *v)?;
+        }
+        let h = self.params().h;
+        let alpha = self.params().alpha;
+        let singular = || ModelError::Singular { reason: "rotational resistance R' (aligned links with d_t = 0?)" };
+        let solve = |b: &Vector4<f64>| solve_rotational(&rp, b).ok_or_else(singular);
+        // g = F(Q, delta) - R_rot (omega n, 0), F = (0, -(Q^T b)_z, (Q^T b)_y, -alpha delta)
+        let zrow = |m: &Matrix3<f64>| Vector4::new(m[(2, 0)], m[(2, 1)], m[(2, 2)], 0.0);
+        let bb = |m: &Matrix3<f64>| m.transpose() * Vector3::new(1.0, 0.0, h);
+        let b0 = bb(&q);
+        let n0 = zrow(&q);
+        let g = Vector4::new(0.0, -b0[2], b0[1], -delta * alpha) - rrot * (n0 * omega);
+        let xs = solve(&g)?;
+        let w = Vector3::new(xs[0], xs[1], xs[2]);
+        let fu = jinv * w;
+        let f = Vector4::new(fu[0], fu[1], fu[2], xs[3]);
+        let mut fx = Matrix4::<f64>::zeros();
+        let column = |dx: &Vector4<f64>, extra: Vector3<f64>| {
+            let d = jinv * Vector3::new(dx[0], dx[1], dx[2]) + extra;
+            Vector4::new(d[0], d[1], d[2], dx[3])
+        };
+        for j in 0..3 {
+            let db = bb(&dq[j]);
+            let dg = Vector4::new(0.0, -db[2], db[1], 0.0) - rrot * (zrow(&dq[j]) * omega);
+            let dx = solve(&dg)?;
+            fx.set_column(j, &column(&dx, djinv[j] * w));
+        }
+        let dg = Vector4::new(0.0, 0.0, 0.0, -alpha) - rrot_dd * (n0 * omega) - rp_d * xs;
+        let dx = solve(&dg)?;
+        fx.set_column(3, &column(&dx, Vector3::zeros()));
+        let dx = solve(&(-(rrot * n0)))?;
+        let fp = column(&dx, Vector3::zeros());
+        Ok((f, fx, fp))
     }
 
     /// Head-centre velocity (rotating-frame components, `l_1/t_m`) at a
@@ -50,4 +140,49 @@ pub fn euler_to_regular(chart: &ExpChart, qa: &Vector4<f64>) -> Vector4<f64> {
 pub fn regular_to_euler(chart: &ExpChart, x: &Vector4<f64>) -> (EulerAngles, f64) {
     let q = chart.rotation(&Vector3::new(x[0], x[1], x[2]));
     (EulerAngles::from_rotation(&q), x[3])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{ModelVariant, Params};
+
+    /// The chain-rule linearisation equals five `Dual64` sweeps of the field.
+    #[test]
+    fn regular_linearization_matches_dual_sweeps() {
+        let charts = [ExpChart::planar(), ExpChart::new(super::super::chart::euler_zxz(0.3, 1.1, -0.4))];
+        for variant in ModelVariant::ALL {
+            for alpha in [0.2, 1.0, 3.0] {
+                let sw = Swimmer::new(Params::paper_simplified(alpha, 0.7).unwrap(), variant).unwrap();
+                for chart in &charts {
+                    for (x, om) in [
+                        (Vector4::new(0.1, -0.2, 0.3, 0.4), 0.7),
+                        (Vector4::new(0.0, 0.0, 0.0, 0.05), 2.0),
+                        (Vector4::new(1e-9, 2e-9, -1e-9, -1.3), 15.0),
+                        (Vector4::new(1.2, -0.5, 0.6, 2.5), 0.05),
+                    ] {
+                        let (f, fx, fp) = sw.regular_linearization(chart, &x, om).unwrap();
+                        let f0 = sw.regular_field_at(chart, &x, om).unwrap();
+                        assert!((f - f0).amax() <= 1e-14 * f0.amax().max(1.0), "f {f} vs {f0}");
+                        let scale = fx.amax().max(fp.amax()).max(1.0);
+                        for j in 0..5 {
+                            let mut xd = x.map(Dual64::from_re);
+                            let mut od = Dual64::from_re(om);
+                            if j < 4 {
+                                xd[j].eps = 1.0;
+                            } else {
+                                od.eps = 1.0;
+                            }
+                            let col = sw.regular_field_at(chart, &xd, od).unwrap().map(|d| d.eps);
+                            let ours = if j < 4 { fx.column(j).into_owned() } else { fp };
+                            assert!((ours - col).amax() <= 1e-12 * scale, "{variant:?} alpha {alpha} x {x} column {j}: {ours} vs {col}");
+                        }
+                    }
+                }
+            }
+        }
+        let sw = Swimmer::new(Params::paper_simplified(1.0, 0.7).unwrap(), ModelVariant::FirstPrinciples).unwrap();
+        assert!(sw.regular_linearization(&charts[0], &Vector4::new(f64::NAN, 0.0, 0.0, 0.0), 1.0).is_err());
+        assert!(sw.regular_linearization(&charts[0], &Vector4::zeros(), f64::INFINITY).is_err());
+    }
 }

@@ -137,7 +137,7 @@ impl Swimmer {
 /// the planar body, see [`ReducedResistance::new`]), i.e. two 2x2 solves
 /// (Cramer, the blocks are well conditioned symmetric-like resistances);
 /// the general pivoted 4x4 elimination otherwise or if a block is singular.
-fn solve_rotational<D: DualScalar>(m: &SMatrix<D, 4, 4>, b: &SVector<D, 4>) -> Option<SVector<D, 4>> {
+pub(crate) fn solve_rotational<D: DualScalar>(m: &SMatrix<D, 4, 4>, b: &SVector<D, 4>) -> Option<SVector<D, 4>> {
     let z = D::zero();
     let off_zero = [(0, 2), (0, 3), (1, 2), (1, 3), (2, 0), (2, 1), (3, 0), (3, 1)]
         .iter()
