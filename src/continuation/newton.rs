@@ -68,7 +68,7 @@ where
     Err(ContinuationError::NewtonFailed { iterations: s.newton_max_iter, residual: res })
 }
 
-/// Newton on the bordered pseudo-arclength system
+/// Corrector on the bordered pseudo-arclength system
 ///
 /// ```text
 /// f(x, p) = 0,
@@ -76,7 +76,10 @@ where
 /// ```
 ///
 /// whose Jacobian is `[[f_x, f_p], [(w/n)∘t_x, θ² t_p]]`, started at the
-/// predictor. See [`correct_arclength_from`] for the convergence test.
+/// predictor: first the chord iteration ([`correct_chord`]: the Jacobian
+/// of the predictor reused, `f64` residuals only, a fresh Jacobian at the
+/// accepted point); if that does not converge cleanly, full Newton from the
+/// predictor ([`correct_arclength_from`], which also has the convergence test).
 pub(crate) fn correct_arclength<P: Problem>(
     problem: &P,
     x_pred: &OVector<f64, P::N>,
@@ -89,7 +92,111 @@ pub(crate) fn correct_arclength<P: Problem>(
 where
     DefaultAllocator: DimAllocator<P::N>,
 {
+    if let Some(c) = correct_chord(problem, x_pred, p_pred, tx, tp, s, w) {
+        return Ok(c);
+    }
     correct_arclength_from(problem, x_pred, p_pred, x_pred, p_pred, tx, tp, s, w)
+}
+
+/// Largest accepted contraction `‖Δz_k‖ / ‖Δz_{k−1}‖` of the chord iteration
+/// before the Jacobian is refreshed at the current iterate.
+const CHORD_MAX_RATE: f64 = 0.25;
+/// Cap on the chord updates (in all) before giving up to full Newton.
+const CHORD_MAX_UPDATES: usize = 30;
+
+/// Chord (simplified Newton) corrector on the bordered system, started at
+/// the predictor, with the Jacobian of the predictor; the Jacobian is
+/// refreshed at the current iterate when an update does not shrink by
+/// [`CHORD_MAX_RATE`] (Shamanskii), at most `newton_max_iter` Jacobians.
+///
+/// Accepted with exactly Newton's criterion (`‖f‖_∞ ≤ residual_tol` and the
+/// last update `‖Δz‖_w ≤ newton_tol`), then linearised afresh at the
+/// accepted point (the tangent, the stability and the test functions need
+/// that Jacobian anyway). `None` on any difficulty (non-finite values, a
+/// singular bordered matrix, no convergence): the caller falls back to full
+/// Newton. The reported `iterations` is the Newton-equivalent count
+/// `j + ⌈log₂ m⌉` (`j` Jacobians, `m` updates: with rate `θ` chord needs
+/// `m` updates where Newton needs about `1 + log₂ m`), so that the step
+/// control reacts as it does to Newton.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn correct_chord<P: Problem>(
+    problem: &P,
+    x_pred: &OVector<f64, P::N>,
+    p_pred: f64,
+    tx: &OVector<f64, P::N>,
+    tp: f64,
+    s: &ContinuationSettings,
+    w: &Weights<P::N>,
+) -> Option<Corrected<P::N>>
+where
+    DefaultAllocator: DimAllocator<P::N>,
+{
+    let nd = problem.dim();
+    let cx = tx.component_mul(&w.wx);
+    let cp = w.wp * tp;
+    let lin0 = linearize(problem, x_pred, p_pred);
+    if !lin0.is_finite() {
+        return None;
+    }
+    if max_abs(&lin0.f) <= s.residual_tol {
+        // on the hyperplane with f = 0: as Newton at k = 0
+        return Some(Corrected { x: x_pred.clone(), p: p_pred, lin: lin0, iterations: 0 });
+    }
+    let mut lu = Lu::new(bordered(&lin0, &cx, cp), "bordered Jacobian in the chord corrector").ok()?;
+    let mut jacobians = 1usize;
+    let mut x = x_pred.clone();
+    let mut p = p_pred;
+    let mut f = lin0.f;
+    let mut g = 0.0;
+    let mut prev_step = f64::INFINITY;
+    let mut updates = 0usize;
+    while updates < CHORD_MAX_UPDATES {
+        let mut rhs = extend(&f, g);
+        rhs.neg_mut();
+        let dz = lu.solve(&rhs);
+        let (dx, dp) = split_ext(&dz, nd);
+        let step = w.norm(&dx, dp);
+        if !step.is_finite() {
+            return None;
+        }
+        if step > s.newton_tol && step > CHORD_MAX_RATE * prev_step {
+            // slow contraction: refresh the Jacobian here (the update is discarded)
+            if jacobians >= s.newton_max_iter {
+                return None;
+            }
+            let lin = linearize(problem, &x, p);
+            if !lin.is_finite() {
+                return None;
+            }
+            lu = Lu::new(bordered(&lin, &cx, cp), "bordered Jacobian in the chord corrector").ok()?;
+            jacobians += 1;
+            prev_step = f64::INFINITY;
+            continue;
+        }
+        updates += 1;
+        x += dx;
+        p += dp;
+        prev_step = step;
+        f = problem.residual(&x, p);
+        if f.iter().any(|v| !v.is_finite()) {
+            return None;
+        }
+        if step <= s.newton_tol {
+            if max_abs(&f) <= s.residual_tol {
+                let lin = linearize(problem, &x, p);
+                if !lin.is_finite() || max_abs(&lin.f) > s.residual_tol {
+                    return None;
+                }
+                let iterations = jacobians + (usize::BITS - (updates - 1).leading_zeros()) as usize;
+                return Some(Corrected { x, p, lin, iterations });
+            }
+            // converged in z but not in f (round-off next to a singular
+            // bordered matrix): leave it to Newton's stall test
+            return None;
+        }
+        g = w.dot(tx, tp, &(&x - x_pred), p - p_pred);
+    }
+    None
 }
 
 /// Newton on the bordered system with the hyperplane through

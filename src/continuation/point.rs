@@ -24,7 +24,8 @@ where
     pub step: usize,
     /// Arclength step that produced this point (`0` for the start).
     pub ds: f64,
-    /// Newton iterations of the correction.
+    /// Newton iterations of the correction (for the chord corrector the
+    /// Newton-equivalent count, see the engine documentation).
     pub newton_iterations: usize,
     /// `sign det [[f_x, f_p], [τᵀ]]` (the branch-point test function).
     pub bp_test: f64,
