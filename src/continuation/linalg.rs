@@ -351,6 +351,26 @@ where
                     if its >= 30 {
                         return None;
                     }
+                    if its == 0 && nn - l == 3 {
+                        // An active 4x4 block: the first double shift is a
+                        // quadratic factor of its characteristic polynomial
+                        // (Bairstow), i.e. (nearly) an exact eigenvalue pair,
+                        // so the bottom 2x2 deflates after one or two steps
+                        // instead of ~10 with the trailing-2x2 shifts. The
+                        // eigenvalues still come from the QR iteration.
+                        let l0 = l as usize;
+                        let mut h = [[0.0f64; 4]; 4];
+                        for (i, row) in h.iter_mut().enumerate() {
+                            for (j, v) in row.iter_mut().enumerate() {
+                                *v = a[(l0 + i, l0 + j)];
+                            }
+                        }
+                        if let Some((u, v)) = quadratic_factor(&charpoly4(&h)) {
+                            x = -0.5 * u;
+                            y = x;
+                            w = 0.25 * u * u - v;
+                        }
+                    }
                     if its == 10 || its == 20 {
                         t += x;
                         for i in 0..=nn {
@@ -456,6 +476,105 @@ where
     Some(out)
 }
 
+/// Coefficients `[1, c_3, c_2, c_1, c_0]` of `det(λ I − h)` for a 4x4 `h`
+/// (Faddeev–LeVerrier).
+fn charpoly4(h: &[[f64; 4]; 4]) -> [f64; 5] {
+    let mut m = [[0.0f64; 4]; 4];
+    for (i, row) in m.iter_mut().enumerate() {
+        row[i] = 1.0;
+    }
+    let mut c = [1.0, 0.0, 0.0, 0.0, 0.0];
+    for k in 1..=4 {
+        // am = h m, c_k = -tr(am) / k, m = am + c_k I
+        let mut am = [[0.0f64; 4]; 4];
+        let mut tr = 0.0;
+        for i in 0..4 {
+            for j in 0..4 {
+                let mut acc = 0.0;
+                for (l, hrow) in h[i].iter().enumerate() {
+                    acc += hrow * m[l][j];
+                }
+                am[i][j] = acc;
+            }
+            tr += am[i][i];
+        }
+        let ck = -tr / k as f64;
+        c[k] = ck;
+        if k < 4 {
+            for (i, row) in am.iter_mut().enumerate() {
+                row[i] += ck;
+            }
+            m = am;
+        }
+    }
+    c
+}
+
+/// A real quadratic factor `λ² + u λ + v` of the monic quartic `c`
+/// (`[1, a, b, c, d]`): Ferrari's factorisation through the largest root of
+/// the resolvent cubic (closed form), polished by at most 4 Bairstow steps.
+/// Only a shift hint for the QR iteration: `None` when the closed form
+/// degenerates (e.g. a biquadratic quartic), then the ordinary shifts are used.
+fn quadratic_factor(cf: &[f64; 5]) -> Option<(f64, f64)> {
+    let (a, b, c, d) = (cf[1], cf[2], cf[3], cf[4]);
+    // depressed quartic y^4 + p y^2 + q y + r, x = y - a/4
+    let a2 = a * a;
+    let p = b - 0.375 * a2;
+    let q = c - 0.5 * a * b + 0.125 * a2 * a;
+    let r = d - 0.25 * a * c + a2 * b / 16.0 - 3.0 * a2 * a2 / 256.0;
+    // resolvent m^3 + p m^2 + (p^2/4 - r) m - q^2/8 = 0, largest real root
+    let (ca, cb, cc) = (p, 0.25 * p * p - r, -0.125 * q * q);
+    let qq = (ca * ca - 3.0 * cb) / 9.0;
+    let rr = (2.0 * ca * ca * ca - 9.0 * ca * cb + 27.0 * cc) / 54.0;
+    let m = if rr * rr < qq * qq * qq {
+        let th = (rr / (qq * qq * qq).sqrt()).clamp(-1.0, 1.0).acos();
+        -2.0 * qq.sqrt() * ((th + 2.0 * std::f64::consts::PI) / 3.0).cos() - ca / 3.0
+    } else {
+        let s = -rr.signum() * (rr.abs() + (rr * rr - qq * qq * qq).sqrt()).cbrt();
+        let t = if s == 0.0 { 0.0 } else { qq / s };
+        s + t - ca / 3.0
+    };
+    let sigma = (2.0 * m).sqrt();
+    if !(sigma.is_finite() && sigma > 1e-8 * (p.abs().sqrt() + r.abs().sqrt().sqrt() + q.abs().cbrt())) {
+        return None;
+    }
+    // y^2 + sigma y + k, k = p/2 + m - q/(2 sigma); back to x
+    let k = 0.5 * p + m - q / (2.0 * sigma);
+    let mut u = 0.5 * a + sigma;
+    let mut v = a2 / 16.0 + 0.25 * sigma * a + k;
+    if !(u.is_finite() && v.is_finite()) {
+        return None;
+    }
+    // Bairstow polish: (x^2 + u x + v) divides the quartic
+    for _ in 0..4 {
+        let b0 = 1.0;
+        let b1 = a - u;
+        let b2 = b - u * b1 - v;
+        let b3 = c - u * b2 - v * b1;
+        let b4 = d - u * b3 - v * b2;
+        let d0 = b0;
+        let d1 = b1 - u * d0;
+        let d2 = b2 - u * d1 - v * d0;
+        let d3 = b3 - u * d2 - v * d1;
+        let det = d2 * d2 - d1 * d3;
+        if det == 0.0 || !det.is_finite() {
+            break;
+        }
+        let du = (b3 * d2 - d1 * b4) / det;
+        let dv = (d2 * b4 - d3 * b3) / det;
+        if !(du.is_finite() && dv.is_finite()) || du.abs() > 0.1 * (u.abs() + v.abs().sqrt() + 1.0) {
+            break;
+        }
+        u += du;
+        v += dv;
+        let sc = u.abs() + v.abs().sqrt();
+        if du.abs() <= 1e-14 * sc && dv.abs() <= 1e-14 * sc * sc {
+            break;
+        }
+    }
+    Some((u, v))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -493,6 +612,21 @@ mod tests {
             check(SMatrix::<f64, 7, 7>::from_fn(|_, _| rnd()));
             check(SMatrix::<f64, 2, 2>::from_fn(|_, _| rnd()));
             check(SMatrix::<f64, 1, 1>::from_fn(|_, _| rnd()));
+        }
+        // 4x4 with the characteristic-polynomial shifts: scaled, graded,
+        // two complex pairs of very different size, near-repeated pairs
+        for k in 0..200 {
+            let scale = [1e-3, 1.0, 1e3, 37.0][k % 4];
+            check(SMatrix::<f64, 4, 4>::from_fn(|_, _| rnd() * scale));
+            let g = SMatrix::<f64, 4, 4>::from_fn(|i, j| rnd() * 10f64.powi(i as i32 - j as i32));
+            check(g);
+            let t = SMatrix::<f64, 4, 4>::from_fn(|_, _| rnd()) + SMatrix::<f64, 4, 4>::identity() * 3.0;
+            let (w1, w2, re2) = (rnd(), 20.0 * rnd(), -12.0 + rnd());
+            let eps = [0.0, 1e-8, 1e-4, 0.1][k % 4];
+            let d = SMatrix::<f64, 4, 4>::new(-0.1, w1, 0.0, 0.0, -w1, -0.1, 0.0, 0.0, 0.0, 0.0, re2, w2, 0.0, 0.0, -w2 - eps, re2 + eps);
+            if let Some(ti) = t.try_inverse() {
+                check(t * d * ti);
+            }
         }
         // rotation blocks, repeated and zero eigenvalues, triangular, sparse
         check(SMatrix::<f64, 4, 4>::new(0.0, -2.0, 0.0, 0.0, 2.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0, 1.0, 0.0));
