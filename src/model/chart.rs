@@ -166,6 +166,44 @@ pub fn so3_exp_and_right_jacobian_inv<D: DualScalar>(u: &Vector3<D>) -> (Matrix3
     (Matrix3::identity() + k * a + kk * b, Matrix3::identity() + k * c::<D>(0.5) + kk * g)
 }
 
+/// `exp([u]_x)`, `J_r^{-1}(u)` and their partial derivatives in `u_j`,
+/// exact (closed forms; the one scalar derivative `g'(|u|^2)` from a
+/// `Dual64` evaluation of the coefficients):
+///
+/// * `d exp([u]) / d u_j = exp([u]) [J_r(u) e_j]_x` with the right Jacobian
+///   `J_r = I - b [u] + c [u]^2`, `c = (1 - sin t / t) / t^2`;
+/// * `d J_r^{-1} / d u_j = [e_j]/2 + g ([e_j][u] + [u][e_j]) + 2 u_j g' [u]^2`.
+///
+/// The values are [`so3_exp_and_right_jacobian_inv`]'s bit for bit.
+#[allow(clippy::type_complexity)]
+pub(crate) fn so3_exp_and_right_jacobian_inv_derivatives(
+    u: &Vector3<f64>,
+) -> (Matrix3<f64>, Matrix3<f64>, [Matrix3<f64>; 3], [Matrix3<f64>; 3]) {
+    let (e, jinv) = so3_exp_and_right_jacobian_inv(u);
+    let s = u.dot(u);
+    let (a, b, gd) = so3_coefficients(num_dual::Dual64::new(s, 1.0));
+    let (a, b, g, dg) = (a.re, b.re, gd.re, gd.eps);
+    // c = (1 - a)/s = sum (-s)^n/(2n+3)!
+    let cc = if s < 0.25 {
+        const C: [f64; 8] = [1.0 / 6.0, -1.0 / 120.0, 1.0 / 5040.0, -1.0 / 362880.0, 1.0 / 39916800.0, -1.0 / 6227020800.0, 1.0 / 1307674368000.0, -1.0 / 355687428096000.0];
+        C.iter().rev().fold(0.0, |acc, &k| acc * s + k)
+    } else {
+        (1.0 - a) / s
+    };
+    let k = hat(u);
+    let kk = k * k;
+    let jr = Matrix3::identity() - k * b + kk * cc;
+    let mut de = [Matrix3::zeros(); 3];
+    let mut dj = [Matrix3::zeros(); 3];
+    for j in 0..3 {
+        let ej = Vector3::ith(j, 1.0);
+        let hj = hat(&ej);
+        de[j] = e * hat(&jr.column(j).into_owned());
+        dj[j] = hj * 0.5 + (hj * k + k * hj) * g + kk * (2.0 * u[j] * dg);
+    }
+    (e, jinv, de, dj)
+}
+
 /// Inverse of the right Jacobian of SO(3):
 /// if `Q = Q_0 exp([u])` and `Q' = Q [w]` (body angular velocity `w`) then
 /// `u' = J_r^{-1}(u) w`, `J_r^{-1} = I + [u]/2 + g(|u|) [u]^2`.

@@ -7,7 +7,7 @@
 //! `sin(theta)`: the field is finite and smooth through `theta = pi`, so planar
 //! tumbling can be integrated and linearised honestly (ERRATA item 13).
 
-use super::chart::{so3_exp_and_right_jacobian_inv, EulerAngles, ExpChart};
+use super::chart::{so3_exp_and_right_jacobian_inv, so3_exp_and_right_jacobian_inv_derivatives, EulerAngles, ExpChart};
 use super::error::ModelError;
 use super::scalar::{c, DualScalar};
 use super::swimmer::{check_finite, solve_rotational, Swimmer};
@@ -38,7 +38,8 @@ impl Swimmer {
     ///
     /// * the reduced resistance `R'`, `R_rot` (functions of `delta` only) in
     ///   one `Dual64` pass in `delta`: value and `d/d delta`;
-    /// * `Q(u)`, `J_r^{-1}(u)` in three `Dual64` passes in `u_j`;
+    /// * `Q(u)`, `J_r^{-1}(u)` and their `u_j`-derivatives in closed form
+    ///   ([`super::chart`]'s right Jacobian of SO(3));
     /// * then in `f64`: `x = R'^{-1} g`, `dx = R'^{-1} (dg - dR' x)` for each of
     ///   the five directions, `d(J_r^{-1} w) = dJ_r^{-1} w + J_r^{-1} dw`.
     ///
@@ -65,24 +66,10 @@ impl Swimmer {
         let rp_d = rr.rotational.map(|v| v.eps);
         let rrot = rrot_d.map(|v| v.re);
         let rrot_dd = rrot_d.map(|v| v.eps);
-        // orientation: value and u-derivatives
-        let base = chart.base.map(Dual64::from_re);
-        let mut q = Matrix3::<f64>::zeros();
-        let mut jinv = Matrix3::<f64>::zeros();
-        let mut dq = [Matrix3::<f64>::zeros(); 3];
-        let mut djinv = [Matrix3::<f64>::zeros(); 3];
-        for j in 0..3 {
-            let mut ud = Vector3::new(Dual64::from_re(x[0]), Dual64::from_re(x[1]), Dual64::from_re(x[2]));
-            ud[j].eps = 1.0;
-            let (e, ji) = so3_exp_and_right_jacobian_inv(&ud);
-            let qd = base * e;
-            if j == 0 {
-                q = qd.map(|v| v.re);
-                jinv = ji.map(|v| v.re);
-            }
-            dq[j] = qd.map(|v| v.eps);
-            djinv[j] = ji.map(|v| v.eps);
-        }
+        // orientation: value and u-derivatives (closed forms)
+        let (e, jinv, de, djinv) = so3_exp_and_right_jacobian_inv_derivatives(&Vector3::new(x[0], x[1], x[2]));
+        let q = chart.base * e;
+        let dq = de.map(|m| chart.base * m);
         for v in q.iter() {
             check_finite("orientation", *v)?;
         }
