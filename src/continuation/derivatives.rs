@@ -1,8 +1,9 @@
 //! Exact derivatives of the vector field from forward-mode (hyper-)dual numbers.
 //!
-//! * [`linearize`]: `f`, `f_x`, `f_p` from `n + 1` `Dual64` sweeps
-//!   ([`linearize_sweeps`], allocation-free for fixed sizes; one
-//!   `DualSVec64<n + 1>` pass, [`StateDim::linearize_vector_dual`], measured slower).
+//! * [`linearize`]: `f`, `f_x`, `f_p` by [`Problem::linearize`]: by default
+//!   `n + 1` `Dual64` sweeps ([`linearize_sweeps`], allocation-free for fixed
+//!   sizes; one `DualSVec64<n + 1>` pass, [`StateDim::linearize_vector_dual`],
+//!   measured slower), or a problem's own exact linearisation.
 //! * [`second_derivative`]: `B(u, v) = ∂²/∂s∂t f(z + s u + t v)|₀` in the extended
 //!   space `z = (x, p)`, from one `HyperDual64` evaluation.
 //! * [`third_derivative`]: `C(u, v, w) = ∂³/∂s∂t∂r f(x + s u + t v + r w, p)|₀`

@@ -36,8 +36,14 @@ where
 /// Each step, from the last point `z₀ = (x₀, p₀)` with unit tangent `τ₀`:
 ///
 /// 1. predictor `z_pred = z₀ + Δs τ₀`;
-/// 2. corrector: Newton on the bordered system
-///    `f(z) = 0, ⟨τ₀, z − z_pred⟩_w = 0` (Jacobian `[[f_x, f_p], [τ₀ᵀ W]]`);
+/// 2. corrector on the bordered system `f(z) = 0, ⟨τ₀, z − z_pred⟩_w = 0`
+///    (Jacobian `[[f_x, f_p], [τ₀ᵀ W]]`): the chord iteration with the
+///    Jacobian of the predictor (only `f64` residuals per update; the
+///    Jacobian refreshed where the updates shrink by less than 4x; a fresh
+///    linearisation at the accepted point), accepted by Newton's criterion;
+///    on any difficulty full Newton from the predictor. The step control
+///    below counts the chord's `m` updates as the `1 + ⌈log₂ m⌉` Newton
+///    iterations they stand for;
 /// 3. new tangent from `[[f_x, f_p], [τ₀ᵀ W]] τ = (0, 1)`, normalised, so that
 ///    `⟨τ₀, τ⟩_w > 0`;
 /// 4. step control: on Newton failure, or if the angle `acos⟨τ₀, τ⟩_w`
