@@ -478,6 +478,7 @@ where
 
 /// Coefficients `[1, c_3, c_2, c_1, c_0]` of `det(λ I − h)` for a 4x4 `h`
 /// (Faddeev–LeVerrier).
+#[allow(clippy::needless_range_loop)]
 fn charpoly4(h: &[[f64; 4]; 4]) -> [f64; 5] {
     let mut m = [[0.0f64; 4]; 4];
     for (i, row) in m.iter_mut().enumerate() {

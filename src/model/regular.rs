@@ -46,6 +46,7 @@ impl Swimmer {
     /// The same derivatives as five `Dual64` sweeps of the field (up to
     /// rounding), without recomputing the resistance in the four directions it
     /// does not depend on. Returns `(f, f_x, f_omega)`.
+    #[allow(clippy::type_complexity)]
     pub fn regular_linearization(
         &self,
         chart: &ExpChart,
