@@ -1,8 +1,9 @@
 //! Exact derivatives of the vector field from forward-mode (hyper-)dual numbers.
 //!
-//! * [`linearize`]: `f`, `f_x`, `f_p` from `n + 1` `Dual64` sweeps
-//!   ([`linearize_sweeps`], allocation-free for fixed sizes; one
-//!   `DualSVec64<n + 1>` pass, [`StateDim::linearize_vector_dual`], measured slower).
+//! * [`linearize`]: `f`, `f_x`, `f_p` by [`Problem::linearize`]: by default
+//!   `n + 1` `Dual64` sweeps ([`linearize_sweeps`], allocation-free for fixed
+//!   sizes; one `DualSVec64<n + 1>` pass, [`StateDim::linearize_vector_dual`],
+//!   measured slower), or a problem's own exact linearisation.
 //! * [`second_derivative`]: `B(u, v) = ∂²/∂s∂t f(z + s u + t v)|₀` in the extended
 //!   space `z = (x, p)`, from one `HyperDual64` evaluation.
 //! * [`third_derivative`]: `C(u, v, w) = ∂³/∂s∂t∂r f(x + s u + t v + r w, p)|₀`
@@ -48,14 +49,14 @@ where
     problem.residual(x, p)
 }
 
-/// `f`, `f_x` and `f_p` at `(x, p)`, exact, by [`StateDim::linearize`]
-/// (`n + 1` `Dual64` sweeps).
+/// `f`, `f_x` and `f_p` at `(x, p)`, exact, by [`Problem::linearize`]
+/// (default: [`StateDim::linearize`], `n + 1` `Dual64` sweeps).
 #[inline]
 pub fn linearize<P: Problem>(problem: &P, x: &OVector<f64, P::N>, p: f64) -> Linearization<P::N>
 where
     DefaultAllocator: DimAllocator<P::N>,
 {
-    <P::N as StateDim>::linearize(problem, x, p)
+    problem.linearize(x, p)
 }
 
 /// `f`, `f_x` and `f_p` at `(x, p)` by `n + 1` forward-mode `Dual64` sweeps:
