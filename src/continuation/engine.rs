@@ -5,7 +5,7 @@ use super::derivatives::linearize;
 use super::detection::detect_between;
 use super::error::{ContinuationError, Result};
 use super::linalg::Weights;
-use super::newton::{correct_arclength, correct_fixed_p, tangent, Corrected};
+use super::newton::{correct_arclength, correct_fixed_p, tangent, Corrected, TangentInfo};
 use super::point::{Branch, Point, StopReason};
 use super::problem::{DimAllocator, Problem, StateDim};
 use super::settings::ContinuationSettings;
@@ -133,20 +133,7 @@ where
         t.tx *= sign;
         t.tp *= sign;
         t.det_sign *= sign;
-        let mut me = Continuation {
-            problem,
-            ds: settings.ds,
-            settings,
-            weights,
-            last: None,
-            pending: None,
-            steps: 0,
-            stop: None,
-            done: false,
-        };
-        let pt = me.make_point(c, t.tx, t.tp, t.det_sign, 0.0, 0, 0.0)?;
-        me.pending = Some(pt);
-        Ok(me)
+        Self::started(problem, settings, weights, c, t)
     }
 
     /// Start from a point already on the branch with a given direction
@@ -175,6 +162,11 @@ where
         }
         let t = tangent(&lin, &start.tangent_x, start.tangent_p, &weights)?;
         let c = Corrected { x: start.x.clone(), p: start.p, lin, iterations: 0 };
+        Self::started(problem, settings, weights, c, t)
+    }
+
+    /// The run whose first item is the start point `c` with tangent `t`.
+    fn started(problem: &'a P, settings: ContinuationSettings, weights: Weights<P::N>, c: Corrected<P::N>, t: TangentInfo<P::N>) -> Result<Self> {
         let mut me = Continuation {
             problem,
             ds: settings.ds,
