@@ -699,7 +699,7 @@ pub fn delta_conic(
         return Ok(c);
     }
     let bs = conic_branches(alpha, h, v, omega_max, res)?;
-    let mut c = Chart::new(
+    let c = Chart::new(
         format!(
             "Axial field h = {h}, conic closed form (no stability) — {}",
             v.name()
@@ -709,30 +709,23 @@ pub fn delta_conic(
     )
     .x_range(0.0, omega_max)
     .legend(LegendPosition::UpperRight);
+    Ok(closed_form_series(c, &bs, omega_max, 1.5, |p| p.delta))
+}
+
+/// Closed-form branches `bs` as series of `y(point)` against `omega` (up to
+/// `1.2 omega_max`), twin `-` dashed; a note at `(omega_max/2, y_note)` when
+/// there is none.
+fn closed_form_series(mut c: Chart, bs: &[Branch], omega_max: f64, y_note: f64, y: impl Fn(&branches::BranchPoint) -> f64) -> Chart {
     for (i, b) in bs.iter().enumerate() {
-        let s = Series::new(
-            kind_label(&b.kind),
-            b.points.iter().map(|p| (p.omega, p.delta)).collect(),
-        )
-        .color(Color::Palette(i))
-        .width(3);
-        let minus = matches!(
-            b.kind,
-            BranchKind::Helical {
-                twin: Twin::Minus,
-                ..
-            }
-        );
+        let pts: Vec<(f64, f64)> = b.points.iter().filter(|p| p.omega <= 1.2 * omega_max).map(|p| (p.omega, y(p))).collect();
+        let s = Series::new(kind_label(&b.kind), pts).color(Color::Palette(i)).width(3);
+        let minus = matches!(b.kind, BranchKind::Helical { twin: Twin::Minus, .. });
         c = add_series(c, if minus { s.dashed() } else { s });
     }
     if c.series.is_empty() {
-        c = c.with_marker(
-            Marker::new(0.5 * omega_max, 1.5)
-                .label("no helical solution found")
-                .size(1),
-        );
+        c = c.with_marker(Marker::new(0.5 * omega_max, y_note).label("no helical solution found").size(1));
     }
-    Ok(c)
+    c
 }
 
 /// Figs. DZ01 / DZ00: pitch vs `omega` at axial field `h` (`h = 0`: closed
@@ -747,7 +740,7 @@ pub fn dz_conic(
     if let Some(c) = conic_continued_chart(alpha, h, v, omega_max, res, true) {
         return Ok(c);
     }
-    let mut c = Chart::new(
+    let c = Chart::new(
         format!(
             "Pitch at h = {h}, closed form (no stability) — {}",
             v.name()
@@ -766,33 +759,7 @@ pub fn dz_conic(
     } else {
         conic_branches(alpha, h, v, omega_max, res)?
     };
-    for (i, b) in bs.iter().enumerate() {
-        let pts: Vec<(f64, f64)> = b
-            .points
-            .iter()
-            .filter(|p| p.omega <= 1.2 * omega_max)
-            .map(|p| (p.omega, p.pitch))
-            .collect();
-        let s = Series::new(kind_label(&b.kind), pts)
-            .color(Color::Palette(i))
-            .width(3);
-        let minus = matches!(
-            b.kind,
-            BranchKind::Helical {
-                twin: Twin::Minus,
-                ..
-            }
-        );
-        c = add_series(c, if minus { s.dashed() } else { s });
-    }
-    if c.series.is_empty() {
-        c = c.with_marker(
-            Marker::new(0.5 * omega_max, 0.0)
-                .label("no helical solution found")
-                .size(1),
-        );
-    }
-    Ok(c)
+    Ok(closed_form_series(c, &bs, omega_max, 0.0, |p| p.pitch))
 }
 
 fn save_chart(
