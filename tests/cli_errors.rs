@@ -1,18 +1,8 @@
 //! Bad arguments: a one-line error on stderr and a non-zero exit, never a panic.
 
-use std::process::Command;
 
-fn run(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_nanoswim"))
-        .args(args)
-        .output()
-        .expect("binary runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+mod common;
+use common::cli::run;
 
 fn assert_fails(args: &[&str], expect: &str) {
     let (code, stdout, stderr) = run(args);

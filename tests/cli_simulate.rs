@@ -3,19 +3,9 @@
 use nanoswim::model::{ModelVariant, PhysicalParams};
 use nanoswim::simulate::{self, RunSettings};
 use serde_json::Value;
-use std::process::Command;
 
-fn run(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_nanoswim"))
-        .args(args)
-        .output()
-        .expect("binary runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+mod common;
+use common::cli::run;
 
 #[test]
 fn simulate_json_equals_library() {

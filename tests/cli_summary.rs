@@ -4,19 +4,9 @@ use nanoswim::branches::{self, Quantity, Twin};
 use nanoswim::model::{ModelVariant, Params, PhysicalParams, Swimmer};
 use nanoswim::report::{self, Resolution};
 use serde_json::Value;
-use std::process::Command;
 
-fn run(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_nanoswim"))
-        .args(args)
-        .output()
-        .expect("binary runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+mod common;
+use common::cli::run;
 
 fn json(args: &[&str]) -> Value {
     let (code, out, err) = run(args);

@@ -1,6 +1,7 @@
 //! Shared test helpers.
 #![allow(dead_code)]
 
+pub mod cli;
 pub mod problems;
 
 /// Small deterministic generator (SplitMix64) so tests are reproducible without a dependency.
