@@ -14,7 +14,8 @@ use nalgebra::Matrix3;
 /// Settings of [`bifurcation_diagram`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct DiagramSettings {
-    /// Frequency at which tumbling is started (small, `> 0`).
+    /// Frequency at which tumbling is started (small, `> 0`; lowered
+    /// automatically to where tumbling bends the joint by 0.05 rad if that is smaller).
     pub omega_start: f64,
     /// Upper bound of the continuation in `omega` (the step-out search limit).
     pub omega_max: f64,
@@ -200,16 +201,26 @@ fn tumbling_start(sw: &Swimmer, omega: f64) -> Result<(Matrix3<f64>, f64), Analy
     if p.alpha <= 0.0 {
         return Err(AnalysisError::NoTumbling { reason: "alpha = 0: no spring to hold a planar joint angle" });
     }
-    let delta = tumbling_delta(sw, omega)?;
+    let delta = tumbling_delta(sw, omega).map_err(|_| AnalysisError::NoTumbling {
+        reason: "no planar tumbling joint angle in [1e-3, pi) at the start frequency (a very stiff joint bends less than 1e-3 rad there: lower omega_start)",
+    })?;
     let phase = tumbling_phase(sw, delta, omega, TumblingState::A)?; // beta - psi
     Ok((rot_x(std::f64::consts::PI) * rot_z(-phase), delta))
 }
 
 /// Tumbling, `omega_0`, the helical branches and the step-out, for `h = 0`.
 pub fn bifurcation_diagram(sw: &Swimmer, settings: &DiagramSettings) -> Result<Diagram, AnalysisError> {
-    let cs = settings.validate()?;
-    let (q0, d0) = tumbling_start(sw, settings.omega_start)?;
-    let (chart, start) = start_from_guess(sw, &q0, d0, settings.omega_start, &cs)?;
+    let mut cs = settings.validate()?;
+    // start slow enough that tumbling exists: a very soft joint (or a long
+    // tail) bends past delta ~ pi already at small omega; the explicit
+    // omega(delta) of tumbling at delta = 0.05 bounds the start from above
+    let omega_start = match crate::branches::tumbling_omega::<f64>(sw, 0.05) {
+        Ok(w) if w.is_finite() && w > 0.0 && w < settings.omega_start => w,
+        _ => settings.omega_start,
+    };
+    cs.p_min = cs.p_min.min(0.5 * omega_start);
+    let (q0, d0) = tumbling_start(sw, omega_start)?;
+    let (chart, start) = start_from_guess(sw, &q0, d0, omega_start, &cs)?;
     let tumbling = continue_branch(sw, chart, start, &cs)?;
     let omega_0 = tumbling
         .bifurcations
