@@ -3,7 +3,7 @@
 //! charts as the branch needs.
 
 use super::error::AnalysisError;
-use super::problem::{SwimmerProblem, CHART_RADIUS};
+use super::problem::SwimmerProblem;
 use crate::branches::observables::observables;
 use crate::continuation::{
     Bifurcation, BifurcationKind, Continuation, ContinuationError, ContinuationSettings, HopfInfo, StartPoint, StopReason,
@@ -87,7 +87,8 @@ fn point(sw: &Swimmer, chart: &ExpChart, x: &Vector4<f64>, omega: f64, ev: Optio
     let q = chart.rotation(&Vector3::new(x[0], x[1], x[2]));
     let euler = EulerAngles::from_rotation(&q);
     let qa = Vector4::new(euler.first, euler.theta, euler.psi, x[3]);
-    let obs = observables(&sw.with_omega(omega)?, &qa, omega)?;
+    // the observables take omega explicitly (the swimmer's own omega is not used)
+    let obs = observables(sw, &qa, omega)?;
     let eigenvalues = match ev {
         Some(e) => [e[0], e[1], e[2], e[3]],
         None => [Complex::new(f64::NAN, 0.0); 4],
@@ -96,7 +97,7 @@ fn point(sw: &Swimmer, chart: &ExpChart, x: &Vector4<f64>, omega: f64, ev: Optio
 }
 
 /// Continue from `start` (in `chart`) with `settings`, re-centring the chart
-/// whenever the branch leaves the ball `|u| < CHART_RADIUS`, until the
+/// whenever the branch leaves the ball `|u| <` [`super::problem::CHART_RADIUS`], until the
 /// parameter bound, `settings.max_steps` points in all, or an error.
 pub fn continue_branch(
     sw: &Swimmer,
@@ -226,9 +227,4 @@ pub fn start_from_guess(
         None => return Err(AnalysisError::Continuation(ContinuationError::StartOffBranch { p: omega, residual: f64::NAN })),
     };
     Ok((chart, StartPoint { x: first.x, p: first.p, tangent_x: first.tangent_x, tangent_p: first.tangent_p }))
-}
-
-/// The chart radius used by [`continue_branch`].
-pub const fn chart_radius() -> f64 {
-    CHART_RADIUS
 }

@@ -166,7 +166,6 @@ pub fn first_loss_of_stability(branch: &SwimmerBranch) -> StepOut {
     let located = branch
         .bifurcations
         .iter()
-        .filter(|x| x.kind != BifurcationKind::BranchPoint || x.point.omega.is_finite())
         .min_by(|x, y| on_segment(x).total_cmp(&on_segment(y)))
         .filter(|x| on_segment(x) < 0.5 * state_distance(a, b) + 1e-9);
     match located {
