@@ -409,7 +409,6 @@ pub fn conic_diagram(sw: &Swimmer, settings: &ConicSettings) -> Result<ConicDiag
             if w == w0 || !known {
                 roots.push(root);
             }
-            let _ = &keys;
         }
     }
     let mut families: Vec<ConicFamily> = Vec::new();
