@@ -192,7 +192,7 @@ where
         if !lin.is_finite() {
             return Err(ContinuationError::NonFinite { context: "residual or Jacobian at a branch point" });
         }
-        evaluate(Corrected { x: pt.x.clone(), p: pt.p, lin, iterations: 0 })
+        evaluate(Corrected::at(pt.x.clone(), pt.p, lin))
     };
     // z(σ): Newton on the hyperplane through z₀ + σ τ₀, warm-started from the
     // linear interpolation of the corrected bracket ends (much closer to the

@@ -5,7 +5,7 @@ use super::derivatives::linearize;
 use super::detection::detect_between;
 use super::error::{ContinuationError, Result};
 use super::linalg::Weights;
-use super::newton::{correct_arclength, correct_fixed_p, tangent, Corrected, TangentInfo};
+use super::newton::{correct_arclength, correct_fixed_p, residual_ok, tangent, Corrected, TangentInfo};
 use super::point::{Branch, Point, StopReason};
 use super::problem::{DimAllocator, Problem, StateDim};
 use super::settings::ContinuationSettings;
@@ -20,7 +20,8 @@ pub struct StartPoint<N: StateDim>
 where
     DefaultAllocator: DimAllocator<N>,
 {
-    /// State (must satisfy `‖f(x, p)‖_∞ ≤ residual_tol`).
+    /// State (must pass the residual test: `‖f(x, p)‖_∞ ≤ residual_tol · ‖f‖_ref`,
+    /// see [`crate::continuation::ContinuationSettings::residual_tol`]).
     pub x: OVector<f64, N>,
     /// Parameter.
     pub p: f64,
@@ -139,7 +140,7 @@ where
     /// Start from a point already on the branch with a given direction
     /// (no correction at fixed `p`; `direction` in the settings is ignored).
     /// Fails with [`ContinuationError::StartOffBranch`] if
-    /// `‖f(x, p)‖_∞ > residual_tol`.
+    /// the start fails the residual test (`‖f(x, p)‖_∞ > residual_tol · ‖f‖_ref`).
     pub fn from_start(problem: &'a P, start: &StartPoint<P::N>, settings: ContinuationSettings) -> Result<Self> {
         settings.validate()?;
         let nd = problem.dim();
@@ -156,12 +157,11 @@ where
         if !lin.is_finite() {
             return Err(ContinuationError::NonFinite { context: "residual or Jacobian at the start" });
         }
-        let res = lin.f.amax();
-        if res > settings.residual_tol {
-            return Err(ContinuationError::StartOffBranch { p: start.p, residual: res });
+        if !residual_ok(&lin, &start.x, start.p, &settings) {
+            return Err(ContinuationError::StartOffBranch { p: start.p, residual: lin.f.amax() });
         }
         let t = tangent(&lin, &start.tangent_x, start.tangent_p, &weights)?;
-        let c = Corrected { x: start.x.clone(), p: start.p, lin, iterations: 0 };
+        let c = Corrected::at(start.x.clone(), start.p, lin);
         Self::started(problem, settings, weights, c, t)
     }
 

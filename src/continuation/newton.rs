@@ -1,11 +1,31 @@
 //! Newton correctors: at fixed parameter (start point) and on the bordered
 //! pseudo-arclength system, plus the tangent computation.
+//!
+//! ## Convergence test (scale-aware)
+//!
+//! An iterate `z = (x, p)` reached by the update `Δz = (Δx, Δp)` is accepted
+//! when both tests hold:
+//!
+//! * **update** (AUTO's `EPSU` / `EPSL`, relative to the state's own size):
+//!   `‖Δx‖_w ≤ newton_tol · (1 + ‖x‖_w)` and `|Δp| ≤ newton_tol · (1 + |p|)`,
+//!   with `‖x‖²_w = (1/n) Σ wᵢ xᵢ²`;
+//! * **residual** (a backward error, relative to the size of `f`'s linear terms):
+//!   `‖f‖_∞ ≤ residual_tol · ‖f‖_ref`, with
+//!   `‖f‖_ref = ‖f_x‖_∞ (‖x‖_∞ + 1) + ‖f_p‖_∞ (|p| + 1)` ([`residual_scale`]).
+//!
+//! Both are invariant under a rescaling `f → s f` of the vector field, so a
+//! problem and `s f` give the same points for any `s > 0`. The update test is
+//! never skipped: a predictor is accepted only after one update has shown it
+//! is already converged. Next to a singular bordered matrix the update stalls
+//! at round-off (`‖Δz‖ ≈ cond · ε`); an update that did not shrink by half
+//! after two iterations is then accepted when the residual test holds, and the
+//! correction is flagged as not converged ([`Corrected::converged`]), with its
+//! last update as the error estimate.
 
 use super::derivatives::{linearize, Linearization};
 use super::error::{ContinuationError, Result};
 use super::linalg::{bordered, extend, split_ext, Lu, Weights};
 use super::problem::{DimAllocator, Problem, StateDim};
-use nalgebra::Dim;
 use super::settings::ContinuationSettings;
 use nalgebra::{DefaultAllocator, OVector};
 
@@ -19,13 +39,73 @@ where
     pub p: f64,
     pub lin: Linearization<N>,
     pub iterations: usize,
+    /// The update test held at acceptance (not a stall or the iteration budget).
+    pub converged: bool,
+    /// Error estimate in `x` (`‖·‖_∞` of the last update; 0 for an exact point).
+    pub err_x: f64,
+    /// Error estimate in `p` (`|Δp|` of the last update).
+    pub err_p: f64,
 }
 
-fn max_abs<N: StateDim>(v: &OVector<f64, N>) -> f64
+impl<N: StateDim> Corrected<N>
+where
+    DefaultAllocator: DimAllocator<N>,
+{
+    /// A point taken as it is (no correction), e.g. an accepted branch point.
+    pub(crate) fn at(x: OVector<f64, N>, p: f64, lin: Linearization<N>) -> Self {
+        Corrected { x, p, lin, iterations: 0, converged: true, err_x: 0.0, err_p: 0.0 }
+    }
+}
+
+pub(crate) fn max_abs<N: StateDim>(v: &OVector<f64, N>) -> f64
 where
     DefaultAllocator: DimAllocator<N>,
 {
     v.iter().fold(0.0f64, |m, a| if a.is_nan() { f64::NAN } else { m.max(a.abs()) })
+}
+
+/// Reference size of `f` at `(x, p)` for the residual test:
+/// `‖f_x‖_∞ (‖x‖_∞ + 1) + ‖f_p‖_∞ (|p| + 1)` (`‖f_x‖_∞` the maximum row sum),
+/// the magnitude of `f`'s linear terms; the round-off floor of `f` at a
+/// solution is about `ε` times this. Scales like `f`.
+pub(crate) fn residual_scale<N: StateDim>(lin: &Linearization<N>, x: &OVector<f64, N>, p: f64) -> f64
+where
+    DefaultAllocator: DimAllocator<N>,
+{
+    let n = lin.fx.nrows();
+    let mut fx = 0.0f64;
+    for i in 0..n {
+        let mut r = 0.0;
+        for j in 0..n {
+            r += lin.fx[(i, j)].abs();
+        }
+        fx = fx.max(r);
+    }
+    fx * (max_abs(x) + 1.0) + max_abs(&lin.fp) * (p.abs() + 1.0)
+}
+
+/// `‖f‖_∞ ≤ residual_tol · residual_scale` (see the module documentation).
+pub(crate) fn residual_ok<N: StateDim>(lin: &Linearization<N>, x: &OVector<f64, N>, p: f64, s: &ContinuationSettings) -> bool
+where
+    DefaultAllocator: DimAllocator<N>,
+{
+    max_abs(&lin.f) <= s.residual_tol * residual_scale(lin, x, p)
+}
+
+/// Relative size of an update `(Δx, Δp)` landing at `(x, p)`:
+/// `max(‖Δx‖_w / (1 + ‖x‖_w), |Δp| / (1 + |p|))`; the update test is
+/// `relative_update ≤ newton_tol`.
+pub(crate) fn relative_update<N: StateDim>(w: &Weights<N>, dx: &OVector<f64, N>, dp: f64, x: &OVector<f64, N>, p: f64) -> f64
+where
+    DefaultAllocator: DimAllocator<N>,
+{
+    let rx = w.norm(dx, 0.0) / (1.0 + w.norm(x, 0.0));
+    let rp = dp.abs() / (1.0 + p.abs());
+    if rx.is_nan() || rp.is_nan() {
+        f64::NAN
+    } else {
+        rx.max(rp)
+    }
 }
 
 /// Newton at fixed `p` on `f(x, p) = 0` with the `n × n` Jacobian `f_x`.
@@ -40,30 +120,33 @@ where
     DefaultAllocator: DimAllocator<P::N>,
 {
     let mut x = x0.clone();
-    let mut last_step = f64::INFINITY;
-    let mut prev_step = f64::INFINITY;
+    let mut rel = f64::INFINITY;
+    let mut prev_rel = f64::INFINITY;
     let mut res = f64::INFINITY;
+    let mut err_x = f64::INFINITY;
     for k in 0..=s.newton_max_iter {
         let lin = linearize(problem, &x, p);
         if !lin.is_finite() {
-            return Err(ContinuationError::NonFinite { context: "residual or Jacobian at the start" });
+            return Err(ContinuationError::NonFinite { context: "residual or Jacobian during the correction at fixed p" });
         }
         res = max_abs(&lin.f);
-        let stalled = k >= 2 && last_step > 0.5 * prev_step;
-        if res <= s.residual_tol && (last_step <= s.newton_tol || res == 0.0 || stalled || k == s.newton_max_iter) {
-            return Ok(Corrected { x, p, lin, iterations: k });
+        let stalled = k >= 2 && rel > 0.5 * prev_rel;
+        if k >= 1 && residual_ok(&lin, &x, p, s) && (rel <= s.newton_tol || stalled || k == s.newton_max_iter) {
+            let converged = rel <= s.newton_tol;
+            return Ok(Corrected { x, p, lin, iterations: k, converged, err_x, err_p: 0.0 });
         }
         if k == s.newton_max_iter {
             break;
         }
-        let lu = Lu::new(lin.fx.clone(), "f_x at the start point")?;
+        let lu = Lu::new(lin.fx.clone(), "f_x at fixed p")?;
         let dx = lu.solve(&(-&lin.f));
-        prev_step = last_step;
-        last_step = w.norm(&dx, 0.0);
-        if !last_step.is_finite() {
+        x += &dx;
+        prev_rel = rel;
+        rel = relative_update(w, &dx, 0.0, &x, p);
+        err_x = max_abs(&dx);
+        if !rel.is_finite() {
             break;
         }
-        x += dx;
     }
     Err(ContinuationError::NewtonFailed { iterations: s.newton_max_iter, residual: res })
 }
@@ -79,7 +162,7 @@ where
 /// predictor: first the chord iteration ([`correct_chord`]: the Jacobian
 /// of the predictor reused, `f64` residuals only, a fresh Jacobian at the
 /// accepted point); if that does not converge cleanly, full Newton from the
-/// predictor ([`correct_arclength_from`], which also has the convergence test).
+/// predictor ([`correct_arclength_from`], which also has the stall test).
 pub(crate) fn correct_arclength<P: Problem>(
     problem: &P,
     x_pred: &OVector<f64, P::N>,
@@ -109,15 +192,17 @@ const CHORD_MAX_UPDATES: usize = 30;
 /// refreshed at the current iterate when an update does not shrink by
 /// [`CHORD_MAX_RATE`] (Shamanskii), at most `newton_max_iter` Jacobians.
 ///
-/// Accepted with exactly Newton's criterion (`‖f‖_∞ ≤ residual_tol` and the
-/// last update `‖Δz‖_w ≤ newton_tol`), then linearised afresh at the
-/// accepted point (the tangent, the stability and the test functions need
-/// that Jacobian anyway). `None` on any difficulty (non-finite values, a
-/// singular bordered matrix, no convergence): the caller falls back to full
-/// Newton. The reported `iterations` is the Newton-equivalent count
-/// `j + ⌈log₂ m⌉` (`j` Jacobians, `m` updates: with rate `θ` chord needs
-/// `m` updates where Newton needs about `1 + log₂ m`), so that the step
-/// control reacts as it does to Newton.
+/// Accepted with the update and residual tests of the module documentation
+/// (at least one update is always computed, so the predictor itself is never
+/// accepted untested), then linearised afresh at the accepted point (the
+/// tangent, the stability and the test functions need that Jacobian anyway)
+/// and the residual test repeated with that Jacobian. `None` on any
+/// difficulty (non-finite values, a singular bordered matrix, no
+/// convergence): the caller falls back to full Newton. The reported
+/// `iterations` is the Newton-equivalent count `j + ⌈log₂ m⌉` (`j`
+/// Jacobians, `m` updates: with rate `θ` chord needs `m` updates where
+/// Newton needs about `1 + log₂ m`), so that the step control reacts as it
+/// does to Newton.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn correct_chord<P: Problem>(
     problem: &P,
@@ -138,28 +223,27 @@ where
     if !lin0.is_finite() {
         return None;
     }
-    if max_abs(&lin0.f) <= s.residual_tol {
-        // on the hyperplane with f = 0: as Newton at k = 0
-        return Some(Corrected { x: x_pred.clone(), p: p_pred, lin: lin0, iterations: 0 });
-    }
+    let mut scale = residual_scale(&lin0, x_pred, p_pred);
     let mut lu = Lu::new(bordered(&lin0, &cx, cp), "bordered Jacobian in the chord corrector").ok()?;
     let mut jacobians = 1usize;
     let mut x = x_pred.clone();
     let mut p = p_pred;
     let mut f = lin0.f;
     let mut g = 0.0;
-    let mut prev_step = f64::INFINITY;
+    let mut prev_rel = f64::INFINITY;
     let mut updates = 0usize;
     while updates < CHORD_MAX_UPDATES {
         let mut rhs = extend(&f, g);
         rhs.neg_mut();
         let dz = lu.solve(&rhs);
         let (dx, dp) = split_ext(&dz, nd);
-        let step = w.norm(&dx, dp);
-        if !step.is_finite() {
+        let xn = &x + &dx;
+        let pn = p + dp;
+        let rel = relative_update(w, &dx, dp, &xn, pn);
+        if !rel.is_finite() {
             return None;
         }
-        if step > s.newton_tol && step > CHORD_MAX_RATE * prev_step {
+        if rel > s.newton_tol && rel > CHORD_MAX_RATE * prev_rel {
             // slow contraction: refresh the Jacobian here (the update is discarded)
             if jacobians >= s.newton_max_iter {
                 return None;
@@ -168,27 +252,29 @@ where
             if !lin.is_finite() {
                 return None;
             }
+            scale = residual_scale(&lin, &x, p);
             lu = Lu::new(bordered(&lin, &cx, cp), "bordered Jacobian in the chord corrector").ok()?;
             jacobians += 1;
-            prev_step = f64::INFINITY;
+            prev_rel = f64::INFINITY;
             continue;
         }
         updates += 1;
-        x += dx;
-        p += dp;
-        prev_step = step;
+        x = xn;
+        p = pn;
+        prev_rel = rel;
         f = problem.residual(&x, p);
         if f.iter().any(|v| !v.is_finite()) {
             return None;
         }
-        if step <= s.newton_tol {
-            if max_abs(&f) <= s.residual_tol {
+        if rel <= s.newton_tol {
+            if max_abs(&f) <= s.residual_tol * scale {
                 let lin = linearize(problem, &x, p);
-                if !lin.is_finite() || max_abs(&lin.f) > s.residual_tol {
+                if !lin.is_finite() || !residual_ok(&lin, &x, p, s) {
                     return None;
                 }
                 let iterations = jacobians + (usize::BITS - (updates - 1).leading_zeros()) as usize;
-                return Some(Corrected { x, p, lin, iterations });
+                let (err_x, err_p) = (max_abs(&dx), dp.abs());
+                return Some(Corrected { x, p, lin, iterations, converged: true, err_x, err_p });
             }
             // converged in z but not in f (round-off next to a singular
             // bordered matrix): leave it to Newton's stall test
@@ -203,12 +289,13 @@ where
 /// `(x_pred, p_pred)` orthogonal to `(t_x, t_p)`, started at `(x_start, p_start)`
 /// (which need not lie on the hyperplane).
 ///
-/// Converged when `‖f‖_∞ ≤ residual_tol` and either `‖Δz‖_w ≤ newton_tol`, or
-/// the update has stalled at round-off (it did not shrink by half from the
-/// previous one, which happens next to a singular bordered Jacobian where
-/// `‖Δz‖ ≈ cond · ε`), or the iteration budget is exhausted (the best
-/// iterate with `‖f‖_∞ ≤ residual_tol` is accepted). Otherwise
-/// [`ContinuationError::NewtonFailed`].
+/// Accepted after at least one update when the residual test holds and
+/// either the update test holds, or the update has stalled at round-off (it
+/// did not shrink by half from the previous one, which happens next to a
+/// singular bordered Jacobian where `‖Δz‖ ≈ cond · ε`), or the iteration
+/// budget is exhausted (the iterate of smallest residual passing the
+/// residual test is accepted); the last two are flagged
+/// `converged = false`. Otherwise [`ContinuationError::NewtonFailed`].
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn correct_arclength_from<P: Problem>(
     problem: &P,
@@ -225,15 +312,13 @@ where
     DefaultAllocator: DimAllocator<P::N>,
 {
     let nd = problem.dim();
-    let n = nd.value();
     let cx = tx.component_mul(&w.wx);
     let cp = w.wp * tp;
     let mut x = x_start.clone();
     let mut p = p_start;
-    let g0 = w.dot(tx, tp, &(&x - x_pred), p - p_pred);
-    // On the hyperplane (the predictor) the constraint holds exactly.
-    let mut last_step = if g0 == 0.0 { 0.0 } else { f64::INFINITY };
-    let mut prev_step = f64::INFINITY;
+    let mut rel = f64::INFINITY;
+    let mut prev_rel = f64::INFINITY;
+    let (mut err_x, mut err_p) = (f64::INFINITY, f64::INFINITY);
     let mut res = f64::INFINITY;
     let mut best: Option<Corrected<P::N>> = None;
     let mut best_res = f64::INFINITY;
@@ -243,24 +328,26 @@ where
             return Err(ContinuationError::NonFinite { context: "residual or Jacobian during correction" });
         }
         res = max_abs(&lin.f);
-        let stalled = k >= 2 && last_step > 0.5 * prev_step;
-        if res <= s.residual_tol && (last_step <= s.newton_tol || stalled) {
-            return Ok(Corrected { x, p, lin, iterations: k });
+        let f_ok = residual_ok(&lin, &x, p, s);
+        let stalled = k >= 2 && rel > 0.5 * prev_rel;
+        if k >= 1 && f_ok && (rel <= s.newton_tol || stalled || k == s.newton_max_iter) {
+            let converged = rel <= s.newton_tol;
+            return Ok(Corrected { x, p, lin, iterations: k, converged, err_x, err_p });
         }
         if k == s.newton_max_iter {
-            if res <= s.residual_tol {
-                return Ok(Corrected { x, p, lin, iterations: k });
-            }
             break;
         }
         let g = w.dot(tx, tp, &(&x - x_pred), p - p_pred);
         let m = bordered(&lin, &cx, cp);
         let lu = match Lu::new(m, "bordered Jacobian in the corrector") {
             Ok(lu) => lu,
-            // Exactly singular at an iterate that already satisfies f = 0 to tolerance.
+            // Numerically singular at an iterate that passes the residual
+            // test on the hyperplane: a branch point to working precision
+            // (no update can be computed; its error is that of the residual).
             Err(e) => {
-                if res <= s.residual_tol && g.abs() <= s.newton_tol {
-                    return Ok(Corrected { x, p, lin, iterations: k });
+                if f_ok && g.abs() <= s.newton_tol * (1.0 + w.norm(&x, p)) {
+                    let (err_x, err_p) = if k == 0 { (0.0, 0.0) } else { (err_x, err_p) };
+                    return Ok(Corrected { x, p, lin, iterations: k, converged: true, err_x, err_p });
                 }
                 return Err(e);
             }
@@ -269,17 +356,19 @@ where
         rhs.neg_mut();
         let dz = lu.solve(&rhs);
         let (dx, dp) = split_ext(&dz, nd);
-        prev_step = last_step;
-        last_step = w.norm(&dx, dp);
-        if res <= s.residual_tol && res < best_res {
+        if k >= 1 && f_ok && res < best_res {
             best_res = res;
-            best = Some(Corrected { x: x.clone(), p, lin, iterations: k });
+            best = Some(Corrected { x: x.clone(), p, lin, iterations: k, converged: false, err_x, err_p });
         }
-        if !last_step.is_finite() {
+        x += &dx;
+        p += dp;
+        prev_rel = rel;
+        rel = relative_update(w, &dx, dp, &x, p);
+        err_x = max_abs(&dx);
+        err_p = dp.abs();
+        if !rel.is_finite() {
             break;
         }
-        x += dx;
-        p += dz[n];
     }
     match best {
         Some(b) => Ok(b),

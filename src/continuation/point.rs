@@ -10,7 +10,8 @@ pub struct Point<N: StateDim>
 where
     DefaultAllocator: DimAllocator<N>,
 {
-    /// State `x` with `‖f(x, p)‖_∞ ≤ residual_tol`.
+    /// State `x`, corrected to the update and residual tests of
+    /// [`crate::continuation::ContinuationSettings`] (`newton_tol`, `residual_tol`).
     pub x: OVector<f64, N>,
     /// Parameter `p`.
     pub p: f64,

@@ -61,9 +61,15 @@ pub struct ContinuationSettings {
     pub p_min: f64,
     /// Upper bound on `p`: the run stops at the first point with `p > p_max`.
     pub p_max: f64,
-    /// Newton convergence: weighted norm of the last update `‖Δz‖_w ≤ newton_tol`.
+    /// Newton convergence, update test (AUTO's `EPSU`/`EPSL`), relative to
+    /// the state's size: the last update satisfies
+    /// `‖Δx‖_w ≤ newton_tol · (1 + ‖x‖_w)` and `|Δp| ≤ newton_tol · (1 + |p|)`
+    /// (`‖x‖²_w = (1/n) Σ wᵢ xᵢ²`).
     pub newton_tol: f64,
-    /// Newton convergence: `‖f‖_∞ ≤ residual_tol` at the accepted iterate.
+    /// Newton convergence, residual test, relative to the size of `f`'s
+    /// linear terms: `‖f‖_∞ ≤ residual_tol · (‖f_x‖_∞ (‖x‖_∞ + 1) + ‖f_p‖_∞ (|p| + 1))`
+    /// at the accepted iterate. Both tests are invariant under `f → s f`;
+    /// neither is an absolute bound on `‖f‖`.
     pub residual_tol: f64,
     /// Maximum Newton iterations per correction.
     pub newton_max_iter: usize,

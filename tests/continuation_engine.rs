@@ -1,0 +1,159 @@
+//! The engine's convergence, location accuracy, jump guard, step control,
+//! parameter bounds and requested values, each against an independent value.
+
+use nalgebra::{allocator::Allocator, Const, DVector, DefaultAllocator, Dyn, OVector, Vector1};
+use nanoswim::continuation::*;
+
+
+/// `s · (p + x − x³)`: the cusp normal form scaled by `s`.
+struct ScaledCusp(f64);
+impl Problem for ScaledCusp {
+    type N = Const<1>;
+    fn dim(&self) -> Const<1> {
+        Const::<1>
+    }
+    fn residual<D: DualScalar>(&self, x: &OVector<D, Const<1>>, p: D) -> OVector<D, Const<1>>
+    where
+        DefaultAllocator: Allocator<Const<1>>,
+    {
+        OVector::<D, Const<1>>::new((p + x[0] - x[0] * x[0] * x[0]) * self.0)
+    }
+}
+
+/// Bratu `u'' + λ eᵘ = 0` on (0, 1), `u(0) = u(1) = 0`, `n` interior points.
+struct Bratu {
+    n: usize,
+}
+impl Problem for Bratu {
+    type N = Dyn;
+    fn dim(&self) -> Dyn {
+        Dyn(self.n)
+    }
+    fn residual<D: DualScalar>(&self, u: &OVector<D, Dyn>, lambda: D) -> OVector<D, Dyn>
+    where
+        DefaultAllocator: Allocator<Dyn>,
+    {
+        let n = self.n;
+        let h2 = ((n + 1) as f64).powi(2);
+        OVector::<D, Dyn>::from_fn(n, |i, _| {
+            let left = if i == 0 { D::from(0.0) } else { u[i - 1] };
+            let right = if i + 1 == n { D::from(0.0) } else { u[i + 1] };
+            (left + right - u[i] * 2.0) * h2 + lambda * u[i].exp()
+        })
+    }
+}
+
+#[test]
+fn scaled_problem_gives_the_same_points() {
+    let run = |s: f64| {
+        let set = ContinuationSettings { p_min: -1.0, p_max: 1.0, ds: 0.01, ds_max: 0.05, ..Default::default() };
+        continuation(&ScaledCusp(s), &Vector1::new(-1.5), -1.0, set).unwrap()
+    };
+    let reference = run(1.0);
+    assert_eq!(reference.stop_reason, StopReason::ParameterBound);
+    let pf = 2.0 / (3.0 * 3f64.sqrt());
+    for s in [1e-12, 1e-6, 1.0, 1e6, 1e12] {
+        let b = run(s);
+        assert_eq!(b.stop_reason, StopReason::ParameterBound, "s = {s:e}");
+        assert_eq!(b.points.len(), reference.points.len(), "s = {s:e}");
+        for (a, r) in b.points.iter().zip(&reference.points) {
+            // on the curve p = x³ − x (to round-off of its terms)
+            assert!((a.p + a.x[0] - a.x[0].powi(3)).abs() <= 1e-12 * (1.0 + a.x[0].abs().powi(3)), "s = {s:e}: {a:?}");
+            assert!((a.x[0] - r.x[0]).abs() <= 1e-10 * (1.0 + r.x[0].abs()), "s = {s:e}");
+            assert!((a.p - r.p).abs() <= 1e-10 * (1.0 + r.p.abs()), "s = {s:e}");
+        }
+        let folds: Vec<_> = b.bifurcations.iter().filter(|f| f.kind == BifurcationKind::Fold).collect();
+        assert_eq!(folds.len(), 2, "s = {s:e}");
+        assert!((folds[0].p - pf).abs() < 1e-10 && (folds[1].p + pf).abs() < 1e-10, "s = {s:e}");
+    }
+}
+
+/// The fold of the discrete Bratu problem by shooting, independent of the
+/// engine: with `u₀ = 0`, `u₁ = a` the recurrence
+/// `u_{i+1} = 2uᵢ − u_{i−1} − h² λ e^{uᵢ}` gives `u_{n+1}(a, λ)`, decreasing in
+/// `λ`; `λ(a)` solves `u_{n+1} = 0` (bisection) and the fold is `max_a λ(a)`
+/// (golden section).
+fn bratu_fold_by_shooting(n: usize) -> f64 {
+    let h2 = 1.0 / ((n + 1) as f64).powi(2);
+    let end = |a: f64, lam: f64| {
+        let (mut um, mut u) = (0.0f64, a);
+        for _ in 1..=n {
+            let un = 2.0 * u - um - h2 * lam * u.exp();
+            um = u;
+            u = un;
+        }
+        u
+    };
+    let lambda_of = |a: f64| {
+        let (mut lo, mut hi) = (0.0, 10.0);
+        assert!(end(a, lo) > 0.0 && end(a, hi) < 0.0);
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if end(a, mid) > 0.0 {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        0.5 * (lo + hi)
+    };
+    let h = 1.0 / (n + 1) as f64;
+    let (mut lo, mut hi) = (1.0 * h, 10.0 * h);
+    let g = 0.5 * (5f64.sqrt() - 1.0);
+    for _ in 0..120 {
+        let (c, d) = (hi - g * (hi - lo), lo + g * (hi - lo));
+        if lambda_of(c) > lambda_of(d) {
+            hi = d;
+        } else {
+            lo = c;
+        }
+    }
+    lambda_of(0.5 * (lo + hi))
+}
+
+#[test]
+fn bratu_400_reaches_its_fold() {
+    let n = 400;
+    let exact = bratu_fold_by_shooting(n);
+    // the continuum fold 3.513830719... is approached at second order in
+    // h = 1/(n+1): the error is about 1.8 h² (1.1e-5 here)
+    let h = 1.0 / (n + 1) as f64;
+    assert!(((3.513830719125162 - exact) / (h * h) - 1.8).abs() < 0.1, "{exact}");
+    let s = ContinuationSettings {
+        p_min: -0.1,
+        p_max: 4.0,
+        ds: 0.1,
+        ds_max: 0.4,
+        max_steps: 200,
+        detect: Detection { stability: false, fold: true, branch_point: false, hopf: false },
+        ..Default::default()
+    };
+    let pr = Bratu { n };
+    let cont = Continuation::new(&pr, &DVector::zeros(n), 0.0, s).unwrap();
+    let mut fold = None;
+    for pt in cont {
+        let pt = pt.unwrap();
+        if let Some(f) = pt.bifurcations.iter().find(|b| b.kind == BifurcationKind::Fold) {
+            fold = Some(f.clone());
+            break;
+        }
+    }
+    let fold = fold.expect("the continuation reaches the fold");
+    println!("bratu n = {n}: fold {} (shooting {exact}), diff {:e}", fold.p, fold.p - exact);
+    assert!(fold.located);
+    assert!((fold.p - exact).abs() < 1e-9 * exact, "{} vs {exact}", fold.p);
+}
+
+#[test]
+fn swimmer_helical_branch_reaches_omega_1000() {
+    use nanoswim::analysis::{bifurcation_diagram, DiagramSettings};
+    use nanoswim::model::{ModelVariant, Params, Swimmer};
+    // |f_x| grows like omega²/25 on the helical branch: an absolute residual
+    // test stopped this run at omega = 405.6 (step collapse)
+    let sw = Swimmer::new(Params::paper_simplified(1.0, 0.1).unwrap(), ModelVariant::FirstPrinciples).unwrap();
+    let s = DiagramSettings { omega_max: 1000.0, ..Default::default() };
+    let d = bifurcation_diagram(&sw, &s).unwrap();
+    let stable = d.stable_helical().expect("a stable helical branch");
+    assert_eq!(stable.branch.stop, StopReason::ParameterBound);
+    assert!(d.search_limit > 999.0, "{}", d.search_limit);
+}
