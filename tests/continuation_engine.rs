@@ -157,3 +157,57 @@ fn swimmer_helical_branch_reaches_omega_1000() {
     assert_eq!(stable.branch.stop, StopReason::ParameterBound);
     assert!(d.search_limit > 999.0, "{}", d.search_limit);
 }
+
+/// `x' = −x³ − p x`: the branch `x² = −p` has a fold at `(0, 0)` that is also
+/// the branch point with `x = 0` (a degenerate fold).
+struct PitchforkFold;
+impl Problem for PitchforkFold {
+    type N = Const<1>;
+    fn dim(&self) -> Const<1> {
+        Const::<1>
+    }
+    fn residual<D: DualScalar>(&self, x: &OVector<D, Const<1>>, p: D) -> OVector<D, Const<1>>
+    where
+        DefaultAllocator: Allocator<Const<1>>,
+    {
+        OVector::<D, Const<1>>::new(-(x[0] * x[0] * x[0]) - p * x[0])
+    }
+}
+
+#[test]
+fn degenerate_fold_is_located_or_says_how_well() {
+    for ds in [0.5, 0.6, 0.8, 1.0] {
+        let s = ContinuationSettings { p_min: -1.5, p_max: 1.0, ds, ds_max: ds.max(0.5), ..Default::default() };
+        let b = continuation(&PitchforkFold, &Vector1::new(1.0), -1.0, s).unwrap();
+        let folds: Vec<_> = b.bifurcations.iter().filter(|f| f.kind == BifurcationKind::Fold).collect();
+        assert_eq!(folds.len(), 1, "ds = {ds}: {:?}", b.bifurcations);
+        let f = folds[0];
+        // exact fold at (0, 0)
+        let (ex, ep) = (f.x[0].abs(), f.p.abs());
+        println!("ds = {ds}: fold at x = {:e}, p = {:e}, located {}, accuracy {:?}", f.x[0], f.p, f.located, f.accuracy);
+        if f.located {
+            assert!(ex <= 1e-8 && ep <= 1e-8, "ds = {ds}: {f:?}");
+        } else {
+            // not located: the accuracy it reports bounds the actual error
+            assert!(ex <= f.accuracy.x && ep <= f.accuracy.p.max(1e-15), "ds = {ds}: {f:?}");
+        }
+    }
+}
+
+#[test]
+fn nothing_is_reported_outside_the_parameter_bounds() {
+    // the cusp's fold at p = 2/(3√3) = 0.3849 lies past p_max = 0.38: the
+    // last step crosses both, and the fold must not be reported
+    let pf = 2.0 / (3.0 * 3f64.sqrt());
+    for ds in [0.05, 0.1, 0.2] {
+        let s = ContinuationSettings { p_min: -1.0, p_max: 0.38, ds, ds_max: ds, ..Default::default() };
+        let b = continuation(&ScaledCusp(1.0), &Vector1::new(-1.5), -1.0, s).unwrap();
+        assert!(b.bifurcations.iter().all(|f| f.p >= -1.0 && f.p <= 0.38), "ds = {ds}: {:?}", b.bifurcations);
+        // with the bound just past it, the same fold is found and located
+        let s = ContinuationSettings { p_min: -1.0, p_max: 0.39, ds, ds_max: ds, ..Default::default() };
+        let b = continuation(&ScaledCusp(1.0), &Vector1::new(-1.5), -1.0, s).unwrap();
+        let f = b.bifurcations.iter().find(|f| f.kind == BifurcationKind::Fold).expect("fold");
+        assert!(f.located && (f.p - pf).abs() < 1e-12, "ds = {ds}: {f:?}");
+        assert!(f.accuracy.p <= 1e-10 && f.accuracy.x <= 1e-10, "{:?}", f.accuracy);
+    }
+}

@@ -219,6 +219,7 @@ fn switch_branch_requires_branch_point() {
         test_value: 0.0,
         located: true,
         location_error: 0.0,
+        accuracy: Accuracy { x: 0.0, p: 0.0 },
         hopf: None,
     };
     assert!(matches!(switch_branch(&Pitchfork, &fake, &s, Side::Positive), Err(ContinuationError::BranchSwitchFailed { .. })));

@@ -364,7 +364,13 @@ fn family(branch: SwimmerBranch, twin: Twin, stops: (StopReason, StopReason)) ->
     // Along a bent branch the pitchfork is also a turning point in omega
     // (omega - omega_0 ~ s^2): the fold is located there precisely, while the
     // determinant test of the coinciding branch point is degenerate. Prefer it.
-    let at_lock = |b: &&SwimmerBifurcation| b.raw.located && (b.point.euler.theta - std::f64::consts::PI).abs() < 1e-4;
+    // (there the fold is degenerate: its state is determined only to ~1e-6
+    // along the crossing direction, its omega to round-off, so it counts by
+    // its accuracy in omega)
+    let at_lock = |b: &&SwimmerBifurcation| {
+        let sharp = b.raw.located || (b.kind == BifurcationKind::Fold && b.raw.accuracy.p <= 1e-9 * (1.0 + b.raw.p.abs()));
+        sharp && (b.point.euler.theta - std::f64::consts::PI).abs() < 1e-4
+    };
     let junction = branch
         .bifurcations
         .iter()

@@ -29,7 +29,7 @@ use super::hopf::first_lyapunov_coefficient;
 use super::linalg::Weights;
 use super::derivatives::linearize;
 use super::newton::{correct_arclength_from, tangent, Corrected, TangentInfo};
-use super::point::{Bifurcation, BifurcationKind, Criticality, HopfInfo, Point};
+use super::point::{Accuracy, Bifurcation, BifurcationKind, Criticality, HopfInfo, Point};
 use super::problem::{DimAllocator, Problem};
 use super::settings::ContinuationSettings;
 use super::stability::{is_complex, stability, Stability};
@@ -229,10 +229,12 @@ where
         } else {
             (smp.t.tx, smp.t.tp)
         };
+        let accuracy = Accuracy { x: loc.width * tx.amax() + smp.c.err_x, p: loc.width * tp.abs() + smp.c.err_p };
         Bifurcation {
         kind,
-        located: loc.located,
+        located: loc.located && smp.c.converged,
         location_error: loc.width,
+        accuracy,
         p: smp.c.p,
         x: smp.c.x,
         tangent_x: tx,

@@ -71,6 +71,20 @@ pub struct HopfInfo {
     pub criticality: Option<Criticality>,
 }
 
+/// Estimated error of a located point: `x` in the max-norm, `p` absolute.
+///
+/// For a point refined by Newton these are the sizes of the last update (an
+/// upper estimate once Newton converges quadratically); for a point located by
+/// bracketing, the bracket width times the tangent's components plus the
+/// last update of the point's correction.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Accuracy {
+    /// Error estimate `‖Δx‖_∞` of the state.
+    pub x: f64,
+    /// Error estimate `|Δp|` of the parameter.
+    pub p: f64,
+}
+
 /// A located bifurcation point.
 #[derive(Clone, Debug)]
 pub struct Bifurcation<N: StateDim>
@@ -99,14 +113,21 @@ where
     pub unstable_after: Option<usize>,
     /// Value of the test function at the located point (≈ 0).
     pub test_value: f64,
-    /// `true` if the zero of the test function was bracketed to
-    /// `location_tol` in arclength. `false` if the location stopped early
-    /// (a correction failed next to a nearly singular bordered Jacobian, or the
-    /// sign change was not confirmed between the two points): then the point
-    /// is the best bracket end and `location_error` the bracket width.
+    /// `true` if the point's defining system converged: for a fold, Newton
+    /// on the minimally augmented system `f = 0, g = 0` (`g` the bordered
+    /// singularity test of `f_x`, see the engine documentation) met the
+    /// update and residual tests; for the other kinds, the zero of the test
+    /// function was bracketed to `location_tol` in arclength with every
+    /// correction converged. `false` if not (a degenerate point, a
+    /// correction that only stalled next to a nearly singular matrix, a sign
+    /// change not confirmed between the two points): then the point is the
+    /// best estimate and [`Bifurcation::accuracy`] says how good it is.
     pub located: bool,
-    /// Width (in arclength) of the final bracket around the zero.
+    /// Width (in arclength) of the final bracket around the zero of the test
+    /// function.
     pub location_error: f64,
+    /// Achieved accuracy (estimated error) of the point in `x` and `p`.
+    pub accuracy: Accuracy,
     /// Frequency and first Lyapunov coefficient for a Hopf point.
     pub hopf: Option<HopfInfo>,
 }
