@@ -412,8 +412,13 @@ fn nominal_step_out_agrees_with_simulation() {
     }
     assert_eq!(reports[0].regime, Regime::Asynchronous, "paper start at {f_mid} Hz");
     assert_eq!(reports[1].regime, Regime::Helical, "helical start at {f_mid} Hz");
-    // the nearest branch point is within 0.05 of omega: V_z to a few percent
-    assert!((p_mid.omega - units.omega(f_mid)).abs() < 0.05 && (reports[1].vz - p_mid.vz).abs() < 0.05 * p_mid.vz.abs());
+    // V_z of the branch at f_mid (linear interpolation between the two
+    // branch points around it): the simulation's to a few percent
+    let w_mid = units.omega(f_mid);
+    let pair = seg.windows(2).find(|w| (w[0].omega - w_mid) * (w[1].omega - w_mid) <= 0.0).expect("f_mid inside the stable segment");
+    let lam = (w_mid - pair[0].omega) / (pair[1].omega - pair[0].omega);
+    let vz_mid = pair[0].vz + lam * (pair[1].vz - pair[0].vz);
+    assert!((reports[1].vz - vz_mid).abs() < 0.05 * vz_mid.abs(), "{} vs {vz_mid}", reports[1].vz);
     assert_eq!(reports[2].regime, Regime::Asynchronous, "just above the fold");
     assert!(reports[2].slip_hz.abs() > 0.1);
     // bisection from the fold state brackets the continuation's fold
