@@ -211,3 +211,34 @@ fn nothing_is_reported_outside_the_parameter_bounds() {
         assert!(f.accuracy.p <= 1e-10 && f.accuracy.x <= 1e-10, "{:?}", f.accuracy);
     }
 }
+
+/// Two parallel branches `x = sin p` and `x = sin p + 0.3`:
+/// `f = (x − sin p)(x − sin p − 0.3)`, regular on both (`f_x = ∓0.3`), with
+/// the same tangent at every `p`, so the tangent-angle test cannot tell them apart.
+struct ParallelBranches;
+impl Problem for ParallelBranches {
+    type N = Const<1>;
+    fn dim(&self) -> Const<1> {
+        Const::<1>
+    }
+    fn residual<D: DualScalar>(&self, x: &OVector<D, Const<1>>, p: D) -> OVector<D, Const<1>>
+    where
+        DefaultAllocator: Allocator<Const<1>>,
+    {
+        let d = x[0] - p.sin();
+        OVector::<D, Const<1>>::new(d * (d - 0.3))
+    }
+}
+
+#[test]
+fn large_steps_do_not_jump_to_a_nearby_branch() {
+    for ds in [0.3, 0.6, 1.0, 1.5] {
+        let s = ContinuationSettings { p_min: -10.0, p_max: 10.0, ds, ds_max: ds, max_steps: 400, detect: Detection { stability: false, fold: true, branch_point: true, hopf: false }, ..Default::default() };
+        let b = continuation(&ParallelBranches, &Vector1::new(0.0), 0.0, s).unwrap();
+        assert_eq!(b.stop_reason, StopReason::ParameterBound, "ds = {ds}");
+        for pt in &b.points {
+            assert!((pt.x[0] - pt.p.sin()).abs() < 1e-9, "ds = {ds}: jumped to x - sin p = {}", pt.x[0] - pt.p.sin());
+        }
+        assert!(b.bifurcations.is_empty(), "ds = {ds}: {:?}", b.bifurcations);
+    }
+}

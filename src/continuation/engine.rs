@@ -48,8 +48,10 @@ where
 ///    iterations they stand for;
 /// 3. new tangent from `[[f_x, f_p], [τ₀ᵀ W]] τ = (0, 1)`, normalised, so that
 ///    `⟨τ₀, τ⟩_w > 0`;
-/// 4. step control: on Newton failure, or if the angle `acos⟨τ₀, τ⟩_w`
-///    exceeds `max_angle`, `Δs` is halved and the step retried
+/// 4. step control: on Newton failure, if the angle `acos⟨τ₀, τ⟩_w`
+///    exceeds `max_angle`, or if the secant `z − z₀` makes an angle larger
+///    than `max_angle` with `τ₀` or with `τ` (the corrector jumped to another
+///    branch: parallel tangents, oblique secant), `Δs` is halved and the step retried
 ///    ([`ContinuationError::StepCollapsed`] below `ds_min`); after an easy
 ///    correction (≤ 3 iterations) `Δs ← min(step_growth Δs, ds_max)`, after a
 ///    hard one (≥ 70 % of `newton_max_iter`) `Δs ← Δs / 2`;
@@ -299,7 +301,16 @@ where
             match attempt {
                 Ok((c, t)) => {
                     let cosang = w.dot(&t.tx, t.tp, &prev.tangent_x, prev.tangent_p);
-                    if cosang < cos_max && 0.5 * ds >= s.ds_min {
+                    // jump guard: on a smooth branch the secant lies between
+                    // the two tangents; a corrector that landed on another
+                    // branch gives a secant oblique to both (its distance from
+                    // the predictor is tan(angle) times the step)
+                    let (sx, sp) = (&c.x - &prev.x, c.p - prev.p);
+                    let sn = w.norm(&sx, sp);
+                    let jumped = sn > 0.0
+                        && (w.dot(&sx, sp, &prev.tangent_x, prev.tangent_p) < cos_max * sn
+                            || w.dot(&sx, sp, &t.tx, t.tp) < cos_max * sn);
+                    if (cosang < cos_max || jumped) && 0.5 * ds >= s.ds_min {
                         ds *= 0.5;
                         continue;
                     }
