@@ -1,8 +1,11 @@
 //! The engine's convergence, location accuracy, jump guard, step control,
 //! parameter bounds and requested values, each against an independent value.
 
-use nalgebra::{allocator::Allocator, Const, DVector, DefaultAllocator, Dyn, OVector, Vector1};
+use nalgebra::{allocator::Allocator, Const, DVector, DefaultAllocator, OVector, Vector1};
 use nanoswim::continuation::*;
+
+mod common;
+use common::problems::Bratu;
 
 
 /// `s · (p + x − x³)`: the cusp normal form scaled by `s`.
@@ -17,29 +20,6 @@ impl Problem for ScaledCusp {
         DefaultAllocator: Allocator<Const<1>>,
     {
         OVector::<D, Const<1>>::new((p + x[0] - x[0] * x[0] * x[0]) * self.0)
-    }
-}
-
-/// Bratu `u'' + λ eᵘ = 0` on (0, 1), `u(0) = u(1) = 0`, `n` interior points.
-struct Bratu {
-    n: usize,
-}
-impl Problem for Bratu {
-    type N = Dyn;
-    fn dim(&self) -> Dyn {
-        Dyn(self.n)
-    }
-    fn residual<D: DualScalar>(&self, u: &OVector<D, Dyn>, lambda: D) -> OVector<D, Dyn>
-    where
-        DefaultAllocator: Allocator<Dyn>,
-    {
-        let n = self.n;
-        let h2 = ((n + 1) as f64).powi(2);
-        OVector::<D, Dyn>::from_fn(n, |i, _| {
-            let left = if i == 0 { D::from(0.0) } else { u[i - 1] };
-            let right = if i + 1 == n { D::from(0.0) } else { u[i + 1] };
-            (left + right - u[i] * 2.0) * h2 + lambda * u[i].exp()
-        })
     }
 }
 

@@ -1,6 +1,6 @@
 //! Textbook continuation problems with exact answers.
 
-use nalgebra::{allocator::Allocator, Const, DVector, DefaultAllocator, Dyn, OVector, Vector1, Vector2, Vector3};
+use nalgebra::{allocator::Allocator, Const, DVector, DefaultAllocator, OVector, Vector1, Vector2, Vector3};
 use nanoswim::continuation::*;
 
 mod common;
@@ -66,32 +66,6 @@ impl Problem for HopfNormalForm {
             mu * x[0] - x[1] * self.omega + x[0] * r2 * self.sigma,
             x[0] * self.omega + mu * x[1] + x[1] * r2 * self.sigma,
         )
-    }
-}
-
-/// Bratu u'' + λ e^u = 0 on (0,1), u(0)=u(1)=0, N interior points, as u' = D2 u + λ e^u.
-struct Bratu {
-    n: usize,
-}
-impl Problem for Bratu {
-    type N = Dyn;
-    fn dim(&self) -> Dyn {
-        Dyn(self.n)
-    }
-    fn residual<D: DualScalar>(&self, u: &OVector<D, Dyn>, lambda: D) -> OVector<D, Dyn>
-    where
-        DefaultAllocator: Allocator<Dyn>,
-    {
-        let n = self.n;
-        let h2 = ((n + 1) as f64).powi(2);
-        OVector::<D, Dyn>::from_fn(n, |i, _| {
-            let left = if i == 0 { D::from(0.0) } else { u[i - 1] };
-            let right = if i + 1 == n { D::from(0.0) } else { u[i + 1] };
-            (left + right - u[i] * 2.0) * h2 + lambda * u[i].exp()
-        })
-    }
-    fn name(&self) -> &str {
-        "bratu"
     }
 }
 
