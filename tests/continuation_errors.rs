@@ -120,7 +120,7 @@ fn nan_start() {
         Continuation::new(&Pitchfork, &Vector1::new(1.0), f64::INFINITY, s.clone()),
         Err(ContinuationError::NonFinite { .. })
     ));
-    let start = StartPoint { x: Vector1::new(1.0), p: 1.0, tangent_x: Vector1::new(f64::NAN), tangent_p: 0.0 };
+    let start = StartPoint::new(Vector1::new(1.0), 1.0, Vector1::new(f64::NAN), 0.0);
     assert!(matches!(Continuation::from_start(&Pitchfork, &start, s), Err(ContinuationError::NonFinite { .. })));
 }
 
@@ -140,7 +140,7 @@ fn start_off_branch() {
     let r = Continuation::new(&Pitchfork, &Vector1::new(1.6), 1.0, s);
     assert!(matches!(r, Err(ContinuationError::StartOffBranch { .. })), "{:?}", r.err());
     // a StartPoint that is not on the branch
-    let start = StartPoint { x: Vector1::new(0.5), p: 1.0, tangent_x: Vector1::new(1.0), tangent_p: 0.0 };
+    let start = StartPoint::new(Vector1::new(0.5), 1.0, Vector1::new(1.0), 0.0);
     let r = Continuation::from_start(&Pitchfork, &start, ContinuationSettings::default());
     assert!(matches!(r, Err(ContinuationError::StartOffBranch { .. })), "{:?}", r.err());
 }

@@ -165,7 +165,7 @@ pub fn continue_branch(
             let du = jr * Vector3::new(last.tangent_x[0], last.tangent_x[1], last.tangent_x[2]);
             let (np, nx) = problem.recentred(&x);
             problem = np;
-            start = StartPoint { x: nx, p: last.p, tangent_x: Vector4::new(du[0], du[1], du[2], last.tangent_x[3]), tangent_p: last.tangent_p };
+            start = StartPoint::new(nx, last.p, Vector4::new(du[0], du[1], du[2], last.tangent_x[3]), last.tangent_p);
             out.charts += 1;
             continue;
         }
@@ -226,5 +226,5 @@ pub fn start_from_guess(
         Some(Err(e)) => return Err(e.into()),
         None => return Err(AnalysisError::Continuation(ContinuationError::StartOffBranch { p: omega, residual: f64::NAN })),
     };
-    Ok((chart, StartPoint { x: first.x, p: first.p, tangent_x: first.tangent_x, tangent_p: first.tangent_p }))
+    Ok((chart, StartPoint::new(first.x, first.p, first.tangent_x, first.tangent_p)))
 }

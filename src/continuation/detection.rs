@@ -9,12 +9,24 @@
 //! * **branch point**: `φ_B(σ) = det [[f_x, f_p], [τ₀ᵀ W]]` (same sign as
 //!   `det [[f_x, f_p], [τᵀ]]`), evaluated as `sign · exp(ln|det| − ln|det(0)|)` to
 //!   avoid overflow for large `n`;
-//! * **Hopf**: detected when the number of unstable *non-real* eigenvalues
-//!   changes by ±2 while the total number of unstable eigenvalues changes by the
-//!   same amount (so a complex pair merging into two real ones and neutral
-//!   saddles `λ, −λ` are rejected); located on `φ_H(σ) = Re λ_c(σ)`, with `λ_c` the
-//!   eigenvalue with `Im λ > 0` whose imaginary part is closest to the critical
-//!   pair's at the bracket ends.
+//! * **Hopf**: `φ_H(σ) = det(2 f_x ⊙ I) = Π_{i<j} (λᵢ + λⱼ)`
+//!   ([`crate::continuation::bialternate`]), which changes sign when a complex
+//!   pair crosses the imaginary axis whatever happens to the pairing within
+//!   the step (a pair that crosses and then collides into two real
+//!   eigenvalues is still seen). Its sign comes from the eigenvalues at
+//!   every point; a zero whose critical pair is real (`λ, −λ`, a neutral
+//!   saddle) is not reported. A Hopf point is then located by Newton on its
+//!   defining system ([`crate::continuation::locate_hopf`]) and is `located`
+//!   only if that converged, inside the step.
+//!
+//! **Accounting.** With stability on, every change of the number of unstable
+//! eigenvalues between two points must be explained by the sign changes: a
+//! real crossing (fold or branch point) changes it by ±1, a Hopf pair by ±2,
+//! so with `R` real and `H` Hopf sign changes `|Δn_u| ≤ R + 2H` and
+//! `Δn_u ≡ R (mod 2)`. A sub-interval where this fails, or that holds more
+//! than one sign change, is bisected in arclength (each half re-corrected)
+//! down to `2^-10` of the step; a change still unexplained there is reported
+//! as a [`BranchWarning`], never dropped.
 //!
 //! Each sign change is located by the Illinois (modified regula falsi) method
 //! on the (continuous) *value* of the test function, with a bisection
@@ -25,7 +37,8 @@
 //! reported with `located = false` instead of failing the run.
 
 use super::error::{ContinuationError, Result};
-use super::hopf::first_lyapunov_coefficient;
+use super::bialternate::{hopf_test, hopf_test_sign};
+use super::hopf::{first_lyapunov_coefficient, locate_hopf, HopfSettings};
 use super::linalg::Weights;
 use super::derivatives::linearize;
 use super::newton::{correct_arclength_from, tangent, Corrected, TangentInfo};
@@ -109,6 +122,51 @@ where
     }
 }
 
+/// Something along a branch that the engine could not verify (attached to
+/// the [`Point`] after which it happened and collected in
+/// [`crate::continuation::Branch::warnings`]).
+#[derive(Clone, Debug, PartialEq)]
+pub enum BranchWarning {
+    /// The number of unstable eigenvalues changed over an arclength interval
+    /// by an amount that the sign changes of the test functions there cannot
+    /// account for (a real crossing changes it by ±1, a Hopf pair by ±2),
+    /// even after bisecting the step down to `width`: a bifurcation may have
+    /// been missed (e.g. two pairs crossing together, or an eigenvalue on
+    /// the stability threshold).
+    UnexplainedStabilityChange {
+        /// Index of the point after which the interval lies.
+        step: usize,
+        /// Arclength at the start of the interval.
+        arclength: f64,
+        /// Arclength width of the interval.
+        width: f64,
+        /// Parameter at the ends of the interval.
+        p_from: f64,
+        /// Parameter at the end of the interval.
+        p_to: f64,
+        /// Unstable eigenvalues at the start of the interval.
+        unstable_before: usize,
+        /// Unstable eigenvalues at the end of the interval.
+        unstable_after: usize,
+    },
+    /// A sub-interval of a step could not be corrected during the
+    /// bisection of the accounting above, so its stability change is not
+    /// verified.
+    UnverifiedInterval {
+        /// Index of the point after which the interval lies.
+        step: usize,
+        /// Arclength at the start of the interval.
+        arclength: f64,
+        /// Arclength width of the interval.
+        width: f64,
+        /// The correction error.
+        reason: String,
+    },
+}
+
+/// Depth of the bisection of a step in the accounting (`2^-10` of the step).
+const MAX_BISECTIONS: u32 = 10;
+
 #[derive(Clone)]
 struct Sample<N: nalgebra::Dim + super::problem::StateDim>
 where
@@ -117,57 +175,99 @@ where
     c: Corrected<N>,
     t: TangentInfo<N>,
     stab: Option<Stability<N>>,
+    /// Sign of the Hopf test function (from the eigenvalues).
+    hs: f64,
 }
 
-fn critical_pair<N: super::problem::StateDim>(ev: &OVector<Complex<f64>, N>, omega_ref: Option<f64>) -> Option<Complex<f64>>
+impl<N: super::problem::StateDim> Sample<N>
 where
     DefaultAllocator: DimAllocator<N>,
 {
-    let mut best: Option<(f64, Complex<f64>)> = None;
-    for l in ev.iter() {
-        if l.im > 0.0 && is_complex(l) {
-            let key = match omega_ref {
-                Some(w) => (l.im - w).abs(),
-                None => l.re.abs(),
-            };
-            if best.is_none_or(|(k, _)| key < k) {
-                best = Some((key, *l));
-            }
-        }
+    fn count(&self) -> Option<usize> {
+        self.stab.as_ref().map(|s| s.n_unstable)
     }
-    best.map(|(_, l)| l)
 }
 
-/// Locate all bifurcations between `prev` and `new` (consecutive points).
+/// Sign changes between two samples: (fold, branch point, Hopf).
+fn changes<N: super::problem::StateDim>(a: &Sample<N>, b: &Sample<N>) -> (bool, bool, bool)
+where
+    DefaultAllocator: DimAllocator<N>,
+{
+    (a.t.tp * b.t.tp < 0.0, a.t.det_sign != b.t.det_sign, a.stab.is_some() && b.stab.is_some() && a.hs != b.hs)
+}
+
+/// `true` if the change of the unstable count from `a` to `b` is accounted
+/// for by the sign changes (see the module documentation).
+fn explained<N: super::problem::StateDim>(a: &Sample<N>, b: &Sample<N>) -> bool
+where
+    DefaultAllocator: DimAllocator<N>,
+{
+    let (Some(ca), Some(cb)) = (a.count(), b.count()) else { return true };
+    let (f, bp, h) = changes(a, b);
+    let r = f as i64 + bp as i64;
+    let du = cb as i64 - ca as i64;
+    du.abs() <= r + 2 * h as i64 && (du - r).rem_euclid(2) == 0
+}
+
+/// The eigenvalue with `Im λ > 0` of the critical pair at a zero of the
+/// Hopf test function, or `None` if the zero is a real pair `μ, −μ`
+/// (neutral saddle).
+fn hopf_pair<N: super::problem::StateDim>(ev: &OVector<Complex<f64>, N>) -> Option<Complex<f64>>
+where
+    DefaultAllocator: DimAllocator<N>,
+{
+    let mut best_c: Option<(f64, Complex<f64>)> = None;
+    let mut reals = Vec::new();
+    for l in ev.iter() {
+        if is_complex(l) {
+            if l.im > 0.0 {
+                let key = 2.0 * l.re.abs();
+                if best_c.is_none_or(|(k, _)| key < k) {
+                    best_c = Some((key, *l));
+                }
+            }
+        } else {
+            reals.push(l.re);
+        }
+    }
+    let mut best_r = f64::INFINITY;
+    for i in 0..reals.len() {
+        for j in (i + 1)..reals.len() {
+            best_r = best_r.min((reals[i] + reals[j]).abs());
+        }
+    }
+    match best_c {
+        Some((k, l)) if k <= best_r => Some(l),
+        _ => None,
+    }
+}
+
+/// Located bifurcations and warnings of one step.
+pub(crate) type Detected<N> = (Vec<Bifurcation<N>>, Vec<BranchWarning>);
+
+/// Locate all bifurcations between `prev` and `new` (consecutive points),
+/// and check that they account for the change of stability between them.
 pub(crate) fn detect_between<P: Problem>(
     problem: &P,
     s: &ContinuationSettings,
     w: &Weights<P::N>,
     prev: &Point<P::N>,
     new: &Point<P::N>,
-) -> Result<Vec<Bifurcation<P::N>>>
+) -> Result<Detected<P::N>>
 where
     DefaultAllocator: DimAllocator<P::N>,
 {
     let mut out = Vec::new();
-    let fold = s.detect.fold && prev.tangent_p * new.tangent_p < 0.0;
-    let bp = s.detect.branch_point && prev.bp_test != new.bp_test;
-    let mut hopf_ref = None;
-    if s.detect.hopf {
-        if let (Some(s0), Some(s1)) = (&prev.stability, &new.stability) {
-            let du = s1.n_unstable as i64 - s0.n_unstable as i64;
-            let dc = s1.n_unstable_complex as i64 - s0.n_unstable_complex as i64;
-            if dc.abs() == 2 && du == dc {
-                if let (Some(l0), Some(l1)) =
-                    (critical_pair(&s0.eigenvalues, None), critical_pair(&s1.eigenvalues, None))
-                {
-                    hopf_ref = Some(0.5 * (l0.im + l1.im));
-                }
-            }
-        }
-    }
-    if !fold && !bp && hopf_ref.is_none() {
-        return Ok(out);
+    let mut warnings = Vec::new();
+    let stab_on = prev.stability.is_some() && new.stability.is_some();
+    let hs_of = |st: &Option<Stability<P::N>>| st.as_ref().map(|st| hopf_test_sign(&st.eigenvalues)).unwrap_or(0.0);
+    let top_fold = prev.tangent_p * new.tangent_p < 0.0;
+    let top_bp = prev.bp_test != new.bp_test;
+    let top_hopf = stab_on && hs_of(&prev.stability) != hs_of(&new.stability);
+    let unstable = |p: &Point<P::N>| p.stability.as_ref().map(|st| st.n_unstable);
+    let top_du = unstable(prev) != unstable(new);
+    if !top_fold && !top_bp && !top_hopf && !top_du {
+        return Ok((out, warnings));
     }
     let ds = new.ds;
     // Test data at a corrected point (no Newton): the bordered matrix uses the
@@ -185,7 +285,8 @@ where
             Err(e) => return Err(e),
         };
         let stab = if s.detect.stability { Some(stability(&c.lin.fx, s.stability_tol)?) } else { None };
-        Ok(Sample { c, t, stab })
+        let hs = stab.as_ref().map(|st| hopf_test_sign(&st.eigenvalues)).unwrap_or(0.0);
+        Ok(Sample { c, t, stab, hs })
     };
     let at_point = |pt: &Point<P::N>| -> Result<Sample<P::N>> {
         let lin = linearize(problem, &pt.x, pt.p);
@@ -214,8 +315,10 @@ where
         };
         evaluate(c)
     };
-    let unstable = |p: &Point<P::N>| p.stability.as_ref().map(|st| st.n_unstable);
-    let finish = |kind: BifurcationKind, loc: Located<Sample<P::N>>, hopf: Option<HopfInfo>| {
+    let finish = |kind: BifurcationKind,
+                  loc: Located<Sample<P::N>>,
+                  hopf: Option<HopfInfo>,
+                  counts: (Option<usize>, Option<usize>)| {
         let (sigma, value, smp) = (loc.sigma, loc.value, loc.data);
         // At a branch point the bordered matrix is (nearly) singular and its
         // solve returns the *crossing* direction: use the continued branch's
@@ -230,25 +333,70 @@ where
             (smp.t.tx, smp.t.tp)
         };
         Bifurcation {
-        kind,
-        located: loc.located,
-        location_error: loc.width,
-        p: smp.c.p,
-        x: smp.c.x,
-        tangent_x: tx,
-        tangent_p: tp,
-        arclength: prev.arclength + sigma,
-        step: prev.step,
-        eigenvalues: smp.stab.map(|st| st.eigenvalues),
-        unstable_before: unstable(prev),
-        unstable_after: unstable(new),
-        test_value: value,
-        hopf,
-    }
+            kind,
+            located: loc.located,
+            location_error: loc.width,
+            p: smp.c.p,
+            x: smp.c.x,
+            tangent_x: tx,
+            tangent_p: tp,
+            arclength: prev.arclength + sigma,
+            step: prev.step,
+            eigenvalues: smp.stab.map(|st| st.eigenvalues),
+            unstable_before: counts.0,
+            unstable_after: counts.1,
+            test_value: value,
+            hopf,
+        }
     };
     let e0 = at_point(prev)?;
     let e1 = at_point(new)?;
     let tol = s.location_tol;
+
+    // Bisect the step where the unstable count is not accounted for, or
+    // where an interval holds more than one sign change.
+    let mut leaves: Vec<((f64, Sample<P::N>), (f64, Sample<P::N>))> = Vec::new();
+    let mut stack = vec![((0.0, e0.clone()), (ds, e1.clone()), 0u32)];
+    while let Some(((sa, a), (sb, b), depth)) = stack.pop() {
+        let (f, bp, h) = changes(&a, &b);
+        let events = f as u32 + bp as u32 + h as u32;
+        let ok = explained(&a, &b);
+        if (ok && events <= 1) || depth >= MAX_BISECTIONS || (sb - sa) <= 4.0 * tol {
+            if !ok {
+                warnings.push(BranchWarning::UnexplainedStabilityChange {
+                    step: prev.step,
+                    arclength: prev.arclength + sa,
+                    width: sb - sa,
+                    p_from: a.c.p,
+                    p_to: b.c.p,
+                    unstable_before: a.count().unwrap_or(0),
+                    unstable_after: b.count().unwrap_or(0),
+                });
+            }
+            leaves.push(((sa, a), (sb, b)));
+            continue;
+        }
+        let mid = 0.5 * (sa + sb);
+        match sample(mid, (sa, &a), (sb, &b)) {
+            Ok(m) => {
+                // right half first on the stack, so the left is processed first
+                stack.push(((mid, m.clone()), (sb, b), depth + 1));
+                stack.push(((sa, a), (mid, m), depth + 1));
+            }
+            Err(e) => {
+                if !ok {
+                    warnings.push(BranchWarning::UnverifiedInterval {
+                        step: prev.step,
+                        arclength: prev.arclength + sa,
+                        width: sb - sa,
+                        reason: e.to_string(),
+                    });
+                }
+                leaves.push(((sa, a), (sb, b)));
+            }
+        }
+    }
+
     // An endpoint of the bracket as an unlocated estimate (when the sign change
     // of the step's own test function is not seen with the common bordering).
     let endpoint = |g0: f64, s0: Sample<P::N>, g1: f64, s1: Sample<P::N>| {
@@ -258,19 +406,8 @@ where
             Located { sigma: ds, value: g1, data: s1, width: ds, located: false }
         }
     };
-    if fold {
-        let (g0, g1) = (e0.t.tp, e1.t.tp);
-        let g = |sg: f64, a: (f64, &Sample<P::N>), b: (f64, &Sample<P::N>)| sample(sg, a, b).map(|sm| (sm.t.tp, sm));
-        let loc = if g0 * g1 < 0.0 {
-            illinois(g, 0.0, g0, e0.clone(), ds, g1, e1.clone(), tol)
-        } else {
-            endpoint(g0, e0.clone(), g1, e1.clone())
-        };
-        out.push(finish(BifurcationKind::Fold, loc, None));
-    }
-    if bp {
-        let ref_log = e0.t.log_abs_det;
-        let val = move |sm: &Sample<P::N>| {
+    let bp_val = |ref_log: f64| {
+        move |sm: &Sample<P::N>| {
             if sm.t.det_sign == 0.0 {
                 0.0
             } else if ref_log.is_finite() {
@@ -278,47 +415,126 @@ where
             } else {
                 sm.t.det_sign * sm.t.log_abs_det.exp()
             }
-        };
-        let (g0, g1) = (val(&e0), val(&e1));
-        let loc = if g0 * g1 < 0.0 {
-            let g = |sg: f64, a: (f64, &Sample<P::N>), b: (f64, &Sample<P::N>)| sample(sg, a, b).map(|sm| (val(&sm), sm));
-            illinois(g, 0.0, g0, e0.clone(), ds, g1, e1.clone(), tol)
-        } else if g0 == 0.0 || g1 == 0.0 {
-            let mut l = endpoint(g0, e0.clone(), g1, e1.clone());
-            l.located = true;
-            l.width = 0.0;
-            l
-        } else {
-            endpoint(g0, e0.clone(), g1, e1.clone())
-        };
-        out.push(finish(BifurcationKind::BranchPoint, loc, None));
-    }
-    if let Some(wref) = hopf_ref {
-        let re_crit = |sm: &Sample<P::N>| {
-            sm.stab.as_ref().and_then(|st| critical_pair(&st.eigenvalues, Some(wref))).map(|l| l.re).unwrap_or(f64::NAN)
-        };
-        let (g0, g1) = (re_crit(&e0), re_crit(&e1));
-        if g0 * g1 < 0.0 {
-            let g = |sg: f64, a: (f64, &Sample<P::N>), b: (f64, &Sample<P::N>)| sample(sg, a, b).map(|sm| (re_crit(&sm), sm));
-            let loc = illinois(g, 0.0, g0, e0, ds, g1, e1, tol);
-            let lam = loc.data.stab.as_ref().and_then(|st| critical_pair(&st.eigenvalues, Some(wref)));
-            if let Some(lam) = lam {
-                let omega = lam.im.abs();
-                let l1 = first_lyapunov_coefficient(problem, &loc.data.c.x, loc.data.c.p, omega).ok();
-                let criticality = l1.map(|l| {
-                    if l.abs() <= 1e-12 {
-                        Criticality::Degenerate
-                    } else if l < 0.0 {
-                        Criticality::Supercritical
-                    } else {
-                        Criticality::Subcritical
-                    }
-                });
-                let info = HopfInfo { omega, l1, criticality };
-                out.push(finish(BifurcationKind::Hopf, loc, Some(info)));
+        }
+    };
+    let mut fold_seen = false;
+    let mut bp_seen = false;
+    for ((sa, a), (sb, b)) in leaves {
+        let (f, bp, h) = changes(&a, &b);
+        let counts = (a.count(), b.count());
+        if f && s.detect.fold {
+            fold_seen = true;
+            let g = |sg: f64, x: (f64, &Sample<P::N>), y: (f64, &Sample<P::N>)| sample(sg, x, y).map(|sm| (sm.t.tp, sm));
+            let loc = illinois(g, sa, a.t.tp, a.clone(), sb, b.t.tp, b.clone(), tol);
+            out.push(finish(BifurcationKind::Fold, loc, None, counts));
+        }
+        if bp && s.detect.branch_point {
+            bp_seen = true;
+            let val = bp_val(e0.t.log_abs_det);
+            let (g0, g1) = (val(&a), val(&b));
+            let loc = if g0 * g1 < 0.0 {
+                let g = |sg: f64, x: (f64, &Sample<P::N>), y: (f64, &Sample<P::N>)| sample(sg, x, y).map(|sm| (val(&sm), sm));
+                illinois(g, sa, g0, a.clone(), sb, g1, b.clone(), tol)
+            } else {
+                // one end exactly singular: that end is the branch point
+                let (sg, gv, d) = if g0 == 0.0 { (sa, g0, a.clone()) } else { (sb, g1, b.clone()) };
+                Located { sigma: sg, value: gv, data: d, width: 0.0, located: true }
+            };
+            out.push(finish(BifurcationKind::BranchPoint, loc, None, counts));
+        }
+        if h && s.detect.hopf {
+            // φ_H with the sign from the eigenvalues (robust) and the
+            // magnitude of det(2 f_x ⊙ I), relative to the step's start.
+            let hlog = |sm: &Sample<P::N>| {
+                sm.stab.as_ref().map(|st| hopf_test(&sm.c.lin.fx, &st.eigenvalues).1).unwrap_or(f64::NEG_INFINITY)
+            };
+            let ref_log = hlog(&a);
+            let val = |sm: &Sample<P::N>| {
+                let l = hlog(sm);
+                let r = if ref_log.is_finite() { ref_log } else { 0.0 };
+                sm.hs * (l - r).exp()
+            };
+            let g = |sg: f64, x: (f64, &Sample<P::N>), y: (f64, &Sample<P::N>)| sample(sg, x, y).map(|sm| (val(&sm), sm));
+            let (ga, gb) = (val(&a), val(&b));
+            let loc = if gb == 0.0 || ga == 0.0 {
+                // exactly zero at an end (a point on the Hopf point)
+                let (sg, d) = if gb == 0.0 { (sb, b.clone()) } else { (sa, a.clone()) };
+                Located { sigma: sg, value: 0.0, data: d, width: 0.0, located: true }
+            } else {
+                illinois(g, sa, ga, a.clone(), sb, gb, b.clone(), tol)
+            };
+            if let Some(hb) = locate_hopf_in(problem, s, w, prev, loc, (sa, sb)) {
+                out.push(finish(BifurcationKind::Hopf, hb.0, Some(hb.1), counts));
             }
         }
     }
+    // The step's own test functions changed sign but the common bordering
+    // does not show it: report the best end, unlocated.
+    if top_fold && s.detect.fold && !fold_seen {
+        out.push(finish(BifurcationKind::Fold, endpoint(e0.t.tp, e0.clone(), e1.t.tp, e1.clone()), None, (unstable(prev), unstable(new))));
+    }
+    if top_bp && s.detect.branch_point && !bp_seen {
+        let val = bp_val(e0.t.log_abs_det);
+        let (g0, g1) = (val(&e0), val(&e1));
+        let mut l = endpoint(g0, e0.clone(), g1, e1.clone());
+        if g0 == 0.0 || g1 == 0.0 {
+            l.located = true;
+            l.width = 0.0;
+        }
+        out.push(finish(BifurcationKind::BranchPoint, l, None, (unstable(prev), unstable(new))));
+    }
     out.sort_by(|a, b| a.arclength.total_cmp(&b.arclength));
-    Ok(out)
+    Ok((out, warnings))
+}
+
+/// Refine a zero of the Hopf test function located (by Illinois) in the
+/// arclength bracket `(sa, sb)` of the step after `prev`: `None` if it is a
+/// neutral saddle; otherwise the Newton solution of the defining system
+/// (`located` if it converged inside the bracket; else the Illinois point,
+/// unlocated) with `ω` and `l1`.
+fn locate_hopf_in<P: Problem>(
+    problem: &P,
+    s: &ContinuationSettings,
+    w: &Weights<P::N>,
+    prev: &Point<P::N>,
+    mut loc: Located<Sample<P::N>>,
+    (sa, sb): (f64, f64),
+) -> Option<(Located<Sample<P::N>>, HopfInfo)>
+where
+    DefaultAllocator: DimAllocator<P::N>,
+{
+    let lam = loc.data.stab.as_ref().and_then(|st| hopf_pair(&st.eigenvalues))?;
+    let mut omega = lam.im.abs();
+    loc.located = false;
+    if let Ok(h) = locate_hopf(problem, &loc.data.c.x, loc.data.c.p, omega, &HopfSettings::default()) {
+        let sigma = w.dot(&prev.tangent_x, prev.tangent_p, &(&h.x - &prev.x), h.p - prev.p);
+        let margin = 1e-6 * (sb - sa).abs() + 10.0 * s.location_tol;
+        let lin = linearize(problem, &h.x, h.p);
+        if sigma >= sa - margin && sigma <= sb + margin && lin.is_finite() {
+            let t = tangent(&lin, &prev.tangent_x, prev.tangent_p, w).ok();
+            let stab = stability(&lin.fx, s.stability_tol).ok();
+            if let (Some(t), Some(stab)) = (t, stab) {
+                let hs = hopf_test_sign(&stab.eigenvalues);
+                loc = Located {
+                    sigma,
+                    value: 0.0,
+                    data: Sample { c: Corrected { x: h.x, p: h.p, lin, iterations: h.iterations }, t, stab: Some(stab), hs },
+                    width: h.accuracy,
+                    located: true,
+                };
+                omega = h.omega;
+            }
+        }
+    }
+    let l1 = first_lyapunov_coefficient(problem, &loc.data.c.x, loc.data.c.p, omega).ok();
+    let criticality = l1.map(|l| {
+        if l.abs() <= 1e-12 {
+            Criticality::Degenerate
+        } else if l < 0.0 {
+            Criticality::Supercritical
+        } else {
+            Criticality::Subcritical
+        }
+    });
+    Some((loc, HopfInfo { omega, l1, criticality }))
 }

@@ -28,6 +28,24 @@ where
     pub tangent_x: OVector<f64, N>,
     /// Parameter part of the direction to continue in.
     pub tangent_p: f64,
+    /// Bifurcations already located between where this start came from and
+    /// the start itself (for [`crate::continuation::switch_branch`]: between
+    /// the branch point and the start, at negative arclength); reported with
+    /// the first point of the run.
+    pub bifurcations: Vec<crate::continuation::Bifurcation<N>>,
+    /// Warnings for the same stretch (see [`crate::continuation::BranchWarning`]).
+    pub warnings: Vec<crate::continuation::BranchWarning>,
+}
+
+impl<N: StateDim> StartPoint<N>
+where
+    DefaultAllocator: DimAllocator<N>,
+{
+    /// A start at `(x, p)` in the direction `(tangent_x, tangent_p)`, with no
+    /// prior bifurcations or warnings.
+    pub fn new(x: OVector<f64, N>, p: f64, tangent_x: OVector<f64, N>, tangent_p: f64) -> Self {
+        StartPoint { x, p, tangent_x, tangent_p, bifurcations: Vec::new(), warnings: Vec::new() }
+    }
 }
 
 /// Pseudo-arclength continuation of `f(x, p) = 0`, one point per
@@ -162,7 +180,12 @@ where
         }
         let t = tangent(&lin, &start.tangent_x, start.tangent_p, &weights)?;
         let c = Corrected { x: start.x.clone(), p: start.p, lin, iterations: 0 };
-        Self::started(problem, settings, weights, c, t)
+        let mut me = Self::started(problem, settings, weights, c, t)?;
+        if let Some(pt) = me.pending.as_mut() {
+            pt.bifurcations = start.bifurcations.clone();
+            pt.warnings = start.warnings.clone();
+        }
+        Ok(me)
     }
 
     /// The run whose first item is the start point `c` with tangent `t`.
@@ -212,6 +235,7 @@ where
             bp_test: det_sign,
             stability: stab,
             bifurcations: Vec::new(),
+            warnings: Vec::new(),
         })
     }
 
@@ -261,7 +285,7 @@ where
                     let step = prev.step + 1;
                     let arclength = prev.arclength + ds;
                     let mut pt = self.make_point(c, t.tx, t.tp, t.det_sign, arclength, step, ds)?;
-                    pt.bifurcations = detect_between(self.problem, s, w, prev, &pt)?;
+                    (pt.bifurcations, pt.warnings) = detect_between(self.problem, s, w, prev, &pt)?;
                     let mut next = ds;
                     if iters <= 3 {
                         next = (ds * s.step_growth).min(s.ds_max);
@@ -323,16 +347,18 @@ where
     pub fn run(mut self) -> Branch<P::N> {
         let mut points = Vec::new();
         let mut bifurcations = Vec::new();
+        let mut warnings = Vec::new();
         while let Some(r) = self.next_point() {
             match r {
                 Ok(pt) => {
                     bifurcations.extend(pt.bifurcations.iter().cloned());
+                    warnings.extend(pt.warnings.iter().cloned());
                     points.push(pt);
                 }
                 Err(_) => break,
             }
         }
-        Branch { points, bifurcations, stop_reason: self.stop.clone().unwrap_or(StopReason::MaxSteps) }
+        Branch { points, bifurcations, warnings, stop_reason: self.stop.clone().unwrap_or(StopReason::MaxSteps) }
     }
 }
 

@@ -71,6 +71,22 @@ pub enum ContinuationError {
         /// Reason reported by the solver.
         reason: String,
     },
+    /// `±iω` are not eigenvalues of `f_x` at the given point (to the relative
+    /// tolerance stated by the function that returns it), so it is not a
+    /// Hopf point with frequency `ω`.
+    #[error("not a Hopf point: smallest singular value of f_x - i omega I is {residual:e} relative to the scale of f_x (omega = {omega})")]
+    NotAHopfPoint {
+        /// The frequency that was supplied or reached.
+        omega: f64,
+        /// `σ_min(f_x − iωI) / (‖f_x‖_F + ω)`.
+        residual: f64,
+    },
+    /// Newton on the Hopf defining system did not converge.
+    #[error("Hopf location failed: {reason}")]
+    HopfLocationFailed {
+        /// Why it failed.
+        reason: String,
+    },
     /// Branch switching at a branch point failed.
     #[error("branch switching failed: {reason}")]
     BranchSwitchFailed {

@@ -1,12 +1,38 @@
-//! First Lyapunov coefficient of a Hopf point (Kuznetsov's formula).
+//! Hopf points: location by Newton on the defining system
+//! ([`locate_hopf`]) and the first Lyapunov coefficient (Kuznetsov's formula,
+//! [`first_lyapunov_coefficient`]).
 
-use super::derivatives::{complex_second_derivative, complex_third_derivative, linearize};
+use super::derivatives::{complex_second_derivative, complex_third_derivative, linearize, second_derivative};
 use super::error::{ContinuationError, Result};
 use super::linalg::Lu;
-use super::problem::{DimAllocator, Problem};
-use nalgebra::{Complex, DMatrix, DVector, DefaultAllocator, OVector, U1};
+use super::problem::{DimAllocator, Problem, StateDim};
+use nalgebra::{Complex, DMatrix, DVector, DefaultAllocator, Dim, OVector, U1};
 
-fn null_vector(m: DMatrix<Complex<f64>>) -> Result<DVector<Complex<f64>>> {
+/// Relative tolerance of the check that `±iω` are eigenvalues of `f_x`:
+/// `σ_min(f_x − iωI) ≤ HOPF_EIGEN_TOL · (‖f_x‖_F + ω)`.
+pub const HOPF_EIGEN_TOL: f64 = 1e-6;
+
+/// `A − iωI` as a complex matrix.
+fn shifted<N: StateDim>(a: &nalgebra::OMatrix<f64, N, N>, omega: f64) -> DMatrix<Complex<f64>>
+where
+    DefaultAllocator: DimAllocator<N>,
+{
+    let n = a.nrows();
+    DMatrix::from_fn(n, n, |i, j| Complex::new(a[(i, j)], if i == j { -omega } else { 0.0 }))
+}
+
+/// `(σ_min(A − iωI) / (‖A‖_F + ω), unit right singular vector)`.
+fn eigen_residual<N: StateDim>(a: &nalgebra::OMatrix<f64, N, N>, omega: f64) -> Result<(f64, DVector<Complex<f64>>)>
+where
+    DefaultAllocator: DimAllocator<N>,
+{
+    let m = shifted(a, omega);
+    let scale = a.norm() + omega;
+    let (v, smin) = null_vector(m)?;
+    Ok((if scale > 0.0 { smin / scale } else { f64::INFINITY }, v))
+}
+
+fn null_vector(m: DMatrix<Complex<f64>>) -> Result<(DVector<Complex<f64>>, f64)> {
     let n = m.nrows();
     let svd = m.try_svd(false, true, 1e-15, 10_000).ok_or_else(|| ContinuationError::EigenFailed {
         reason: "SVD for the Hopf eigenvectors did not converge".into(),
@@ -16,7 +42,7 @@ fn null_vector(m: DMatrix<Complex<f64>>) -> Result<DVector<Complex<f64>>> {
         .min_by(|&a, &b| svd.singular_values[a].total_cmp(&svd.singular_values[b]))
         .ok_or_else(|| ContinuationError::EigenFailed { reason: "empty matrix".into() })?;
     // v_t = Vᴴ, so the right singular vector is the conjugate of row k.
-    Ok(DVector::from_iterator(n, vt.row(k).iter().map(|c| c.conj())))
+    Ok((DVector::from_iterator(n, vt.row(k).iter().map(|c| c.conj())), svd.singular_values[k]))
 }
 
 fn cdot(p: &DVector<Complex<f64>>, v: &DVector<Complex<f64>>) -> Complex<f64> {
@@ -33,12 +59,17 @@ fn cdot(p: &DVector<Complex<f64>>, v: &DVector<Complex<f64>>) -> Complex<f64> {
 /// ```
 ///
 /// with `A = f_x`, `B` and `C` the second and third derivatives of `f` in `x`
-/// (exact, hyper-dual numbers, complex arguments by multilinearity).
+/// (exact, hyper-dual numbers, complex arguments by multilinearity). The
+/// eigenvectors are normalised by `⟨q, q⟩ = 1` and `⟨p, q⟩ = 1`; `l1` scales
+/// with `1/|q|²`, so other normalisations give other (positive) multiples.
 /// `l1 < 0`: supercritical; `l1 > 0`: subcritical. With this normalisation
 /// the normal form `x' = μx − ωy + σ x (x²+y²)`, `y' = ωx + μy + σ y (x²+y²)`
 /// has `l1 = 2σ/ω` (`q = (1, −i)/√2`).
 ///
 /// Errors: [`ContinuationError::InvalidSettings`] if `ω ≤ 0` or not finite,
+/// [`ContinuationError::NotAHopfPoint`] if `iω` is not an eigenvalue of `A`
+/// to the relative tolerance [`HOPF_EIGEN_TOL`]
+/// (`σ_min(A − iωI) > HOPF_EIGEN_TOL · (‖A‖_F + ω)`),
 /// [`ContinuationError::SingularJacobian`] if `A` or `2iωI − A` is singular,
 /// [`ContinuationError::EigenFailed`] if the eigenvector SVD fails.
 pub fn first_lyapunov_coefficient<P: Problem>(problem: &P, x: &OVector<f64, P::N>, p: f64, omega: f64) -> Result<f64>
@@ -58,8 +89,12 @@ where
     let iw = Complex::new(0.0, omega);
     let m = DMatrix::<Complex<f64>>::from_fn(n, n, |i, j| Complex::from(a[(i, j)]) - if i == j { iw } else { Complex::from(0.0) });
     let mt = DMatrix::<Complex<f64>>::from_fn(n, n, |i, j| Complex::from(a[(j, i)]) + if i == j { iw } else { Complex::from(0.0) });
-    let mut q = null_vector(m)?;
-    let mut pv = null_vector(mt)?;
+    let (mut q, smin) = null_vector(m)?;
+    let residual = smin / (a.norm() + omega);
+    if !(residual <= HOPF_EIGEN_TOL) {
+        return Err(ContinuationError::NotAHopfPoint { omega, residual });
+    }
+    let (mut pv, _) = null_vector(mt)?;
     let qn = q.iter().map(|c| c.norm_sqr()).sum::<f64>().sqrt();
     q /= Complex::from(qn);
     let c = cdot(&pv, &q);
@@ -94,4 +129,197 @@ where
         return Err(ContinuationError::NonFinite { context: "first Lyapunov coefficient" });
     }
     Ok(l1)
+}
+
+/// Settings of [`locate_hopf`] (plain struct + `Default` + `validate()`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct HopfSettings {
+    /// Convergence: the last Newton update satisfies
+    /// `‖Δ(x, p)‖_∞ ≤ tol (1 + ‖(x, p)‖_∞)`, `|Δω| ≤ tol ω` and `‖Δq‖_∞ ≤ tol`.
+    pub tol: f64,
+    /// Maximum Newton iterations.
+    pub max_iter: usize,
+}
+
+impl Default for HopfSettings {
+    fn default() -> Self {
+        HopfSettings { tol: 1e-12, max_iter: 20 }
+    }
+}
+
+impl HopfSettings {
+    /// `0 < tol < 1` (finite) and `max_iter ≥ 1`, else
+    /// [`ContinuationError::InvalidSettings`].
+    pub fn validate(&self) -> Result<()> {
+        if !(self.tol > 0.0 && self.tol < 1.0) {
+            return Err(ContinuationError::InvalidSettings { field: "tol", reason: "must lie in (0, 1)".into() });
+        }
+        if self.max_iter == 0 {
+            return Err(ContinuationError::InvalidSettings { field: "max_iter", reason: "must be >= 1".into() });
+        }
+        Ok(())
+    }
+}
+
+/// A Hopf point located by [`locate_hopf`].
+#[derive(Clone, Debug)]
+pub struct HopfPoint<N: StateDim>
+where
+    DefaultAllocator: DimAllocator<N>,
+{
+    /// State.
+    pub x: OVector<f64, N>,
+    /// Parameter.
+    pub p: f64,
+    /// Frequency `ω > 0`: `f_x q = iω q`.
+    pub omega: f64,
+    /// Eigenvector `q` of `iω`, normalised by `⟨c, q⟩ = 1` with `c` the
+    /// initial (unit) eigenvector.
+    pub eigenvector: OVector<Complex<f64>, N>,
+    /// Newton iterations used.
+    pub iterations: usize,
+    /// `‖Δ(x, p)‖_∞` of the last Newton update (quadratic convergence: the
+    /// error of `(x, p)` is far below it).
+    pub accuracy: f64,
+}
+
+/// Locate a Hopf point by Newton's method on the defining system in the
+/// unknowns `(x, p, ω, u, v)`, `q = u + iv`:
+///
+/// ```text
+/// f(x, p) = 0,
+/// f_x(x, p) u + ω v = 0,      f_x(x, p) v − ω u = 0,     (f_x q = iω q)
+/// Re⟨c, q⟩ = 1,               Im⟨c, q⟩ = 0,
+/// ```
+///
+/// `3n + 2` equations, regular at a simple Hopf point (a pair `±iω`, `ω > 0`,
+/// crossing transversally, no other eigenvalue on the imaginary axis). The
+/// derivatives of `f_x q` in `(x, p)` are exact (hyper-dual numbers). Started
+/// from `(x0, p0)` and `ω0` (e.g. the imaginary part of the critical pair at
+/// a point near the Hopf point), with `q`, `c` the singular vector of
+/// `f_x − iω0 I` for its smallest singular value.
+///
+/// Errors: [`ContinuationError::InvalidSettings`] (settings, `ω0 ≤ 0`),
+/// [`ContinuationError::NonFinite`], [`ContinuationError::HopfLocationFailed`]
+/// if Newton does not converge in `max_iter` iterations, the system is
+/// singular, or `ω` leaves `(0, ∞)` (e.g. at a Bogdanov–Takens point).
+pub fn locate_hopf<P: Problem>(
+    problem: &P,
+    x0: &OVector<f64, P::N>,
+    p0: f64,
+    omega0: f64,
+    settings: &HopfSettings,
+) -> Result<HopfPoint<P::N>>
+where
+    DefaultAllocator: DimAllocator<P::N>,
+{
+    settings.validate()?;
+    if !omega0.is_finite() || omega0 <= 0.0 {
+        return Err(ContinuationError::InvalidSettings { field: "omega", reason: "must be finite and > 0".into() });
+    }
+    let nd = problem.dim();
+    let n = nd.value();
+    if x0.nrows() != n {
+        return Err(ContinuationError::DimensionMismatch { expected: n, got: x0.nrows() });
+    }
+    let fail = |reason: &str| ContinuationError::HopfLocationFailed { reason: reason.to_string() };
+    let lin0 = linearize(problem, x0, p0);
+    if !lin0.is_finite() || !p0.is_finite() {
+        return Err(ContinuationError::NonFinite { context: "residual or Jacobian at the Hopf start" });
+    }
+    let (_, q0) = eigen_residual(&lin0.fx, omega0)?;
+    let cr: DVector<f64> = q0.map(|c| c.re);
+    let ci: DVector<f64> = q0.map(|c| c.im);
+    let mut x = x0.clone();
+    let mut p = p0;
+    let mut omega = omega0;
+    // ⟨c, q0⟩ = |q0|² = 1
+    let mut u = cr.clone();
+    let mut v = ci.clone();
+    let to_o = |d: &DVector<f64>| OVector::<f64, P::N>::from_iterator_generic(nd, U1, d.iter().copied());
+    let m = 3 * n + 2;
+    let mut prev_update = f64::INFINITY;
+    for k in 1..=settings.max_iter {
+        let lin = linearize(problem, &x, p);
+        if !lin.is_finite() {
+            return Err(ContinuationError::NonFinite { context: "residual or Jacobian during Hopf location" });
+        }
+        let a = DMatrix::<f64>::from_fn(n, n, |i, j| lin.fx[(i, j)]);
+        let (uo, vo) = (to_o(&u), to_o(&v));
+        let au = &a * &u;
+        let av = &a * &v;
+        let mut g = DVector::<f64>::zeros(m);
+        let mut jm = DMatrix::<f64>::zeros(m, m);
+        for i in 0..n {
+            g[i] = lin.f[i];
+            g[n + i] = au[i] + omega * v[i];
+            g[2 * n + i] = av[i] - omega * u[i];
+            for j in 0..n {
+                jm[(i, j)] = a[(i, j)];
+                jm[(n + i, n + 2 + j)] = a[(i, j)];
+                jm[(2 * n + i, 2 * n + 2 + j)] = a[(i, j)];
+            }
+            jm[(i, n)] = lin.fp[i];
+            jm[(n + i, n + 1)] = v[i];
+            jm[(2 * n + i, n + 1)] = -u[i];
+            jm[(n + i, 2 * n + 2 + i)] = omega;
+            jm[(2 * n + i, n + 2 + i)] = -omega;
+            jm[(3 * n, n + 2 + i)] = cr[i];
+            jm[(3 * n, 2 * n + 2 + i)] = ci[i];
+            jm[(3 * n + 1, n + 2 + i)] = -ci[i];
+            jm[(3 * n + 1, 2 * n + 2 + i)] = cr[i];
+        }
+        g[3 * n] = cr.dot(&u) + ci.dot(&v) - 1.0;
+        g[3 * n + 1] = cr.dot(&v) - ci.dot(&u);
+        // d(f_x u)/dz_k = B(u, e_k) in the extended space z = (x, p).
+        let mut e = OVector::<f64, P::N>::zeros_generic(nd, U1);
+        for kk in 0..=n {
+            let (dir, dp) = if kk < n {
+                e[kk] = 1.0;
+                (&e, 0.0)
+            } else {
+                (&e, 1.0)
+            };
+            let bu = second_derivative(problem, &x, p, (&uo, 0.0), (dir, dp));
+            let bv = second_derivative(problem, &x, p, (&vo, 0.0), (dir, dp));
+            if kk < n {
+                e[kk] = 0.0;
+            }
+            for i in 0..n {
+                jm[(n + i, kk)] = bu[i];
+                jm[(2 * n + i, kk)] = bv[i];
+            }
+        }
+        if g.iter().chain(jm.iter()).any(|t| !t.is_finite()) {
+            return Err(ContinuationError::NonFinite { context: "Hopf defining system" });
+        }
+        let dy = jm.lu().solve(&(-g)).ok_or_else(|| fail("singular Jacobian of the defining system"))?;
+        if dy.iter().any(|t| !t.is_finite()) {
+            return Err(fail("non-finite Newton update"));
+        }
+        let dxp = dy.rows(0, n + 1).amax();
+        let dw = dy[n + 1].abs();
+        let dq = dy.rows(n + 2, 2 * n).amax();
+        for i in 0..n {
+            x[i] += dy[i];
+            u[i] += dy[n + 2 + i];
+            v[i] += dy[2 * n + 2 + i];
+        }
+        p += dy[n];
+        omega += dy[n + 1];
+        if !(omega > 0.0) || !omega.is_finite() {
+            return Err(fail("the frequency left (0, inf) (a Bogdanov-Takens point or no Hopf point nearby)"));
+        }
+        let scale = 1.0 + x.amax().max(p.abs());
+        let update = (dxp / scale).max(dw / omega).max(dq);
+        let done = dxp <= settings.tol * scale && dw <= settings.tol * omega && dq <= settings.tol;
+        // Round-off floor: the update stopped shrinking at a tiny size.
+        let stalled = k >= 3 && update > 0.5 * prev_update && update <= 1e3 * settings.tol;
+        if done || stalled {
+            let q = OVector::<Complex<f64>, P::N>::from_iterator_generic(nd, U1, (0..n).map(|i| Complex::new(u[i], v[i])));
+            return Ok(HopfPoint { x, p, omega, eigenvector: q, iterations: k, accuracy: dxp });
+        }
+        prev_update = update;
+    }
+    Err(fail("Newton on the defining system did not converge"))
 }

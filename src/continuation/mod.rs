@@ -59,6 +59,7 @@
 //! assert!((folds[0].p - 2.0 / (3.0 * 3f64.sqrt())).abs() < 1e-8);
 //! ```
 
+pub mod bialternate;
 pub mod derivatives;
 pub mod detection;
 mod engine;
@@ -73,12 +74,13 @@ mod stability;
 mod switching;
 
 pub use derivatives::{linearize, Linearization};
+pub use detection::BranchWarning;
 pub use engine::{continuation, Continuation, StartPoint};
 pub use error::{ContinuationError, Result};
-pub use hopf::first_lyapunov_coefficient;
+pub use hopf::{first_lyapunov_coefficient, locate_hopf, HopfPoint, HopfSettings, HOPF_EIGEN_TOL};
 pub use linalg::Weights;
 pub use point::{Bifurcation, BifurcationKind, Branch, Criticality, HopfInfo, Point, StopReason};
 pub use problem::{DimAllocator, DualScalar, Problem, StateDim};
 pub use settings::{ContinuationSettings, Detection, Direction};
 pub use stability::{stability, Stability};
-pub use switching::{crossing_tangent, switch_branch, Side};
+pub use switching::{crossing_tangent, switch_branch, switch_branch_where, Side};

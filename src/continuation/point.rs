@@ -33,6 +33,8 @@ where
     pub stability: Option<Stability<N>>,
     /// Bifurcations located between the previous point and this one.
     pub bifurcations: Vec<Bifurcation<N>>,
+    /// What could not be verified between the previous point and this one.
+    pub warnings: Vec<super::detection::BranchWarning>,
 }
 
 /// Kind of a detected codimension-one bifurcation of equilibria.
@@ -131,6 +133,10 @@ where
     pub points: Vec<Point<N>>,
     /// All located bifurcations, in order along the branch.
     pub bifurcations: Vec<Bifurcation<N>>,
+    /// Everything the engine could not verify along the branch (e.g. a
+    /// change of stability that no located bifurcation accounts for), in
+    /// order; empty on a fully verified branch.
+    pub warnings: Vec<super::detection::BranchWarning>,
     /// Why the run ended.
     pub stop_reason: StopReason,
 }

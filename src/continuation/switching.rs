@@ -2,20 +2,27 @@
 //! equation (second derivatives from hyper-dual numbers).
 
 use super::derivatives::{linearize, second_derivative};
+use super::detection::detect_between;
 use super::engine::StartPoint;
 use super::error::{ContinuationError, Result};
 use super::linalg::Weights;
 use super::newton::{correct_arclength, tangent};
-use super::point::{Bifurcation, BifurcationKind};
+use super::point::{Bifurcation, BifurcationKind, Point};
 use super::problem::{DimAllocator, Problem};
+use super::stability::stability;
 use nalgebra::Dim;
 use super::settings::ContinuationSettings;
 use nalgebra::{DMatrix, DVector, DefaultAllocator, OVector, U1};
 
 /// Which of the two opposite directions `±τ` of the crossing branch to take.
 ///
-/// `τ` is normalised so that its component of largest magnitude (in `z = (x, p)`)
-/// is positive; [`Side::Positive`] continues along `+τ`, [`Side::Negative`] along `−τ`.
+/// The crossing tangent `τ` of [`crossing_tangent`] is oriented so that its
+/// component of largest magnitude in `z = (x, p)` (Euclidean, unweighted;
+/// the first such component on a tie) is positive; [`Side::Positive`]
+/// continues along `+τ`, [`Side::Negative`] along `−τ`. This is a
+/// convention of the numerics, not of the physics: to pick a side by a
+/// property of the new branch (e.g. the sign of a velocity), use
+/// [`switch_branch_where`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Side {
     /// Along `+τ`.
@@ -142,9 +149,21 @@ where
 /// Switch onto the branch crossing at the branch point `bp`.
 ///
 /// Takes the crossing tangent `τ` of [`crossing_tangent`] (sign from `side`),
-/// normalised to `‖τ‖_w = 1`, predicts `z = z_bp + ds τ` and corrects on the
-/// bordered system `f(z) = 0`, `⟨τ, z − z_bp − ds τ⟩_w = 0`. Returns a start
-/// point (with its tangent) for [`crate::continuation::Continuation::from_start`].
+/// normalised to `‖τ‖_w = 1`, predicts `z = z_bp + Δs τ` and corrects on the
+/// bordered system `f(z) = 0`, `⟨τ, z − z_bp − Δs τ⟩_w = 0`, starting with
+/// `Δs = ds`. The corrected point is accepted only if it lies on the crossing
+/// branch: the secant `z − z_bp` makes an angle with `τ` below both
+/// `max_angle` and half the angle between `τ` and the continued branch's
+/// tangent at `bp`, and the new tangent turns from `τ` by less than
+/// `max_angle`. On a failed correction or a rejected point `Δs` is halved
+/// ([`ContinuationError::BranchSwitchFailed`] below `ds_min`).
+///
+/// The stretch from the branch point to the start is monitored like any
+/// step: bifurcations located between `z(10⁻⁴ Δs)` and the start (and
+/// warnings) are returned in [`StartPoint::bifurcations`] /
+/// [`StartPoint::warnings`] (at negative arclength, the start being at 0)
+/// and reported with the first point of
+/// [`crate::continuation::Continuation::from_start`].
 pub fn switch_branch<P: Problem>(
     problem: &P,
     bp: &Bifurcation<P::N>,
@@ -164,10 +183,122 @@ where
     let sg = if side == Side::Positive { 1.0 } else { -1.0 };
     let nrm = w.norm(&tx, tp);
     let (tx, tp) = (tx * (sg / nrm), tp * sg / nrm);
-    let ds = settings.ds;
-    let xp = &bp.x + &tx * ds;
-    let pp = bp.p + tp * ds;
-    let c = correct_arclength(problem, &xp, pp, &tx, tp, settings, &w)?;
-    let t = tangent(&c.lin, &tx, tp, &w)?;
-    Ok(StartPoint { x: c.x, p: c.p, tangent_x: t.tx, tangent_p: t.tp })
+    let onrm = w.norm(&bp.tangent_x, bp.tangent_p);
+    if !(onrm.is_finite() && onrm > 0.0) {
+        return Err(fail("the branch point carries no tangent of the continued branch"));
+    }
+    let (ox, op) = (&bp.tangent_x / onrm, bp.tangent_p / onrm);
+    let cross_angle = w.dot(&tx, tp, &ox, op).abs().min(1.0).acos();
+    if cross_angle < 1e-6 {
+        return Err(fail("the crossing tangent is the continued branch's tangent"));
+    }
+    let max_secant = settings.max_angle.min(0.5 * cross_angle);
+    let cos_turn = settings.max_angle.cos();
+    // The corrected point at arclength σ on the crossing branch, with its tangent.
+    let at = |sigma: f64| -> Result<(super::newton::Corrected<P::N>, super::newton::TangentInfo<P::N>)> {
+        let xp = &bp.x + &tx * sigma;
+        let pp = bp.p + tp * sigma;
+        let c = correct_arclength(problem, &xp, pp, &tx, tp, settings, &w)?;
+        let t = tangent(&c.lin, &tx, tp, &w)?;
+        Ok((c, t))
+    };
+    let mut ds = settings.ds;
+    let mut last_reason = String::from("no step tried");
+    loop {
+        if ds < settings.ds_min {
+            return Err(fail(&format!("no verified start on the crossing branch down to ds_min ({last_reason})")));
+        }
+        let (c, t) = match at(ds) {
+            Ok(v) => v,
+            Err(
+                e @ (ContinuationError::NewtonFailed { .. }
+                | ContinuationError::NonFinite { .. }
+                | ContinuationError::SingularJacobian { .. }),
+            ) => {
+                last_reason = e.to_string();
+                ds *= 0.5;
+                continue;
+            }
+            Err(e) => return Err(e),
+        };
+        let (sx, sp) = (&c.x - &bp.x, c.p - bp.p);
+        let sn = w.norm(&sx, sp);
+        let secant_angle = if sn > 0.0 { (w.dot(&sx, sp, &tx, tp) / sn).clamp(-1.0, 1.0).acos() } else { 0.0 };
+        let turn = w.dot(&t.tx, t.tp, &tx, tp);
+        if !(secant_angle <= max_secant && turn >= cos_turn) {
+            last_reason = format!("secant at {secant_angle:.3} rad from the crossing tangent, tangent cosine {turn:.3}");
+            ds *= 0.5;
+            continue;
+        }
+        // Monitor the stretch from (just past) the branch point to the start.
+        let sigma0 = (1e-4 * ds).max(settings.ds_min).min(0.5 * ds);
+        let (bifurcations, warnings) = match at(sigma0) {
+            Ok((c0, t0)) => {
+                let point = |c: super::newton::Corrected<P::N>, t: super::newton::TangentInfo<P::N>, arclength: f64, step_ds: f64| -> Result<Point<P::N>> {
+                    let stab = if settings.detect.stability { Some(stability(&c.lin.fx, settings.stability_tol)?) } else { None };
+                    Ok(Point {
+                        x: c.x,
+                        p: c.p,
+                        tangent_x: t.tx,
+                        tangent_p: t.tp,
+                        arclength,
+                        step: 0,
+                        ds: step_ds,
+                        newton_iterations: c.iterations,
+                        bp_test: t.det_sign,
+                        stability: stab,
+                        bifurcations: Vec::new(),
+                        warnings: Vec::new(),
+                    })
+                };
+                let first = point(c0, t0, sigma0 - ds, 0.0)?;
+                let start = point(c.clone(), t.clone(), 0.0, ds - sigma0)?;
+                let (mut b, wn) = detect_between(problem, settings, &w, &first, &start)?;
+                for x in &mut b {
+                    x.step = 0;
+                }
+                (b, wn)
+            }
+            Err(e) => (
+                Vec::new(),
+                vec![super::detection::BranchWarning::UnverifiedInterval {
+                    step: 0,
+                    arclength: -ds,
+                    width: ds,
+                    reason: format!("no point on the crossing branch next to the branch point: {e}"),
+                }],
+            ),
+        };
+        return Ok(StartPoint { x: c.x, p: c.p, tangent_x: t.tx, tangent_p: t.tp, bifurcations, warnings });
+    }
+}
+
+/// Switch onto the branch crossing at `bp` on the side whose start point
+/// satisfies `accept` (a criterion of the caller, e.g. the sign of a
+/// physical observable on the new branch). Both sides are tried with
+/// [`switch_branch`]; exactly one must be accepted, else
+/// [`ContinuationError::BranchSwitchFailed`] (neither, or both, accepted), or
+/// the first switching error. Returns the side taken and its start.
+pub fn switch_branch_where<P: Problem, F>(
+    problem: &P,
+    bp: &Bifurcation<P::N>,
+    settings: &ContinuationSettings,
+    mut accept: F,
+) -> Result<(Side, StartPoint<P::N>)>
+where
+    DefaultAllocator: DimAllocator<P::N>,
+    F: FnMut(&StartPoint<P::N>) -> bool,
+{
+    let mut chosen = Vec::new();
+    for side in [Side::Positive, Side::Negative] {
+        let st = switch_branch(problem, bp, settings, side)?;
+        if accept(&st) {
+            chosen.push((side, st));
+        }
+    }
+    match chosen.len() {
+        1 => Ok(chosen.remove(0)),
+        0 => Err(fail("neither side of the crossing branch satisfies the criterion")),
+        _ => Err(fail("both sides of the crossing branch satisfy the criterion")),
+    }
 }

@@ -1,0 +1,303 @@
+//! Detection and location of bifurcations: the Hopf test function that is
+//! blind to eigenvalue pairing, the accounting of every stability change,
+//! Hopf location by Newton on the defining system, the first Lyapunov
+//! coefficient by value, and branch switching.
+
+use nalgebra::{DefaultAllocator, Vector1, Vector2, Vector3};
+use common::Rng;
+use nanoswim::continuation::*;
+
+mod common;
+use common::problems::*;
+
+fn of_kind<N: StateDim>(b: &Branch<N>, kind: BifurcationKind) -> Vec<&Bifurcation<N>>
+where
+    DefaultAllocator: DimAllocator<N>,
+{
+    b.bifurcations.iter().filter(|f| f.kind == kind).collect()
+}
+
+/// Root of a continuous `g` bracketed by `[lo, hi]`, by bisection to round-off.
+fn bisect(g: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
+    let glo = g(lo);
+    assert!(glo * g(hi) < 0.0, "no bracket");
+    for _ in 0..200 {
+        let m = 0.5 * (lo + hi);
+        if m == lo || m == hi {
+            break;
+        }
+        if (g(m) > 0.0) == (glo > 0.0) {
+            lo = m;
+        } else {
+            hi = m;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+#[test]
+fn hopf_before_a_pair_collision_found_at_every_step() {
+    // det f_x = p² - p + 0.01 = 0 (exact), the first root
+    let p_bp = (1.0 - 0.96f64.sqrt()) / 2.0;
+    assert!((p_bp - 0.0101021).abs() < 1e-7);
+    for ds in [0.01, 0.02, 0.05, 0.1] {
+        let s = ContinuationSettings { p_min: -0.6, p_max: 0.5, ds, ds_max: 0.1, ..Default::default() };
+        let b = continuation(&PairCollision, &Vector2::new(0.0, 0.0), -0.5, s).unwrap();
+        assert_eq!(b.stop_reason, StopReason::ParameterBound, "ds = {ds}");
+        assert!(b.warnings.is_empty(), "ds = {ds}: {:?}", b.warnings);
+        let h = of_kind(&b, BifurcationKind::Hopf);
+        let bp = of_kind(&b, BifurcationKind::BranchPoint);
+        assert_eq!((h.len(), bp.len(), b.bifurcations.len()), (1, 1, 2), "ds = {ds}: {:?}", b.bifurcations);
+        let (h, bp) = (h[0], bp[0]);
+        assert!(h.located, "ds = {ds}");
+        assert!(h.p.abs() < 1e-12, "ds = {ds}: Hopf at p = {:e}", h.p);
+        assert!(h.x.amax() < 1e-12);
+        let omega = h.hopf.unwrap().omega;
+        assert!((omega - 0.1).abs() < 1e-12 * 0.1, "ds = {ds}: omega = {omega}");
+        assert_eq!(h.unstable_before, Some(0), "ds = {ds}");
+        assert!((bp.p - p_bp).abs() < 1e-8 * p_bp, "ds = {ds}: dp = {:e}", bp.p - p_bp);
+        println!("ds = {ds}: Hopf p = {:e} omega - 0.1 = {:e}; BP p - exact = {:e}", h.p, omega - 0.1, bp.p - p_bp);
+    }
+}
+
+#[test]
+fn cstr_hopf_next_to_a_fold() {
+    let pr = Cstr { b: 21.3, beta: 3.0 };
+    // Exact values from the closed-form steady-state curve (parametrised by x2 = y).
+    let fold_y = |sgn: f64| {
+        let (a, b) = (1.0 + pr.beta, pr.b);
+        (b + sgn * (b * b - 4.0 * a * b).sqrt()) / (2.0 * a)
+    };
+    let (yf1, yf2) = (fold_y(-1.0), fold_y(1.0));
+    let yh1 = bisect(|y| pr.along(y).2, 1.0, yf1);
+    let yh2 = bisect(|y| pr.along(y).2, 4.5, 5.2);
+    for (y, det_positive) in [(yh1, true), (yh2, true)] {
+        assert_eq!(pr.along(y).3 > 0.0, det_positive);
+    }
+    let exact = [(BifurcationKind::Hopf, yh1), (BifurcationKind::Fold, yf1), (BifurcationKind::Fold, yf2), (BifurcationKind::Hopf, yh2)];
+    let gap = yf1 - yh1;
+    assert!(gap > 0.0 && gap < 1e-3, "Hopf-fold gap in x2 = {gap}");
+    let y0 = 0.1;
+    let (x10, da0, _, _) = pr.along(y0);
+    for (ds, ds_max) in [(0.01, 0.1), (0.05, 0.1), (0.1, 0.1), (0.03, 0.3)] {
+        let s = ContinuationSettings { p_min: 0.0, p_max: 0.12, ds, ds_max, max_steps: 5000, ..Default::default() };
+        let b = continuation(&pr, &Vector2::new(x10, y0), da0, s).unwrap();
+        assert_eq!(b.stop_reason, StopReason::ParameterBound, "ds = {ds}");
+        assert!(b.warnings.is_empty(), "ds = {ds}: {:?}", b.warnings);
+        let kinds: Vec<_> = b.bifurcations.iter().map(|f| f.kind).collect();
+        assert_eq!(kinds, exact.iter().map(|e| e.0).collect::<Vec<_>>(), "ds = {ds}: {:?}", b.bifurcations);
+        for (f, &(_, y)) in b.bifurcations.iter().zip(exact.iter()) {
+            let (x1, da, _, det) = pr.along(y);
+            assert!((f.p - da).abs() < 1e-8 * da, "ds = {ds}: {:?} Da error {:e}", f.kind, f.p - da);
+            assert!((f.x[1] - y).abs() < 1e-8 * y && (f.x[0] - x1).abs() < 1e-8, "ds = {ds}: {:?} x2 error {:e}", f.kind, f.x[1] - y);
+            if f.kind == BifurcationKind::Hopf {
+                assert!(f.located);
+                let w = f.hopf.unwrap().omega;
+                assert!((w - det.sqrt()).abs() < 1e-9 * det.sqrt(), "omega {w} vs {}", det.sqrt());
+            }
+        }
+        println!("cstr ds = {ds}: {} points, Hopf-fold gap in x2 {gap:e}", b.points.len());
+    }
+}
+
+#[test]
+fn hopf_newton_converges_to_machine_precision() {
+    // Brusselator: Hopf at B = 1 + A², state (A, B/A), omega = A.
+    for a in [0.5, 1.0, 2.0, 3.0] {
+        let pr = Brusselator { a };
+        let bh = 1.0 + a * a;
+        // start 2 % off in every unknown
+        let h = locate_hopf(&pr, &Vector2::new(1.02 * a, 0.98 * bh / a), 1.02 * bh, 0.98 * a, &HopfSettings::default()).unwrap();
+        assert!((h.p - bh).abs() <= 1e-12 * bh, "A = {a}: dB = {:e}", h.p - bh);
+        assert!((h.x[0] - a).abs() <= 1e-12 * a && (h.x[1] - bh / a).abs() <= 1e-12 * bh / a);
+        assert!((h.omega - a).abs() <= 1e-12 * a, "A = {a}: domega = {:e}", h.omega - a);
+        assert!(h.iterations <= 8, "{}", h.iterations);
+    }
+    // no Hopf point near: typed error, no number
+    let e = locate_hopf(&Cusp, &Vector1::new(0.0), 0.0, 1.0, &HopfSettings::default()).unwrap_err();
+    assert!(matches!(e, ContinuationError::HopfLocationFailed { .. }), "{e:?}");
+    let e = locate_hopf(&Brusselator { a: 1.0 }, &Vector2::new(1.0, 2.0), 2.0, -1.0, &HopfSettings::default()).unwrap_err();
+    assert!(matches!(e, ContinuationError::InvalidSettings { .. }));
+}
+
+#[test]
+fn first_lyapunov_coefficient_by_value() {
+    // Brusselator at B = 1 + A²: l1 = -1/2 (A = 1), -1/6 (A = 2), normalisation <q,q> = 1, <p,q> = 1.
+    for (a, l1_exact) in [(1.0, -0.5), (2.0, -1.0 / 6.0)] {
+        let pr = Brusselator { a };
+        let bh = 1.0 + a * a;
+        let l1 = first_lyapunov_coefficient(&pr, &Vector2::new(a, bh / a), bh, a).unwrap();
+        assert!((l1 - l1_exact).abs() < 1e-12, "A = {a}: l1 = {l1}");
+    }
+    // Quadratic terms only: with linear part [[0, -w], [w, 0]] the
+    // Guckenheimer-Holmes coefficient (eq. 3.4.11) is
+    // a = [f_xy (f_xx + f_yy) - g_xy (g_xx + g_yy) - f_xx g_xx + f_yy g_yy] / (16 w)
+    // and Kuznetsov's l1 (<q,q> = 1) is 2a/w (normal form check: x r² terms give a = s, l1 = 2s/w).
+    // a1 = 1, a2 = -1, a3 = 2, b1 = 0.5, b2 = 1, b3 = -1, w = 1:
+    // f_xx = 2, f_xy = -1, f_yy = 4, g_xx = 1, g_xy = 1, g_yy = -2,
+    // a = [-1 (6) - 1 (-1) - 2 + 4 (-2)] / 16 = -15/16, l1 = -15/8.
+    let pr = QuadraticHopf { omega: 1.0, a: [1.0, -1.0, 2.0], b: [0.5, 1.0, -1.0] };
+    let l1 = first_lyapunov_coefficient(&pr, &Vector2::new(0.0, 0.0), 0.0, 1.0).unwrap();
+    assert!((l1 + 15.0 / 8.0).abs() < 1e-12, "l1 = {l1}");
+    // with w = 2 the same terms give a = -15/32, l1 = 2a/w = -15/32
+    let pr2 = QuadraticHopf { omega: 2.0, ..pr };
+    let l1 = first_lyapunov_coefficient(&pr2, &Vector2::new(0.0, 0.0), 0.0, 2.0).unwrap();
+    assert!((l1 + 15.0 / 32.0).abs() < 1e-12, "l1 = {l1}");
+    // and the continuation reports it at the located Hopf point
+    let s = ContinuationSettings { p_min: -0.5, p_max: 0.5, ds: 0.3, ds_max: 0.5, ..Default::default() };
+    let b = continuation(&pr, &Vector2::new(0.0, 0.0), -0.4, s).unwrap();
+    let h = of_kind(&b, BifurcationKind::Hopf);
+    assert_eq!(h.len(), 1);
+    assert!((h[0].hopf.unwrap().l1.unwrap() + 15.0 / 8.0).abs() < 1e-10);
+    assert_eq!(h[0].hopf.unwrap().criticality, Some(Criticality::Supercritical));
+}
+
+#[test]
+fn first_lyapunov_coefficient_refuses_non_hopf_points() {
+    let pr = Brusselator { a: 1.0 };
+    // at the Hopf point but the wrong frequency
+    let e = first_lyapunov_coefficient(&pr, &Vector2::new(1.0, 2.0), 2.0, 1.3).unwrap_err();
+    assert!(matches!(e, ContinuationError::NotAHopfPoint { .. }), "{e:?}");
+    // the right frequency but off the Hopf point (B = 2.1: eigenvalues 0.05 ± i 0.9987)
+    let e = first_lyapunov_coefficient(&pr, &Vector2::new(1.0, 2.1), 2.1, 1.0).unwrap_err();
+    assert!(matches!(e, ContinuationError::NotAHopfPoint { .. }), "{e:?}");
+    // a scaled copy of the same check passes at the Hopf point: relative test
+    let l1 = first_lyapunov_coefficient(&pr, &Vector2::new(1.0, 2.0), 2.0, 1.0 + 1e-9).unwrap();
+    assert!((l1 + 0.5).abs() < 1e-6);
+    // no eigenvalue pair at all (1-D problem)
+    let e = first_lyapunov_coefficient(&Cusp, &Vector1::new(0.0), 0.0, 1.0).unwrap_err();
+    assert!(matches!(e, ContinuationError::NotAHopfPoint { .. }), "{e:?}");
+}
+
+#[test]
+fn switching_at_a_transcritical_point_leaves_the_old_branch() {
+    // trivial branch a = x0 - 0.3 x1² = 0, b = x1 = p + p²; crossing branch a = p + 0.5 b
+    let a_of = |x: &Vector2<f64>| x[0] - 0.3 * x[1] * x[1];
+    for ds in [0.45, 0.4, 0.2] {
+        let s = ContinuationSettings { p_min: -1.0, p_max: 1.0, ds, ds_max: ds, ..Default::default() };
+        let b = continuation(&CurvedTranscritical, &Vector2::new(0.0, -0.25 + 0.0625), -0.25, s.clone()).unwrap();
+        let bps = of_kind(&b, BifurcationKind::BranchPoint);
+        assert_eq!(bps.len(), 1, "ds = {ds}: {:?}", b.bifurcations);
+        let bp = bps[0];
+        assert!(bp.p.abs() < 1e-10, "ds = {ds}: {}", bp.p);
+        let mut ends = Vec::new();
+        for side in [Side::Positive, Side::Negative] {
+            let st = switch_branch(&CurvedTranscritical, bp, &s, side).unwrap();
+            // on the crossing branch, not the old one
+            let (a, bb) = (a_of(&st.x), st.x[1]);
+            assert!((a - (st.p + 0.5 * bb)).abs() < 1e-9, "ds = {ds} {side:?}: a = {a}, p = {}", st.p);
+            assert!(a.abs() > 1e-3, "ds = {ds} {side:?}: start on the old branch (a = {a})");
+            let nb = Continuation::from_start(&CurvedTranscritical, &st, s.clone()).unwrap().run();
+            for pt in &nb.points {
+                let a = a_of(&pt.x);
+                assert!((a - (pt.p + 0.5 * pt.x[1])).abs() < 1e-8, "ds = {ds} {side:?}: left the crossing branch at p = {}", pt.p);
+            }
+            ends.push(st.p.signum());
+        }
+        assert_eq!(ends[0], -ends[1], "ds = {ds}: both sides the same way");
+    }
+    // a criterion picks the side: the one going to p > 0
+    let s = ContinuationSettings { p_min: -1.0, p_max: 1.0, ds: 0.45, ds_max: 0.45, ..Default::default() };
+    let b = continuation(&CurvedTranscritical, &Vector2::new(0.0, -0.1875), -0.25, s.clone()).unwrap();
+    let bp = of_kind(&b, BifurcationKind::BranchPoint)[0];
+    let (_, st) = switch_branch_where(&CurvedTranscritical, bp, &s, |st| st.p > 0.0).unwrap();
+    assert!(st.p > 0.0);
+    let e = switch_branch_where(&CurvedTranscritical, bp, &s, |_| true).unwrap_err();
+    assert!(matches!(e, ContinuationError::BranchSwitchFailed { .. }));
+}
+
+#[test]
+fn hopf_just_past_a_branch_point_is_found_on_the_switched_branch() {
+    let c = 5e-4;
+    let pr = TranscriticalThenHopf { c };
+    for ds in [0.3, 0.45, 0.05] {
+        let s = ContinuationSettings { p_min: -1.0, p_max: 1.0, ds, ds_max: ds, ..Default::default() };
+        let b = continuation(&pr, &Vector3::zeros(), -0.5, s.clone()).unwrap();
+        assert!(b.warnings.is_empty());
+        let bps = of_kind(&b, BifurcationKind::BranchPoint);
+        assert_eq!((bps.len(), b.bifurcations.len()), (1, 1), "ds = {ds}: {:?}", b.bifurcations);
+        let (side, st) = switch_branch_where(&pr, bps[0], &s, |st| st.p > 0.0).unwrap();
+        let nb = Continuation::from_start(&pr, &st, s.clone()).unwrap().run();
+        assert!(nb.warnings.is_empty(), "ds = {ds}: {:?}", nb.warnings);
+        let h = of_kind(&nb, BifurcationKind::Hopf);
+        assert_eq!(h.len(), 1, "ds = {ds} ({side:?}): {:?}", nb.bifurcations);
+        assert!(h[0].located);
+        assert!((h[0].p - c).abs() < 1e-12, "ds = {ds}: dp = {:e}", h[0].p - c);
+        assert!((h[0].x[0] - c).abs() < 1e-12 && h[0].x[1].abs() < 1e-12);
+        assert!((h[0].hopf.unwrap().omega - 1.0).abs() < 1e-12);
+        assert_eq!((h[0].unstable_before, h[0].unstable_after), (Some(0), Some(2)));
+    }
+}
+
+/// An expected special point: kind, parameter, state.
+type Expected = (BifurcationKind, f64, Vec<f64>);
+
+/// Run `pr` from `(x0, p0)` forward to `[p_min, p_max]` with random step
+/// settings; every run must either report exactly the expected points,
+/// located to 1e-8 of the problem's scale, or say (typed error, warning,
+/// `located = false`) what it could not verify. Returns the number of such
+/// flagged runs.
+fn stress<P: Problem>(name: &str, pr: &P, x0: &nalgebra::OVector<f64, P::N>, p0: f64, range: (f64, f64), expected: &[Expected], rng: &mut Rng, runs: usize) -> usize
+where
+    DefaultAllocator: DimAllocator<P::N>,
+{
+    let mut flagged = 0;
+    let scale = 1.0 + range.0.abs().max(range.1.abs());
+    for run in 0..runs {
+        let (a, b) = (rng.uniform(-3.0, 0.0), rng.uniform(-3.0, 0.0));
+        let (ds, ds_max) = (10f64.powf(a.min(b)), 10f64.powf(a.max(b)));
+        let max_angle = rng.uniform(0.05, 1.0);
+        let s = ContinuationSettings { p_min: range.0, p_max: range.1, ds, ds_max, max_angle, max_steps: 100_000, ..Default::default() };
+        let what = format!("{name} run {run}: ds = {ds:.4e}, ds_max = {ds_max:.4e}, max_angle = {max_angle:.3}");
+        let br = match continuation(pr, x0, p0, s) {
+            Ok(br) => br,
+            Err(_) => {
+                flagged += 1;
+                continue;
+            }
+        };
+        let ended_early = !matches!(br.stop_reason, StopReason::ParameterBound);
+        let unverified = ended_early || !br.warnings.is_empty() || br.bifurcations.iter().any(|f| !f.located);
+        // never an invented point: each reported one is an expected one
+        let mut matched = vec![false; expected.len()];
+        for f in &br.bifurcations {
+            let k = expected.iter().position(|e| {
+                e.0 == f.kind && (f.p - e.1).abs() <= 1e-6 * scale && e.2.iter().zip(f.x.iter()).all(|(xe, xf)| (xe - xf).abs() <= 1e-6 * scale)
+            });
+            let Some(k) = k else { panic!("{what}: invented {:?} at p = {}, x = {:?}", f.kind, f.p, f.x.as_slice()) };
+            assert!(!matched[k], "{what}: {:?} at p = {} reported twice", f.kind, f.p);
+            matched[k] = true;
+            if f.located {
+                let dx = expected[k].2.iter().zip(f.x.iter()).map(|(xe, xf)| (xe - xf).abs()).fold(0.0, f64::max);
+                let dp = (f.p - expected[k].1).abs();
+                assert!(dp <= 1e-8 * scale && dx <= 1e-8 * scale, "{what}: {:?} located but off by dp = {dp:e}, dx = {dx:e}", f.kind);
+            }
+        }
+        if unverified {
+            flagged += 1;
+        } else {
+            // never a silent miss (points outside the range are genuine but optional)
+            let inside = |e: &Expected| e.1 >= range.0 && e.1 <= range.1;
+            assert!(expected.iter().zip(&matched).all(|(e, &m)| m || !inside(e)), "{what}: missed {:?}", expected.iter().zip(&matched).filter(|(_, m)| !**m).map(|(e, _)| (e.0, e.1)).collect::<Vec<_>>());
+        }
+    }
+    println!("{name}: {runs} random settings, {flagged} flagged (typed error / warning / unlocated)");
+    flagged
+}
+
+#[test]
+fn randomised_settings_never_miss_or_invent() {
+    let mut rng = Rng::new(0x5eed_9);
+    let runs = 200;
+    let mut flagged = 0;
+    let (pf, xf) = (2.0 / (3.0 * 3f64.sqrt()), 1.0 / 3f64.sqrt());
+    flagged += stress("cusp", &Cusp, &Vector1::new(-1.5), -1.0, (-1.0, 1.0), &[(BifurcationKind::Fold, pf, vec![-xf]), (BifurcationKind::Fold, -pf, vec![xf])], &mut rng, runs);
+    flagged += stress("pitchfork", &Pitchfork, &Vector1::new(0.0), -1.0, (-1.0, 1.0), &[(BifurcationKind::BranchPoint, 0.0, vec![0.0])], &mut rng, runs);
+    flagged += stress("transcritical", &Transcritical, &Vector1::new(0.0), -1.0, (-1.0, 1.0), &[(BifurcationKind::BranchPoint, 0.0, vec![0.0])], &mut rng, runs);
+    flagged += stress("hopf normal form", &HopfNormal { omega: 1.0, sigma: -1.0 }, &Vector2::zeros(), -1.0, (-1.0, 1.0), &[(BifurcationKind::Hopf, 0.0, vec![0.0, 0.0])], &mut rng, runs);
+    let p_bp = (1.0 - 0.96f64.sqrt()) / 2.0;
+    flagged += stress("pair collision", &PairCollision, &Vector2::zeros(), -0.5, (-0.6, 0.5), &[(BifurcationKind::Hopf, 0.0, vec![0.0, 0.0]), (BifurcationKind::BranchPoint, p_bp, vec![0.0, 0.0]), (BifurcationKind::BranchPoint, 1.0 - p_bp, vec![0.0, 0.0])], &mut rng, runs);
+    flagged += stress("brusselator", &Brusselator { a: 1.0 }, &Vector2::new(1.0, 1.0), 1.0, (0.5, 3.5), &[(BifurcationKind::Hopf, 2.0, vec![1.0, 2.0])], &mut rng, runs);
+    // what cannot be verified is the exception
+    assert!(flagged <= 6 * runs / 20, "{flagged} of {} runs flagged", 6 * runs);
+}
