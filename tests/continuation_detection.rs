@@ -161,7 +161,7 @@ fn first_lyapunov_coefficient_refuses_non_hopf_points() {
     // the right frequency but off the Hopf point (B = 2.1: eigenvalues 0.05 ± i 0.9987)
     let e = first_lyapunov_coefficient(&pr, &Vector2::new(1.0, 2.1), 2.1, 1.0).unwrap_err();
     assert!(matches!(e, ContinuationError::NotAHopfPoint { .. }), "{e:?}");
-    // a scaled copy of the same check passes at the Hopf point: relative test
+    // a frequency off by 1e-9 (relative) still passes: the check is relative to the scale of f_x
     let l1 = first_lyapunov_coefficient(&pr, &Vector2::new(1.0, 2.0), 2.0, 1.0 + 1e-9).unwrap();
     assert!((l1 + 0.5).abs() < 1e-6);
     // no eigenvalue pair at all (1-D problem)

@@ -8,24 +8,6 @@ use common::problems::*;
 
 
 
-struct Brusselator {
-    a: f64,
-}
-impl Problem for Brusselator {
-    type N = Const<2>;
-    fn dim(&self) -> Const<2> {
-        Const::<2>
-    }
-    fn residual<D: DualScalar>(&self, x: &OVector<D, Const<2>>, b: D) -> OVector<D, Const<2>>
-    where
-        DefaultAllocator: Allocator<Const<2>>,
-    {
-        let (u, v) = (x[0], x[1]);
-        let u2v = u * u * v;
-        OVector::<D, Const<2>>::new(-(b + 1.0) * u + u2v + self.a, b * u - u2v)
-    }
-}
-
 struct Lorenz {
     sigma: f64,
     b: f64,
@@ -43,28 +25,6 @@ impl Problem for Lorenz {
             (x[1] - x[0]) * self.sigma,
             r * x[0] - x[1] - x[0] * x[2],
             x[0] * x[1] - x[2] * self.b,
-        )
-    }
-}
-
-/// Hopf normal form x' = mu x - w y + s x (x²+y²), y' = w x + mu y + s y (x²+y²).
-struct HopfNormalForm {
-    omega: f64,
-    sigma: f64,
-}
-impl Problem for HopfNormalForm {
-    type N = Const<2>;
-    fn dim(&self) -> Const<2> {
-        Const::<2>
-    }
-    fn residual<D: DualScalar>(&self, x: &OVector<D, Const<2>>, mu: D) -> OVector<D, Const<2>>
-    where
-        DefaultAllocator: Allocator<Const<2>>,
-    {
-        let r2 = x[0] * x[0] + x[1] * x[1];
-        OVector::<D, Const<2>>::new(
-            mu * x[0] - x[1] * self.omega + x[0] * r2 * self.sigma,
-            x[0] * self.omega + mu * x[1] + x[1] * r2 * self.sigma,
         )
     }
 }
@@ -192,7 +152,7 @@ fn brusselator_supercritical_hopf() {
 #[test]
 fn hopf_normal_form_l1_exact() {
     for (omega, sigma) in [(1.0, -1.0), (2.0, 0.5), (0.7, -3.0)] {
-        let pr = HopfNormalForm { omega, sigma };
+        let pr = HopfNormal { omega, sigma };
         let l1 = first_lyapunov_coefficient(&pr, &Vector2::new(0.0, 0.0), 0.0, omega).unwrap();
         assert!((l1 - 2.0 * sigma / omega).abs() < 1e-12, "{l1}");
         let s = ContinuationSettings { p_min: -1.0, p_max: 1.0, ds: 0.07, ds_max: 0.1, ..Default::default() };

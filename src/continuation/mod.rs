@@ -30,12 +30,17 @@
 //!
 //! The new tangent solves `[[f_x, f_p], [W τ₀ᵀ]] τ = (0, 1)`. At every point
 //! the eigenvalues of `f_x` give the stability ([`Stability`]); test functions
-//! (fold: `τ_p`; branch point: `det [[f_x, f_p], [τᵀ]]`; Hopf: a complex pair
-//! crossing `Re λ = 0`) are monitored and every sign change is located along
-//! the arclength ([`detection`]). Hopf points carry `ω` and the first Lyapunov
-//! coefficient ([`first_lyapunov_coefficient`]); at branch points
-//! [`switch_branch`] solves the algebraic bifurcation equation and starts the
-//! crossing branch.
+//! (fold: `τ_p`; branch point: `det [[f_x, f_p], [τᵀ]]`; Hopf:
+//! `det(2 f_x ⊙ I)`, [`bialternate`]) are monitored, every sign change is
+//! located along the arclength, and every change of the number of unstable
+//! eigenvalues must be accounted for by them (else the step is bisected, and
+//! a [`BranchWarning`] is recorded if that fails) ([`detection`]). Hopf points
+//! are located by Newton on their defining system ([`locate_hopf`]) and carry
+//! `ω` and the first Lyapunov coefficient ([`first_lyapunov_coefficient`]);
+//! at branch points [`switch_branch`] solves the algebraic bifurcation
+//! equation, verifies that it left the continued branch and starts the
+//! crossing branch ([`switch_branch_where`] picks the side by a criterion
+//! of the caller).
 //!
 //! ## Example
 //!

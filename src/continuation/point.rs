@@ -105,6 +105,9 @@ where
     /// (a correction failed next to a nearly singular bordered Jacobian, or the
     /// sign change was not confirmed between the two points): then the point
     /// is the best bracket end and `location_error` the bracket width.
+    /// For a Hopf point: `true` iff Newton on the Hopf defining system
+    /// ([`crate::continuation::locate_hopf`]) converged inside the step;
+    /// then `location_error` is the size of its last update in `(x, p)`.
     pub located: bool,
     /// Width (in arclength) of the final bracket around the zero.
     pub location_error: f64,
