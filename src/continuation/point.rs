@@ -34,6 +34,8 @@ where
     pub stability: Option<Stability<N>>,
     /// Bifurcations located between the previous point and this one.
     pub bifurcations: Vec<Bifurcation<N>>,
+    /// What could not be verified between the previous point and this one.
+    pub warnings: Vec<super::detection::BranchWarning>,
 }
 
 /// Kind of a detected codimension-one bifurcation of equilibria.
@@ -122,6 +124,8 @@ where
     /// correction that only stalled next to a nearly singular matrix, a sign
     /// change not confirmed between the two points): then the point is the
     /// best estimate and [`Bifurcation::accuracy`] says how good it is.
+    /// For a Hopf point: `true` iff Newton on the Hopf defining system
+    /// ([`crate::continuation::locate_hopf`]) converged inside the step.
     pub located: bool,
     /// Width (in arclength) of the final bracket around the zero of the test
     /// function.
@@ -153,6 +157,10 @@ where
     pub points: Vec<Point<N>>,
     /// All located bifurcations, in order along the branch.
     pub bifurcations: Vec<Bifurcation<N>>,
+    /// Everything the engine could not verify along the branch (e.g. a
+    /// change of stability that no located bifurcation accounts for), in
+    /// order; empty on a fully verified branch.
+    pub warnings: Vec<super::detection::BranchWarning>,
     /// Why the run ended.
     pub stop_reason: StopReason,
 }
