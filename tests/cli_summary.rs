@@ -24,10 +24,11 @@ fn f(v: &Value, k: &str) -> Option<f64> {
     v.get(k).and_then(Value::as_f64)
 }
 
-const SUMMARY_KEYS: [&str; 12] = [
+const SUMMARY_KEYS: [&str; 14] = [
     "alpha",
     "delta_at_omega_0",
     "eta",
+    "family",
     "h",
     "model",
     "omega_0",
@@ -35,6 +36,7 @@ const SUMMARY_KEYS: [&str; 12] = [
     "omega_z",
     "pitch_max",
     "search_limit",
+    "search_reason",
     "step_out",
     "v_max",
 ];
@@ -79,7 +81,7 @@ fn summary_json_equals_library() {
         assert!((d0 - j.delta).abs() <= 1e-5, "delta_0 {d0} vs {}", j.delta);
         let so = &v["step_out"];
         if !so.is_null() {
-            assert_eq!(keys(so), vec!["delta", "imag", "kind", "omega"]);
+            assert_eq!(keys(so), vec!["accuracy", "delta", "imag", "kind", "located", "omega"]);
             let kind = so["kind"].as_str().unwrap();
             assert!(kind == "hopf" || kind == "fold");
             assert!(f(so, "omega").unwrap() > w0);

@@ -17,8 +17,14 @@ pub struct DiagramSettings {
     /// Frequency at which tumbling is started (small, `> 0`; lowered
     /// automatically to where tumbling bends the joint by 0.05 rad if that is smaller).
     pub omega_start: f64,
-    /// Upper bound of the continuation in `omega` (the step-out search limit).
+    /// Upper bound of the continuation in `omega`.
     pub omega_max: f64,
+    /// Upper bound of the step-out search (`>= omega_max`). Past the
+    /// continuation the search goes on along the closed-form helical branch
+    /// ([`super::helical`]) until the weak eigenvalue pair follows its
+    /// large-`omega` law `Re lambda ~ -C / omega^2` (see [`SearchReason`]),
+    /// or up to this bound.
+    pub search_max: f64,
     /// Engine settings (`p_min`, `p_max` are set from the two fields above).
     pub continuation: ContinuationSettings,
 }
@@ -26,7 +32,7 @@ pub struct DiagramSettings {
 impl Default for DiagramSettings {
     fn default() -> Self {
         let continuation = ContinuationSettings { ds: 0.01, ds_max: 0.25, max_steps: 5000, ..ContinuationSettings::default() };
-        DiagramSettings { omega_start: 0.02, omega_max: 100.0, continuation }
+        DiagramSettings { omega_start: 0.02, omega_max: 100.0, search_max: 1e5, continuation }
     }
 }
 
@@ -37,6 +43,9 @@ impl DiagramSettings {
         }
         if !(self.omega_max.is_finite() && self.omega_max > self.omega_start) {
             return Err(AnalysisError::InvalidSettings { field: "omega_max", reason: "must be finite and > omega_start" });
+        }
+        if !(self.search_max.is_finite() && self.search_max >= self.omega_max) {
+            return Err(AnalysisError::InvalidSettings { field: "search_max", reason: "must be finite and >= omega_max" });
         }
         let mut c = self.continuation.clone();
         c.p_min = 0.5 * self.omega_start;
@@ -59,6 +68,11 @@ pub enum StepOut {
         imag: f64,
         /// First Lyapunov coefficient (sign: `< 0` supercritical).
         l1: Option<f64>,
+        /// The defining system converged at the point (Hopf: `Delta_3 = 0` on
+        /// the closed-form branch, or the engine's located point).
+        located: bool,
+        /// Estimated error of `omega` (units `1/t_m`).
+        accuracy: f64,
     },
     /// A fold (saddle-node) of the helical branch.
     Fold {
@@ -66,6 +80,10 @@ pub enum StepOut {
         omega: f64,
         /// Joint angle there.
         delta: f64,
+        /// The engine located the fold (see [`crate::continuation::Bifurcation::located`]).
+        located: bool,
+        /// Estimated error of `omega` (units `1/t_m`).
+        accuracy: f64,
     },
     /// Stable up to the continuation bound.
     NotFound {
@@ -116,6 +134,35 @@ pub struct Diagram {
     pub step_out: StepOut,
     /// Largest `omega` covered.
     pub search_limit: f64,
+    /// Why the step-out search stopped there.
+    pub search_reason: SearchReason,
+}
+
+/// Why the step-out search ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SearchReason {
+    /// The stable branch lost stability (the step-out was found).
+    Found,
+    /// The weak eigenvalue pair follows its asymptotic law
+    /// `omega^2 Re lambda -> -C < 0` (to 2 % over a decade, at `omega >= 1e4`):
+    /// the branch stays stable beyond.
+    Asymptotic,
+    /// The bound `search_max` (or `omega_max`) was reached first.
+    Bound,
+    /// No stable helical branch to search on.
+    NoStableBranch,
+}
+
+impl SearchReason {
+    /// `"found"`, `"asymptotic"`, `"bound"` or `"no_stable_branch"` (JSON `search_reason`).
+    pub fn name(&self) -> &'static str {
+        match self {
+            SearchReason::Found => "found",
+            SearchReason::Asymptotic => "asymptotic",
+            SearchReason::Bound => "bound",
+            SearchReason::NoStableBranch => "no_stable_branch",
+        }
+    }
 }
 
 impl Diagram {
@@ -171,9 +218,16 @@ pub fn first_loss_of_stability(branch: &SwimmerBranch) -> StepOut {
     match located {
         Some(x) if x.kind == BifurcationKind::Hopf => {
             let h = x.hopf.as_ref();
-            StepOut::Hopf { omega: x.point.omega, delta: x.point.delta, imag: h.map_or(f64::NAN, |h| h.omega), l1: h.and_then(|h| h.l1) }
+            StepOut::Hopf {
+                omega: x.point.omega,
+                delta: x.point.delta,
+                imag: h.map_or(f64::NAN, |h| h.omega),
+                l1: h.and_then(|h| h.l1),
+                located: x.raw.located,
+                accuracy: 0.5 * (b.omega - a.omega).abs(),
+            }
         }
-        Some(x) => StepOut::Fold { omega: x.point.omega, delta: x.point.delta },
+        Some(x) => StepOut::Fold { omega: x.point.omega, delta: x.point.delta, located: x.raw.located, accuracy: 0.5 * (b.omega - a.omega).abs() },
         None => {
             // not located: classify by the eigenvalues that became unstable
             let complex = b.eigenvalues.iter().any(|c| c.re > 0.0 && c.im.abs() > 1e-9);
@@ -181,9 +235,9 @@ pub fn first_loss_of_stability(branch: &SwimmerBranch) -> StepOut {
             let delta = 0.5 * (a.delta + b.delta);
             if complex {
                 let imag = b.eigenvalues.iter().filter(|c| c.re > 0.0).map(|c| c.im.abs()).fold(0.0, f64::max);
-                StepOut::Hopf { omega, delta, imag, l1: None }
+                StepOut::Hopf { omega, delta, imag, l1: None, located: false, accuracy: 0.5 * (b.omega - a.omega).abs() }
             } else {
-                StepOut::Fold { omega, delta }
+                StepOut::Fold { omega, delta, located: false, accuracy: 0.5 * (b.omega - a.omega).abs() }
             }
         }
     }
@@ -212,11 +266,21 @@ pub fn bifurcation_diagram(sw: &Swimmer, settings: &DiagramSettings) -> Result<D
     let mut cs = settings.validate()?;
     // start slow enough that tumbling exists: a very soft joint (or a long
     // tail) bends past delta ~ pi already at small omega; the explicit
-    // omega(delta) of tumbling at delta = 0.05 bounds the start from above
-    let omega_start = match crate::branches::tumbling_omega::<f64>(sw, 0.05) {
-        Ok(w) if w.is_finite() && w > 0.0 && w < settings.omega_start => w,
-        _ => settings.omega_start,
-    };
+    // omega(delta) of tumbling at delta = 0.05 bounds the start from above,
+    // and half the closed-form omega_0 too. A very stiff joint (or a short
+    // tail) bends little at small omega: the start is raised to where
+    // tumbling bends the joint by 2e-3 rad, if tumbling exists there.
+    let tw = |d: f64| crate::branches::tumbling_omega::<f64>(sw, d).ok().filter(|w| w.is_finite() && *w > 0.0);
+    let mut omega_start = settings.omega_start;
+    if let Some(w) = tw(0.05) {
+        omega_start = omega_start.min(w);
+    }
+    if let Ok(j) = crate::branches::omega_0(sw) {
+        omega_start = omega_start.min(0.5 * j.omega);
+    }
+    if let Some(w) = tw(2e-3).filter(|&w| tumbling_phase(sw, 2e-3, w, TumblingState::A).is_ok()) {
+        omega_start = omega_start.max(w);
+    }
     cs.p_min = cs.p_min.min(0.5 * omega_start);
     let (q0, d0) = tumbling_start(sw, omega_start)?;
     let (chart, start) = start_from_guess(sw, &q0, d0, omega_start, &cs)?;
@@ -247,19 +311,115 @@ pub fn bifurcation_diagram(sw: &Swimmer, settings: &DiagramSettings) -> Result<D
             helical.push(HelicalBranch { twin, from_omega: bp.point.omega, branch });
         }
     }
-    let mut d = Diagram { tumbling, helical, omega_0, step_out: StepOut::NotFound { search_limit: 0.0 }, search_limit: 0.0 };
+    let mut d = Diagram {
+        tumbling,
+        helical,
+        omega_0,
+        step_out: StepOut::NotFound { search_limit: 0.0 },
+        search_limit: 0.0,
+        search_reason: SearchReason::NoStableBranch,
+    };
     d.search_limit = std::iter::once(&d.tumbling)
         .chain(d.helical.iter().map(|h| &h.branch))
         .flat_map(|b| b.points.iter().map(|p| p.omega))
         .fold(0.0, f64::max);
-    d.step_out = match d.stable_helical() {
-        Some(h) => first_loss_of_stability(&h.branch),
-        None => StepOut::NotFound { search_limit: d.search_limit },
-    };
+    if let Some(h) = d.stable_helical() {
+        let (step_out, limit, reason) = step_out_search(sw, &h.branch, settings.search_max);
+        d.step_out = step_out;
+        d.search_limit = d.search_limit.max(limit);
+        d.search_reason = reason;
+    } else {
+        d.step_out = StepOut::NotFound { search_limit: d.search_limit };
+    }
     if let StopReason::Error(e) = &d.tumbling.stop {
         if d.tumbling.points.len() < 2 {
             return Err(AnalysisError::Continuation(e.clone()));
         }
     }
     Ok(d)
+}
+
+/// The step-out of the stable helical branch `branch` (`h = 0`, born at
+/// `omega_0`): the first loss of stability on the continued branch
+/// ([`first_loss_of_stability`]); a Hopf point there is then located on the
+/// closed-form branch ([`super::helical::locate_hopf`], `Delta_3 = 0`). If the
+/// continued branch stays stable, the search goes on along the closed-form
+/// branch from its last `delta` to `omega = search_max` (16 joint angles per
+/// decade, eigenvalues of the exact Jacobian), and stops early once
+/// `omega^2 max Re lambda` has settled to a negative constant (2 % over a
+/// decade) at `omega >= 1e4`: the asymptotic regime, stable beyond.
+/// Returns the step-out, the largest `omega` covered and the reason.
+pub fn step_out_search(sw: &Swimmer, branch: &SwimmerBranch, search_max: f64) -> (StepOut, f64, SearchReason) {
+    use super::helical::{locate_hopf, HelicalLinearization};
+    use crate::branches::Twin;
+    let twin = Twin::Plus; // h = 0: the twins are mirror images, same stability
+    let found = first_loss_of_stability(branch);
+    let continued_max = branch.points.iter().map(|p| p.omega).fold(0.0, f64::max);
+    match found {
+        StepOut::Hopf { omega, delta, imag, l1, located, accuracy } => {
+            // bracket Delta_3 around the continuation's estimate
+            let d3 = |d: f64| HelicalLinearization::new(sw, d, twin).map(|l| l.hurwitz().0).unwrap_or(f64::NAN);
+            let mut eps = 1e-4;
+            while eps < 0.3 {
+                let (lo, hi) = (delta * (1.0 - eps), delta * (1.0 + eps));
+                if d3(lo) * d3(hi) < 0.0 {
+                    if let Ok(hp) = locate_hopf(sw, twin, lo, hi) {
+                        if (hp.omega - omega).abs() <= 0.05 * omega {
+                            let s = StepOut::Hopf { omega: hp.omega, delta: hp.delta, imag: hp.imag, l1, located: true, accuracy: hp.accuracy };
+                            return (s, continued_max, SearchReason::Found);
+                        }
+                    }
+                    break;
+                }
+                eps *= 2.0;
+            }
+            (StepOut::Hopf { omega, delta, imag, l1, located, accuracy }, continued_max, SearchReason::Found)
+        }
+        s @ StepOut::Fold { .. } => (s, continued_max, SearchReason::Found),
+        StepOut::NotFound { search_limit } => {
+            let Some(last) = branch.points.iter().max_by(|a, b| a.omega.total_cmp(&b.omega)) else {
+                return (StepOut::NotFound { search_limit }, search_limit, SearchReason::NoStableBranch);
+            };
+            if !last.stable() || last.euler.gimbal_locked {
+                return (StepOut::NotFound { search_limit }, search_limit, SearchReason::Bound);
+            }
+            let ratio = 10f64.powf(-1.0 / 16.0);
+            let mut prev: Option<HelicalLinearization> = HelicalLinearization::new(sw, last.delta, twin).ok();
+            let mut history: Vec<f64> = Vec::new(); // omega^2 max Re lambda
+            let mut reached = search_limit;
+            let mut d = last.delta;
+            for _ in 0..400 {
+                d *= ratio;
+                let Ok(l) = HelicalLinearization::new(sw, d, twin) else { break };
+                if l.omega > search_max {
+                    break;
+                }
+                let ev = l.eigenvalues();
+                let top = ev[3].re;
+                if top > 0.0 {
+                    // lost stability between prev and l: a complex pair is a Hopf, a real root a fold
+                    let p = prev.unwrap_or(l);
+                    if ev[3].im != 0.0 {
+                        if let Ok(hp) = locate_hopf(sw, twin, p.delta, l.delta) {
+                            let s = StepOut::Hopf { omega: hp.omega, delta: hp.delta, imag: hp.imag, l1: None, located: true, accuracy: hp.accuracy };
+                            return (s, hp.omega, SearchReason::Found);
+                        }
+                    }
+                    let s = StepOut::Fold { omega: 0.5 * (p.omega + l.omega), delta: 0.5 * (p.delta + l.delta), located: false, accuracy: 0.5 * (l.omega - p.omega).abs() };
+                    return (s, l.omega, SearchReason::Found);
+                }
+                reached = reached.max(l.omega);
+                history.push(l.omega * l.omega * top);
+                let n = history.len();
+                if l.omega >= 1e4 && n > 16 {
+                    let (c_now, c_then) = (history[n - 1], history[n - 17]);
+                    if c_now < 0.0 && ((c_now - c_then) / c_then).abs() < 0.02 {
+                        return (StepOut::NotFound { search_limit: reached }, reached, SearchReason::Asymptotic);
+                    }
+                }
+                prev = Some(l);
+            }
+            (StepOut::NotFound { search_limit: reached }, reached, SearchReason::Bound)
+        }
+    }
 }

@@ -13,10 +13,12 @@ pub mod branch;
 pub mod conic;
 pub mod diagram;
 pub mod error;
+pub mod helical;
 pub mod problem;
 
 pub use branch::{continue_branch, start_from_guess, SwimmerBifurcation, SwimmerBranch, SwimmerPoint};
 pub use conic::{conic_closed_form_at, conic_diagram, point_twin, ConicDiagram, ConicFamily, ConicRoot, ConicSettings, StabilityChange};
-pub use diagram::{bifurcation_diagram, first_loss_of_stability, Diagram, DiagramSettings, HelicalBranch, StepOut};
+pub use diagram::{bifurcation_diagram, first_loss_of_stability, step_out_search, Diagram, DiagramSettings, HelicalBranch, SearchReason, StepOut};
 pub use error::AnalysisError;
+pub use helical::{locate_hopf, ClosedFormHopf, HelicalLinearization};
 pub use problem::SwimmerProblem;

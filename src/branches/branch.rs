@@ -17,11 +17,11 @@
 //! [`ExpChart::planar`]), the angles and the observables.
 
 use super::coefficients::Coefficients;
-use super::conic::{scalar_equation, ConicTrial};
+use super::conic::{scalar_equation_scaled, ConicTrial};
 use super::error::{check_delta, check_finite, check_positive, BranchError};
 use super::helical::{HelicalClosedForm, Twin};
 use super::observables::observables;
-use super::solve::{find_roots_in, RootTolerance};
+use super::solve::{find_roots_in_scaled, RootTolerance};
 use super::tumbling::{require_planar, root, tumbling_delta, tumbling_omega, tumbling_phase, TumblingState, DELTA_MAX, DELTA_MIN};
 use crate::model::{euler_to_regular, ExpChart, ModelVariant, Params, Swimmer, Units};
 use nalgebra::Vector4;
@@ -296,7 +296,12 @@ pub fn helical_at(sw: &Swimmer, omega: f64) -> Result<Vec<(BranchKind, BranchPoi
     let mut out = Vec::new();
     if sw.params().h == 0.0 {
         for comp in helical_components(sw)? {
-            let roots = find_roots_in(|d| scalar_equation(sw, d, omega, Twin::Plus), comp.delta_lo, comp.delta_hi, 64, tol);
+            let eq = |d: f64| scalar_equation_scaled(sw, d, omega, Twin::Plus);
+            let mut roots = find_roots_in_scaled(eq, comp.delta_lo, comp.delta_hi, 64, tol);
+            if roots.is_empty() && comp.delta_lo <= DELTA_MIN {
+                // component 1 reaches delta -> 0 (omega ~ 6/delta): look below the scan limit
+                roots = find_roots_in_scaled(eq, 1e-3 * DELTA_MIN, DELTA_MIN, 64, tol);
+            }
             if let Some(&d) = roots.first() {
                 for twin in Twin::BOTH {
                     if let Ok(p) = helical_point_at_delta(sw, d, twin) {
@@ -307,7 +312,7 @@ pub fn helical_at(sw: &Swimmer, omega: f64) -> Result<Vec<(BranchKind, BranchPoi
         }
     } else {
         for twin in Twin::BOTH {
-            let roots = find_roots_in(|d| scalar_equation(sw, d, omega, twin), DELTA_MIN, DELTA_MAX, 512, tol);
+            let roots = find_roots_in_scaled(|d| scalar_equation_scaled(sw, d, omega, twin), DELTA_MIN, DELTA_MAX, 512, tol);
             let mut index = 0;
             for d in roots {
                 if let Ok(p) = conic_point(sw, d, omega, twin) {

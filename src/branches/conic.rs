@@ -36,6 +36,10 @@ pub struct ConicTrial<D: DualScalar> {
     pub cos_beta: D,
     /// `sin theta` (0 when `h = 0`, where it is not needed).
     pub sin_theta: D,
+    /// Rounding scale of [`ConicTrial::scaled_residual`]: the sum of the
+    /// magnitudes of the terms it is built from (`|residual| ~ eps term_scale`
+    /// at an exact root); see [`crate::branches::solve::find_root_scaled`].
+    pub term_scale: f64,
 }
 
 impl<D: DualScalar> ConicTrial<D> {
@@ -56,7 +60,20 @@ impl<D: DualScalar> ConicTrial<D> {
             (-(ct * h + omega * st * p) / st, st)
         };
         let cb = (-sb * ct * cp + st * cp * h - u * c.r_zz) / sp;
-        Ok(ConicTrial { psi: sp.atan2(cp), cos_theta: ct, sin_beta: sb, cos_beta: cb, sin_theta: st })
+        // term magnitudes (f64): |P| terms, then those of sin beta, cos beta and E.
+        // Each coefficient carries rounding relative to the largest entry of
+        // R_rot (they come out of one resistance computation), not to itself.
+        let a = |x: D| x.re().abs();
+        let rho = [c.r_xx, c.r_xy, c.r_yx, c.r_yy, c.r_zz, c.r_dz].iter().map(|r| a(*r)).fold(0.0, f64::max);
+        let p_terms = 4.0 * rho * (a(sp) + a(cp));
+        let (sb_terms, st2) = if h == 0.0 {
+            (omega.re().abs() * p_terms, 1.0)
+        } else {
+            ((a(ct) * h.abs() + omega.re().abs() * a(st) * p_terms) / a(st), a(st) * a(st))
+        };
+        let cb_terms = (sb_terms * a(ct * cp) + a(st * cp) * h.abs() + a(u * c.r_zz) + a(u) * a(c.r_zz)) / a(sp) + a(cb);
+        let term_scale = (2.0 * (a(sb) * sb_terms + a(cb) * cb_terms) + 1.0) * st2;
+        Ok(ConicTrial { psi: sp.atan2(cp), cos_theta: ct, sin_beta: sb, cos_beta: cb, sin_theta: st, term_scale })
     }
 
     /// The scalar equation `E = sin^2 beta + cos^2 beta - 1`.
@@ -83,6 +100,15 @@ impl<D: DualScalar> ConicTrial<D> {
     /// The state `q_a = (atan2(sin beta, cos beta), acos(cos theta), psi, delta)`.
     pub fn state(&self, delta: D) -> Vector4<D> {
         Vector4::new(self.sin_beta.atan2(self.cos_beta), self.cos_theta.acos(), self.psi, delta)
+    }
+}
+
+/// [`scalar_equation`] and its rounding scale [`ConicTrial::term_scale`]
+/// (`(NaN, 0)` outside its domain), for [`crate::branches::solve::find_root_scaled`].
+pub fn scalar_equation_scaled(sw: &Swimmer, delta: f64, omega: f64, twin: Twin) -> (f64, f64) {
+    match ConicTrial::<f64>::new(sw, delta, omega, twin) {
+        Ok(t) => (t.scaled_residual(sw.params().h), t.term_scale),
+        Err(_) => (f64::NAN, 0.0),
     }
 }
 

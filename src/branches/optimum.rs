@@ -12,7 +12,7 @@ use super::branch::{helical_components, helical_point, helical_point_at_delta, B
 use super::error::BranchError;
 use super::helical::{HelicalClosedForm, Twin};
 use super::observables::equilibrium_vz;
-use super::solve::{find_root, RootTolerance};
+use super::solve::{find_root_scaled, RootTolerance};
 use crate::model::Swimmer;
 use num_dual::Dual64;
 use std::f64::consts::PI;
@@ -46,22 +46,41 @@ fn value_of(p: &BranchPoint, q: Quantity) -> f64 {
     }
 }
 
-/// `d/d delta` of `V_z` or `Delta z` along the closed-form branch (exact, dual numbers).
-fn closed_form_derivative(sw: &Swimmer, delta: f64, twin: Twin, q: Quantity) -> f64 {
+/// `d/d delta` of `V_z` or `Delta z` along the closed-form branch (exact,
+/// dual numbers), and its rounding scale: `V_z = n . T (omega n, 0)` is a sum
+/// of terms of total size `S = |omega| sum |n_i T_ij n_j|`, so its derivative
+/// carries rounding errors of about `eps S (1 + |omega'/omega|)` (times
+/// `2 pi/omega` for the pitch).
+fn closed_form_derivative(sw: &Swimmer, delta: f64, twin: Twin, q: Quantity) -> (f64, f64) {
     let d = Dual64::from(delta).derivative();
-    let f = || -> Result<Dual64, BranchError> {
+    let f = || -> Result<(f64, f64), BranchError> {
         let cf = HelicalClosedForm::<Dual64>::new(sw, d, twin)?;
         let omega = cf.omega();
-        let vz = equilibrium_vz(sw, &cf.state(), omega)?;
+        let state = cf.state();
+        let vz = equilibrium_vz(sw, &state, omega)?;
+        let t = sw.resistance(d)?.translation;
+        let rot = crate::model::chart::euler_zxz(state[0], state[1], state[2]);
+        let n = [rot[(2, 0)], rot[(2, 1)], rot[(2, 2)]];
+        // product-rule magnitudes of d/d delta (n_i T_ij n_j omega), and the values
+        let mut terms = 0.0;
+        let mut dterms = 0.0;
+        for i in 0..3 {
+            for j in 0..3 {
+                let (a, b, c, w) = (n[i], t[(i, j)], n[j], omega);
+                terms += (a.re * b.re * c.re * w.re).abs();
+                dterms += (a.eps * b.re * c.re * w.re).abs()
+                    + (a.re * b.eps * c.re * w.re).abs()
+                    + (a.re * b.re * c.eps * w.re).abs()
+                    + (a.re * b.re * c.re * w.eps).abs();
+            }
+        }
+        let scale = 4.0 * (dterms + terms);
         Ok(match q {
-            Quantity::Speed => vz,
-            Quantity::Pitch => vz * (2.0 * PI) / omega,
+            Quantity::Speed => (vz.eps, scale),
+            Quantity::Pitch => ((vz * (2.0 * PI) / omega).eps, scale * 2.0 * PI / omega.re),
         })
     };
-    match f() {
-        Ok(v) => v.eps,
-        Err(_) => f64::NAN,
-    }
+    f().unwrap_or((f64::NAN, 0.0))
 }
 
 /// The optimum of `q` on the closed-form helical branch `{index twin}` (`h = 0`):
@@ -106,15 +125,47 @@ pub fn helical_optimum(sw: &Swimmer, index: usize, twin: Twin, q: Quantity) -> R
     let deriv = |d: f64| closed_form_derivative(sw, d, twin, q);
     let (mut a, mut c) = (ds[imax - 1], ds[imax + 1]);
     for k in 2..=16 {
-        if deriv(a) * deriv(c) <= 0.0 {
+        if deriv(a).0 * deriv(c).0 <= 0.0 {
             break;
         }
         a = ds[imax.saturating_sub(k)];
         c = ds[(imax + k).min(ds.len() - 1)];
     }
-    let d = find_root(deriv, a, c, RootTolerance::default())?;
+    let d = match find_root_scaled(deriv, a, c, RootTolerance::default()) {
+        Ok(d) => d,
+        // the derivative is at its rounding floor (very soft joints, |V_z| ~ alpha):
+        // maximise the value itself by golden section in delta
+        Err(_) => golden_in_delta(|d| helical_point_at_delta(sw, d, twin).map(|p| value_of(&p, q)).unwrap_or(f64::NAN), a, c),
+    };
     let point = helical_point_at_delta(sw, d, twin)?;
     Ok(Optimum { quantity: q, omega: point.omega, value: value_of(&point, q), point })
+}
+
+/// The maximiser of `f` on `[a, b]` by golden section (to relative width `4 eps`).
+fn golden_in_delta(mut f: impl FnMut(f64) -> f64, a: f64, b: f64) -> f64 {
+    let g = 0.5 * (5f64.sqrt() - 1.0);
+    let (mut a, mut b) = (a, b);
+    let (mut x1, mut x2) = (b - g * (b - a), a + g * (b - a));
+    let (mut f1, mut f2) = (f(x1), f(x2));
+    for _ in 0..200 {
+        if (b - a).abs() <= 4.0 * f64::EPSILON * b.abs() {
+            break;
+        }
+        if f1 > f2 {
+            b = x2;
+            x2 = x1;
+            f2 = f1;
+            x1 = b - g * (b - a);
+            f1 = f(x1);
+        } else {
+            a = x1;
+            x1 = x2;
+            f1 = f2;
+            x2 = a + g * (b - a);
+            f2 = f(x2);
+        }
+    }
+    if f1 > f2 { x1 } else { x2 }
 }
 
 /// The optimum of `q` on a sampled branch (any `h`): the best sample's
@@ -135,8 +186,16 @@ pub fn optimum_on_branch(branch: &Branch, q: Quantity) -> Result<Optimum, Branch
         return Err(BranchError::NotAvailable { reason: "maximum at the end of the sampled range" });
     }
     let sw = branch.swimmer_at(pts[imax].omega)?;
-    let eval = |w: f64| helical_point(&sw, w, index, twin).map(|p| (value_of(&p, q), p));
-    let (mut a, mut b) = (pts[imax - 1].omega, pts[imax + 1].omega);
+    let eval = |w: f64| helical_point(&sw, w, index, twin);
+    golden_max(eval, pts[imax - 1].omega, pts[imax + 1].omega, q)
+}
+
+/// Golden-section search for the maximum of `|V_z|` or `|Delta z|` over
+/// `omega` in `[a, b]`, `point(omega)` giving the branch point at `omega`
+/// (to relative width `1e-12`).
+pub fn golden_max<F: FnMut(f64) -> Result<BranchPoint, BranchError>>(mut point: F, a: f64, b: f64, q: Quantity) -> Result<Optimum, BranchError> {
+    let mut eval = |w: f64| point(w).map(|p| (value_of(&p, q), p));
+    let (mut a, mut b) = (a, b);
     let g = 0.5 * (5f64.sqrt() - 1.0);
     let mut x1 = b - g * (b - a);
     let mut x2 = a + g * (b - a);

@@ -53,7 +53,18 @@ impl Convergency<f64> for RelConv {
 /// `|f(root)| <= max(f_rel, 64 eps max(|a|,|b|)/|b - a|) max(|f(a)|, |f(b)|)`
 /// (the second term is the rounding floor of a continuous function).
 pub fn find_root<F: FnMut(f64) -> f64>(mut f: F, a: f64, b: f64, tol: RootTolerance) -> Result<f64, BranchError> {
-    let (fa, fb) = (f(a), f(b));
+    find_root_scaled(|x| (f(x), 0.0), a, b, tol)
+}
+
+/// [`find_root`] for a function that also reports the scale of its terms:
+/// `f(x) = (value, scale)` with `scale >= sum |term|` over the terms (and
+/// rounded intermediate results) that `value` is the sum of. Rounding alone
+/// leaves `|value| ~ eps scale` at the exact root, so a residual
+/// `|f(root)| <= 64 eps scale(root)` is accepted as well, whatever the size
+/// of `|f|` at the bracket ends. A jump or a pole still leaves a residual far
+/// above both floors and is rejected.
+pub fn find_root_scaled<F: FnMut(f64) -> (f64, f64)>(mut f: F, a: f64, b: f64, tol: RootTolerance) -> Result<f64, BranchError> {
+    let ((fa, _), (fb, _)) = (f(a), f(b));
     if !(fa.is_finite() && fb.is_finite()) {
         return Err(BranchError::RootNotFound { a, b, residual: f64::NAN, reason: "function not finite at the bracket ends" });
     }
@@ -72,37 +83,37 @@ pub fn find_root<F: FnMut(f64) -> f64>(mut f: F, a: f64, b: f64, tol: RootTolera
     // floor too (a jump or a pole leaves |f| ~ f_scale and is still rejected).
     let floor = 64.0 * f64::EPSILON * a.abs().max(b.abs()) / (b - a).abs();
     let accept = tol.f_rel.max(floor) * f_scale;
+    let small = |(v, scale): (f64, f64)| v.is_finite() && (v.abs() <= accept || v.abs() <= 64.0 * f64::EPSILON * scale);
     let mut conv = RelConv { tol };
-    let brent = roots::find_root_brent(a, b, &mut f, &mut conv);
+    let brent = roots::find_root_brent(a, b, |x| f(x).0, &mut conv);
     if let Ok(x) = brent {
-        let fx = f(x);
-        if fx.is_finite() && fx.abs() <= accept && x >= a.min(b) && x <= a.max(b) {
+        if small(f(x)) && x >= a.min(b) && x <= a.max(b) {
             return Ok(x);
         }
     }
     // Verification failed (or Brent gave up): bisection, which keeps a valid bracket.
     let (mut lo, mut hi, mut flo) = (a, b, fa);
-    let mut best = (f64::INFINITY, lo);
+    let mut best = (f64::INFINITY, lo, false);
     for _ in 0..400 {
         let mid = 0.5 * (lo + hi);
         let fm = f(mid);
-        if !fm.is_finite() {
+        if !fm.0.is_finite() {
             break;
         }
-        if fm.abs() < best.0 {
-            best = (fm.abs(), mid);
+        if fm.0.abs() < best.0 {
+            best = (fm.0.abs(), mid, small(fm));
         }
-        if fm == 0.0 || (hi - lo).abs() <= tol.x_rel * mid.abs() + tol.x_abs {
+        if fm.0 == 0.0 || (hi - lo).abs() <= tol.x_rel * mid.abs() + tol.x_abs {
             break;
         }
-        if fm.signum() == flo.signum() {
+        if fm.0.signum() == flo.signum() {
             lo = mid;
-            flo = fm;
+            flo = fm.0;
         } else {
             hi = mid;
         }
     }
-    if best.0 <= accept {
+    if best.2 {
         Ok(best.1)
     } else {
         Err(BranchError::RootNotFound { a, b, residual: best.0, reason: "residual not small at the converged bracket (discontinuity?)" })
@@ -113,9 +124,15 @@ pub fn find_root<F: FnMut(f64) -> f64>(mut f: F, a: f64, b: f64, tol: RootTolera
 /// each refined by [`find_root`]; sorted ascending. Sign changes through a
 /// non-finite value or a jump (residual not small) are skipped.
 pub fn find_roots_in<F: FnMut(f64) -> f64>(mut f: F, a: f64, b: f64, n: usize, tol: RootTolerance) -> Vec<f64> {
+    find_roots_in_scaled(|x| (f(x), 0.0), a, b, n, tol)
+}
+
+/// [`find_roots_in`] for a function reporting the scale of its terms
+/// (see [`find_root_scaled`]).
+pub fn find_roots_in_scaled<F: FnMut(f64) -> (f64, f64)>(mut f: F, a: f64, b: f64, n: usize, tol: RootTolerance) -> Vec<f64> {
     let n = n.max(1);
     let xs: Vec<f64> = (0..=n).map(|i| a + (b - a) * i as f64 / n as f64).collect();
-    let ys: Vec<f64> = xs.iter().map(|&x| f(x)).collect();
+    let ys: Vec<f64> = xs.iter().map(|&x| f(x).0).collect();
     let mut out = Vec::new();
     for i in 0..n {
         let (y0, y1) = (ys[i], ys[i + 1]);
@@ -127,7 +144,7 @@ pub fn find_roots_in<F: FnMut(f64) -> f64>(mut f: F, a: f64, b: f64, n: usize, t
             continue;
         }
         if y0.signum() != y1.signum() && y1 != 0.0 {
-            if let Ok(r) = find_root(&mut f, xs[i], xs[i + 1], tol) {
+            if let Ok(r) = find_root_scaled(&mut f, xs[i], xs[i + 1], tol) {
                 out.push(r);
             }
         }

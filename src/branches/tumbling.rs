@@ -70,7 +70,12 @@ pub fn tumbling_deltas(sw: &Swimmer, omega: f64) -> Result<Vec<f64>, BranchError
         Ok(c) => alpha * d - omega * c.r_dz,
         Err(_) => f64::NAN,
     };
-    Ok(find_roots_in(f, DELTA_MIN, DELTA_MAX, 128, RootTolerance::default()))
+    let roots = find_roots_in(f, DELTA_MIN, DELTA_MAX, 128, RootTolerance::default());
+    if roots.is_empty() {
+        // a stiff joint (or a short tail) bends less than the scan limit: look below it
+        return Ok(find_roots_in(f, 1e-6 * DELTA_MIN, DELTA_MIN, 64, RootTolerance::default()));
+    }
+    Ok(roots)
 }
 
 /// The tumbling joint angle at `omega`: the smallest root of

@@ -14,13 +14,23 @@ fn num(x: Option<f64>) -> Value {
 
 /// The `nanoswim summary --json` object, with exactly the keys `alpha`,
 /// `eta`, `h`, `model`, `omega_0`, `delta_at_omega_0`, `step_out` (`null` or
-/// `{omega, kind, delta, imag}`), `omega_v`, `v_max`, `omega_z`, `pitch_max`,
-/// `search_limit` (nondimensional: `1/t_m`, `l_1/t_m`, `l_1`, rad).
+/// `{omega, kind, delta, imag, located, accuracy}`), `omega_v`, `v_max`,
+/// `omega_z`, `pitch_max`, `search_limit` (nondimensional: `1/t_m`,
+/// `l_1/t_m`, `l_1`, rad), `search_reason` (`"found"`, `"asymptotic"`,
+/// `"bound"`, `"no_stable_branch"`) and `family` (the helical family of the
+/// step-out and the optima, e.g. `"{1+}"`, `+` swimming towards `+z`; `null` if none).
 pub fn summary_json(s: &Summary) -> Value {
     let step_out = match &s.step_out {
         None => Value::Null,
         Some(so) => {
-            json!({ "omega": num(Some(so.omega)), "kind": so.kind, "delta": num(Some(so.delta)), "imag": num(so.imag) })
+            json!({
+                "omega": num(Some(so.omega)),
+                "kind": so.kind,
+                "delta": num(Some(so.delta)),
+                "imag": num(so.imag),
+                "located": so.located,
+                "accuracy": num(Some(so.accuracy)),
+            })
         }
     };
     json!({
@@ -36,6 +46,8 @@ pub fn summary_json(s: &Summary) -> Value {
         "omega_z": num(s.omega_z),
         "pitch_max": num(s.pitch_max),
         "search_limit": num(Some(s.search_limit)),
+        "search_reason": s.search_reason,
+        "family": s.family,
     })
 }
 

@@ -6,15 +6,13 @@
 //! [`crate::analysis::bifurcation_diagram`] (tumbling, `omega_0`, helical
 //! branches, step-out) and [`crate::branches::helical_optimum`] (closed-form
 //! `omega_v`, `omega_z` on helical branch `{1+}`); `h != 0` (no planar
-//! tumbling) uses the conic closed forms [`crate::branches::helical_branches`]
-//! and [`crate::branches::optimum_on_branch`] for the optima, and the stable
-//! helical family of [`crate::analysis::conic_diagram`] for the step-out.
+//! tumbling) uses the stable helical family of
+//! [`crate::analysis::conic_diagram`] for the step-out *and* the optima (the
+//! best continued point refined by golden section over the family's
+//! closed-form points), so that all three belong to one family (`family`).
 
 use super::ReportError;
-use crate::analysis::{
-    bifurcation_diagram, Diagram,
-    DiagramSettings, StepOut, SwimmerBranch,
-};
+use crate::analysis::{bifurcation_diagram, ConicFamily, Diagram, DiagramSettings, SearchReason, StepOut, SwimmerBranch};
 use crate::branches::{self, Quantity, Twin};
 use crate::model::{ModelVariant, Params, PhysicalParams, Swimmer, Units};
 
@@ -38,9 +36,11 @@ impl Default for Resolution {
 }
 
 impl Resolution {
-    /// The same with the step-out search up to `omega_max` (in `1/t_m`).
+    /// The same with the step-out search (continuation and closed-form
+    /// search) up to `omega_max` (in `1/t_m`).
     pub fn with_omega_max(mut self, omega_max: f64) -> Self {
         self.diagram.omega_max = omega_max;
+        self.diagram.search_max = omega_max;
         self
     }
 }
@@ -56,6 +56,10 @@ pub struct StepOutInfo {
     pub delta: f64,
     /// Hopf crossing frequency `|Im lambda|` (units `1/t_m`); `None` for a fold.
     pub imag: Option<f64>,
+    /// The defining system converged at the point (JSON `step_out.located`).
+    pub located: bool,
+    /// Estimated error of `omega` (units `1/t_m`, JSON `step_out.accuracy`).
+    pub accuracy: f64,
 }
 
 /// The key numbers of one dimensionless parameter set (`nanoswim summary`).
@@ -87,6 +91,12 @@ pub struct Summary {
     pub pitch_max: Option<f64>,
     /// Largest `omega` the step-out search covered (units `1/t_m`).
     pub search_limit: f64,
+    /// Why the search stopped there ([`SearchReason::name`]; JSON `search_reason`).
+    pub search_reason: &'static str,
+    /// The helical family the step-out and the optima belong to, as
+    /// `{index sign}` with the user-facing twin convention (`+` swims towards
+    /// `+z`); JSON `family`.
+    pub family: Option<String>,
     /// Remarks for a human reader (workarounds used, optimum beyond the step-out, ...).
     pub notes: Vec<String>,
     /// The diagram (for `h = 0`), for figures and CSV.
@@ -102,20 +112,10 @@ pub struct Summary {
 
 fn step_out_info(s: &StepOut) -> Option<StepOutInfo> {
     match *s {
-        StepOut::Hopf {
-            omega, delta, imag, ..
-        } => Some(StepOutInfo {
-            omega,
-            kind: "hopf",
-            delta,
-            imag: imag.is_finite().then_some(imag),
-        }),
-        StepOut::Fold { omega, delta } => Some(StepOutInfo {
-            omega,
-            kind: "fold",
-            delta,
-            imag: None,
-        }),
+        StepOut::Hopf { omega, delta, imag, located, accuracy, .. } => {
+            Some(StepOutInfo { omega, kind: "hopf", delta, imag: imag.is_finite().then_some(imag), located, accuracy })
+        }
+        StepOut::Fold { omega, delta, located, accuracy } => Some(StepOutInfo { omega, kind: "fold", delta, imag: None, located, accuracy }),
         StepOut::NotFound { .. } => None,
     }
 }
@@ -128,9 +128,10 @@ fn optimum(
     q: Quantity,
     res: &Resolution,
     twin: Twin,
+    component: usize,
 ) -> Result<(f64, f64), ReportError> {
     if sw.params().h == 0.0 {
-        let o = branches::helical_optimum(sw, 1, twin, q)?;
+        let o = branches::helical_optimum(sw, component, twin, q)?;
         Ok((o.omega, o.value))
     } else {
         let b = conic_branch_1(sw, res, twin)?;
@@ -174,6 +175,8 @@ pub fn summarize(sw: &Swimmer, res: &Resolution) -> Result<Summary, ReportError>
         omega_z: None,
         pitch_max: None,
         search_limit: res.diagram.omega_max,
+        search_reason: SearchReason::Bound.name(),
+        family: None,
         notes: Vec::new(),
         diagram: None,
         stable_helical: None,
@@ -188,6 +191,8 @@ pub fn summarize(sw: &Swimmer, res: &Resolution) -> Result<Summary, ReportError>
             StepOut::NotFound { search_limit } => search_limit,
             _ => d.search_limit,
         };
+        s.search_reason = d.search_reason.name();
+        s.family = d.stable_helical().map(|_| "{1+}".to_string());
         s.stable_helical = d.stable_helical().map(|h| h.branch.clone());
         if s.omega_0.is_none() {
             s.notes.push(format!("no branch point found on tumbling up to omega = {:.4} (tumbling stop: {:?})", d.search_limit, d.tumbling.stop));
@@ -214,6 +219,13 @@ pub fn summarize(sw: &Swimmer, res: &Resolution) -> Result<Summary, ReportError>
                         s.notes.push(format!("h != 0: no planar tumbling; step-out of the stable helical family `{}` (analysis::conic_diagram)", f.label));
                         s.stable_helical = Some(f.branch.clone());
                         s.twin = f.twin;
+                        s.family = family_label(sw, f);
+                        for q in [Quantity::Speed, Quantity::Pitch] {
+                            match family_optimum(sw, f, q) {
+                                Ok(o) => set_optimum(&mut s, q, o.omega, o.value),
+                                Err(e) => s.notes.push(format!("no {} optimum on the stable family: {e}", qname(q))),
+                            }
+                        }
                     }
                     None => s.notes.push(
                         "h != 0: no stable helical family found (analysis::conic_diagram)".into(),
@@ -225,26 +237,87 @@ pub fn summarize(sw: &Swimmer, res: &Resolution) -> Result<Summary, ReportError>
             )),
         }
     }
-    for q in [Quantity::Speed, Quantity::Pitch] {
-        match optimum(sw, q, res, s.twin) {
-            Ok((w, v)) => {
-                if let Some(so) = &s.step_out {
-                    if w > so.omega {
-                        s.notes.push(format!(
-                            "the {} optimum (omega = {w:.4}) lies beyond the step-out (unstable)",
-                            qname(q)
-                        ));
-                    }
-                }
-                match q {
-                    Quantity::Speed => (s.omega_v, s.v_max) = (Some(w), Some(v)),
-                    Quantity::Pitch => (s.omega_z, s.pitch_max) = (Some(w), Some(v)),
-                }
+    // h != 0: the optima are those of the stable family (above); without
+    // one, those of the closed-form branch {1 twin}
+    // h = 0: the closed-form component whose junction with tumbling is omega_0
+    let component = match (p.h == 0.0, s.delta_at_omega_0) {
+        (true, Some(d0)) => branches::helical_components(sw)
+            .ok()
+            .and_then(|cs| {
+                cs.iter()
+                    .flat_map(|c| c.junctions.iter().map(move |j| (c.index, (j.delta - d0).abs())))
+                    .min_by(|a, b| a.1.total_cmp(&b.1))
+                    .map(|(i, _)| i)
+            })
+            .unwrap_or(1),
+        _ => 1,
+    };
+    if p.h == 0.0 || s.stable_helical.is_none() {
+        for q in [Quantity::Speed, Quantity::Pitch] {
+            match optimum(sw, q, res, s.twin, component) {
+                Ok((w, v)) => set_optimum(&mut s, q, w, v),
+                Err(e) => s.notes.push(format!("no {} optimum: {e}", qname(q))),
             }
-            Err(e) => s.notes.push(format!("no {} optimum: {e}", qname(q))),
         }
     }
     Ok(s)
+}
+
+fn set_optimum(s: &mut Summary, q: Quantity, w: f64, v: f64) {
+    if let Some(so) = &s.step_out {
+        if w > so.omega {
+            s.notes.push(format!("the {} optimum (omega = {w:.4}) lies beyond the step-out (unstable)", qname(q)));
+        }
+    }
+    match q {
+        Quantity::Speed => (s.omega_v, s.v_max) = (Some(w), Some(v)),
+        Quantity::Pitch => (s.omega_z, s.pitch_max) = (Some(w), Some(v)),
+    }
+}
+
+/// The closed-form helical point of family `f` at `omega`: among the roots of
+/// the scalar equation with `f`'s mirror twin, the one nearest the family's
+/// continued joint angle there.
+fn family_point(sw: &Swimmer, f: &ConicFamily, omega: f64) -> Result<(usize, branches::BranchPoint), branches::BranchError> {
+    let near = f.delta_at(omega).ok_or(branches::BranchError::OutOfDomain { condition: "inside the family's frequency range", name: "omega", value: omega })?;
+    branches::helical_at(sw, omega)?
+        .into_iter()
+        .filter_map(|(k, p)| match k {
+            branches::BranchKind::Helical { index, twin } if twin == f.twin => Some((index, p)),
+            _ => None,
+        })
+        .min_by(|a, b| (a.1.delta - near).abs().total_cmp(&(b.1.delta - near).abs()))
+        .filter(|(_, p)| (p.delta - near).abs() < 0.05)
+        .ok_or(branches::BranchError::OutOfDomain { condition: "a closed-form root on the family", name: "omega", value: omega })
+}
+
+/// The optimum of `q` on the continued family `f` (`h != 0`): the best of its
+/// points, refined by golden section over the closed-form points of the family.
+fn family_optimum(sw: &Swimmer, f: &ConicFamily, q: Quantity) -> Result<branches::Optimum, branches::BranchError> {
+    let pts = &f.branch.points;
+    let val = |p: &crate::analysis::SwimmerPoint| match q {
+        Quantity::Speed => p.vz.abs(),
+        Quantity::Pitch => p.pitch.abs(),
+    };
+    let (i, _) = pts
+        .iter()
+        .enumerate()
+        .max_by(|a, b| val(a.1).total_cmp(&val(b.1)))
+        .ok_or(branches::BranchError::NotAvailable { reason: "empty family" })?;
+    if i == 0 || i + 1 >= pts.len() {
+        return Err(branches::BranchError::NotAvailable { reason: "maximum at the end of the family (no interior optimum)" });
+    }
+    let (a, b) = (pts[i - 1].omega.min(pts[i + 1].omega), pts[i - 1].omega.max(pts[i + 1].omega));
+    branches::golden_max(|w| family_point(sw, f, w).map(|(_, p)| p), a, b, q)
+}
+
+/// `{index sign}` of family `f`: the closed-form root index at its middle
+/// point and the sense of its swimming (`+`: towards `+z`).
+fn family_label(sw: &Swimmer, f: &ConicFamily) -> Option<String> {
+    let pts = &f.branch.points;
+    let mid = pts.get(pts.len() / 2)?;
+    let (index, _) = family_point(sw, f, mid.omega).ok()?;
+    Some(format!("{{{}{}}}", index, if f.sense > 0 { "+" } else { "-" }))
 }
 
 fn qname(q: Quantity) -> &'static str {

@@ -1,0 +1,144 @@
+//! Linear stability along the closed-form helical branch (`h = 0`), and the
+//! step-out located on it.
+//!
+//! For `h = 0` every helical state is explicit in the joint angle `delta`
+//! ([`crate::branches::HelicalClosedForm`]): `omega(delta)` and the Euler
+//! state. The Jacobian `J(delta)` of the rotating-frame field is taken in an
+//! exponential chart centred at that state ([`Swimmer::regular_linearization`],
+//! exact), so stability is a function of one variable. With the
+//! characteristic polynomial `lambda^4 + a_1 lambda^3 + a_2 lambda^2 + a_3 lambda + a_4`
+//! (Faddeev–LeVerrier), a complex pair crosses the imaginary axis exactly
+//! where the Hurwitz determinant
+//!
+//! `Delta_3 = a_1 a_2 a_3 - a_3^2 - a_1^2 a_4`
+//!
+//! vanishes with `a_1, a_3, a_4 > 0` (the Hopf defining equation of a 4x4,
+//! crossing frequency `omega_H = sqrt(a_3 / a_1)`). A Hopf step-out is the
+//! root of `Delta_3(delta)`, located by the bracketed root finder to rounding;
+//! this needs no continuation and no eigenvalue pairing.
+
+use super::error::AnalysisError;
+use crate::branches::{find_root_scaled, BranchError, HelicalClosedForm, RootTolerance, Twin};
+use crate::model::chart::euler_zxz;
+use crate::model::{ExpChart, Swimmer};
+use nalgebra::{Complex, Matrix3, Matrix4, Vector4};
+
+/// Linearisation of the model at one closed-form helical state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HelicalLinearization {
+    /// Joint angle `delta` (rad).
+    pub delta: f64,
+    /// `omega(delta)` (units `1/t_m`).
+    pub omega: f64,
+    /// Head orientation `euler_zxz(beta, theta, psi)` relative to the rotating frame.
+    pub rotation: Matrix3<f64>,
+    /// Jacobian of the regular-chart field at the state, chart centred there (units `1/t_m`).
+    pub jacobian: Matrix4<f64>,
+}
+
+impl HelicalLinearization {
+    /// The closed-form state of twin `twin` at `delta` and its exact Jacobian.
+    /// Fails when the state does not exist at `delta` (or `h != 0`).
+    pub fn new(sw: &Swimmer, delta: f64, twin: Twin) -> Result<Self, AnalysisError> {
+        let cf = HelicalClosedForm::<f64>::new(sw, delta, twin)?;
+        if !cf.exists() {
+            return Err(BranchError::OutOfDomain { condition: "|K| <= 1 and |alpha delta/(omega r_dz)| <= 1", name: "delta", value: delta }.into());
+        }
+        let q = cf.state();
+        let rotation = euler_zxz(q[0], q[1], q[2]);
+        let omega = cf.omega();
+        let (_, jacobian, _) = sw.regular_linearization(&ExpChart::new(rotation), &Vector4::new(0.0, 0.0, 0.0, delta), omega)?;
+        Ok(HelicalLinearization { delta, omega, rotation, jacobian })
+    }
+
+    /// `(a_1, a_2, a_3, a_4)` of `det(lambda I - J)`.
+    pub fn characteristic(&self) -> [f64; 4] {
+        characteristic_polynomial(&self.jacobian)
+    }
+
+    /// Eigenvalues, ascending real part.
+    pub fn eigenvalues(&self) -> [Complex<f64>; 4] {
+        let ev = self.jacobian.complex_eigenvalues();
+        let mut v = [ev[0], ev[1], ev[2], ev[3]];
+        v.sort_by(|a, b| a.re.total_cmp(&b.re));
+        v
+    }
+
+    /// Number of eigenvalues with positive real part, by the Routh–Hurwitz
+    /// sign changes of `(1, a_1, Delta_2/a_1, Delta_3/Delta_2, a_4)`.
+    pub fn n_unstable(&self) -> usize {
+        routh_unstable(&self.characteristic())
+    }
+
+    /// `(Delta_3, its rounding scale)` (see the module documentation).
+    pub fn hurwitz(&self) -> (f64, f64) {
+        hurwitz_3(&self.characteristic())
+    }
+}
+
+/// `(a_1, a_2, a_3, a_4)` with `det(lambda I - m) = lambda^4 + a_1 lambda^3 + a_2 lambda^2 + a_3 lambda + a_4`
+/// (Faddeev–LeVerrier recursion).
+pub fn characteristic_polynomial(m: &Matrix4<f64>) -> [f64; 4] {
+    let id = Matrix4::<f64>::identity();
+    let mut mk = id;
+    let mut a = [0.0; 4];
+    for k in 1..=4 {
+        let am = m * mk;
+        a[k - 1] = -am.trace() / k as f64;
+        mk = am + id * a[k - 1];
+    }
+    a
+}
+
+/// `Delta_3 = a_1 a_2 a_3 - a_3^2 - a_1^2 a_4` and the sum of the magnitudes of its terms.
+pub fn hurwitz_3(a: &[f64; 4]) -> (f64, f64) {
+    let t = [a[0] * a[1] * a[2], a[2] * a[2], a[0] * a[0] * a[3]];
+    (t[0] - t[1] - t[2], t.iter().map(|x| x.abs()).sum())
+}
+
+/// Number of roots with positive real part of `lambda^4 + a_1 lambda^3 + ...`
+/// from the sign changes of the first column of the Routh array (no zero pivots assumed).
+pub fn routh_unstable(a: &[f64; 4]) -> usize {
+    let d2 = a[0] * a[1] - a[2];
+    let (d3, _) = hurwitz_3(a);
+    let col = [1.0, a[0], d2 / a[0], d3 / d2, a[3]];
+    col.windows(2).filter(|w| w[0].signum() != w[1].signum()).count()
+}
+
+/// A Hopf point of the closed-form helical branch.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ClosedFormHopf {
+    /// `omega_H` (units `1/t_m`).
+    pub omega: f64,
+    /// Joint angle there (rad).
+    pub delta: f64,
+    /// Crossing frequency `sqrt(a_3 / a_1)` (units `1/t_m`).
+    pub imag: f64,
+    /// Estimated error of `omega`: `|Delta_3| / |dDelta_3/d delta| |d omega / d delta|`
+    /// plus the rounding of `omega` itself.
+    pub accuracy: f64,
+}
+
+/// The Hopf point of twin `twin` with `delta` between `d_a` and `d_b`
+/// (`Delta_3` must change sign there), by bracketed root finding on `Delta_3(delta)`.
+pub fn locate_hopf(sw: &Swimmer, twin: Twin, d_a: f64, d_b: f64) -> Result<ClosedFormHopf, AnalysisError> {
+    let f = |d: f64| match HelicalLinearization::new(sw, d, twin) {
+        Ok(l) => l.hurwitz(),
+        Err(_) => (f64::NAN, 0.0),
+    };
+    let tol = RootTolerance { x_rel: 2.0 * f64::EPSILON, ..RootTolerance::default() };
+    let d = find_root_scaled(f, d_a.min(d_b), d_a.max(d_b), tol)?;
+    let l = HelicalLinearization::new(sw, d, twin)?;
+    let a = l.characteristic();
+    if !(a[0] > 0.0 && a[2] > 0.0 && a[3] > 0.0) {
+        return Err(AnalysisError::InvalidSettings { field: "delta bracket", reason: "Delta_3 = 0 there is a neutral saddle, not a Hopf point" });
+    }
+    // error estimate: Newton correction in delta mapped to omega, by central differences
+    let h = 1e-6 * d;
+    let (lp, lm) = (HelicalLinearization::new(sw, d + h, twin)?, HelicalLinearization::new(sw, d - h, twin)?);
+    let dd3 = (lp.hurwitz().0 - lm.hurwitz().0) / (2.0 * h);
+    let dw = (lp.omega - lm.omega) / (2.0 * h);
+    let (d3, _) = l.hurwitz();
+    let accuracy = (d3 / dd3).abs() * dw.abs() + (d * f64::EPSILON * dw.abs()) + 4.0 * f64::EPSILON * l.omega;
+    Ok(ClosedFormHopf { omega: l.omega, delta: d, imag: (a[2] / a[0]).sqrt(), accuracy })
+}

@@ -1,0 +1,194 @@
+//! Trustworthy answers of the closed forms and the swimmer analysis over the
+//! whole parameter range: root acceptance at large omega, the Hopf step-out
+//! against an independent computation, extreme parameters.
+
+use nalgebra::{Complex, Matrix4, Vector4};
+use nanoswim::branches::{helical_at, BranchKind, HelicalClosedForm, Twin};
+use nanoswim::model::chart::euler_zxz;
+use nanoswim::model::{ExpChart, ModelVariant, Params, Swimmer};
+
+fn simplified(alpha: f64, variant: ModelVariant) -> Swimmer {
+    Swimmer::new(Params::paper_simplified(alpha, 1.0).unwrap(), variant).unwrap()
+}
+
+/// The model's equilibrium residual `g = F - R_rot (omega n, 0)` at an Euler
+/// state, and the scale of its terms (`|F| + omega |R_rot| |n|`).
+fn model_g(sw: &Swimmer, qa: &Vector4<f64>, omega: f64) -> (f64, f64) {
+    let q = euler_zxz(qa[0], qa[1], qa[2]);
+    let rr = sw.resistance(qa[3]).unwrap();
+    let g = sw.body_rhs_at(&rr, &q, qa[3], omega);
+    let rot = sw.rotation_coupling(&rr, qa[3]);
+    let scale = 1.0 + sw.params().alpha * qa[3].abs() + omega * rot.amax();
+    (g.amax(), scale)
+}
+
+#[test]
+fn helical_roots_found_at_every_large_omega() {
+    // issue: {1+-} missing at ~40 % of omega above 50-80 (residual at rounding rejected)
+    for variant in ModelVariant::ALL {
+        for alpha in [0.3, 1.0, 4.0] {
+            let sw = simplified(alpha, variant);
+            for k in 0..=120 {
+                let omega = 20.0 * 10f64.powf(2.0 * k as f64 / 120.0); // 20 .. 2000
+                let found = helical_at(&sw, omega).unwrap();
+                for twin in Twin::BOTH {
+                    let (_, p) = found
+                        .iter()
+                        .find(|(kind, _)| *kind == BranchKind::Helical { index: 1, twin })
+                        .unwrap_or_else(|| panic!("{variant:?} alpha {alpha} omega {omega}: no {{1{}}}", twin.symbol()));
+                    assert!((p.omega - omega).abs() <= 1e-10 * omega, "{variant:?} alpha {alpha}: omega {} vs {omega}", p.omega);
+                    let (g, scale) = model_g(&sw, &p.qa, omega);
+                    assert!(g <= 1e-12 * scale, "{variant:?} alpha {alpha} omega {omega}: |g| {g:e} vs scale {scale:e}");
+                }
+            }
+        }
+    }
+}
+
+/// Jacobian of the regular-chart field at the closed-form state (num-dual
+/// sweeps of the field, chart centred at the state), for the independent checks.
+fn dual_jacobian(sw: &Swimmer, delta: f64, twin: Twin) -> (f64, Matrix4<f64>) {
+    let cf = HelicalClosedForm::<f64>::new(sw, delta, twin).unwrap();
+    let q = cf.state();
+    let chart = ExpChart::new(euler_zxz(q[0], q[1], q[2]));
+    let s = sw.with_omega(cf.omega()).unwrap();
+    let (_, j): (Vector4<f64>, Matrix4<f64>) = num_dual::jacobian(|x| s.regular_field(&chart, &x).unwrap(), &Vector4::new(0.0, 0.0, 0.0, delta));
+    (cf.omega(), j)
+}
+
+fn sorted_eigs(j: &Matrix4<f64>) -> Vec<Complex<f64>> {
+    let mut v: Vec<Complex<f64>> = j.complex_eigenvalues().iter().copied().collect();
+    v.sort_by(|a, b| b.re.total_cmp(&a.re));
+    v
+}
+
+/// Independent Hopf step-out of the printed model's stable helical branch:
+/// closed-form branch in delta from the junction with tumbling towards
+/// larger omega, eigenvalues of the num-dual Jacobian, first sign change of
+/// the largest real part, bisection in delta. `None` if the first crossing is
+/// real (a fold) or there is none below omega = 1e4; `Some((omega, |Im|))` otherwise.
+fn independent_hopf(sw: &Swimmer) -> Option<(f64, f64)> {
+    let d0 = nanoswim::branches::omega_0(sw).unwrap().delta;
+    let top = |d: f64| {
+        let (w, j) = dual_jacobian(sw, d, Twin::Plus);
+        (w, sorted_eigs(&j)[0])
+    };
+    let mut prev = d0 * (1.0 - 1e-3);
+    if top(prev).1.re > 0.0 {
+        return None; // born unstable
+    }
+    loop {
+        let d = prev * 0.995;
+        let (w, e) = top(d);
+        if w > 1e4 {
+            return None;
+        }
+        if e.re > 0.0 {
+            if e.im == 0.0 {
+                return None;
+            }
+            let (mut lo, mut hi) = (d, prev); // Re > 0 at lo (larger omega), < 0 at hi
+            for _ in 0..200 {
+                let mid = 0.5 * (lo + hi);
+                if mid == lo || mid == hi {
+                    break;
+                }
+                if top(mid).1.re > 0.0 {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            let (w, e) = top(0.5 * (lo + hi));
+            return Some((w, e.im.abs()));
+        }
+        prev = d;
+    }
+}
+
+#[test]
+fn printed_hopf_step_out_located_for_alpha_scan() {
+    use nanoswim::analysis::{bifurcation_diagram, DiagramSettings, StepOut};
+    let mut tested = 0;
+    for k in 0..60 {
+        let alpha = 0.01 * 1000f64.powf(k as f64 / 59.0); // 0.01 .. 10
+        let sw = simplified(alpha, ModelVariant::PaperPrinted);
+        let Some((w_ref, im_ref)) = independent_hopf(&sw) else { continue };
+        let d = bifurcation_diagram(&sw, &DiagramSettings::default()).unwrap();
+        match d.step_out {
+            StepOut::Hopf { omega, imag, located, accuracy, .. } => {
+                assert!(located, "alpha {alpha}: Hopf not located");
+                assert!((omega - w_ref).abs() <= 1e-9 * w_ref, "alpha {alpha}: Hopf at {omega} vs independent {w_ref}");
+                assert!(accuracy <= 1e-9 * w_ref, "alpha {alpha}: accuracy {accuracy:e}");
+                assert!((imag - im_ref).abs() <= 1e-6 * im_ref, "alpha {alpha}: |Im| {imag} vs {im_ref}");
+            }
+            ref s => panic!("alpha {alpha}: step-out {s:?}, independent Hopf at {w_ref}"),
+        }
+        tested += 1;
+    }
+    assert!(tested >= 50, "only {tested} alphas with a Hopf step-out");
+}
+
+fn summary(alpha: f64, eta: f64, h: f64, variant: ModelVariant) -> nanoswim::report::Summary {
+    let sw = Swimmer::new(Params::slender(alpha, 1.0, eta, h).unwrap(), variant).unwrap();
+    nanoswim::report::summarize(&sw, &nanoswim::report::Resolution::default()).unwrap()
+}
+
+#[test]
+fn printed_hopf_reproducers() {
+    // issue: 26.4552 (alpha 0.266) and 25.228 (alpha 0.25) were mislocated;
+    // values from an independent complex-step Jacobian refined by bisection
+    for (alpha, w) in [(0.266, 26.443459), (0.25, 25.322999)] {
+        let s = summary(alpha, 1.0, 0.0, ModelVariant::PaperPrinted);
+        let so = s.step_out.expect("step-out");
+        assert_eq!(so.kind, "hopf");
+        assert!(so.located);
+        assert!((so.omega - w).abs() <= 1e-6, "alpha {alpha}: {} vs {w}", so.omega);
+    }
+    // beyond the continuation bound 100: found by the closed-form search
+    let s = summary(2.0, 1.0, 0.0, ModelVariant::PaperPrinted);
+    let so = s.step_out.expect("alpha 2 printed: Hopf at 169.13");
+    assert_eq!(so.kind, "hopf");
+    assert!((so.omega - 169.13).abs() < 0.005, "{}", so.omega);
+    let w_ref = independent_hopf(&simplified(2.0, ModelVariant::PaperPrinted)).unwrap().0;
+    assert!((so.omega - w_ref).abs() <= 1e-9 * w_ref);
+}
+
+#[test]
+fn first_principles_search_reaches_asymptotic_regime() {
+    for alpha in [0.01, 0.1, 1.0, 10.0, 100.0] {
+        let s = summary(alpha, 1.0, 0.0, ModelVariant::FirstPrinciples);
+        if s.step_out.is_none() {
+            assert_eq!(s.search_reason, "asymptotic", "alpha {alpha}");
+            assert!(s.search_limit >= 1e4, "alpha {alpha}: search limit {}", s.search_limit);
+        } else {
+            assert_eq!(s.search_reason, "found");
+        }
+    }
+}
+
+
+/// Brute-force maximum of |V_z| and |Delta z| over the closed-form branch
+/// `{1+}` sampled densely in delta (uniform and clustered at the ends).
+fn sampled_optima(sw: &Swimmer) -> (f64, f64) {
+    let b = nanoswim::branches::helical_branch_by_delta(sw, 1, Twin::Plus, 20000).unwrap();
+    let v = b.points.iter().map(|p| p.vz.abs()).fold(0.0, f64::max);
+    let z = b.points.iter().map(|p| p.pitch.abs()).fold(0.0, f64::max);
+    (v, z)
+}
+
+#[test]
+fn extreme_parameters_answered_against_closed_forms() {
+    // issue: alpha 20 and (alpha 1, eta 0.3) were refused, alpha <= 1e-3 had no v_max
+    for (alpha, eta) in [(20.0, 1.0), (1.0, 0.3), (1e-3, 1.0), (100.0, 1.0)] {
+        let s = summary(alpha, eta, 0.0, ModelVariant::FirstPrinciples);
+        let sw = Swimmer::new(Params::slender(alpha, 1.0, eta, 0.0).unwrap(), ModelVariant::FirstPrinciples).unwrap();
+        let j = nanoswim::branches::omega_0(&sw).unwrap_or_else(|e| panic!("alpha {alpha} eta {eta}: {e}"));
+        let w0 = s.omega_0.expect("omega_0");
+        assert!((w0 - j.omega).abs() <= 1e-6 * j.omega, "alpha {alpha} eta {eta}: omega_0 {w0} vs {}", j.omega);
+        let (v, _) = sampled_optima(&sw);
+        let v_max = s.v_max.expect("v_max");
+        // the optimum is at least the best sample and within the sampling error of it
+        assert!(v_max >= v * (1.0 - 1e-12) && v_max <= v * (1.0 + 1e-4), "alpha {alpha} eta {eta}: v_max {v_max} vs sampled {v}");
+    }
+}
