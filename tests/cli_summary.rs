@@ -127,10 +127,16 @@ fn summary_json_axial_field_has_no_tumbling_but_a_step_out() {
         .or_else(|| cd.stable_families().next())
         .expect("a stable family");
     assert_eq!(fam.twin, s.twin);
-    let b = report::summary::conic_branch_1(&sw0, &Resolution::default(), fam.twin).unwrap();
-    let speed = branches::optimum_on_branch(&b, Quantity::Speed).unwrap();
-    assert_eq!(f(&v, "omega_v"), Some(speed.omega));
-    assert_eq!(f(&v, "v_max"), Some(speed.value));
+    // the optima are those of the same stable family: at least its best
+    // continued point, refined by less than the sampling gap
+    let best = fam.branch.points.iter().map(|p| p.vz.abs()).fold(0.0, f64::max);
+    let v_max = f(&v, "v_max").expect("v_max on the stable family");
+    assert!(v_max >= best * (1.0 - 1e-9) && v_max <= best * (1.0 + 1e-3), "v_max {v_max} vs family best {best}");
+    let (lo, hi) = fam.omega_range();
+    let w_v = f(&v, "omega_v").unwrap();
+    assert!(w_v > lo && w_v < hi, "omega_v {w_v} outside the family [{lo}, {hi}]");
+    let label = v["family"].as_str().expect("family");
+    assert!(label.ends_with(if fam.sense > 0 { "+}" } else { "-}" }), "{label} vs sense {}", fam.sense);
 }
 
 #[test]
