@@ -142,3 +142,32 @@ pub fn locate_hopf(sw: &Swimmer, twin: Twin, d_a: f64, d_b: f64) -> Result<Close
     let accuracy = (d3 / dd3).abs() * dw.abs() + (d * f64::EPSILON * dw.abs()) + 4.0 * f64::EPSILON * l.omega;
     Ok(ClosedFormHopf { omega: l.omega, delta: d, imag: (a[2] / a[0]).sqrt(), accuracy })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Block-diagonal matrix with eigenvalues `re ± i im` and `r1`, `r2`.
+    fn blocks(re: f64, im: f64, r1: f64, r2: f64) -> Matrix4<f64> {
+        Matrix4::new(re, im, 0.0, 0.0, -im, re, 0.0, 0.0, 0.0, 0.0, r1, 0.0, 0.0, 0.0, 0.0, r2)
+    }
+
+    #[test]
+    fn characteristic_polynomial_of_known_spectra() {
+        // (l-1)(l-2)(l-3)(l-4) = l^4 - 10 l^3 + 35 l^2 - 50 l + 24
+        let a = characteristic_polynomial(&Matrix4::from_diagonal(&nalgebra::Vector4::new(1.0, 2.0, 3.0, 4.0)));
+        for (x, y) in a.iter().zip([-10.0, 35.0, -50.0, 24.0]) {
+            assert!((x - y).abs() < 1e-12, "{a:?}");
+        }
+        // the Routh count equals the number of eigenvalues with Re > 0
+        assert_eq!(routh_unstable(&characteristic_polynomial(&blocks(-1.0, 2.0, -3.0, -0.5))), 0);
+        assert_eq!(routh_unstable(&characteristic_polynomial(&blocks(-1.0, 2.0, -3.0, 0.5))), 1);
+        assert_eq!(routh_unstable(&characteristic_polynomial(&blocks(0.1, 1.0, -2.0, -5.0))), 2);
+        // Delta_3 vanishes with a pair on the imaginary axis and changes sign across it
+        let (d0, scale) = hurwitz_3(&characteristic_polynomial(&blocks(0.0, 1.5, -2.0, -3.0)));
+        assert!(d0.abs() <= 1e-13 * scale, "{d0} {scale}");
+        let (dm, _) = hurwitz_3(&characteristic_polynomial(&blocks(-0.01, 1.5, -2.0, -3.0)));
+        let (dp, _) = hurwitz_3(&characteristic_polynomial(&blocks(0.01, 1.5, -2.0, -3.0)));
+        assert!(dm > 0.0 && dp < 0.0, "{dm} {dp}");
+    }
+}
