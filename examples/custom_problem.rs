@@ -1,8 +1,8 @@
 //! Your own system in the continuation engine: write `f(x, p)` once over a
 //! dual scalar; derivatives, stability, folds, Hopf points and `l1` come for free.
 //! Run: `cargo run --release --example custom_problem`
-use nalgebra::{allocator::Allocator, Const, DefaultAllocator, OVector, Vector2};
-use nanoswim::continuation::*;
+use nanoswim::nalgebra::{allocator::Allocator, Const, DefaultAllocator, OVector, Vector2};
+use nanoswim::prelude::*;
 
 /// Brusselator `x' = a - (b+1) x + x^2 y`, `y' = b x - x^2 y`, continued in `b`:
 /// equilibrium `(a, b/a)`, Hopf at `b = 1 + a^2` with frequency `a`.

@@ -16,7 +16,33 @@
 //! * [`analysis`]: the swimmer in the continuation engine: `omega_0`, step-out, diagrams.
 //! * [`simulate`]: time integration and motion-regime classification.
 //! * [`plot`]: pictures (SVG/PNG) of branches and sweeps.
+//! * [`report`]: the numbers, tables, CSV/JSON records and figures of the `nanoswim` CLI.
 //! * [`scalar`]: the dual-number scalar trait every vector field is written over.
+//!
+//! [`prelude`] gathers the usual names; [`nalgebra`] and [`num_dual`] are
+//! re-exported at the versions the public API uses.
+
+/// The `nalgebra` this crate is built with: vectors and matrices of the
+/// public API ([`continuation::Problem`], [`model`] states) are its types, so
+/// `use nanoswim::nalgebra` avoids pinning a second, possibly different, copy.
+pub use nalgebra;
+/// The `num-dual` this crate is built with (the dual numbers behind [`scalar::DualScalar`]).
+pub use num_dual;
+
+/// The names most programs need, for `use nanoswim::prelude::*`: the
+/// continuation engine (without its `Result` alias, so a user's own
+/// `Result<T, E>` keeps working), the model, the swimmer analysis and the
+/// simulation entry points.
+pub mod prelude {
+    pub use crate::analysis::{bifurcation_diagram, conic_diagram, ConicSettings, Diagram, DiagramSettings, StepOut};
+    pub use crate::continuation::{
+        continuation, switch_branch, Bifurcation, BifurcationKind, Branch, Continuation, ContinuationError,
+        ContinuationSettings, Detection, DimAllocator, Direction, DualScalar, Point, Problem, Side, StartPoint,
+        StateDim, StopReason,
+    };
+    pub use crate::model::{ModelError, ModelVariant, Params, PhysicalParams, Swimmer, Units};
+    pub use crate::simulate::{simulate, sweep, Regime, RunSettings, SimError};
+}
 
 pub mod analysis;
 pub mod branches;

@@ -210,7 +210,8 @@ fn closes_loop(points: &[SwimmerPoint], farthest: &mut f64) -> bool {
 
 /// Start data for [`continue_branch`] from an approximate equilibrium:
 /// Newton at fixed `omega` in a chart centred at the guess, direction `+omega`
-/// or `-omega`.
+/// or `-omega`. `rotation` must be a rotation matrix
+/// ([`crate::model::ModelError::NotARotation`] otherwise).
 pub fn start_from_guess(
     sw: &Swimmer,
     rotation: &Matrix3<f64>,
@@ -218,6 +219,7 @@ pub fn start_from_guess(
     omega: f64,
     settings: &ContinuationSettings,
 ) -> Result<(ExpChart, StartPoint<Const<4>>), AnalysisError> {
+    crate::model::error::check_rotation(rotation)?;
     let chart = ExpChart::new(*rotation);
     let problem = SwimmerProblem::new(*sw, chart);
     let mut c = Continuation::new(&problem, &Vector4::new(0.0, 0.0, 0.0, delta), omega, settings.clone())?;

@@ -38,6 +38,17 @@ impl DiagramSettings {
         if !(self.omega_max.is_finite() && self.omega_max > self.omega_start) {
             return Err(AnalysisError::InvalidSettings { field: "omega_max", reason: "must be finite and > omega_start" });
         }
+        // omega_0 (a branch point where tumbling loses stability) and the
+        // step-out (Hopf or fold on the stable branch) are read from stability
+        if !self.continuation.detect.stability {
+            return Err(AnalysisError::InvalidSettings { field: "continuation.detect.stability", reason: "must be true: omega_0 and the step-out are read from stability" });
+        }
+        if !self.continuation.detect.hopf {
+            return Err(AnalysisError::InvalidSettings { field: "continuation.detect.hopf", reason: "must be true: the step-out may be a Hopf bifurcation" });
+        }
+        if !(self.continuation.detect.branch_point && self.continuation.detect.fold) {
+            return Err(AnalysisError::InvalidSettings { field: "continuation.detect", reason: "branch points and folds must be detected: the helical branches are switched onto at branch points, the step-out may be a fold" });
+        }
         let mut c = self.continuation.clone();
         c.p_min = 0.5 * self.omega_start;
         c.p_max = self.omega_max;

@@ -5,12 +5,15 @@
 //! comes from the library (`nanoswim::analysis`, `nanoswim::branches`,
 //! `nanoswim::simulate`), every table, record and picture from
 //! `nanoswim::report`. Bad arguments give a one-line error and exit code 2;
-//! a failed computation exits with code 1.
+//! a failed computation, or a failed write to standard output, exits with
+//! code 1; a closed pipe (`nanoswim ... | head -1`) ends quietly with code 0.
 
+use clap::builder::{PossibleValuesParser, TypedValueParser};
 use clap::{Args, Parser, Subcommand};
 use nanoswim::model::physical::Magnetism;
 use nanoswim::model::{ModelVariant, Params, PhysicalParams, Swimmer};
 use nanoswim::report::{self, Resolution};
+use std::io::Write as _;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -23,13 +26,13 @@ struct Cli {
 
 #[derive(Subcommand, Debug)]
 enum Command {
-    /// The paper's numbers beside the paper's claims, and its figures (SVG + PNG) in DIR.
+    /// The paper's numbers beside the paper's claims, and its figures (SVG + PNG) in --out.
     Paper {
         /// Output directory for the pictures.
         #[arg(long, default_value = "out")]
         out: PathBuf,
         /// Samples per closed-form curve in the figures (fewer: faster).
-        #[arg(long, default_value_t = 200, value_parser = clap::value_parser!(u32).range(10..=5000))]
+        #[arg(long, default_value_t = 200, value_parser = clap::value_parser!(u32).range(10..=5000), allow_negative_numbers = true)]
         samples: u32,
     },
     /// Key numbers of one dimensionless parameter set.
@@ -49,11 +52,11 @@ enum Command {
         /// Print one JSON object.
         #[arg(long)]
         json: bool,
-        /// Also write every continued point as CSV (same columns as `branch`).
+        /// Also write every continued point as CSV (same columns as `branch`; "-": standard output).
         #[arg(long)]
         csv: Option<PathBuf>,
     },
-    /// Every continued point of the bifurcation diagram as CSV (h = 0).
+    /// Every continued point as CSV: the bifurcation diagram (h = 0) or the helical families (h != 0).
     Branch {
         #[command(flatten)]
         dimless: Dimless,
@@ -64,27 +67,27 @@ enum Command {
     /// Time integration at one field frequency (physical parameters): regime, V_z, slip.
     Simulate {
         /// Field frequency f (Hz, > 0).
-        #[arg(long, value_parser = positive, allow_negative_numbers = true)]
+        #[arg(long, value_parser = positive, allow_hyphen_values = true)]
         f_hz: f64,
         #[command(flatten)]
         phys: Physical,
-        /// Print one JSON object (keys regime, vz_um_s, slip_hz, delta, theta, beta).
+        /// Print one JSON object (keys regime, vz_um_s, slip_hz, delta, theta, beta, settled).
         #[arg(long)]
         json: bool,
     },
     /// Time integration over a range of frequencies (in parallel), regime transitions by bisection.
     Sweep {
         /// Lowest frequency (Hz, > 0).
-        #[arg(long, value_parser = positive, allow_negative_numbers = true)]
+        #[arg(long, value_parser = positive, allow_hyphen_values = true)]
         f_min: f64,
         /// Highest frequency (Hz, > f-min).
-        #[arg(long, value_parser = positive, allow_negative_numbers = true)]
+        #[arg(long, value_parser = positive, allow_hyphen_values = true)]
         f_max: f64,
-        /// Number of frequencies (>= 2).
-        #[arg(long, value_parser = clap::value_parser!(u32).range(2..=10000))]
+        /// Number of frequencies (2 to 10000).
+        #[arg(long, value_parser = clap::value_parser!(u32).range(2..=10000), allow_negative_numbers = true)]
         n: u32,
         /// Bisection tolerance of the transitions (Hz).
-        #[arg(long, default_value_t = 0.1, value_parser = positive, allow_negative_numbers = true)]
+        #[arg(long, default_value_t = 0.1, value_parser = positive, allow_hyphen_values = true)]
         tol_hz: f64,
         #[command(flatten)]
         phys: Physical,
@@ -94,9 +97,10 @@ enum Command {
     },
 }
 
-fn parse_model(s: &str) -> Result<ModelVariant, String> {
-    ModelVariant::from_name(s)
-        .ok_or_else(|| format!("unknown model `{s}` (expected first-principles or paper-printed)"))
+/// `--model`: the variant names, listed in the help and in the error.
+fn model_parser() -> impl TypedValueParser<Value = ModelVariant> {
+    PossibleValuesParser::new([ModelVariant::FirstPrinciples.name(), ModelVariant::PaperPrinted.name()])
+        .try_map(|s| ModelVariant::from_name(&s).ok_or_else(|| format!("unknown model `{s}`")))
 }
 
 fn finite(s: &str) -> Result<f64, String> {
@@ -132,104 +136,86 @@ fn non_negative(s: &str) -> Result<f64, String> {
 /// Common options of the commands that run the step-out search.
 #[derive(Args, Debug, Clone)]
 struct Search {
-    /// Step-out search limit in omega = Omega t_m (default: the library's).
-    #[arg(long, value_parser = positive, allow_negative_numbers = true)]
-    omega_max: Option<f64>,
+    /// Step-out search limit in omega = Omega t_m (for h != 0 it must exceed 2, where the helical families are started).
+    #[arg(long, default_value_t = Resolution::default().diagram.omega_max, value_parser = positive, allow_hyphen_values = true)]
+    omega_max: f64,
 }
 
 #[derive(Args, Debug, Clone)]
 struct Dimless {
     /// Stiffness alpha = k/(b m) (> 0).
-    #[arg(long, value_parser = positive, allow_negative_numbers = true)]
+    #[arg(long, value_parser = positive, allow_hyphen_values = true)]
     alpha: f64,
     /// Tail-to-head length ratio eta = l2/l1 (slender links).
-    #[arg(long, default_value_t = 1.0, value_parser = positive, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 1.0, value_parser = positive, allow_hyphen_values = true)]
     eta: f64,
     /// Axial field component h (field b (cos, sin, h)).
-    #[arg(long, default_value_t = 0.0, value_parser = finite, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 0.0, value_parser = finite, allow_hyphen_values = true)]
     h: f64,
     /// Model variant.
-    #[arg(long, default_value = "first-principles", value_parser = parse_model)]
+    #[arg(long, default_value = "first-principles", value_parser = model_parser())]
     model: ModelVariant,
     #[command(flatten)]
     search: Search,
 }
 
+/// Physical parameters; every default is the paper's nominal set
+/// ([`PhysicalParams::paper_nominal`], checked by `tests/cli_errors.rs`).
 #[derive(Args, Debug, Clone)]
 struct Physical {
     /// Joint stiffness k (N m / rad).
-    #[arg(long, value_parser = non_negative, allow_negative_numbers = true)]
-    k: Option<f64>,
+    #[arg(long, default_value = "3.25e-17", value_parser = non_negative, allow_hyphen_values = true)]
+    k: f64,
     /// Field amplitude b (T).
-    #[arg(long, value_parser = positive, allow_negative_numbers = true)]
-    b: Option<f64>,
+    #[arg(long, default_value = "0.015", value_parser = positive, allow_hyphen_values = true)]
+    b: f64,
     /// Head magnetisation M (A/m).
-    #[arg(long, value_parser = positive, conflicts_with = "moment", allow_negative_numbers = true)]
-    magnetization: Option<f64>,
-    /// Head magnetic moment m (A m^2), instead of --magnetization.
-    #[arg(long, value_parser = positive, allow_negative_numbers = true)]
+    #[arg(long, default_value = "9000", value_parser = positive, conflicts_with = "moment", allow_hyphen_values = true)]
+    magnetization: f64,
+    /// Head magnetic moment m (A m^2), instead of --magnetization [default: from --magnetization].
+    #[arg(long, value_parser = positive, allow_hyphen_values = true)]
     moment: Option<f64>,
     /// Head length l1 (m).
-    #[arg(long, value_parser = positive, allow_negative_numbers = true)]
-    l1: Option<f64>,
+    #[arg(long, default_value = "7.2e-6", value_parser = positive, allow_hyphen_values = true)]
+    l1: f64,
     /// Tail length l2 (m).
-    #[arg(long, value_parser = positive, allow_negative_numbers = true)]
-    l2: Option<f64>,
+    #[arg(long, default_value = "7.2e-6", value_parser = positive, allow_hyphen_values = true)]
+    l2: f64,
     /// Minor radius of both links (m).
-    #[arg(long, value_parser = positive, allow_negative_numbers = true)]
-    radius: Option<f64>,
+    #[arg(long, default_value = "2e-7", value_parser = positive, allow_hyphen_values = true)]
+    radius: f64,
     /// Viscosity mu (Pa s).
-    #[arg(long, value_parser = positive, allow_negative_numbers = true)]
-    mu: Option<f64>,
-    /// Axial field component h.
-    #[arg(long, value_parser = finite, allow_negative_numbers = true)]
-    h: Option<f64>,
+    #[arg(long, default_value = "0.0124", value_parser = positive, allow_hyphen_values = true)]
+    mu: f64,
+    /// Axial field component h (field b (cos, sin, h)).
+    #[arg(long, default_value = "0", value_parser = finite, allow_hyphen_values = true)]
+    h: f64,
     /// Model variant.
-    #[arg(long, default_value = "first-principles", value_parser = parse_model)]
+    #[arg(long, default_value = "first-principles", value_parser = model_parser())]
     model: ModelVariant,
 }
 
 impl Physical {
     fn params(&self) -> PhysicalParams {
-        let mut p = PhysicalParams::paper_nominal();
-        if let Some(v) = self.k {
-            p.k = v;
+        PhysicalParams {
+            k: self.k,
+            b: self.b,
+            magnetism: match self.moment {
+                Some(m) => Magnetism::Moment(m),
+                None => Magnetism::Magnetization(self.magnetization),
+            },
+            l1: self.l1,
+            l2: self.l2,
+            radius1: self.radius,
+            radius2: self.radius,
+            mu: self.mu,
+            h: self.h,
         }
-        if let Some(v) = self.b {
-            p.b = v;
-        }
-        if let Some(v) = self.magnetization {
-            p.magnetism = Magnetism::Magnetization(v);
-        }
-        if let Some(v) = self.moment {
-            p.magnetism = Magnetism::Moment(v);
-        }
-        if let Some(v) = self.l1 {
-            p.l1 = v;
-        }
-        if let Some(v) = self.l2 {
-            p.l2 = v;
-        }
-        if let Some(v) = self.radius {
-            p.radius1 = v;
-            p.radius2 = v;
-        }
-        if let Some(v) = self.mu {
-            p.mu = v;
-        }
-        if let Some(v) = self.h {
-            p.h = v;
-        }
-        p
     }
 }
 
 fn resolution(search: &Search) -> Resolution {
-    let r = Resolution::default();
-    match search.omega_max {
-        Some(w) => r.with_omega_max(w),
-        None => r,
-    }
+    Resolution::default().with_omega_max(search.omega_max)
 }
 
 fn dimless_swimmer(d: &Dimless) -> Result<Swimmer, String> {
@@ -238,126 +224,157 @@ fn dimless_swimmer(d: &Dimless) -> Result<Swimmer, String> {
     Swimmer::new(p, d.model).map_err(|e| format!("invalid parameters: {e}"))
 }
 
+/// Why a command stopped.
+enum Failure {
+    /// An error for the user (exit code 1).
+    Error(String),
+    /// Standard output was closed by the reader (`| head`): stop quietly (exit code 0).
+    ClosedPipe,
+}
+
+impl From<String> for Failure {
+    fn from(e: String) -> Self {
+        Failure::Error(e)
+    }
+}
+
+/// Write `text` to standard output: a closed pipe ends the command quietly,
+/// any other failure (a full disk, `> /dev/full`) is an I/O error.
+fn emit(text: &str) -> Result<(), Failure> {
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|_| out.flush()) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Err(Failure::ClosedPipe),
+        Err(e) => Err(Failure::Error(format!("I/O error writing to standard output: {e}"))),
+    }
+}
+
 /// Write `text` to `path` ("-": standard output).
-fn write_out(path: &std::path::Path, text: &str) -> Result<(), String> {
+fn write_out(path: &std::path::Path, text: &str) -> Result<(), Failure> {
     if path.as_os_str() == "-" {
-        print!("{text}");
+        emit(text)
     } else {
         std::fs::write(path, text).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
         eprintln!("wrote {}", path.display());
+        Ok(())
+    }
+}
+
+fn notes(notes: &[String]) {
+    for n in notes {
+        eprintln!("note: {n}");
+    }
+}
+
+/// The CSV of a summary, refused when there is no continued branch to write.
+fn summary_csv(s: &report::Summary) -> Result<String, String> {
+    if s.diagram.is_none() && s.conic.is_none() {
+        return Err(format!(
+            "no continued branch to write as CSV ({})",
+            s.notes.first().map_or("the continuation found none", String::as_str)
+        ));
+    }
+    Ok(report::csv::summary_csv(s))
+}
+
+fn paper(out: PathBuf, samples: u32) -> Result<(), Failure> {
+    let res = Resolution { samples: samples as usize, ..Resolution::default() };
+    let mut text = Vec::new();
+    report::paper::run(&out, &res, &mut text, &mut |m| eprintln!("{m}")).map_err(|e| e.to_string())?;
+    emit(&String::from_utf8_lossy(&text))
+}
+
+fn summary(dimless: Dimless, json: bool) -> Result<(), Failure> {
+    let sw = dimless_swimmer(&dimless)?;
+    let s = report::summarize(&sw, &resolution(&dimless.search)).map_err(|e| e.to_string())?;
+    notes(&s.notes);
+    if json {
+        emit(&format!("{}\n", report::json::summary_json(&s)))
+    } else {
+        emit(&report::paper::summary_text(&s))
+    }
+}
+
+fn physical(phys: Physical, search: Search, json: bool, csv: Option<PathBuf>) -> Result<(), Failure> {
+    let pp = phys.params();
+    let s = report::summarize_physical(&pp, phys.model, &resolution(&search)).map_err(|e| e.to_string())?;
+    notes(&s.summary.notes);
+    if let Some(path) = csv {
+        write_out(&path, &summary_csv(&s.summary)?)?;
+    }
+    if json {
+        emit(&format!("{}\n", report::json::physical_json(&s)))
+    } else {
+        emit(&report::paper::physical_text(&s))
+    }
+}
+
+fn branch(dimless: Dimless, csv: PathBuf) -> Result<(), Failure> {
+    let sw = dimless_swimmer(&dimless)?;
+    let s = report::summarize(&sw, &resolution(&dimless.search)).map_err(|e| e.to_string())?;
+    notes(&s.notes);
+    write_out(&csv, &summary_csv(&s)?)
+}
+
+fn simulate(f_hz: f64, phys: Physical, json: bool) -> Result<(), Failure> {
+    let pp = phys.params();
+    let r = nanoswim::simulate::simulate(&pp, f_hz, phys.model, &nanoswim::simulate::RunSettings::default())
+        .map_err(|e| e.to_string())?;
+    if json {
+        emit(&format!("{}\n", report::json::simulation_json(&r)))
+    } else {
+        emit(&report::paper::simulation_text(&r))
+    }
+}
+
+fn sweep(f_min: f64, f_max: f64, n: u32, tol_hz: f64, phys: Physical, csv: Option<PathBuf>) -> Result<(), Failure> {
+    if f_max <= f_min {
+        return Err(format!(
+            "--f-max ({}) must exceed --f-min ({})",
+            report::paper::short(f_max),
+            report::paper::short(f_min)
+        )
+        .into());
+    }
+    let pp = phys.params();
+    let freqs = nanoswim::simulate::linear_frequencies(f_min, f_max, n as usize).map_err(|e| e.to_string())?;
+    let total = freqs.len();
+    eprintln!(
+        "[sweep] simulating {total} frequencies in {} .. {} Hz ...",
+        report::paper::short(f_min),
+        report::paper::short(f_max)
+    );
+    // progress about every 5 %, at least every 100 frequencies (sweeps with n >= 40)
+    let every = (total / 20).clamp(1, 100);
+    let progress = |done: usize, total: usize| {
+        if total >= 40 && (done % every == 0 || done == total) {
+            eprintln!("[sweep] {done}/{total} frequencies done");
+        }
+    };
+    let sw = nanoswim::simulate::sweep_with_progress(
+        &pp,
+        phys.model,
+        &freqs,
+        &nanoswim::simulate::RunSettings::default(),
+        tol_hz,
+        &progress,
+    )
+    .map_err(|e| e.to_string())?;
+    emit(&report::paper::sweep_text(&sw))?;
+    if let Some(path) = csv {
+        write_out(&path, &report::csv::sweep_csv(&sw))?;
     }
     Ok(())
 }
 
-fn run(cli: Cli) -> Result<(), String> {
+fn run(cli: Cli) -> Result<(), Failure> {
     match cli.command {
-        Command::Paper { out, samples } => {
-            let res = Resolution {
-                samples: samples as usize,
-                ..Resolution::default()
-            };
-            report::paper::run(&out, &res, &mut std::io::stdout(), &mut |m| {
-                eprintln!("{m}")
-            })
-            .map(|_| ())
-            .map_err(|e| e.to_string())
-        }
-        Command::Summary { dimless, json } => {
-            let sw = dimless_swimmer(&dimless)?;
-            let s =
-                report::summarize(&sw, &resolution(&dimless.search)).map_err(|e| e.to_string())?;
-            if json {
-                println!("{}", report::json::summary_json(&s));
-            } else {
-                print!("{}", report::paper::summary_text(&s));
-            }
-            for n in &s.notes {
-                eprintln!("note: {n}");
-            }
-            Ok(())
-        }
-        Command::Physical {
-            phys,
-            search,
-            json,
-            csv,
-        } => {
-            let pp = phys.params();
-            let s = report::summarize_physical(&pp, phys.model, &resolution(&search))
-                .map_err(|e| e.to_string())?;
-            if let Some(path) = csv {
-                write_out(&path, &report::csv::summary_csv(&s.summary))?;
-            }
-            if json {
-                println!("{}", report::json::physical_json(&s));
-            } else {
-                print!("{}", report::paper::physical_text(&s));
-            }
-            for n in &s.summary.notes {
-                eprintln!("note: {n}");
-            }
-            Ok(())
-        }
-        Command::Simulate { f_hz, phys, json } => {
-            let pp = phys.params();
-            let r = nanoswim::simulate::simulate(
-                &pp,
-                f_hz,
-                phys.model,
-                &nanoswim::simulate::RunSettings::default(),
-            )
-            .map_err(|e| e.to_string())?;
-            if json {
-                println!("{}", report::json::simulation_json(&r));
-            } else {
-                print!("{}", report::paper::simulation_text(&r));
-            }
-            Ok(())
-        }
-        Command::Sweep {
-            f_min,
-            f_max,
-            n,
-            tol_hz,
-            phys,
-            csv,
-        } => {
-            if f_max <= f_min {
-                return Err(format!("--f-max ({f_max}) must exceed --f-min ({f_min})"));
-            }
-            let pp = phys.params();
-            let freqs = nanoswim::simulate::linear_frequencies(f_min, f_max, n as usize)
-                .map_err(|e| e.to_string())?;
-            eprintln!(
-                "[sweep] simulating {} frequencies in {f_min} .. {f_max} Hz ...",
-                freqs.len()
-            );
-            let sw = nanoswim::simulate::sweep(
-                &pp,
-                phys.model,
-                &freqs,
-                &nanoswim::simulate::RunSettings::default(),
-                tol_hz,
-            )
-            .map_err(|e| e.to_string())?;
-            print!("{}", report::paper::sweep_text(&sw));
-            if let Some(path) = csv {
-                write_out(&path, &report::csv::sweep_csv(&sw))?;
-            }
-            Ok(())
-        }
-        Command::Branch { dimless, csv } => {
-            let sw = dimless_swimmer(&dimless)?;
-            if sw.params().h != 0.0 {
-                return Err("branch: continued branches need h = 0 (no planar tumbling to start from otherwise)".into());
-            }
-            let s =
-                report::summarize(&sw, &resolution(&dimless.search)).map_err(|e| e.to_string())?;
-            for n in &s.notes {
-                eprintln!("note: {n}");
-            }
-            write_out(&csv, &report::csv::summary_csv(&s))
-        }
+        Command::Paper { out, samples } => paper(out, samples),
+        Command::Summary { dimless, json } => summary(dimless, json),
+        Command::Physical { phys, search, json, csv } => physical(phys, search, json, csv),
+        Command::Simulate { f_hz, phys, json } => simulate(f_hz, phys, json),
+        Command::Sweep { f_min, f_max, n, tol_hz, phys, csv } => sweep(f_min, f_max, n, tol_hz, phys, csv),
+        Command::Branch { dimless, csv } => branch(dimless, csv),
     }
 }
 
@@ -379,16 +396,12 @@ fn main() -> ExitCode {
                     ExitCode::SUCCESS
                 };
             }
-            // one line: clap's message up to its usage/tip section, joined
+            // one line: clap's message and tips up to its usage section, joined
             let msg = e.to_string();
             let line: Vec<&str> = msg
                 .lines()
                 .map(str::trim)
-                .take_while(|l| {
-                    !l.starts_with("Usage:")
-                        && !l.starts_with("tip:")
-                        && !l.starts_with("For more information")
-                })
+                .take_while(|l| !l.starts_with("Usage:") && !l.starts_with("For more information"))
                 .filter(|l| !l.is_empty())
                 .collect();
             let line = if line.is_empty() {
@@ -401,8 +414,8 @@ fn main() -> ExitCode {
         }
     };
     match run(cli) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
+        Ok(()) | Err(Failure::ClosedPipe) => ExitCode::SUCCESS,
+        Err(Failure::Error(e)) => {
             eprintln!("error: {}", e.lines().next().unwrap_or("failed"));
             ExitCode::from(1)
         }

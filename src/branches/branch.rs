@@ -149,6 +149,9 @@ fn omega_grid(range: (f64, f64), n: usize) -> Result<Vec<f64>, BranchError> {
     if b < a || n == 0 {
         return Err(BranchError::InvalidInput { name: "omega_range", value: b, reason: "need 0 < start <= end and n >= 1" });
     }
+    if n > super::solve::MAX_GRID {
+        return Err(BranchError::InvalidInput { name: "n", value: n as f64, reason: "at most MAX_GRID = 1e6 samples" });
+    }
     Ok((0..n).map(|i| if n == 1 { a } else { a + (b - a) * i as f64 / (n - 1) as f64 }).collect())
 }
 
@@ -296,7 +299,7 @@ pub fn helical_at(sw: &Swimmer, omega: f64) -> Result<Vec<(BranchKind, BranchPoi
     let mut out = Vec::new();
     if sw.params().h == 0.0 {
         for comp in helical_components(sw)? {
-            let roots = find_roots_in(|d| scalar_equation(sw, d, omega, Twin::Plus), comp.delta_lo, comp.delta_hi, 64, tol);
+            let roots = find_roots_in(|d| scalar_equation(sw, d, omega, Twin::Plus), comp.delta_lo, comp.delta_hi, 64, tol)?;
             if let Some(&d) = roots.first() {
                 for twin in Twin::BOTH {
                     if let Ok(p) = helical_point_at_delta(sw, d, twin) {
@@ -307,7 +310,7 @@ pub fn helical_at(sw: &Swimmer, omega: f64) -> Result<Vec<(BranchKind, BranchPoi
         }
     } else {
         for twin in Twin::BOTH {
-            let roots = find_roots_in(|d| scalar_equation(sw, d, omega, twin), DELTA_MIN, DELTA_MAX, 512, tol);
+            let roots = find_roots_in(|d| scalar_equation(sw, d, omega, twin), DELTA_MIN, DELTA_MAX, 512, tol)?;
             let mut index = 0;
             for d in roots {
                 if let Ok(p) = conic_point(sw, d, omega, twin) {
@@ -356,6 +359,9 @@ pub fn helical_branch_by_delta(sw: &Swimmer, index: usize, twin: Twin, n: usize)
         .iter()
         .find(|c| c.index == index)
         .ok_or(BranchError::NotAvailable { reason: "no helical component with this index" })?;
+    if n > super::solve::MAX_GRID {
+        return Err(BranchError::InvalidInput { name: "n", value: n as f64, reason: "at most MAX_GRID = 1e6 samples" });
+    }
     let n = n.max(2);
     let mut points = Vec::new();
     for i in 0..n {

@@ -33,5 +33,5 @@ pub use error::BranchError;
 pub use helical::{HelicalClosedForm, Twin};
 pub use observables::{equilibrium_vz, observables, Observables};
 pub use optimum::{helical_optimum, optimum_on_branch, Optimum, Quantity};
-pub use solve::{find_root, find_roots_in, RootTolerance};
+pub use solve::{find_root, find_roots_in, RootTolerance, MAX_GRID};
 pub use tumbling::{tumbling_delta, tumbling_deltas, tumbling_existence, tumbling_omega, tumbling_phase, TumblingState};

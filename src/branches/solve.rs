@@ -109,10 +109,25 @@ pub fn find_root<F: FnMut(f64) -> f64>(mut f: F, a: f64, b: f64, tol: RootTolera
     }
 }
 
+/// Most grid intervals of [`find_roots_in`] and most samples of a sampled
+/// branch ([`super::tumbling_branch`], [`super::helical_branches`], ...).
+pub const MAX_GRID: usize = 1_000_000;
+
 /// All sign changes of `f` on a uniform grid of `n` intervals over `[a, b]`,
 /// each refined by [`find_root`]; sorted ascending. Sign changes through a
 /// non-finite value or a jump (residual not small) are skipped.
-pub fn find_roots_in<F: FnMut(f64) -> f64>(mut f: F, a: f64, b: f64, n: usize, tol: RootTolerance) -> Vec<f64> {
+///
+/// Errors: [`BranchError::InvalidInput`] for a non-finite `a` or `b`, or
+/// `n > MAX_GRID` (`n = 0` is taken as 1).
+pub fn find_roots_in<F: FnMut(f64) -> f64>(mut f: F, a: f64, b: f64, n: usize, tol: RootTolerance) -> Result<Vec<f64>, BranchError> {
+    for (name, v) in [("a", a), ("b", b)] {
+        if !v.is_finite() {
+            return Err(BranchError::InvalidInput { name, value: v, reason: "must be finite" });
+        }
+    }
+    if n > MAX_GRID {
+        return Err(BranchError::InvalidInput { name: "n", value: n as f64, reason: "at most MAX_GRID = 1e6 grid intervals" });
+    }
     let n = n.max(1);
     let xs: Vec<f64> = (0..=n).map(|i| a + (b - a) * i as f64 / n as f64).collect();
     let ys: Vec<f64> = xs.iter().map(|&x| f(x)).collect();
@@ -135,5 +150,5 @@ pub fn find_roots_in<F: FnMut(f64) -> f64>(mut f: F, a: f64, b: f64, n: usize, t
     if ys[n] == 0.0 {
         out.push(xs[n]);
     }
-    out
+    Ok(out)
 }

@@ -70,7 +70,7 @@ pub fn tumbling_deltas(sw: &Swimmer, omega: f64) -> Result<Vec<f64>, BranchError
         Ok(c) => alpha * d - omega * c.r_dz,
         Err(_) => f64::NAN,
     };
-    Ok(find_roots_in(f, DELTA_MIN, DELTA_MAX, 128, RootTolerance::default()))
+    find_roots_in(f, DELTA_MIN, DELTA_MAX, 128, RootTolerance::default())
 }
 
 /// The tumbling joint angle at `omega`: the smallest root of
@@ -113,7 +113,7 @@ pub fn tumbling_existence(sw: &Swimmer) -> Result<(f64, f64), BranchError> {
         Ok(c) => sw.params().alpha * d / c.r_dz * c.r_zz - 1.0,
         Err(_) => f64::NAN,
     };
-    let roots = find_roots_in(f, DELTA_MIN, DELTA_MAX, 128, RootTolerance::default());
+    let roots = find_roots_in(f, DELTA_MIN, DELTA_MAX, 128, RootTolerance::default())?;
     let d = match roots.first() {
         Some(&d) => d,
         None => DELTA_MAX,

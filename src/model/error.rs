@@ -54,6 +54,34 @@ pub enum ModelError {
         /// What is singular.
         reason: &'static str,
     },
+    /// An orientation that must be a rotation matrix is not one
+    /// (`|Q^T Q - I|_F >= 1e-6` or `det Q <= 0`).
+    #[error("the orientation is not a rotation (|Q^T Q - I| = {deviation:e}, det = {det:e})")]
+    NotARotation {
+        /// Frobenius norm of `Q^T Q - I`.
+        deviation: f64,
+        /// Determinant of `Q`.
+        det: f64,
+    },
+    /// The joint angle reached `|delta| = pi`: the links overlap, outside the model's domain.
+    #[error("joint angle |delta| = {delta:.4} rad reached pi (links overlap): outside the model's domain")]
+    LinksOverlap {
+        /// The joint angle reached (rad).
+        delta: f64,
+    },
+    /// A quantity derived from valid inputs is not a usable number: it
+    /// overflowed to infinity, became NaN, or underflowed to zero or a subnormal.
+    #[error("{quantity} = {value:e} is out of floating-point range (from {inputs}): {hint}")]
+    OutOfRange {
+        /// The derived quantity (e.g. "the magnetic time t_m (s)").
+        quantity: &'static str,
+        /// Its computed value.
+        value: f64,
+        /// The inputs it came from, with their values.
+        inputs: String,
+        /// Which way the inputs are extreme.
+        hint: &'static str,
+    },
     /// The requested model variant is not defined for these parameters.
     #[error("model variant `{variant}` is not defined here: {reason}")]
     VariantUnavailable {
@@ -87,5 +115,34 @@ pub(crate) fn non_negative(name: &'static str, value: f64) -> Result<f64, ModelE
         Ok(value)
     } else {
         Err(ModelError::Negative { name, value })
+    }
+}
+
+/// `value` finite and, unless exactly zero is allowed (`zero_ok`), a normal
+/// (not subnormal, not zero) number; else [`ModelError::OutOfRange`].
+pub(crate) fn usable(
+    quantity: &'static str,
+    value: f64,
+    zero_ok: bool,
+    inputs: impl FnOnce() -> String,
+    hint: &'static str,
+) -> Result<f64, ModelError> {
+    let ok = value.is_finite() && (value.is_normal() || (zero_ok && value == 0.0));
+    if ok {
+        Ok(value)
+    } else {
+        Err(ModelError::OutOfRange { quantity, value, inputs: inputs(), hint })
+    }
+}
+
+/// `m` is a rotation matrix to `1e-6` (`|m^T m - I|_F < 1e-6`, `det m > 0`);
+/// else [`ModelError::NotARotation`].
+pub(crate) fn check_rotation(m: &nalgebra::Matrix3<f64>) -> Result<(), ModelError> {
+    let deviation = (m.transpose() * m - nalgebra::Matrix3::identity()).norm();
+    let det = m.determinant();
+    if deviation < 1e-6 && det > 0.0 {
+        Ok(())
+    } else {
+        Err(ModelError::NotARotation { deviation, det })
     }
 }

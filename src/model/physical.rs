@@ -20,7 +20,7 @@
 //! `m = M (4/3) pi a_1 r_1^2`, along the head axis. Scales:
 //! `t_m = c_t^1 l_1^2 / (b m)` (seconds), `alpha = k / (b m)`, `omega = 2 pi f t_m`.
 
-use super::error::{finite, non_negative, positive, ModelError};
+use super::error::{finite, non_negative, positive, usable, ModelError};
 use super::params::{DragCoefficients, LinkDrag, Params};
 use std::f64::consts::PI;
 
@@ -161,7 +161,9 @@ impl PhysicalParams {
     }
 
     /// Check every field (finite; `k >= 0`; `b`, lengths, radii, viscosity,
-    /// magnetisation `> 0`; radii below half the lengths).
+    /// magnetisation `> 0`; radii below half the lengths) and the derived
+    /// scales (moment, drag, `t_m`, `alpha`, drag ratios: finite, not
+    /// underflowed; [`ModelError::OutOfRange`] names the inputs otherwise).
     pub fn validate(&self) -> Result<(), ModelError> {
         non_negative("k", self.k)?;
         positive("b", self.b)?;
@@ -179,6 +181,55 @@ impl PhysicalParams {
             if r >= 0.5 * l {
                 return Err(ModelError::NotProlate { link, radius: r, half_length: 0.5 * l });
             }
+        }
+        self.check_derived()
+    }
+
+    /// The inputs, for error messages (`{:e}`, SI units).
+    fn describe(&self) -> String {
+        let mag = match self.magnetism {
+            Magnetism::Magnetization(m) => format!("M = {m:e} A/m"),
+            Magnetism::Moment(m) => format!("m = {m:e} A m^2"),
+        };
+        format!(
+            "k = {:e} N m, b = {:e} T, {mag}, l1 = {:e} m, l2 = {:e} m, radii = {:e}, {:e} m, mu = {:e} Pa s",
+            self.k, self.b, self.l1, self.l2, self.radius1, self.radius2, self.mu
+        )
+    }
+
+    /// The derived scales (moment, drag, `t_m`, `alpha`, dimensionless drag)
+    /// are finite and normal numbers: inputs at the ends of the double range
+    /// (`l1 = 1e308`, `M = 1e308`, `radius = 1e-308`) give a
+    /// [`ModelError::OutOfRange`] naming the inputs, not a NaN later.
+    fn check_derived(&self) -> Result<(), ModelError> {
+        const HINT: &str = "the inputs are too large or too small for double precision";
+        let d = || self.describe();
+        let m = usable("the head moment m (A m^2)", self.moment(), false, d, HINT)?;
+        let bm = usable("the magnetic torque b m (N m)", self.b * m, false, d, HINT)?;
+        let (h1, h2) = self.link_drag();
+        for (name, v) in [
+            ("the head drag c_t (N s/m)", h1.c_t),
+            ("the head drag c_n (N s/m)", h1.c_n),
+            ("the head drag d_n (N m s)", h1.d_n),
+            ("the tail drag c_t (N s/m)", h2.c_t),
+            ("the tail drag c_n (N s/m)", h2.c_n),
+            ("the tail drag d_n (N m s)", h2.d_n),
+        ] {
+            usable(name, v, false, d, HINT)?;
+        }
+        usable("the head drag d_t (N m s)", h1.d_t, true, d, HINT)?;
+        usable("the tail drag d_t (N m s)", h2.d_t, true, d, HINT)?;
+        usable("the magnetic time t_m = c_t l1^2 / (b m) (s)", h1.c_t * self.l1 * self.l1 / bm, false, d, HINT)?;
+        usable("alpha = k / (b m)", self.k / bm, self.k == 0.0, d, HINT)?;
+        let l2 = self.l1 * self.l1;
+        for (name, v) in [
+            ("the tail drag ratio c_t^2 / c_t^1", h2.c_t / h1.c_t),
+            ("the tail drag ratio c_n^2 / c_t^1", h2.c_n / h1.c_t),
+            ("the head drag ratio d_n^1 / (c_t^1 l1^2)", h1.d_n / (h1.c_t * l2)),
+            ("the tail drag ratio d_n^2 / (c_t^1 l1^2)", h2.d_n / (h1.c_t * l2)),
+            ("eta = l2 / l1", self.l2 / self.l1),
+        ] {
+            usable(name, v, false, d, HINT)?;
         }
         Ok(())
     }
@@ -209,10 +260,14 @@ impl PhysicalParams {
     }
 
     /// Dimensionless parameters at the field frequency `f_hz` (Hz).
+    ///
+    /// Errors: those of [`PhysicalParams::validate`], a non-finite `f_hz`, and
+    /// an `omega = 2 pi f t_m` that overflows or underflows ([`ModelError::OutOfRange`]).
     pub fn to_params(&self, f_hz: f64) -> Result<Params, ModelError> {
         self.validate()?;
         finite("f_hz", f_hz)?;
         let units = self.units()?;
+        usable("omega = 2 pi f t_m", units.omega(f_hz), f_hz == 0.0, || format!("f = {f_hz:e} Hz, t_m = {:e} s", units.t_m), "the field frequency is too small or too large for these parameters")?;
         let (h1, h2) = self.link_drag();
         let ct = h1.c_t;
         let l2 = self.l1 * self.l1;

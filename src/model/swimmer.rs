@@ -109,6 +109,10 @@ impl Swimmer {
 
     /// Rates at orientation `q` (relative to the rotating frame) and joint
     /// angle `delta`: solves the balance of the module documentation.
+    ///
+    /// Errors: non-finite inputs ([`ModelError::NonFiniteState`]), `q` not a
+    /// rotation ([`ModelError::NotARotation`]), a singular balance, and rates
+    /// that overflow ([`ModelError::OutOfRange`], e.g. `alpha`, `h` or `omega` near `1e308`).
     pub fn body_rates<D: DualScalar>(&self, q: &Matrix3<D>, delta: D) -> Result<BodyRates<D>, ModelError> {
         self.body_rates_at(q, delta, c::<D>(self.params.omega))
     }
@@ -120,6 +124,7 @@ impl Swimmer {
             check_finite("orientation", v.re())?;
         }
         check_finite("delta", delta.re())?;
+        super::error::check_rotation(&q.map(|v| v.re()))?;
         let rr = self.resistance(delta)?;
         let rhs = self.body_rhs_at(&rr, q, delta, omega);
         let x: SVector<D, 4> = solve_rotational(&rr.rotational, &rhs)
@@ -128,6 +133,16 @@ impl Swimmer {
         let n = Vector3::new(q[(2, 0)], q[(2, 1)], q[(2, 2)]) * omega;
         let w_lab = w_rel + n;
         let v_body = rr.translation * Vector4::new(w_lab[0], w_lab[1], w_lab[2], x[3]);
+        let bad = w_rel.iter().chain(v_body.iter()).chain(std::iter::once(&x[3])).map(|v| v.re()).find(|v| !v.is_finite());
+        if let Some(value) = bad {
+            let p = &self.params;
+            return Err(ModelError::OutOfRange {
+                quantity: "a body rate",
+                value,
+                inputs: format!("alpha = {:e}, omega = {:e}, h = {:e}, delta = {:e}", p.alpha, omega.re(), p.h, delta.re()),
+                hint: "the parameters are too large for double precision",
+            });
+        }
         Ok(BodyRates { w_rel, delta_dot: x[3], v_body })
     }
 }

@@ -35,11 +35,23 @@ pub fn diagram_csv(d: &Diagram) -> String {
     branches_csv(&labelled_branches(d))
 }
 
-/// The CSV document of a [`Summary`]: the diagram's branches.
+/// The labelled families of a conic diagram (`h != 0`): `helical+#<i>` /
+/// `helical-#<i>` by swimming direction (`+`: mean `V_z > 0`), `i` the family's index.
+pub fn labelled_families(d: &crate::analysis::ConicDiagram) -> Vec<(String, &SwimmerBranch)> {
+    d.families
+        .iter()
+        .enumerate()
+        .map(|(i, f)| (format!("helical{}#{i}", if f.sense > 0 { "+" } else { "-" }), &f.branch))
+        .collect()
+}
+
+/// The CSV document of a [`Summary`]: the diagram's branches (`h = 0`), or
+/// the helical families of the conic diagram (`h != 0`).
 pub fn summary_csv(s: &Summary) -> String {
-    let list = match &s.diagram {
-        Some(d) => labelled_branches(d),
-        None => Vec::new(),
+    let list = match (&s.diagram, &s.conic) {
+        (Some(d), _) => labelled_branches(d),
+        (None, Some(c)) => labelled_families(c),
+        (None, None) => Vec::new(),
     };
     branches_csv(&list)
 }

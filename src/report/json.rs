@@ -61,9 +61,12 @@ pub fn physical_json(p: &PhysicalSummary) -> Value {
 /// `regime` (`"tumbling"`, `"helical"`, `"asynchronous"`), `vz_um_s` (mean
 /// swimming speed, um/s), `slip_hz` (phase slip rate, Hz), `delta`, `theta`
 /// (final joint angle and tilt, rad) and `beta` (final phase, rad; `null`
-/// where it is not defined), as reported by [`crate::simulate::simulate`].
+/// where it is not defined), as reported by [`crate::simulate::simulate`];
+/// plus `settled` (boolean: `false` when the run reached its time limit
+/// while the motion was still changing, the regime then being provisional).
 pub fn simulation_json(r: &SimulationReport) -> Value {
     json!({
+        "settled": r.settled,
         "regime": r.regime.name(),
         "vz_um_s": num(Some(r.vz_um_s)),
         "slip_hz": num(Some(r.slip_hz)),

@@ -28,8 +28,36 @@ pub mod claims {
 
 fn opt(x: Option<f64>, prec: usize) -> String {
     match x {
-        Some(v) if v.is_finite() => format!("{v:.prec$}"),
+        Some(v) if v.is_finite() => num(v, prec),
         _ => "-".into(),
+    }
+}
+
+/// `v` with `prec` decimals, in `{:e}` (with `prec` digits after the point)
+/// where `|v|` is below `1e-3` or at least `1e6` (nonzero), so that small and large
+/// numbers keep their digits; never a negative zero (`-0.0000` prints `0.0000`).
+pub fn num(v: f64, prec: usize) -> String {
+    let a = v.abs();
+    let s = if v != 0.0 && v.is_finite() && !(1e-3..1e6).contains(&a) {
+        format!("{v:.prec$e}")
+    } else {
+        format!("{v:.prec$}")
+    };
+    unsigned_zero(s)
+}
+
+/// `v` in its shortest round-trip form (`{}`) between `1e-3` and `1e6`, else `{:e}`.
+pub fn short(v: f64) -> String {
+    let a = v.abs();
+    let s = if v != 0.0 && v.is_finite() && !(1e-3..1e6).contains(&a) { format!("{v:e}") } else { format!("{v}") };
+    unsigned_zero(s)
+}
+
+/// Drop the sign of a printed zero (`-0`, `-0.000`, `-0.00e0`).
+fn unsigned_zero(s: String) -> String {
+    match s.strip_prefix('-') {
+        Some(rest) if rest.chars().take_while(|c| *c != 'e').all(|c| c == '0' || c == '.') => rest.to_string(),
+        _ => s,
     }
 }
 
@@ -40,9 +68,9 @@ pub fn summary_text(s: &Summary) -> String {
         o,
         "model {}   alpha = {}   eta = {}   h = {}",
         s.model.name(),
-        s.alpha,
-        s.eta,
-        s.h
+        short(s.alpha),
+        short(s.eta),
+        short(s.h)
     );
     let _ = writeln!(
         o,
@@ -54,18 +82,18 @@ pub fn summary_text(s: &Summary) -> String {
         Some(so) => {
             let _ = writeln!(
                 o,
-                "  step-out omega_s   = {:.5}   ({}, delta = {:.5} rad, |Im lambda| = {})",
-                so.omega,
+                "  step-out omega_s   = {}   ({}, delta = {} rad, |Im lambda| = {})",
+                num(so.omega, 5),
                 so.kind,
-                so.delta,
+                num(so.delta, 5),
                 opt(so.imag, 5)
             );
         }
         None => {
             let _ = writeln!(
                 o,
-                "  step-out           = none up to omega = {:.4}",
-                s.search_limit
+                "  step-out           = none up to omega = {}",
+                num(s.search_limit, 4)
             );
         }
     }
@@ -87,14 +115,14 @@ pub fn summary_text(s: &Summary) -> String {
 /// A human-readable block of a [`PhysicalSummary`] (Hz, um/s, um per cycle).
 pub fn physical_text(p: &PhysicalSummary) -> String {
     let mut o = summary_text(&p.summary);
-    let _ = writeln!(o, "  t_m = {:.5} s", p.t_m_s());
+    let _ = writeln!(o, "  t_m = {} s", num(p.t_m_s(), 5));
     let _ = writeln!(o, "  f_0 = {} Hz", opt(p.f_0_hz(), 3));
     match p.step_out_hz() {
         Some(f) => {
-            let _ = writeln!(o, "  step-out = {f:.2} Hz ({})", p.step_out_kind());
+            let _ = writeln!(o, "  step-out = {} Hz ({})", num(f, 2), p.step_out_kind());
         }
         None => {
-            let _ = writeln!(o, "  step-out = none up to {:.1} Hz", p.search_limit_hz());
+            let _ = writeln!(o, "  step-out = none up to {} Hz", num(p.search_limit_hz(), 1));
         }
     }
     let _ = writeln!(
@@ -379,22 +407,23 @@ pub fn simulation_text(r: &crate::simulate::SimulationReport) -> String {
     let mut o = String::new();
     let _ = writeln!(
         o,
-        "f = {} Hz (omega = {:.5}): {}{}",
-        r.f_hz,
-        r.omega,
+        "f = {} Hz (omega = {}): {}{}",
+        short(r.f_hz),
+        num(r.omega, 5),
         r.regime.name(),
         if r.settled { "" } else { " (not settled)" }
     );
     let _ = writeln!(
         o,
-        "  V_z = {:.4} um/s   slip = {:.4} Hz",
-        r.vz_um_s, r.slip_hz
+        "  V_z = {} um/s   slip = {} Hz",
+        num(r.vz_um_s, 4),
+        num(r.slip_hz, 4)
     );
     let _ = writeln!(
         o,
-        "  delta = {:.5} rad   theta = {:.5} rad   beta = {}",
-        r.delta,
-        r.theta,
+        "  delta = {} rad   theta = {} rad   beta = {}",
+        num(r.delta, 5),
+        num(r.theta, 5),
         opt(r.beta, 5)
     );
     o
@@ -405,28 +434,29 @@ pub fn sweep_text(sw: &crate::simulate::Sweep) -> String {
     let mut o = String::new();
     let _ = writeln!(
         o,
-        "{:>10} {:>14} {:>12} {:>10}",
-        "f (Hz)", "regime", "V_z (um/s)", "slip (Hz)"
+        "{:>10} {:>14} {:>12} {:>10} {:>8}",
+        "f (Hz)", "regime", "V_z (um/s)", "slip (Hz)", "settled"
     );
     for p in &sw.points {
         let _ = writeln!(
             o,
-            "{:>10.4} {:>14} {:>12.4} {:>10.4}",
-            p.f_hz,
+            "{:>10} {:>14} {:>12} {:>10} {:>8}",
+            num(p.f_hz, 4),
             p.regime.name(),
-            p.vz_um_s,
-            p.slip_hz
+            num(p.vz_um_s, 4),
+            num(p.slip_hz, 4),
+            if p.settled { "yes" } else { "no" }
         );
     }
     for t in &sw.transitions {
         let _ = writeln!(
             o,
-            "transition {} -> {} at {:.3} Hz (bracket {:.3} .. {:.3})",
+            "transition {} -> {} at {} Hz (bracket {} .. {})",
             t.from.name(),
             t.to.name(),
-            t.f_hz,
-            t.bracket.0,
-            t.bracket.1
+            num(t.f_hz, 3),
+            num(t.bracket.0, 3),
+            num(t.bracket.1, 3)
         );
     }
     o

@@ -91,6 +91,8 @@ pub struct Summary {
     pub notes: Vec<String>,
     /// The diagram (for `h = 0`), for figures and CSV.
     pub diagram: Option<Diagram>,
+    /// The helical families of [`crate::analysis::conic_diagram`] (for `h != 0`), for CSV.
+    pub conic: Option<crate::analysis::ConicDiagram>,
     /// The stable helical branch the step-out was read from
     /// ([`Diagram::stable_helical`]).
     pub stable_helical: Option<SwimmerBranch>,
@@ -176,6 +178,7 @@ pub fn summarize(sw: &Swimmer, res: &Resolution) -> Result<Summary, ReportError>
         search_limit: res.diagram.omega_max,
         notes: Vec::new(),
         diagram: None,
+        conic: None,
         stable_helical: None,
         twin: Twin::Plus,
     };
@@ -200,6 +203,13 @@ pub fn summarize(sw: &Swimmer, res: &Resolution) -> Result<Summary, ReportError>
             continuation: res.diagram.continuation.clone(),
             ..Default::default()
         };
+        if !(settings.omega_max > settings.omega_start) {
+            return Err(ReportError::Invalid(format!(
+                "omega_max = {} must exceed omega = {}, where the continuation of the helical families starts for h != 0",
+                super::paper::short(settings.omega_max),
+                super::paper::short(settings.omega_start)
+            )));
+        }
         match crate::analysis::conic_diagram(sw, &settings) {
             Ok(cd) => {
                 // the stable family swimming towards +z, else any stable family
@@ -219,6 +229,7 @@ pub fn summarize(sw: &Swimmer, res: &Resolution) -> Result<Summary, ReportError>
                         "h != 0: no stable helical family found (analysis::conic_diagram)".into(),
                     ),
                 }
+                s.conic = Some(cd);
             }
             Err(e) => s.notes.push(format!(
                 "h != 0: conic continuation failed ({e}); step-out not computed"

@@ -65,6 +65,36 @@ pub enum SimError {
         /// What is missing.
         reason: &'static str,
     },
+    /// A size (number of frequencies, samples, steps) is beyond the limit that
+    /// keeps a call bounded in memory and time.
+    #[error("`{name}` = {value:e} exceeds the limit {limit:e}: {reason}")]
+    TooLarge {
+        /// What is counted.
+        name: &'static str,
+        /// The requested (or implied) count.
+        value: f64,
+        /// The largest accepted count.
+        limit: f64,
+        /// Why, and what to change.
+        reason: &'static str,
+    },
+    /// The run would take too long to integrate; refused before starting.
+    /// The message gives the cause (field period, fastest rate) and a remedy.
+    #[error("{cause}")]
+    TooCostly {
+        /// The cause, in the user's units where known.
+        cause: String,
+    },
+    /// The ends given to [`crate::simulate::bisect`] do not have the regimes claimed.
+    #[error("bisection end at f = {f_hz:e} Hz is {found}, not {claimed} as given")]
+    BracketMismatch {
+        /// The end's frequency (Hz).
+        f_hz: f64,
+        /// The regime given by the caller.
+        claimed: super::regime::Regime,
+        /// The regime simulated there.
+        found: super::regime::Regime,
+    },
     /// The field does not rotate (`omega = 0`): no field period to average over.
     #[error("the field frequency is zero: regimes and period means need omega != 0")]
     StaticField,
@@ -75,5 +105,14 @@ pub(crate) fn check_positive(name: &'static str, value: f64) -> Result<f64, SimE
         Ok(value)
     } else {
         Err(SimError::InvalidSetting { name, value, reason: "must be finite and > 0" })
+    }
+}
+
+/// `count <= limit`, else [`SimError::TooLarge`].
+pub(crate) fn check_count(name: &'static str, count: f64, limit: f64, reason: &'static str) -> Result<(), SimError> {
+    if count <= limit {
+        Ok(())
+    } else {
+        Err(SimError::TooLarge { name, value: count, limit, reason })
     }
 }

@@ -34,7 +34,7 @@
 //! crate (see `docs/simulation.md` for the measured comparison with the implicit
 //! BDF/SDIRK solvers of `diffsol`).
 
-use super::error::{check_positive, SimError};
+use super::error::{check_count, check_positive, SimError};
 use crate::model::chart::{euler_zxz, rot_z, EulerAngles};
 use crate::model::resistance::articulated_resistance;
 use crate::model::{ModelError, ModelVariant, Swimmer};
@@ -78,15 +78,26 @@ impl Default for IntegratorSettings {
 }
 
 impl IntegratorSettings {
-    /// Check: `rtol`, `atol` finite and `> 0` (`rtol >= 1e-15`), `h_max > 0` if given, `max_steps > 0`.
+    /// Check: `rtol`, `atol` finite, `1e-15 <= rtol <= 1e-3` and
+    /// `0 < atol <= 1e-3` (looser tolerances classify noise as motion),
+    /// `h_max >= 1e-9 t_m` if given, `max_steps > 0`.
     pub fn validate(&self) -> Result<(), SimError> {
         check_positive("rtol", self.rtol)?;
         check_positive("atol", self.atol)?;
         if self.rtol < 1e-15 {
             return Err(SimError::InvalidSetting { name: "rtol", value: self.rtol, reason: "must be >= 1e-15 (below double precision)" });
         }
+        if self.rtol > MAX_TOL {
+            return Err(SimError::InvalidSetting { name: "rtol", value: self.rtol, reason: "must be <= 1e-3 (the regime classification needs accurate spans)" });
+        }
+        if self.atol > MAX_TOL {
+            return Err(SimError::InvalidSetting { name: "atol", value: self.atol, reason: "must be <= 1e-3 (the regime classification needs accurate spans)" });
+        }
         if let Some(h) = self.h_max {
             check_positive("h_max", h)?;
+            if h < MIN_H_MAX {
+                return Err(SimError::InvalidSetting { name: "h_max", value: h, reason: "must be >= 1e-9 t_m (smaller steps cannot cover a field period)" });
+            }
         }
         if self.max_steps == 0 {
             return Err(SimError::InvalidSetting { name: "max_steps", value: 0.0, reason: "must be > 0" });
@@ -101,6 +112,14 @@ impl IntegratorSettings {
         self
     }
 }
+
+/// Loosest accepted `rtol` and `atol` of [`IntegratorSettings`].
+pub const MAX_TOL: f64 = 1e-3;
+/// Smallest accepted [`IntegratorSettings::h_max`] (`t_m`).
+pub const MIN_H_MAX: f64 = 1e-9;
+/// Most output samples of one [`integrate`] call (each sample holds ~40
+/// numbers: the limit keeps a call below a few hundred MB).
+pub const MAX_SAMPLES: usize = 1_000_000;
 
 /// Which equations are integrated (see the module documentation).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
@@ -273,6 +292,9 @@ impl Rhs<'_> {
                 return Err(ModelError::NonFiniteState { name: "integrator state", value: *v });
             }
         }
+        if delta.abs() >= std::f64::consts::PI {
+            return Err(ModelError::LinksOverlap { delta });
+        }
         let rot = quat_matrix(&q);
         let omega = self.sw.params().omega;
         let (w, dd, vel) = match self.frame {
@@ -343,10 +365,13 @@ fn sample_of(t: f64, y: &V8, frame: Frame, omega: f64) -> Sample {
 ///
 /// Errors: [`SimError::EmptySpan`] unless `t_end > start.t` (both finite);
 /// [`SimError::InvalidSetting`] for `dt_out <= 0` or bad settings;
+/// [`SimError::TooLarge`] for more than [`MAX_SAMPLES`] samples or a span
+/// that `h_max` cannot cover in `max_steps`;
 /// [`SimError::NonFiniteStart`] / [`SimError::NotARotation`] for a bad start;
 /// [`SimError::LabFrameVariant`] for the lab frame with
 /// [`ModelVariant::PaperPrinted`]; [`SimError::Model`] when the model refuses
-/// a state on the way; [`SimError::Integrator`] when the solver gives up.
+/// a state on the way (including `|delta|` reaching `pi`:
+/// [`ModelError::LinksOverlap`]); [`SimError::Integrator`] when the solver gives up.
 pub fn integrate(
     sw: &Swimmer,
     frame: Frame,
@@ -367,6 +392,10 @@ pub fn integrate(
     let omega = sw.params().omega;
     let t0 = start.t;
     let span = t_end - t0;
+    check_count("output samples (t_end - t0) / dt_out", (span / dt_out).floor() + 1.0, MAX_SAMPLES as f64, "use a larger dt_out or a shorter span")?;
+    if let Some(h) = settings.h_max {
+        check_count("steps (t_end - t0) / h_max", (span / h).ceil(), settings.max_steps as f64, "use a larger h_max, a shorter span or more max_steps")?;
+    }
     let m0 = match frame {
         Frame::Rotating => start.relative_orientation(omega),
         Frame::Lab => start.orientation,

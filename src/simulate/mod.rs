@@ -26,4 +26,4 @@ pub use error::SimError;
 pub use integrate::{integrate, Frame, IntegratorSettings, Method, Sample, SolverStats, State, Trajectory};
 pub use regime::{classify, unwrap_angles, ClassifySettings, Evidence, PhaseKind, Regime};
 pub use run::{run_swimmer, simulate, RunResult, RunSettings, SimulationReport};
-pub use sweep::{bisect, linear_frequencies, sweep, Sweep, Transition};
+pub use sweep::{bisect, linear_frequencies, sweep, sweep_with_progress, Sweep, Transition, MAX_FREQUENCIES};

@@ -1,8 +1,8 @@
 //! A complete run: transient, analysis windows until the motion has settled,
 //! regime and mean velocity; plus the plain report the CLI prints.
 
-use super::error::{check_positive, SimError};
-use super::integrate::{integrate, Frame, IntegratorSettings, SolverStats, State, Trajectory};
+use super::error::{check_count, check_positive, SimError};
+use super::integrate::{integrate, Frame, IntegratorSettings, SolverStats, State, Trajectory, MAX_SAMPLES};
 use super::regime::{classify, ClassifySettings, Evidence, PhaseKind, Regime};
 use crate::model::{ModelVariant, PhysicalParams, Swimmer, Units};
 use std::f64::consts::PI;
@@ -50,8 +50,26 @@ impl Default for RunSettings {
     }
 }
 
+/// Longest accepted [`RunSettings::max_time`] and the longest time a run may
+/// have to integrate before its first classification (`t_m`).
+pub const MAX_RUN_TIME: f64 = 1e6;
+/// Largest accepted [`RunSettings::window_periods`].
+pub const MAX_WINDOW_PERIODS: usize = 100_000;
+/// Largest accepted [`RunSettings::samples_per_period`].
+pub const MAX_SAMPLES_PER_PERIOD: usize = 10_000;
+/// Probe of the up-front cost check: this many solver steps over
+/// `min(PROBE_TIME, T)` from the start state ...
+const PROBE_STEPS: u32 = 50_000;
+/// ... in `t_m`.
+const PROBE_TIME: f64 = 0.1;
+
 impl RunSettings {
-    /// Check every field (`transient >= 0`, lengths and counts `> 0`, `max_time > transient`, `0 < decay_ratio < 1`).
+    /// Check every field (`transient >= 0`, lengths and counts `> 0`,
+    /// `max_time > transient`, `0 < decay_ratio < 1`) and the limits that
+    /// keep a run bounded: `max_time <= MAX_RUN_TIME`, `window_time <= max_time`,
+    /// `window_periods <= MAX_WINDOW_PERIODS`,
+    /// `4 <= samples_per_period <= MAX_SAMPLES_PER_PERIOD` and
+    /// `window_periods * samples_per_period <= MAX_SAMPLES`.
     pub fn validate(&self) -> Result<(), SimError> {
         self.start.validate()?;
         self.integrator.validate()?;
@@ -73,8 +91,100 @@ impl RunSettings {
         if !(self.decay_ratio > 0.0 && self.decay_ratio < 1.0) {
             return Err(SimError::InvalidSetting { name: "decay_ratio", value: self.decay_ratio, reason: "must be in (0, 1)" });
         }
+        if self.max_time > MAX_RUN_TIME {
+            return Err(SimError::InvalidSetting { name: "max_time", value: self.max_time, reason: "must be <= 1e6 t_m (MAX_RUN_TIME)" });
+        }
+        if self.window_time > self.max_time {
+            return Err(SimError::InvalidSetting { name: "window_time", value: self.window_time, reason: "must be <= max_time" });
+        }
+        check_count("window_periods", self.window_periods as f64, MAX_WINDOW_PERIODS as f64, "too many periods per window")?;
+        check_count("samples_per_period", self.samples_per_period as f64, MAX_SAMPLES_PER_PERIOD as f64, "too many samples per period")?;
+        check_count(
+            "window_periods * samples_per_period",
+            self.window_periods as f64 * self.samples_per_period as f64,
+            MAX_SAMPLES as f64,
+            "too many samples per window",
+        )?;
         Ok(())
     }
+}
+
+/// Why a run is refused before it starts: `None` if it may go ahead.
+///
+/// Checks, in this order, with `T = 2 pi / |omega|` and `n_win` the window in periods:
+/// 1. the time integrated before the first classification,
+///    `(ceil(transient / T) + n_win) T`, is at most [`MAX_RUN_TIME`] (slow fields);
+/// 2. a window holds at most [`MAX_SAMPLES`] samples (fast fields);
+/// 3. a probe of [`PROBE_STEPS`] solver steps covers `min(0.1, T)` from the start
+///    (a stiff or violently fast system otherwise), and for `|omega| >= 1` the
+///    probe's step rate times the window length is at most `max_steps`
+///    (the window integration would hit the step limit).
+///
+/// Model errors met by the probe (non-finite rates, links overlapping) are returned as such.
+fn refusal(sw: &Swimmer, settings: &RunSettings) -> Result<Option<String>, SimError> {
+    let omega = sw.params().omega;
+    if omega == 0.0 {
+        return Err(SimError::StaticField);
+    }
+    let period = 2.0 * PI / omega.abs();
+    let n_tr = (settings.transient / period).ceil();
+    let n_win = (settings.window_periods as f64).max((settings.window_time / period).ceil());
+    let t_first = (n_tr + n_win) * period;
+    if !(t_first <= MAX_RUN_TIME) {
+        return Ok(Some(format!(
+            "the field period is {period:e} t_m (omega = {omega:e}): too slow to integrate: the transient and first window span {:e} periods = {t_first:e} t_m, more than {MAX_RUN_TIME:e} t_m; use a faster field, or the continuation (`nanoswim physical`, `analysis::bifurcation_diagram`) whose tumbling branch covers slow fields",
+            n_tr + n_win
+        )));
+    }
+    let window_samples = n_win * settings.samples_per_period as f64;
+    if window_samples > MAX_SAMPLES as f64 {
+        return Ok(Some(format!(
+            "the field period is {period:e} t_m (omega = {omega:e}): too fast to integrate: a window of {:e} t_m holds {n_win:e} periods, {window_samples:e} samples (limit {:e}); use a slower field",
+            n_win * period,
+            MAX_SAMPLES as f64
+        )));
+    }
+    let tau = PROBE_TIME.min(period);
+    let probe_settings = IntegratorSettings { max_steps: PROBE_STEPS.min(settings.integrator.max_steps), ..settings.integrator };
+    let start = settings.start;
+    match integrate(sw, settings.frame, &start, start.t + tau, tau, &probe_settings) {
+        Ok(tr) => {
+            let rate = (tr.stats.accepted + tr.stats.rejected) as f64 / tau;
+            let est = rate * n_win * period;
+            if omega.abs() >= 1.0 && est > settings.integrator.max_steps as f64 {
+                return Ok(Some(format!(
+                    "omega = {omega:e} is too fast to integrate: the solver takes {rate:e} steps per t_m, a window of {:e} t_m needs about {est:e} steps (max_steps = {:e}); use a slower field",
+                    n_win * period,
+                    settings.integrator.max_steps as f64
+                )));
+            }
+            Ok(None)
+        }
+        Err(SimError::Integrator { .. }) => {
+            let p = sw.params();
+            Ok(Some(format!(
+                "the swimmer is too stiff to integrate (alpha = {:e}, omega = {omega:e}, h = {:e}): {} solver steps cover less than {tau:e} t_m",
+                p.alpha, p.h, probe_settings.max_steps
+            )))
+        }
+        Err(e) => Err(e),
+    }
+}
+
+/// The up-front checks of [`run_swimmer`] for a [`simulate`] call, without integrating
+/// beyond the short probe (used by [`crate::simulate::sweep()`] before a sweep starts).
+pub(crate) fn check_cost(physical: &PhysicalParams, f_hz: f64, variant: ModelVariant, settings: &RunSettings) -> Result<(), SimError> {
+    let params = physical.to_params(f_hz)?;
+    let units = physical.units()?;
+    let sw = Swimmer::new(params, variant)?;
+    match refusal(&sw, settings)? {
+        None => Ok(()),
+        Some(cause) => Err(in_hz(cause, f_hz, &units)),
+    }
+}
+
+fn in_hz(cause: String, f_hz: f64, units: &Units) -> SimError {
+    SimError::TooCostly { cause: format!("f = {f_hz:e} Hz (t_m = {:e} s): {cause}", units.t_m) }
 }
 
 /// Outcome of [`run_swimmer`].
@@ -97,13 +207,22 @@ pub struct RunResult {
 /// after window of whole field periods until the motion is synchronous, or the
 /// spans stop shrinking (asynchronous), or `max_time` is reached; classify the last window.
 ///
-/// Errors: those of [`integrate`] and [`classify`], [`SimError::StaticField`] for `omega = 0`.
+/// Errors: those of [`integrate`] and [`classify`], [`SimError::StaticField`]
+/// for `omega = 0`, and [`SimError::TooCostly`] before any integration when
+/// the run would be too slow (field period beyond [`MAX_RUN_TIME`] /
+/// `window_periods`, a window beyond [`MAX_SAMPLES`] samples, a system too
+/// stiff or fast for `max_steps`); the check costs a probe of at most 50 000
+/// solver steps.
 pub fn run_swimmer(sw: &Swimmer, settings: &RunSettings) -> Result<RunResult, SimError> {
     settings.validate()?;
-    let omega = sw.params().omega;
-    if omega == 0.0 {
-        return Err(SimError::StaticField);
+    if let Some(cause) = refusal(sw, settings)? {
+        return Err(SimError::TooCostly { cause });
     }
+    run_checked(sw, settings)
+}
+
+fn run_checked(sw: &Swimmer, settings: &RunSettings) -> Result<RunResult, SimError> {
+    let omega = sw.params().omega;
     let period = 2.0 * PI / omega.abs();
     let mut stats = SolverStats::default();
     let mut state = settings.start;
@@ -207,9 +326,13 @@ impl SimulationReport {
 /// Errors: invalid physical parameters ([`SimError::Model`]), `f_hz = 0`
 /// ([`SimError::StaticField`]), and those of [`run_swimmer`].
 pub fn simulate(physical: &PhysicalParams, f_hz: f64, variant: ModelVariant, settings: &RunSettings) -> Result<SimulationReport, SimError> {
+    settings.validate()?;
     let params = physical.to_params(f_hz)?;
     let units = physical.units()?;
     let sw = Swimmer::new(params, variant)?;
-    let run = run_swimmer(&sw, settings)?;
+    if let Some(cause) = refusal(&sw, settings)? {
+        return Err(in_hz(cause, f_hz, &units));
+    }
+    let run = run_checked(&sw, settings)?;
     Ok(SimulationReport::from_run(&run, params.omega, &units))
 }

@@ -2,15 +2,19 @@
 //! Fig. Speed), in parallel over frequencies, and the transition frequencies by
 //! bisection on the regime.
 
-use super::error::SimError;
+use super::error::{check_count, SimError};
 use super::regime::Regime;
 use super::run::{simulate, RunSettings, SimulationReport};
 use crate::model::{ModelVariant, PhysicalParams};
 use rayon::prelude::*;
 
+/// Most frequencies of one sweep ([`linear_frequencies`], [`sweep()`]).
+pub const MAX_FREQUENCIES: usize = 100_000;
+
 /// `n` equally spaced frequencies from `f_min` to `f_max` (Hz), both included
-/// (`n >= 2`, `0 < f_min < f_max`, finite); `n = 1` gives `[f_min]`.
+/// (`2 <= n <= MAX_FREQUENCIES`, `0 < f_min < f_max`, finite); `n = 1` gives `[f_min]`.
 pub fn linear_frequencies(f_min: f64, f_max: f64, n: usize) -> Result<Vec<f64>, SimError> {
+    check_count("n", n as f64, MAX_FREQUENCIES as f64, "too many frequencies for one sweep")?;
     if !(f_min.is_finite() && f_min > 0.0) {
         return Err(SimError::InvalidSetting { name: "f_min", value: f_min, reason: "must be finite and > 0" });
     }
@@ -54,6 +58,10 @@ pub struct Sweep {
 /// Bisection assumes one change inside each bracket; the regime near a
 /// bifurcation converges slowly, so the located frequency is as good as the
 /// run's `max_time` allows (see `docs/simulation.md`).
+///
+/// Errors: no frequencies or more than [`MAX_FREQUENCIES`], a bad `tol_hz`,
+/// and the first error of [`simulate`] (settings and a too costly run are
+/// refused before any integration).
 pub fn sweep(
     physical: &PhysicalParams,
     variant: ModelVariant,
@@ -61,12 +69,39 @@ pub fn sweep(
     settings: &RunSettings,
     tol_hz: f64,
 ) -> Result<Sweep, SimError> {
+    sweep_with_progress(physical, variant, freqs_hz, settings, tol_hz, &|_, _| {})
+}
+
+/// [`sweep()`] calling `progress(done, total)` after each simulated
+/// frequency (from the worker threads, in completion order).
+pub fn sweep_with_progress(
+    physical: &PhysicalParams,
+    variant: ModelVariant,
+    freqs_hz: &[f64],
+    settings: &RunSettings,
+    tol_hz: f64,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<Sweep, SimError> {
     if freqs_hz.is_empty() {
         return Err(SimError::InvalidSetting { name: "freqs_hz", value: 0.0, reason: "needs at least one frequency" });
     }
+    check_count("freqs_hz.len()", freqs_hz.len() as f64, MAX_FREQUENCIES as f64, "too many frequencies for one sweep")?;
     super::error::check_positive("tol_hz", tol_hz)?;
-    let points: Vec<SimulationReport> =
-        freqs_hz.par_iter().map(|&f| simulate(physical, f, variant, settings)).collect::<Result<_, _>>()?;
+    settings.validate()?;
+    // the cheap up-front checks of every frequency before any integration
+    for &f in freqs_hz {
+        super::run::check_cost(physical, f, variant, settings)?;
+    }
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let total = freqs_hz.len();
+    let points: Vec<SimulationReport> = freqs_hz
+        .par_iter()
+        .map(|&f| {
+            let r = simulate(physical, f, variant, settings);
+            progress(done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1, total);
+            r
+        })
+        .collect::<Result<_, _>>()?;
     let mut order: Vec<usize> = (0..points.len()).collect();
     order.sort_by(|&a, &b| points[a].f_hz.total_cmp(&points[b].f_hz));
     let brackets: Vec<(f64, Regime, f64, Regime)> = order
@@ -76,14 +111,39 @@ pub fn sweep(
         .collect();
     let transitions = brackets
         .par_iter()
-        .map(|&(lo, rl, hi, rh)| bisect(physical, variant, (lo, rl), (hi, rh), settings, tol_hz))
+        .map(|&(lo, rl, hi, rh)| bisect_known(physical, variant, (lo, rl), (hi, rh), settings, tol_hz))
         .collect::<Result<_, _>>()?;
     Ok(Sweep { points, transitions })
 }
 
 /// Bisection on the regime between `lo = (f, regime)` and `hi = (f, regime)`
 /// (different regimes) down to a bracket of width `tol_hz`.
+///
+/// Both ends are simulated first: an end whose regime is not the one given
+/// is a [`SimError::BracketMismatch`] (a bracket that does not bracket).
 pub fn bisect(
+    physical: &PhysicalParams,
+    variant: ModelVariant,
+    lo: (f64, Regime),
+    hi: (f64, Regime),
+    settings: &RunSettings,
+    tol_hz: f64,
+) -> Result<Transition, SimError> {
+    super::error::check_positive("tol_hz", tol_hz)?;
+    if lo.1 == hi.1 {
+        return Err(SimError::InvalidSetting { name: "bracket", value: lo.0, reason: "both ends have the same regime" });
+    }
+    for (f, claimed) in [lo, hi] {
+        let found = simulate(physical, f, variant, settings)?.regime;
+        if found != claimed {
+            return Err(SimError::BracketMismatch { f_hz: f, claimed, found });
+        }
+    }
+    bisect_known(physical, variant, lo, hi, settings, tol_hz)
+}
+
+/// [`bisect`] with ends whose regimes were simulated by the caller.
+fn bisect_known(
     physical: &PhysicalParams,
     variant: ModelVariant,
     lo: (f64, Regime),
@@ -96,6 +156,9 @@ pub fn bisect(
     let (mut b, rb) = hi;
     if ra == rb {
         return Err(SimError::InvalidSetting { name: "bracket", value: a, reason: "both ends have the same regime" });
+    }
+    if !(a.is_finite() && b.is_finite()) {
+        return Err(SimError::InvalidSetting { name: "bracket", value: if a.is_finite() { b } else { a }, reason: "bracket ends must be finite" });
     }
     let mut guard = 0;
     while (b - a).abs() > tol_hz && guard < 60 {
