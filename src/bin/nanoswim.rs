@@ -338,16 +338,16 @@ fn sweep(f_min: f64, f_max: f64, n: u32, tol_hz: f64, phys: Physical, csv: Optio
     }
     let pp = phys.params();
     let freqs = nanoswim::simulate::linear_frequencies(f_min, f_max, n as usize).map_err(|e| e.to_string())?;
-    let total = freqs.len();
-    eprintln!(
-        "[sweep] simulating {total} frequencies in {} .. {} Hz ...",
-        report::paper::short(f_min),
-        report::paper::short(f_max)
-    );
     // progress about every 5 %, at least every 100 frequencies (sweeps with n >= 40)
-    let every = (total / 20).clamp(1, 100);
+    let every = (freqs.len() / 20).clamp(1, 100);
     let progress = |done: usize, total: usize| {
-        if total >= 40 && (done % every == 0 || done == total) {
+        if done == 0 {
+            eprintln!(
+                "[sweep] simulating {total} frequencies in {} .. {} Hz ...",
+                report::paper::short(f_min),
+                report::paper::short(f_max)
+            );
+        } else if total >= 40 && (done % every == 0 || done == total) {
             eprintln!("[sweep] {done}/{total} frequencies done");
         }
     };

@@ -121,6 +121,10 @@ pub const MIN_H_MAX: f64 = 1e-9;
 /// numbers: the limit keeps a call below a few hundred MB).
 pub const MAX_SAMPLES: usize = 1_000_000;
 
+/// Longest span of one [`integrate`] call (`t_m`): beyond it even the
+/// largest stable steps of the swimmer exceed any reasonable `max_steps`.
+pub const MAX_SPAN: f64 = 1e7;
+
 /// Which equations are integrated (see the module documentation).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub enum Frame {
@@ -365,7 +369,7 @@ fn sample_of(t: f64, y: &V8, frame: Frame, omega: f64) -> Sample {
 ///
 /// Errors: [`SimError::EmptySpan`] unless `t_end > start.t` (both finite);
 /// [`SimError::InvalidSetting`] for `dt_out <= 0` or bad settings;
-/// [`SimError::TooLarge`] for more than [`MAX_SAMPLES`] samples or a span
+/// [`SimError::TooLarge`] for more than [`MAX_SAMPLES`] samples, a span beyond [`MAX_SPAN`], or a span
 /// that `h_max` cannot cover in `max_steps`;
 /// [`SimError::NonFiniteStart`] / [`SimError::NotARotation`] for a bad start;
 /// [`SimError::LabFrameVariant`] for the lab frame with
@@ -393,6 +397,7 @@ pub fn integrate(
     let t0 = start.t;
     let span = t_end - t0;
     check_count("output samples (t_end - t0) / dt_out", (span / dt_out).floor() + 1.0, MAX_SAMPLES as f64, "use a larger dt_out or a shorter span")?;
+    check_count("span t_end - t0 (t_m)", span, MAX_SPAN, "integrate a shorter span")?;
     if let Some(h) = settings.h_max {
         check_count("steps (t_end - t0) / h_max", (span / h).ceil(), settings.max_steps as f64, "use a larger h_max, a shorter span or more max_steps")?;
     }

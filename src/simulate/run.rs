@@ -132,14 +132,14 @@ fn refusal(sw: &Swimmer, settings: &RunSettings) -> Result<Option<String>, SimEr
     let t_first = (n_tr + n_win) * period;
     if !(t_first <= MAX_RUN_TIME) {
         return Ok(Some(format!(
-            "the field period is {period:e} t_m (omega = {omega:e}): too slow to integrate: the transient and first window span {:e} periods = {t_first:e} t_m, more than {MAX_RUN_TIME:e} t_m; use a faster field, or the continuation (`nanoswim physical`, `analysis::bifurcation_diagram`) whose tumbling branch covers slow fields",
+            "the field period is {period:.3e} t_m (omega = {omega:.3e}): too slow to integrate: the transient and first window span {} periods = {t_first:.3e} t_m, more than {MAX_RUN_TIME:e} t_m; use a faster field, or the continuation (`nanoswim physical`, `analysis::bifurcation_diagram`) whose tumbling branch covers slow fields",
             n_tr + n_win
         )));
     }
     let window_samples = n_win * settings.samples_per_period as f64;
     if window_samples > MAX_SAMPLES as f64 {
         return Ok(Some(format!(
-            "the field period is {period:e} t_m (omega = {omega:e}): too fast to integrate: a window of {:e} t_m holds {n_win:e} periods, {window_samples:e} samples (limit {:e}); use a slower field",
+            "the field period is {period:.3e} t_m (omega = {omega:.3e}): too fast to integrate: a window of {:.3e} t_m holds {n_win:.3e} periods, {window_samples:.3e} samples (limit {:e}); use a slower field",
             n_win * period,
             MAX_SAMPLES as f64
         )));
@@ -153,7 +153,7 @@ fn refusal(sw: &Swimmer, settings: &RunSettings) -> Result<Option<String>, SimEr
             let est = rate * n_win * period;
             if omega.abs() >= 1.0 && est > settings.integrator.max_steps as f64 {
                 return Ok(Some(format!(
-                    "omega = {omega:e} is too fast to integrate: the solver takes {rate:e} steps per t_m, a window of {:e} t_m needs about {est:e} steps (max_steps = {:e}); use a slower field",
+                    "omega = {omega:.3e} is too fast to integrate: the solver takes {rate:.3e} steps per t_m, a window of {:.3e} t_m needs about {est:.3e} steps (max_steps = {:e}); use a slower field",
                     n_win * period,
                     settings.integrator.max_steps as f64
                 )));
@@ -163,7 +163,7 @@ fn refusal(sw: &Swimmer, settings: &RunSettings) -> Result<Option<String>, SimEr
         Err(SimError::Integrator { .. }) => {
             let p = sw.params();
             Ok(Some(format!(
-                "the swimmer is too stiff to integrate (alpha = {:e}, omega = {omega:e}, h = {:e}): {} solver steps cover less than {tau:e} t_m",
+                "the swimmer is too stiff to integrate (alpha = {:.3e}, omega = {omega:.3e}, h = {:e}): {} solver steps cover less than {tau:e} t_m",
                 p.alpha, p.h, probe_settings.max_steps
             )))
         }
@@ -184,7 +184,7 @@ pub(crate) fn check_cost(physical: &PhysicalParams, f_hz: f64, variant: ModelVar
 }
 
 fn in_hz(cause: String, f_hz: f64, units: &Units) -> SimError {
-    SimError::TooCostly { cause: format!("f = {f_hz:e} Hz (t_m = {:e} s): {cause}", units.t_m) }
+    SimError::TooCostly { cause: format!("f = {f_hz:e} Hz (t_m = {:.3e} s): {cause}", units.t_m) }
 }
 
 /// Outcome of [`run_swimmer`].

@@ -72,8 +72,9 @@ pub fn sweep(
     sweep_with_progress(physical, variant, freqs_hz, settings, tol_hz, &|_, _| {})
 }
 
-/// [`sweep()`] calling `progress(done, total)` after each simulated
-/// frequency (from the worker threads, in completion order).
+/// [`sweep()`] calling `progress(0, total)` once the up-front checks have
+/// passed, then `progress(done, total)` after each simulated frequency (from
+/// the worker threads, in completion order).
 pub fn sweep_with_progress(
     physical: &PhysicalParams,
     variant: ModelVariant,
@@ -94,6 +95,7 @@ pub fn sweep_with_progress(
     }
     let done = std::sync::atomic::AtomicUsize::new(0);
     let total = freqs_hz.len();
+    progress(0, total);
     let points: Vec<SimulationReport> = freqs_hz
         .par_iter()
         .map(|&f| {
