@@ -1,8 +1,7 @@
 //! Time integration at the paper's nominal parameters: the regime (tumbling,
 //! helical, asynchronous), the mean swimming speed and the phase slip.
 //! Run: `cargo run --release --example simulate_regimes`
-use nanoswim::model::{ModelVariant, PhysicalParams};
-use nanoswim::simulate::{simulate, RunSettings};
+use nanoswim::prelude::{simulate, ModelVariant, PhysicalParams, RunSettings};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let phys = PhysicalParams::paper_nominal();

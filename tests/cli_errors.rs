@@ -292,3 +292,18 @@ fn numbers_are_readable() {
         assert!(!o.contains("-0.0000") && !o.contains("-0.00000 "), "{o}");
     }
 }
+
+/// A long sweep reports its progress on stderr (about every 5 %), the table stays on stdout.
+#[test]
+fn sweep_shows_progress() {
+    let (code, out, err) = run(&["sweep", "--f-min", "0.5", "--f-max", "1", "--n", "40", "--tol-hz", "1"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("[sweep] simulating 40 frequencies"), "{err}");
+    let counts: Vec<usize> = err
+        .lines()
+        .filter_map(|l| l.strip_prefix("[sweep] ")?.split('/').next()?.parse().ok())
+        .collect();
+    assert_eq!(counts.len(), 20, "{err}");
+    assert_eq!(counts.last(), Some(&40), "{err}");
+    assert_eq!(out.lines().count(), 41, "{out}");
+}

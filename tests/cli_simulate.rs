@@ -16,7 +16,7 @@ fn simulate_json_equals_library() {
     keys.sort();
     assert_eq!(
         keys,
-        ["beta", "delta", "regime", "slip_hz", "theta", "vz_um_s"]
+        ["beta", "delta", "regime", "settled", "slip_hz", "theta", "vz_um_s"]
     );
     let r = simulate::simulate(
         &PhysicalParams::paper_nominal(),
@@ -30,6 +30,7 @@ fn simulate_json_equals_library() {
     assert_eq!(v["delta"].as_f64(), Some(r.delta));
     assert_eq!(v["theta"].as_f64(), Some(r.theta));
     assert_eq!(v["beta"].as_f64(), r.beta);
+    assert_eq!(v["settled"].as_bool(), Some(r.settled));
 }
 
 #[test]

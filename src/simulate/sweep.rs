@@ -113,7 +113,7 @@ pub fn sweep_with_progress(
         .collect();
     let transitions = brackets
         .par_iter()
-        .map(|&(lo, rl, hi, rh)| bisect_known(physical, variant, (lo, rl), (hi, rh), settings, tol_hz))
+        .map(|&(lo, rl, hi, rh)| bisect_impl(physical, variant, ((lo, rl), (hi, rh)), settings, tol_hz, false))
         .collect::<Result<_, _>>()?;
     Ok(Sweep { points, transitions })
 }
@@ -131,36 +131,26 @@ pub fn bisect(
     settings: &RunSettings,
     tol_hz: f64,
 ) -> Result<Transition, SimError> {
-    super::error::check_positive("tol_hz", tol_hz)?;
-    if lo.1 == hi.1 {
-        return Err(SimError::InvalidSetting { name: "bracket", value: lo.0, reason: "both ends have the same regime" });
-    }
-    for (f, claimed) in [lo, hi] {
-        let found = simulate(physical, f, variant, settings)?.regime;
-        if found != claimed {
-            return Err(SimError::BracketMismatch { f_hz: f, claimed, found });
-        }
-    }
-    bisect_known(physical, variant, lo, hi, settings, tol_hz)
+    bisect_impl(physical, variant, (lo, hi), settings, tol_hz, true)
 }
 
-/// [`bisect`] with ends whose regimes were simulated by the caller.
-fn bisect_known(
-    physical: &PhysicalParams,
-    variant: ModelVariant,
-    lo: (f64, Regime),
-    hi: (f64, Regime),
-    settings: &RunSettings,
-    tol_hz: f64,
-) -> Result<Transition, SimError> {
+/// [`bisect`]; `verify`: simulate both ends first (false when the caller just did).
+fn bisect_impl(physical: &PhysicalParams, variant: ModelVariant, ends: ((f64, Regime), (f64, Regime)), settings: &RunSettings, tol_hz: f64, verify: bool) -> Result<Transition, SimError> {
     super::error::check_positive("tol_hz", tol_hz)?;
-    let (mut a, ra) = lo;
-    let (mut b, rb) = hi;
+    let ((mut a, ra), (mut b, rb)) = ends;
     if ra == rb {
         return Err(SimError::InvalidSetting { name: "bracket", value: a, reason: "both ends have the same regime" });
     }
     if !(a.is_finite() && b.is_finite()) {
         return Err(SimError::InvalidSetting { name: "bracket", value: if a.is_finite() { b } else { a }, reason: "bracket ends must be finite" });
+    }
+    if verify {
+        for (f, claimed) in [ends.0, ends.1] {
+            let found = simulate(physical, f, variant, settings)?.regime;
+            if found != claimed {
+                return Err(SimError::BracketMismatch { f_hz: f, claimed, found });
+            }
+        }
     }
     let mut guard = 0;
     while (b - a).abs() > tol_hz && guard < 60 {
