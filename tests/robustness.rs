@@ -280,34 +280,23 @@ fn diagram_needs_stability_and_hopf() {
     }
 }
 
-/// The re-exports are the crate's own versions: a `Problem` written with
-/// `nanoswim::nalgebra` types and the prelude (whose names leave a user's
-/// `Result<T, E>` alone) compiles and runs.
+/// The re-exports are the crate's own versions: vectors built with
+/// `nanoswim::nalgebra` feed a `Problem` (written against the crate's nalgebra)
+/// through the prelude, whose names leave a user's `Result<T, E>` alone.
 #[test]
 fn prelude_and_reexports() {
-    use nanoswim::nalgebra::{allocator::Allocator, Const, DefaultAllocator, OVector};
+    use nanoswim::nalgebra::{Const, OVector};
     use nanoswim::prelude::*;
-    struct Line;
-    impl Problem for Line {
-        type N = Const<1>;
-        fn dim(&self) -> Const<1> {
-            Const::<1>
-        }
-        fn residual<D: DualScalar>(&self, x: &OVector<D, Const<1>>, p: D) -> OVector<D, Const<1>>
-        where
-            DefaultAllocator: Allocator<Const<1>>,
-        {
-            OVector::<D, Const<1>>::new(x[0] - p * D::from(2.0))
-        }
+    fn residual_at<P: Problem<N = Const<1>>>(p: &P, x: f64, par: f64) -> f64 {
+        p.residual::<f64>(&OVector::<f64, Const<1>>::new(x), par)[0]
     }
     fn user(x: f64) -> Result<f64, String> {
         if x > 0.0 { Ok(x) } else { Err("negative".into()) }
     }
-    // x = 2 p: the residual at (x, p) = (3, 1.5) vanishes, at (3, 1) it is 1
-    let r = Line.residual::<f64>(&OVector::<f64, Const<1>>::new(3.0), 1.5);
-    assert_eq!(r[0], 0.0);
-    let r = Line.residual::<f64>(&OVector::<f64, Const<1>>::new(3.0), 1.0);
-    assert_eq!(r[0], 1.0);
+    // cusp p + x - x^3: zero at (x, p) = (1, 0), p + 1 - 1 = 0.5 at (1, 0.5)
+    assert_eq!(residual_at(&common::problems::Cusp, 1.0, 0.0), 0.0);
+    assert_eq!(residual_at(&common::problems::Cusp, 1.0, 0.5), 0.5);
     assert_eq!(user(1.0), Ok(1.0));
-    let _: nanoswim::num_dual::Dual64 = nanoswim::num_dual::Dual64::from_re(1.0);
+    let d = nanoswim::num_dual::Dual64::from_re(1.0);
+    assert_eq!(d.re, 1.0);
 }
