@@ -101,6 +101,9 @@ fn extreme_inputs_name_the_input() {
     assert_fails(&["physical", "--magnetization", "1e308"], "M = 1e308 A/m");
     assert_fails(&["simulate", "--f-hz", "1e-308"], "f = 1e-308 Hz");
     assert_fails(&["simulate", "--f-hz", "5", "--h", "1e308"], "h = 1e308");
+    // a failed analysis names the parameters it failed at
+    assert_fails(&["summary", "--alpha", "1e-14"], "at alpha = 1e-14, eta = 1, h = 0: ");
+    assert_fails(&["physical", "--k", "1e-40"], "at alpha = 1.228");
 }
 
 /// Runs that cannot finish are refused up front with their cause (each of

@@ -284,9 +284,16 @@ fn paper(out: PathBuf, samples: u32) -> Result<(), Failure> {
     emit(&String::from_utf8_lossy(&text))
 }
 
+/// A failed analysis, with the dimensionless parameters it failed at.
+fn analysis_failed(sw: &Swimmer, e: impl std::fmt::Display) -> String {
+    let p = sw.params();
+    let short = report::paper::short;
+    format!("at alpha = {}, eta = {}, h = {}: {e}", short(p.alpha), short(p.eta), short(p.h))
+}
+
 fn summary(dimless: Dimless, json: bool) -> Result<(), Failure> {
     let sw = dimless_swimmer(&dimless)?;
-    let s = report::summarize(&sw, &resolution(&dimless.search)).map_err(|e| e.to_string())?;
+    let s = report::summarize(&sw, &resolution(&dimless.search)).map_err(|e| analysis_failed(&sw, e))?;
     notes(&s.notes);
     if json {
         emit(&format!("{}\n", report::json::summary_json(&s)))
@@ -297,7 +304,10 @@ fn summary(dimless: Dimless, json: bool) -> Result<(), Failure> {
 
 fn physical(phys: Physical, search: Search, json: bool, csv: Option<PathBuf>) -> Result<(), Failure> {
     let pp = phys.params();
-    let s = report::summarize_physical(&pp, phys.model, &resolution(&search)).map_err(|e| e.to_string())?;
+    let s = report::summarize_physical(&pp, phys.model, &resolution(&search)).map_err(|e| match report::summary::physical_swimmer(&pp, phys.model) {
+        Ok((sw, _)) => analysis_failed(&sw, e),
+        Err(_) => e.to_string(),
+    })?;
     notes(&s.summary.notes);
     if let Some(path) = csv {
         write_out(&path, &summary_csv(&s.summary)?)?;
@@ -311,7 +321,7 @@ fn physical(phys: Physical, search: Search, json: bool, csv: Option<PathBuf>) ->
 
 fn branch(dimless: Dimless, csv: PathBuf) -> Result<(), Failure> {
     let sw = dimless_swimmer(&dimless)?;
-    let s = report::summarize(&sw, &resolution(&dimless.search)).map_err(|e| e.to_string())?;
+    let s = report::summarize(&sw, &resolution(&dimless.search)).map_err(|e| analysis_failed(&sw, e))?;
     notes(&s.notes);
     write_out(&csv, &summary_csv(&s)?)
 }
