@@ -70,10 +70,10 @@ pub fn tumbling_deltas(sw: &Swimmer, omega: f64) -> Result<Vec<f64>, BranchError
         Ok(c) => alpha * d - omega * c.r_dz,
         Err(_) => f64::NAN,
     };
-    let roots = find_roots_in(f, DELTA_MIN, DELTA_MAX, 128, RootTolerance::default());
+    let roots = find_roots_in(f, DELTA_MIN, DELTA_MAX, 128, RootTolerance::default())?;
     if roots.is_empty() {
         // a stiff joint (or a short tail) bends less than the scan limit: look below it
-        return Ok(find_roots_in(f, 1e-6 * DELTA_MIN, DELTA_MIN, 64, RootTolerance::default()));
+        return find_roots_in(f, 1e-6 * DELTA_MIN, DELTA_MIN, 64, RootTolerance::default());
     }
     Ok(roots)
 }
@@ -118,7 +118,7 @@ pub fn tumbling_existence(sw: &Swimmer) -> Result<(f64, f64), BranchError> {
         Ok(c) => sw.params().alpha * d / c.r_dz * c.r_zz - 1.0,
         Err(_) => f64::NAN,
     };
-    let roots = find_roots_in(f, DELTA_MIN, DELTA_MAX, 128, RootTolerance::default());
+    let roots = find_roots_in(f, DELTA_MIN, DELTA_MAX, 128, RootTolerance::default())?;
     let d = match roots.first() {
         Some(&d) => d,
         None => DELTA_MAX,

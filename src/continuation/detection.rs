@@ -520,7 +520,7 @@ where
                 loc = Located {
                     sigma,
                     value: 0.0,
-                    data: Sample { c: Corrected { x: h.x, p: h.p, lin, iterations: h.iterations }, t, stab: Some(stab), hs },
+                    data: Sample { c: Corrected { iterations: h.iterations, ..Corrected::at(h.x, h.p, lin) }, t, stab: Some(stab), hs },
                     width: h.accuracy,
                     located: true,
                 };
