@@ -484,3 +484,86 @@ fn oversized_figure_and_extreme_styles_do_not_panic() {
         .with_marker(Marker::new(0.5, 0.5).size(u32::MAX));
     assert!(wild.render_rgb().is_ok());
 }
+
+/// Distance-free check that no drawn curve passes under `r`: every
+/// polyline is sampled at sub-pixel steps.
+fn curve_under(l: &nanoswim::plot::Layout, r: &nanoswim::plot::Rect) -> bool {
+    l.series.iter().flatten().any(|seg| {
+        seg.windows(2).any(|w| {
+            let n = ((w[1].0 - w[0].0).abs() + (w[1].1 - w[0].1).abs()).ceil().max(1.0) as usize * 2;
+            (0..=n).any(|k| {
+                let t = k as f64 / n as f64;
+                let (x, y) = (w[0].0 + t * (w[1].0 - w[0].0), w[0].1 + t * (w[1].1 - w[0].1));
+                x > r.x0 && x < r.x1 && y > r.y0 && y < r.y1
+            })
+        })
+    })
+}
+
+fn boxes_overlap(a: &nanoswim::plot::Rect, b: &nanoswim::plot::Rect) -> bool {
+    a.x0 < b.x1 && b.x0 < a.x1 && a.y0 < b.y1 && b.y0 < a.y1
+}
+
+#[test]
+fn labels_of_coincident_markers_are_kept_apart() {
+    // "BP" and "ω₀" on the same point, "H" under a larger step-out triangle,
+    // and a fold close by: every label gets its own box
+    let pts: Vec<(f64, f64)> = (0..=100).map(|i| i as f64 * 0.03).map(|x| (x, (x * 1.7).sin())).collect();
+    let p = (1.2, (1.2f64 * 1.7).sin());
+    let chart = Chart::new("markers", "x", "y")
+        .with_series(Series::new("curve", pts))
+        .with_marker(Marker::new(p.0, p.1).shape(MarkerShape::Square).label("BP").legend("branch point").size(6))
+        .with_marker(Marker::new(p.0, p.1).label("ω₀").legend("ω₀").size(7))
+        .with_marker(Marker::new(2.0, (3.4f64).sin()).shape(MarkerShape::Triangle).label("ωs").legend("step-out").size(8))
+        .with_marker(Marker::new(2.0, (3.4f64).sin()).shape(MarkerShape::Cross).label("H").legend("Hopf").size(6))
+        .with_marker(Marker::new(1.25, (1.25f64 * 1.7).sin()).shape(MarkerShape::Triangle).label("LP").legend("fold").size(6));
+    let l = chart.layout().unwrap();
+    assert_eq!(l.labels.len(), 5, "every labelled marker gets a label");
+    for (i, a) in l.labels.iter().enumerate() {
+        assert!(a.rect.width() > 5.0 && a.rect.height() > 5.0, "{a:?}");
+        assert!(l.plot.contains(&a.rect), "{} leaves the plot", a.text);
+        for b in &l.labels[i + 1..] {
+            assert!(!boxes_overlap(&a.rect, &b.rect), "{} and {} overlap", a.text, b.text);
+        }
+        for m in l.markers.iter().flatten() {
+            assert!(!boxes_overlap(&a.rect, m), "{} covers a marker", a.text);
+        }
+        if let Some(g) = &l.legend {
+            assert!(!boxes_overlap(&a.rect, g), "{} under the legend", a.text);
+        }
+    }
+    assert!(l.collisions().is_empty(), "{:?}", l.collisions());
+    // the marker boxes are where the data are: the BP square's centre maps to p
+    let (x0, x1) = l.x_range;
+    let (y0, y1) = l.y_range;
+    let m = l.markers[0].unwrap();
+    let cx = 0.5 * (m.x0 + m.x1);
+    let cy = 0.5 * (m.y0 + m.y1);
+    let ex = (p.0 - x0) / (x1 - x0) * l.plot.width();
+    let ey = (y1 - p.1) / (y1 - y0) * l.plot.height();
+    assert!((cx - ex).abs() <= 2.0 && (cy - ey).abs() <= 2.0, "marker at ({cx}, {cy}), expected ({ex}, {ey})");
+}
+
+#[test]
+fn legend_covers_no_data() {
+    // data in the upper right, where the legend is asked to go: it moves
+    let pts: Vec<(f64, f64)> = (0..=100).map(|i| i as f64 * 0.1).map(|x| (x, x * x)).collect();
+    let chart = Chart::new("legend", "x", "y")
+        .with_series(Series::new("parabola", pts.clone()))
+        .with_series(Series::new("line", pts.iter().map(|p| (p.0, 10.0 * p.0)).collect()))
+        .legend(LegendPosition::UpperRight);
+    let l = chart.layout().unwrap();
+    let r = l.legend.expect("a legend");
+    assert!(!curve_under(&l, &r), "legend at {r:?} covers a curve");
+    assert_eq!(l.legend_entries, vec!["parabola".to_string(), "line".to_string()]);
+
+    // curves along the top and the bottom of every corner: the y range grows
+    // until the legend fits above the data
+    let wave: Vec<(f64, f64)> = (0..=400).map(|i| i as f64 * 0.025).map(|x| (x, (x * 9.0).sin())).collect();
+    let chart = Chart::new("no free corner", "x", "y").with_series(Series::new("dense oscillation", wave));
+    let l = chart.layout().unwrap();
+    let r = l.legend.expect("a legend");
+    assert!(!curve_under(&l, &r), "legend at {r:?} covers the oscillation");
+    assert!(l.y_range.1 > 1.1, "the y range was extended: {:?}", l.y_range);
+    assert!(l.collisions().is_empty(), "{:?}", l.collisions());
+}

@@ -208,6 +208,49 @@ fn tumbling_start(sw: &Swimmer, omega: f64) -> Result<(Matrix3<f64>, f64), Analy
 }
 
 /// Tumbling, `omega_0`, the helical branches and the step-out, for `h = 0`.
+///
+/// ## What it solves
+///
+/// Relative equilibria `g(q_a, omega) = 0` of the reduced 4-DOF field of `sw`
+/// ([`crate::analysis::SwimmerProblem`], regular exponential chart about
+/// the current orientation), continued in `omega = Omega t_m`:
+///
+/// 1. planar tumbling (`theta = pi`, state A) from `settings.omega_start`
+///    (lowered to where the joint bends by 0.05 rad if needed) upwards;
+/// 2. on it the engine locates a branch point: the pitchfork `omega_0`
+///    where tumbling loses stability (not given to it: found from the
+///    test function `det [[f_x, f_p], [tau^T]]`);
+/// 3. [`crate::continuation::switch_branch`] starts both helical mirror
+///    twins there ([`HelicalBranch::twin`] is the sign of `V_z`), and each is
+///    continued to `settings.omega_max`, across as many charts as it needs;
+/// 4. the step-out is the first loss of stability of the stable helical
+///    branch ([`first_loss_of_stability`]): a Hopf point, a fold, or none up
+///    to the search limit.
+///
+/// Every point carries the eigenvalues of `f_x` (units `1/t_m`), the number
+/// of unstable ones and the observables (`V_z`, pitch, cone angles).
+///
+/// ## Settings
+///
+/// [`DiagramSettings`]: `omega_start` (> 0), `omega_max` (the search limit,
+/// > `omega_start`; it bounds the work) and the engine settings, whose
+/// `p_min`/`p_max` are set from these two.
+///
+/// ## Errors
+///
+/// [`AnalysisError`]: invalid settings, `h != 0` or no spring (no planar
+/// tumbling: use [`crate::analysis::conic_diagram`]), or an engine failure.
+///
+/// ```
+/// use nanoswim::analysis::{bifurcation_diagram, DiagramSettings, StepOut};
+/// use nanoswim::model::{ModelVariant, Params, Swimmer};
+/// let sw = Swimmer::new(Params::paper_simplified(0.4, 1.0)?, ModelVariant::PaperPrinted)?;
+/// let d = bifurcation_diagram(&sw, &DiagramSettings { omega_max: 60.0, ..Default::default() })?;
+/// // the printed coefficient a_3 gives a Hopf step-out, after omega_0
+/// assert!(matches!(d.step_out, StepOut::Hopf { .. }));
+/// assert!(d.step_out.omega().unwrap() > d.omega_0.as_ref().unwrap().point.omega);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn bifurcation_diagram(sw: &Swimmer, settings: &DiagramSettings) -> Result<Diagram, AnalysisError> {
     let mut cs = settings.validate()?;
     // start slow enough that tumbling exists: a very soft joint (or a long

@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 use plotters::prelude::*;
 
 use super::chart::Chart;
+use super::layout::Layout;
 use super::render::{self, draw_chart};
 use super::PlotError;
 
@@ -98,7 +99,7 @@ impl Figure {
     fn draw<DB: DrawingBackend>(
         &self,
         root: &DrawingArea<DB, plotters::coord::Shift>,
-    ) -> Result<(), PlotError> {
+    ) -> Result<Vec<Layout>, PlotError> {
         self.validate()?;
         root.fill(&WHITE)
             .map_err(|e| PlotError::Backend(e.to_string()))?;
@@ -108,22 +109,34 @@ impl Figure {
             draw_chart_title(&top, &self.title)?;
         }
         let (rows, cols) = self.grid();
+        let mut out = Vec::with_capacity(self.panels.len());
         for (area, chart) in body.split_evenly((rows, cols)).iter().zip(&self.panels) {
-            draw_chart(chart, area)?;
+            out.push(draw_chart(chart, area)?);
         }
-        Ok(())
+        Ok(out)
+    }
+
+    /// The layout of every panel as drawn (see [`Chart::layout`]).
+    pub fn layouts(&self) -> Result<Vec<Layout>, PlotError> {
+        self.validate()?;
+        let mut out = Vec::new();
+        render::svg_string(self.size(), |root| {
+            out = self.draw(root)?;
+            Ok(())
+        })?;
+        Ok(out)
     }
 
     /// Renders the figure as an SVG document.
     pub fn render_svg(&self) -> Result<String, PlotError> {
         self.validate()?;
-        render::svg_string(self.size(), |root| self.draw(root))
+        render::svg_string(self.size(), |root| self.draw(root).map(|_| ()))
     }
 
     /// Renders the figure into a packed 8-bit RGB buffer of [`Figure::size`].
     pub fn render_rgb(&self) -> Result<Vec<u8>, PlotError> {
         self.validate()?;
-        render::rgb_buffer(self.size(), |root| self.draw(root))
+        render::rgb_buffer(self.size(), |root| self.draw(root).map(|_| ()))
     }
 
     /// Writes the figure as SVG to `path`.

@@ -38,12 +38,14 @@
 
 mod chart;
 mod figure;
+pub mod layout;
 mod raster;
 mod render;
 mod style;
 
 pub use chart::{Band, Chart, Marker, Series, DEFAULT_SIZE};
 pub use figure::Figure;
+pub use layout::{LabelBox, Layout, Rect};
 pub use style::{Color, LegendPosition, LineStyle, MarkerShape, PALETTE};
 
 use std::path::PathBuf;

@@ -17,6 +17,7 @@ use plotters::style::{register_font, FontStyle};
 use plotters_backend::DrawingErrorKind;
 
 use super::chart::{Chart, Prepared};
+use super::layout::{LabelBox, Layout, Rect};
 use super::raster::RasterBackend;
 use super::style::{LegendPosition, LineStyle, MarkerShape};
 use super::PlotError;
@@ -72,22 +73,58 @@ fn rgb((r, g, b): (u8, u8, u8)) -> RGBColor {
     RGBColor(r, g, b)
 }
 
-/// Draws `chart` filling `area` (any plotters backend). Validates first.
+/// Draws `chart` filling `area` (any plotters backend) and returns the
+/// layout drawn. Validates first. See [`super::layout`] for how the legend
+/// and the marker labels are placed.
 pub(crate) fn draw_chart<DB: DrawingBackend>(
     chart: &Chart,
     area: &DrawingArea<DB, Shift>,
-) -> Result<(), PlotError> {
-    let prep = chart.prepare()?;
+) -> Result<Layout, PlotError> {
+    let base = chart.prepare()?;
     ensure_font()?;
     area.fill(&WHITE).map_err(be)?;
     let (w, h) = area.dim_in_pixel();
     let s = (w as f64 / 900.0).min(h as f64 / 600.0).clamp(0.85, 2.5);
+    let body = if chart.title.trim().is_empty() {
+        area.clone()
+    } else {
+        area.titled(&chart.title, font(27.0 * s)).map_err(be)?
+    };
+    // Headroom added above the y range until the legend covers no data.
+    let mut chosen: Option<(Chart, Prepared, Plan)> = None;
+    for head in [0.0, 0.12, 0.25, 0.4, 0.6, 0.8, 1.0] {
+        let mut c = chart.clone();
+        if head > 0.0 {
+            let (y0, y1) = base.y;
+            c.y_range = Some((y0, y1 + head * (y1 - y0)));
+        }
+        let prep = c.prepare()?;
+        let plan = with_context(&body, &c, &prep, s, None)?;
+        let clear = plan.legend_clear;
+        if clear || chosen.is_none() {
+            chosen = Some((c, prep, plan));
+        }
+        if clear {
+            break;
+        }
+    }
+    let (c, prep, plan) = chosen.expect("at least one layout is planned");
+    with_context(&body, &c, &prep, s, Some(&plan))?;
+    Ok(plan.layout)
+}
+
+/// Builds the coordinate system of `chart` on `area` and either plans the
+/// layout (`draw = None`) or draws the chart with the given plan.
+fn with_context<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    chart: &Chart,
+    prep: &Prepared,
+    s: f64,
+    draw: Option<&Plan>,
+) -> Result<Plan, PlotError> {
     let (x0, x1) = prep.x;
     let (y0, y1) = prep.y;
     let mut builder = ChartBuilder::on(area);
-    if !chart.title.trim().is_empty() {
-        builder.caption(&chart.title, font(27.0 * s));
-    }
     builder
         .margin((18.0 * s) as u32)
         .x_label_area_size((58.0 * s) as u32)
@@ -99,10 +136,292 @@ pub(crate) fn draw_chart<DB: DrawingBackend>(
             .with_key_points(bold)
             .with_light_points(light);
         let mut ctx = builder.build_cartesian_2d(xs, y0..y1).map_err(be)?;
-        draw_body(&mut ctx, chart, &prep, s)
+        stage(&mut ctx, chart, prep, s, draw)
     } else {
         let mut ctx = builder.build_cartesian_2d(x0..x1, y0..y1).map_err(be)?;
-        draw_body(&mut ctx, chart, &prep, s)
+        stage(&mut ctx, chart, prep, s, draw)
+    }
+}
+
+fn stage<'a, DB, X>(
+    ctx: &mut ChartContext<'a, DB, Cartesian2d<X, RangedCoordf64>>,
+    chart: &Chart,
+    prep: &Prepared,
+    s: f64,
+    draw: Option<&Plan>,
+) -> Result<Plan, PlotError>
+where
+    DB: DrawingBackend + 'a,
+    X: Ranged<ValueType = f64> + ValueFormatter<f64>,
+{
+    match draw {
+        None => Ok(plan(ctx, chart, prep, s)),
+        Some(p) => {
+            draw_body(ctx, chart, prep, s, p)?;
+            Ok(p.clone())
+        }
+    }
+}
+
+/// Width and height in pixels of `text` at font size `size` (the metrics
+/// the PNG is drawn with).
+pub(crate) fn text_extent(text: &str, size: f64) -> (f64, f64) {
+    use ab_glyph::{Font, PxScale, ScaleFont};
+    match raster_font() {
+        Ok(f) => {
+            let sf = f.as_scaled(PxScale::from(size as f32));
+            let mut x = 0.0f32;
+            let mut prev = None;
+            for c in text.chars() {
+                let id = sf.glyph_id(c);
+                if let Some(p) = prev {
+                    x += sf.kern(p, id);
+                }
+                x += sf.h_advance(id);
+                prev = Some(id);
+            }
+            (x as f64, (sf.ascent() - sf.descent()) as f64)
+        }
+        Err(_) => (0.62 * size * text.chars().count() as f64, 1.2 * size),
+    }
+}
+
+/// One legend line: its text and the sample drawn before it.
+#[derive(Clone)]
+struct Entry {
+    text: String,
+    sample: GlyphKind,
+}
+
+/// The planned layout plus what the renderer needs to draw it.
+#[derive(Clone)]
+struct Plan {
+    layout: Layout,
+    entries: Vec<Entry>,
+    legend_clear: bool,
+    legend_font: f64,
+    label_font: f64,
+    sample_len: i32,
+}
+
+/// Legend entries of a chart: labelled series, then one line per distinct
+/// marker legend (text, shape, colour).
+fn legend_entries(chart: &Chart, s: f64) -> Vec<Entry> {
+    let mut out = Vec::new();
+    let ls = (36.0 * s) as i32;
+    for (i, series) in chart.series.iter().enumerate() {
+        let Some(label) = series.label.as_deref().filter(|l| !l.is_empty()) else {
+            continue;
+        };
+        let color = rgb(series.color.for_series(i));
+        let w = series.width.min(50);
+        let style = ShapeStyle { color: color.to_rgba(), filled: false, stroke_width: w };
+        let (dash, gap) = dash_pattern(series.style, w);
+        let r = (w as i32 + 2).max(3);
+        out.push(Entry {
+            text: label.to_string(),
+            sample: GlyphKind::Line {
+                len: if w == 0 { 0 } else { ls },
+                style,
+                dash: (series.style != LineStyle::Solid).then_some((dash, gap)),
+                dot: (series.markers || w == 0).then_some((r, color)),
+            },
+        });
+    }
+    let mut seen: Vec<(String, MarkerShape, (u8, u8, u8))> = Vec::new();
+    for m in &chart.markers {
+        let Some(entry) = m.legend.as_deref().filter(|l| !l.is_empty()) else {
+            continue;
+        };
+        let color = m.color.for_marker();
+        let key = (entry.to_string(), m.shape, color);
+        if seen.contains(&key) {
+            continue;
+        }
+        seen.push(key);
+        out.push(Entry {
+            text: entry.to_string(),
+            sample: GlyphKind::Shape { shape: m.shape, r: m.size.clamp(1, 100) as i32, color: rgb(color) },
+        });
+    }
+    out
+}
+
+/// Plans the legend position and the label boxes on `ctx` (see [`super::layout`]).
+fn plan<'a, DB, X>(
+    ctx: &ChartContext<'a, DB, Cartesian2d<X, RangedCoordf64>>,
+    chart: &Chart,
+    prep: &Prepared,
+    s: f64,
+) -> Plan
+where
+    DB: DrawingBackend + 'a,
+    X: Ranged<ValueType = f64> + ValueFormatter<f64>,
+{
+    let (xr, yr) = ctx.plotting_area().get_pixel_range();
+    let (ox, oy) = (xr.start, yr.start);
+    let (pw, ph) = ((xr.end - xr.start) as f64, (yr.end - yr.start) as f64);
+    let plot = Rect::at(0.0, 0.0, pw, ph);
+    let to_px = |p: (f64, f64)| {
+        let (x, y) = ctx.backend_coord(&p);
+        ((x - ox) as f64, (y - oy) as f64)
+    };
+    let series: Vec<Vec<Vec<(f64, f64)>>> = chart
+        .series
+        .iter()
+        .zip(&prep.segments)
+        .map(|(sr, segs)| {
+            if sr.width == 0 && !sr.markers {
+                return Vec::new();
+            }
+            segs.iter().map(|seg| seg.iter().map(|&p| to_px(p)).collect()).collect()
+        })
+        .collect();
+    let markers: Vec<Option<Rect>> = chart
+        .markers
+        .iter()
+        .zip(&prep.markers_inside)
+        .map(|(m, inside)| {
+            inside.then(|| {
+                let (x, y) = to_px((m.x, m.y));
+                Rect::around(x, y, m.size.clamp(1, 100) as f64 + 1.5)
+            })
+        })
+        .collect();
+
+    // Band captions (drawn at the top of each visible band).
+    let band_labels: Vec<Rect> = chart
+        .bands
+        .iter()
+        .zip(&prep.bands)
+        .filter_map(|(b, vis)| {
+            let (a, c) = (*vis)?;
+            let text = b.label.as_deref().filter(|l| !l.is_empty())?;
+            let xc = if chart.log_x { (a * c).sqrt() } else { 0.5 * (a + c) };
+            let (px, _) = to_px((xc, prep.y.1));
+            let (tw, th) = text_extent(text, 16.0 * s);
+            Some(Rect::at(px - 0.5 * tw, 6.0 * s, tw, th))
+        })
+        .collect();
+
+    // Legend.
+    let legend_font = 17.0 * s;
+    let entries = legend_entries(chart, s);
+    let sample_len = (36.0 * s) as i32;
+    let mut legend = None;
+    let mut legend_clear = true;
+    if !entries.is_empty() && chart.legend != LegendPosition::None {
+        let pad = 8.0 * s;
+        let (_, th) = text_extent("Ag", legend_font);
+        let row = 1.4 * th;
+        let tw = entries.iter().map(|e| text_extent(&e.text, legend_font).0).fold(0.0, f64::max);
+        let (w, h) = (2.0 * pad + sample_len as f64 + 8.0 * s + tw, 2.0 * pad + row * entries.len() as f64);
+        let m = 10.0 * s;
+        let at = |p: LegendPosition| -> Rect {
+            let (x, y) = match p {
+                LegendPosition::UpperLeft => (m, m),
+                LegendPosition::LowerLeft => (m, ph - m - h),
+                LegendPosition::LowerRight => (pw - m - w, ph - m - h),
+                LegendPosition::UpperMiddle => (0.5 * (pw - w), m),
+                LegendPosition::LowerMiddle => (0.5 * (pw - w), ph - m - h),
+                LegendPosition::UpperRight | LegendPosition::None => (pw - m - w, m),
+            };
+            Rect::at(x, y, w, h)
+        };
+        let free = |r: &Rect| {
+            let g = r.inflate(2.0);
+            plot.contains(r)
+                && !series.iter().flatten().any(|seg| g.hits_polyline(seg))
+                && !markers.iter().flatten().any(|mk| g.overlaps(mk))
+                && !band_labels.iter().any(|b| g.overlaps(b))
+        };
+        let mut order = vec![chart.legend];
+        for p in [
+            LegendPosition::UpperRight,
+            LegendPosition::UpperLeft,
+            LegendPosition::UpperMiddle,
+            LegendPosition::LowerRight,
+            LegendPosition::LowerLeft,
+            LegendPosition::LowerMiddle,
+        ] {
+            if !order.contains(&p) {
+                order.push(p);
+            }
+        }
+        let pick = order.iter().map(|&p| at(p)).find(|r| free(r));
+        legend_clear = pick.is_some();
+        legend = Some(pick.unwrap_or_else(|| at(chart.legend)));
+    }
+
+    // Labels.
+    let label_font = 16.0 * s;
+    let mut labels: Vec<LabelBox> = Vec::new();
+    for (i, (m, mb)) in chart.markers.iter().zip(&markers).enumerate() {
+        let (Some(text), Some(mb)) = (m.label.as_deref().filter(|l| !l.is_empty()), mb) else {
+            continue;
+        };
+        let (tw, th) = text_extent(text, label_font);
+        let (cx, cy) = (0.5 * (mb.x0 + mb.x1), 0.5 * (mb.y0 + mb.y1));
+        let mut candidates = Vec::new();
+        for g in [3.0, 14.0, 28.0, 44.0, 64.0, 90.0] {
+            let g = g * s.max(1.0);
+            for (x, y) in [
+                (mb.x1 + g, cy - 0.5 * th),
+                (mb.x1 + g, mb.y0 - g - th),
+                (cx - 0.5 * tw, mb.y0 - g - th),
+                (mb.x1 + g, mb.y1 + g),
+                (cx - 0.5 * tw, mb.y1 + g),
+                (mb.x0 - g - tw, cy - 0.5 * th),
+                (mb.x0 - g - tw, mb.y0 - g - th),
+                (mb.x0 - g - tw, mb.y1 + g),
+            ] {
+                candidates.push((Rect::at(x, y, tw, th), g > 3.5 * s.max(1.0)));
+            }
+        }
+        let conflicts = |r: &Rect, lines: bool| -> usize {
+            let mut n = 0;
+            if !plot.contains(r) {
+                n += 100;
+            }
+            n += labels.iter().filter(|l| l.rect.overlaps(r)).count() * 10;
+            n += markers.iter().flatten().filter(|mk| mk.overlaps(r)).count() * 10;
+            if legend.is_some_and(|l| l.overlaps(r)) {
+                n += 10;
+            }
+            n += band_labels.iter().filter(|b| b.overlaps(r)).count() * 10;
+            if lines {
+                n += series.iter().flatten().filter(|seg| r.inflate(1.0).hits_polyline(seg)).count();
+            }
+            n
+        };
+        let best = candidates
+            .iter()
+            .find(|(r, _)| conflicts(r, true) == 0)
+            .or_else(|| candidates.iter().find(|(r, _)| conflicts(r, false) == 0))
+            .or_else(|| candidates.iter().min_by_key(|(r, _)| conflicts(r, false)))
+            .copied();
+        if let Some((rect, leader)) = best {
+            labels.push(LabelBox { marker: i, text: text.to_string(), rect, leader });
+        }
+    }
+
+    Plan {
+        layout: Layout {
+            plot,
+            x_range: prep.x,
+            y_range: prep.y,
+            series,
+            markers,
+            labels,
+            legend,
+            legend_entries: entries.iter().map(|e| e.text.clone()).collect(),
+            band_labels,
+        },
+        entries,
+        legend_clear,
+        legend_font,
+        label_font,
+        sample_len,
     }
 }
 
@@ -313,6 +632,7 @@ fn draw_body<'a, DB, X>(
     chart: &Chart,
     prep: &Prepared,
     s: f64,
+    plan: &Plan,
 ) -> Result<(), PlotError>
 where
     DB: DrawingBackend + 'a,
@@ -365,7 +685,6 @@ where
         .draw()
         .map_err(be)?;
 
-    let mut any_legend = false;
     for (i, (series, segs)) in chart.series.iter().zip(&prep.segments).enumerate() {
         let color = rgb(series.color.for_series(i));
         let w = series.width.min(50);
@@ -395,83 +714,77 @@ where
             )
             .map_err(be)?;
         }
-        if let Some(label) = series.label.as_deref().filter(|l| !l.is_empty()) {
-            any_legend = true;
-            let line_style = series.style;
-            let markers = series.markers || w == 0;
-            let ls = (36.0 * s) as i32;
-            ctx.draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())
-                .map_err(be)?
-                .label(label)
-                .legend(move |(x, y)| Glyph {
-                    at: (x, y),
-                    kind: GlyphKind::Line {
-                        len: if w == 0 { 0 } else { ls },
-                        style,
-                        dash: (line_style != LineStyle::Solid).then_some((dash, gap)),
-                        dot: markers.then_some((r, color)),
-                    },
-                });
-        }
     }
 
-    // Special points on top.
-    let mut legend_seen: Vec<(String, MarkerShape, (u8, u8, u8))> = Vec::new();
-    for (m, inside) in chart.markers.iter().zip(&prep.markers_inside) {
-        let color = m.color.for_marker();
+    // Special points on top, largest first so that small glyphs stay visible.
+    let mut order: Vec<usize> = (0..chart.markers.len()).collect();
+    order.sort_by_key(|&i| std::cmp::Reverse(chart.markers[i].size));
+    for i in order {
+        let m = &chart.markers[i];
+        if !prep.markers_inside[i] {
+            continue;
+        }
         let r = m.size.clamp(1, 100) as i32;
-        if *inside {
-            let (shape, c) = (m.shape, rgb(color));
-            ctx.draw_series(std::iter::once(Glyph {
-                at: (m.x, m.y),
-                kind: GlyphKind::Shape { shape, r, color: c },
-            }))
-            .map_err(be)?;
-            if let Some(label) = m.label.as_deref().filter(|l| !l.is_empty()) {
-                let style = font(16.0 * s).pos(Pos::new(HPos::Left, VPos::Bottom));
-                ctx.draw_series(std::iter::once(
-                    EmptyElement::at((m.x, m.y))
-                        + Text::new(label.to_string(), (r + 3, -(r + 2)), style),
-                ))
-                .map_err(be)?;
-            }
-        }
-        if let Some(entry) = m.legend.as_deref().filter(|l| !l.is_empty()) {
-            let key = (entry.to_string(), m.shape, color);
-            if !legend_seen.contains(&key) {
-                legend_seen.push(key);
-                any_legend = true;
-                let (shape, c) = (m.shape, rgb(color));
-                let off = (12.0 * s) as i32;
-                ctx.draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())
-                    .map_err(be)?
-                    .label(entry)
-                    .legend(move |(x, y)| Glyph {
-                        at: (x + off, y),
-                        kind: GlyphKind::Shape { shape, r, color: c },
-                    });
-            }
-        }
+        let (shape, c) = (m.shape, rgb(m.color.for_marker()));
+        ctx.draw_series(std::iter::once(Glyph {
+            at: (m.x, m.y),
+            kind: GlyphKind::Shape { shape, r, color: c },
+        }))
+        .map_err(be)?;
     }
 
-    if any_legend && chart.legend != LegendPosition::None {
-        let pos = match chart.legend {
-            LegendPosition::UpperLeft => SeriesLabelPosition::UpperLeft,
-            LegendPosition::LowerLeft => SeriesLabelPosition::LowerLeft,
-            LegendPosition::LowerRight => SeriesLabelPosition::LowerRight,
-            LegendPosition::UpperMiddle => SeriesLabelPosition::UpperMiddle,
-            LegendPosition::LowerMiddle => SeriesLabelPosition::LowerMiddle,
-            LegendPosition::UpperRight | LegendPosition::None => SeriesLabelPosition::UpperRight,
-        };
-        ctx.configure_series_labels()
-            .position(pos)
-            .margin((12.0 * s) as u32)
-            .legend_area_size((46.0 * s) as u32)
-            .label_font(font(17.0 * s))
-            .background_style(WHITE.mix(0.9))
-            .border_style(RGBColor(120, 120, 120))
-            .draw()
+    // Labels and legend in pixels of the plotting area, as planned.
+    let pa = ctx.plotting_area().strip_coord_spec();
+    let lay = &plan.layout;
+    for l in &lay.labels {
+        if l.leader {
+            if let Some(Some(mb)) = lay.markers.get(l.marker) {
+                let c = (0.5 * (mb.x0 + mb.x1), 0.5 * (mb.y0 + mb.y1));
+                let t = (
+                    c.0.clamp(l.rect.x0, l.rect.x1),
+                    c.1.clamp(l.rect.y0, l.rect.y1),
+                );
+                let px = |p: (f64, f64)| (p.0.round() as i32, p.1.round() as i32);
+                pa.draw(&PathElement::new(vec![px(c), px(t)], RGBColor(110, 110, 110).stroke_width(1)))
+                    .map_err(be)?;
+            }
+        }
+        let style = font(plan.label_font).pos(Pos::new(HPos::Left, VPos::Top));
+        pa.draw(&Text::new(
+            l.text.clone(),
+            (l.rect.x0.round() as i32, l.rect.y0.round() as i32),
+            style,
+        ))
+        .map_err(be)?;
+    }
+    if let Some(r) = lay.legend {
+        let (x0, y0, x1, y1) = (r.x0.round() as i32, r.y0.round() as i32, r.x1.round() as i32, r.y1.round() as i32);
+        pa.draw(&Rectangle::new([(x0, y0), (x1, y1)], WHITE.mix(0.92).filled()))
             .map_err(be)?;
+        pa.draw(&Rectangle::new([(x0, y0), (x1, y1)], RGBColor(120, 120, 120).stroke_width(1)))
+            .map_err(be)?;
+        let pad = 8.0 * s;
+        let row = if plan.entries.is_empty() {
+            0.0
+        } else {
+            (r.height() - 2.0 * pad) / plan.entries.len() as f64
+        };
+        for (k, e) in plan.entries.iter().enumerate() {
+            let yc = (r.y0 + pad + row * (k as f64 + 0.5)).round() as i32;
+            let xs = (r.x0 + pad).round() as i32;
+            let at = match &e.sample {
+                GlyphKind::Shape { .. } => (xs + plan.sample_len / 2, yc),
+                GlyphKind::Line { .. } => (xs, yc),
+            };
+            pa.draw(&Glyph { at, kind: e.sample.clone() }).map_err(be)?;
+            let style = font(plan.legend_font).pos(Pos::new(HPos::Left, VPos::Center));
+            pa.draw(&Text::new(
+                e.text.clone(),
+                (xs + plan.sample_len + (8.0 * s) as i32, yc),
+                style,
+            ))
+            .map_err(be)?;
+        }
     }
     Ok(())
 }
@@ -546,10 +859,22 @@ pub(crate) fn output_paths(dir: &Path, stem: &str) -> Result<(PathBuf, PathBuf),
 }
 
 impl Chart {
+    /// The layout the renderer draws: plot area, curves, marker and label
+    /// boxes, legend box, all in pixels (see [`super::layout`]). Check it
+    /// with [`Layout::collisions`].
+    pub fn layout(&self) -> Result<Layout, PlotError> {
+        let mut out = None;
+        svg_string(self.size, |root| {
+            out = Some(draw_chart(self, root)?);
+            Ok(())
+        })?;
+        out.ok_or(PlotError::EmptyChart)
+    }
+
     /// Renders the chart as an SVG document (text as `<text>` elements with
     /// font-family `"DejaVu Sans, Verdana, sans-serif"`).
     pub fn render_svg(&self) -> Result<String, PlotError> {
-        svg_string(self.size, |root| draw_chart(self, root))
+        svg_string(self.size, |root| draw_chart(self, root).map(|_| ()))
     }
 
     /// Renders the chart into a packed 8-bit RGB pixel buffer of
@@ -557,7 +882,7 @@ impl Chart {
     /// embedded font, so no system fonts are needed.
     pub fn render_rgb(&self) -> Result<Vec<u8>, PlotError> {
         self.prepare()?;
-        rgb_buffer(self.size, |root| draw_chart(self, root))
+        rgb_buffer(self.size, |root| draw_chart(self, root).map(|_| ()))
     }
 
     /// Writes the chart as SVG to `path` (the parent directory must exist).

@@ -6,16 +6,24 @@
 //!
 //! | file stem | paper figure | content |
 //! | --- | --- | --- |
-//! | `delta_stab_<v>` | DeltaStab | `delta` vs `omega` (log axis): continued tumbling and helical branches, stable solid, unstable dashed, closed forms dotted; `omega_0`, step-out and located bifurcations marked |
-//! | `vz_<v>` | Vz | `V_z` vs `omega` (nondimensional) and vs `f` (um/s vs Hz, nominal physical set), `omega_v` marked |
-//! | `dz_<v>` | Dz | pitch `Delta z` per field turn, same two panels, `omega_z` marked |
-//! | `cone_<v>` | Cone | cone angles `gamma_1`, `gamma_2` of head and tail on helical branch `{1+}` |
-//! | `sol_eta_<v>` | SolEta | `delta` vs `omega` for `eta` = 0.5, 0.8, 1, 1.5, 2, 3 (closed forms; stability not computed) |
-//! | `delta_conic02_<v>`, `delta_conic1_<v>` | DeltaCOnic02, DeltaCOnic1 | `delta` vs `omega` for `h = 0.2`, `h = 1`: families continued by [`crate::analysis::conic_diagram`] with stability, conic closed forms dotted (closed forms only, "no stability", if the continuation fails) |
-//! | `dz01_<v>`, `dz00_<v>` | DZ01, DZ00 | pitch vs `omega` for `h = 0.1` and `h = 0`, same sources |
+//! | `delta_stab_<v>` | DeltaStab | `delta` vs `omega` (log axis): continued tumbling and helical branches, stable solid, unstable dashed; `omega_0`, step-out and located bifurcations marked |
+//! | `vz_<v>` | Vz | `|V_z|` vs `omega` (nondimensional) and vs `f` (um/s vs Hz, nominal physical set), `omega_v` marked |
+//! | `dz_<v>` | Dz | `|Delta z|` per field turn, same two panels, `omega_z` marked |
+//! | `cone_<v>` | Cone | cone angles `gamma_1`, `gamma_2` of head and tail on the stable helical branch `{1+}` (continued and closed form, the same twin), tumbling's 90 deg below `omega_0` |
+//! | `sol_eta_<v>` | SolEta | six panels, one per `eta` = 0.5, 0.8, 1, 1.5, 2, 3: `delta` vs `omega`, continued with stability as in DeltaStab |
+//! | `delta_conic02_<v>`, `delta_conic1_<v>` | DeltaCOnic02, DeltaCOnic1 | `delta` vs `omega` for `h = 0.2`, `h = 1`: every family continued by [`crate::analysis::conic_diagram`] with stability, conic closed forms dotted |
+//! | `dz01_<v>`, `dz00_<v>` | DZ01, DZ00 | speed `t_m V_z / l_1` (signed) vs `omega` for `h = 0.2`, `h = 1`, every family, the largest `|V_z|` of each marked |
+//! | `pitch_conic01_<v>`, `pitch_conic00_<v>` | (extra) | pitch `Delta z / l_1` vs `omega` for `h = 0.1` and `h = 0` |
+//! | `beta_e_planar_<v>` | BetaEsol | phase `beta_e` of both planar tumbling states vs `omega`, with stability ([`super::planar`]) |
+//! | `tumbling_eigen_<v>` | BetaEEigl | `max Re lambda` of both planar tumbling states vs `omega` |
 //!
 //! and, for both variants in one chart, `w_to_del_planar` (Fig. WtoDelPlanar):
 //! `omega / alpha = delta / r_dz(delta)` on planar tumbling.
+//!
+//! Twins are labelled by swimming direction everywhere: `+` swims towards
+//! `+z` (mean `V_z > 0`), `-` towards `-z` ([`swim_symbol`]). At `h = 0`
+//! the twins are mirror images with the same `delta`, `|V_z|` and cone
+//! angles; their curves coincide, which the legends say.
 
 use super::summary::{physical_swimmer, simplified_swimmer, PhysicalSummary, Resolution, Summary};
 use super::ReportError;
@@ -101,23 +109,23 @@ fn add_series(chart: Chart, s: Series) -> Chart {
 
 fn bif_markers(mut chart: Chart, b: &SwimmerBranch, y: fn(&SwimmerPoint) -> f64) -> Chart {
     for bf in &b.bifurcations {
-        let (shape, legend, text) = match bf.kind {
-            BifurcationKind::BranchPoint => (MarkerShape::Square, "branch point", "BP"),
-            BifurcationKind::Fold => (MarkerShape::Triangle, "fold", "LP"),
-            BifurcationKind::Hopf => (MarkerShape::Cross, "Hopf", "H"),
-        };
-        let (x, yv) = (bf.point.omega, y(&bf.point));
-        if x.is_finite() && yv.is_finite() && (!chart.log_x || x > 0.0) {
-            chart = chart.with_marker(
-                Marker::new(x, yv)
-                    .shape(shape)
-                    .legend(legend)
-                    .label(text)
-                    .size(6),
-            );
-        }
+        chart = bif_marker(chart, bf.kind, bf.point.omega, y(&bf.point));
     }
     chart
+}
+
+/// A located bifurcation of `kind` at `(x, y)`: square "BP", triangle "LP", cross "H".
+fn bif_marker(chart: Chart, kind: BifurcationKind, x: f64, y: f64) -> Chart {
+    let (shape, legend, text) = match kind {
+        BifurcationKind::BranchPoint => (MarkerShape::Square, "branch point", "BP"),
+        BifurcationKind::Fold => (MarkerShape::Triangle, "fold", "LP"),
+        BifurcationKind::Hopf => (MarkerShape::Cross, "Hopf", "H"),
+    };
+    if x.is_finite() && y.is_finite() && (!chart.log_x || x > 0.0) {
+        chart.with_marker(Marker::new(x, y).shape(shape).legend(legend).label(text).size(6))
+    } else {
+        chart
+    }
 }
 
 fn branch_pts(b: &SwimmerBranch, y: fn(&SwimmerPoint) -> f64) -> Vec<(f64, f64, bool)> {
@@ -133,14 +141,76 @@ pub fn continued_branches(s: &Summary) -> Vec<(String, &SwimmerBranch)> {
     let mut out = Vec::new();
     if let Some(d) = &s.diagram {
         out.push(("tumbling".to_string(), &d.tumbling));
+        let both = d.helical.iter().any(|h| h.twin > 0) && d.helical.iter().any(|h| h.twin < 0);
         for h in &d.helical {
-            out.push((
-                format!("helical {}", if h.twin > 0 { "+" } else { "−" }),
-                &h.branch,
-            ));
+            let label = if h.twin > 0 {
+                "helical + (V_z > 0)".to_string()
+            } else if both {
+                "helical − (V_z < 0; mirror of +, coincides)".to_string()
+            } else {
+                "helical − (V_z < 0)".to_string()
+            };
+            out.push((label, &h.branch));
         }
     }
     out
+}
+
+/// The branches drawn in a chart where mirror twins coincide (`delta`,
+/// `|V_z|`, `|Delta z|` at `h = 0`): [`continued_branches`] with the `-`
+/// twin left out when a `+` twin is present, the `+` twin labelled as both.
+fn drawn_branches(s: &Summary) -> Vec<(String, &SwimmerBranch)> {
+    let all = continued_branches(s);
+    let both = all.iter().any(|(l, _)| l.starts_with("helical +")) && all.iter().any(|(l, _)| l.starts_with("helical −"));
+    all.into_iter()
+        .filter(|(l, _)| !(both && l.starts_with("helical −")))
+        .map(|(l, b)| {
+            if both && l.starts_with("helical +") {
+                ("helical ± (mirror twins coincide)".to_string(), b)
+            } else {
+                (l, b)
+            }
+        })
+        .collect()
+}
+
+/// The user-facing twin symbol of a helical state: `"+"` if it swims towards
+/// `+z` (`V_z > 0`), `"-"` otherwise. The internal mirror sign `s_psi`
+/// ([`Twin`]) is never shown: at `h = 0` the twin `s_psi = +1` swims towards `-z`.
+pub fn swim_symbol(vz: f64) -> &'static str {
+    if vz > 0.0 {
+        "+"
+    } else {
+        "-"
+    }
+}
+
+/// Median `V_z` of a closed-form branch (its swimming direction).
+fn median_vz(b: &Branch) -> f64 {
+    let mut v: Vec<f64> = b.points.iter().map(|p| p.vz).filter(|v| v.is_finite()).collect();
+    if v.is_empty() {
+        return f64::NAN;
+    }
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+/// `{index sign}` of a closed-form branch with the user-facing sign
+/// ([`swim_symbol`] of its median `V_z`); other kinds by [`BranchKind::name`].
+pub fn user_label(b: &Branch) -> String {
+    match b.kind {
+        BranchKind::Helical { index, .. } => format!("{{{index}{}}}", swim_symbol(median_vz(b))),
+        ref k => k.name(),
+    }
+}
+
+/// Closed-form helical branch `{1 +}` or `{1 -}` (`h = 0`) by swimming
+/// direction: the mirror twin whose `V_z` has the sign of `sign`.
+fn closed_helical_swimming(sw: &Swimmer, sign: f64, n: usize) -> Option<Branch> {
+    Twin::BOTH
+        .into_iter()
+        .filter_map(|t| closed_helical(sw, t, n))
+        .find(|b| median_vz(b) * sign > 0.0)
 }
 
 /// Closed-form helical branch `{1 twin}` (`h = 0`), points in `delta` order
@@ -149,22 +219,6 @@ fn closed_helical(sw: &Swimmer, twin: Twin, n: usize) -> Option<Branch> {
     let mut b = branches::helical_branch_by_delta(sw, 1, twin, n).ok()?;
     b.points.sort_by(|a, c| a.delta.total_cmp(&c.delta));
     Some(b)
-}
-
-/// Closed-form planar tumbling as `(omega, delta)`: `omega = tumbling_omega(delta)`
-/// on a geometric grid of joint angles up to the end of existence
-/// ([`branches::tumbling_existence`]), restricted to `omega <= omega_max`.
-fn closed_tumbling(sw: &Swimmer, omega_max: f64, n: usize) -> Vec<(f64, f64)> {
-    let Ok((_, d_max)) = branches::tumbling_existence(sw) else {
-        return Vec::new();
-    };
-    let n = n.max(10);
-    let d_min = 1e-3f64;
-    (0..=n)
-        .map(|i| d_min * (d_max / d_min).powf(i as f64 / n as f64))
-        .filter_map(|d| branches::tumbling_omega(sw, d).ok().map(|w| (w, d)))
-        .filter(|(w, _)| *w <= omega_max)
-        .collect()
 }
 
 fn log_grid_range(s: &Summary) -> (f64, f64) {
@@ -184,7 +238,7 @@ pub fn delta_stab(s: &Summary) -> Chart {
         .x_range(x0, x1)
         .legend(LegendPosition::UpperRight)
         .size(1100, 720);
-    let d_max = continued_branches(s)
+    let d_max = drawn_branches(s)
         .iter()
         .flat_map(|(_, b)| b.points.iter().map(|p| p.delta))
         .chain(s.delta_at_omega_0)
@@ -193,7 +247,7 @@ pub fn delta_stab(s: &Summary) -> Chart {
     if d_max > 0.0 {
         c = c.y_range(0.0, 1.5 * d_max);
     }
-    for (i, (label, b)) in continued_branches(s).into_iter().enumerate() {
+    for (i, (label, b)) in drawn_branches(s).into_iter().enumerate() {
         c = add_stability_series(c, label.as_str(), &branch_pts(b, |p| p.delta), i % 6);
         c = bif_markers(c, b, |p| p.delta);
     }
@@ -226,16 +280,17 @@ fn special_markers(mut c: Chart, s: &Summary) -> Chart {
 
 fn quantity_chart(s: &Summary, sw: &Swimmer, res: &Resolution, which: Quantity2) -> Chart {
     let (ylabel, title) = match which {
-        Quantity2::Vz => ("speed t_m V_z / l₁", "Swimming speed"),
-        Quantity2::Pitch => ("pitch Δz / l₁ per field turn", "Pitch"),
+        Quantity2::Vz => ("speed |t_m V_z| / l₁ (both twins)", "Swimming speed"),
+        Quantity2::Pitch => ("pitch |Δz| / l₁ per field turn (both twins)", "Pitch"),
     };
     let y: fn(&SwimmerPoint) -> f64 = match which {
         Quantity2::Vz => |p| p.vz.abs(),
         Quantity2::Pitch => |p| p.pitch.abs(),
     };
     let xmax = axis_max(s);
+    let model = if sw.params().is_paper_simplified() { "simplified model" } else { "slender links" };
     let mut c = Chart::new(
-        format!("{title} (simplified model, α = {:.3})", s.alpha),
+        format!("{title} ({model}, α = {:.3})", s.alpha),
         OMEGA,
         ylabel,
     )
@@ -249,7 +304,7 @@ fn quantity_chart(s: &Summary, sw: &Swimmer, res: &Resolution, which: Quantity2)
             );
         }
     }
-    if let Some(h) = closed_helical(sw, Twin::Plus, res.samples) {
+    if let Some(h) = closed_helical_swimming(sw, 1.0, res.samples) {
         let pts = h
             .points
             .iter()
@@ -266,13 +321,13 @@ fn quantity_chart(s: &Summary, sw: &Swimmer, res: &Resolution, which: Quantity2)
             .collect();
         c = add_series(
             c,
-            Series::new("helical {1±}, closed form", pts)
+            Series::new("helical {1±}, closed form (twins coincide)", pts)
                 .dotted()
                 .color(Color::Rgb(60, 60, 60))
                 .width(2),
         );
     }
-    for (i, (label, b)) in continued_branches(s).into_iter().enumerate() {
+    for (i, (label, b)) in drawn_branches(s).into_iter().enumerate() {
         if label == "tumbling" {
             c = add_stability_series(c, "tumbling (V_z = 0)", &branch_pts(b, y), i % 6);
             continue;
@@ -336,9 +391,9 @@ fn physical_quantity_chart(
     let u = p.units;
     let s = &p.summary;
     let (ylabel, title) = match which {
-        Quantity2::Vz => ("speed V_z (μm/s)", "Speed, nominal physical parameters"),
+        Quantity2::Vz => ("speed |V_z| (μm/s)", "Speed, nominal physical parameters"),
         Quantity2::Pitch => (
-            "pitch Δz (μm per cycle)",
+            "pitch |Δz| (μm per cycle)",
             "Pitch, nominal physical parameters",
         ),
     };
@@ -364,7 +419,7 @@ fn physical_quantity_chart(
             );
         }
     }
-    if let Some(h) = closed_helical(sw, Twin::Plus, res.samples) {
+    if let Some(h) = closed_helical_swimming(sw, 1.0, res.samples) {
         let pts = h
             .points
             .iter()
@@ -381,13 +436,13 @@ fn physical_quantity_chart(
             .collect();
         c = add_series(
             c,
-            Series::new("helical {1±}, closed form", pts)
+            Series::new("helical {1±}, closed form (twins coincide)", pts)
                 .dotted()
                 .color(Color::Rgb(60, 60, 60))
                 .width(2),
         );
     }
-    for (i, (label, b)) in continued_branches(s).into_iter().enumerate() {
+    for (i, (label, b)) in drawn_branches(s).into_iter().enumerate() {
         if label == "tumbling" {
             continue;
         }
@@ -435,21 +490,36 @@ fn physical_quantity_chart(
     )
 }
 
-/// Fig. Cone: cone angles of head and tail on the helical branch.
+/// Fig. Cone: cone angles of head and tail on the stable helical branch
+/// `{1-}` (continued, and its closed form: the same twin), and tumbling's
+/// `gamma_1 = gamma_2 = 90 deg` below `omega_0`. The `-` twin is drawn
+/// because its cone angles decrease from 90 deg as in the paper's figure
+/// (the paper's `{1+}` is this twin, see docs/conventions.md); the mirror
+/// twin `{1+}` has `180 deg - gamma`.
 pub fn cone(s: &Summary, sw: &Swimmer, res: &Resolution) -> Chart {
     let xmax = axis_max(s);
+    let minus = s
+        .diagram
+        .as_ref()
+        .and_then(|d| d.helical.iter().find(|h| h.twin < 0))
+        .map(|h| &h.branch);
+    let branch = minus.or(s.stable_helical.as_ref());
+    let sign = branch
+        .and_then(|b| b.points.get(b.points.len() / 2))
+        .map_or(-1.0, |p| if p.vz > 0.0 { 1.0 } else { -1.0 });
     let mut c = Chart::new(
         format!(
-            "Cone angles on helical branch {{1+}} — {} model",
+            "Cone angles on the stable helical branch {{1{}}} — {} model",
+            swim_symbol(sign),
             s.model.name()
         ),
         OMEGA,
-        "cone angle (deg)",
+        format!("cone angle (deg); twin {{1{}}}: 180° − γ", swim_symbol(-sign)),
     )
     .x_range(0.0, xmax)
     .legend(LegendPosition::UpperRight);
     let deg = 180.0 / std::f64::consts::PI;
-    if let Some(h) = closed_helical(sw, Twin::Plus, res.samples) {
+    if let Some(h) = closed_helical_swimming(sw, sign, res.samples) {
         let f = |g: fn(&branches::BranchPoint) -> f64| -> Vec<(f64, f64)> {
             h.points
                 .iter()
@@ -472,7 +542,18 @@ pub fn cone(s: &Summary, sw: &Swimmer, res: &Resolution) -> Chart {
                 .width(2),
         );
     }
-    if let Some(b) = s.stable_helical.as_ref() {
+    if let Some(d) = &s.diagram {
+        let w0 = s.omega_0.unwrap_or(f64::INFINITY);
+        let t: Vec<(f64, f64, bool)> = d
+            .tumbling
+            .points
+            .iter()
+            .filter(|p| p.omega <= w0 && p.stable())
+            .map(|p| (p.omega, p.gamma1 * deg, true))
+            .collect();
+        c = add_stability_series(c, "tumbling, γ₁ = γ₂ = 90°", &t, 2);
+    }
+    if let Some(b) = branch {
         let g1: Vec<(f64, f64, bool)> = b
             .points
             .iter()
@@ -490,12 +571,12 @@ pub fn cone(s: &Summary, sw: &Swimmer, res: &Resolution) -> Chart {
         c = c.with_marker(
             Marker::new(w0, 90.0)
                 .label("ω₀")
-                .legend(format!("ω₀ = {w0:.3} (planar: 90°)"))
+                .legend(format!("ω₀ = {w0:.3}"))
                 .size(6)
                 .color(Color::Palette(6)),
         );
     }
-    c
+    c.y_range(0.0, 100.0)
 }
 
 /// Fig. WtoDelPlanar: `omega / alpha = delta / r_dz(delta)` on planar
@@ -533,133 +614,157 @@ pub fn w_to_del_planar(alpha: f64, n: usize) -> Result<Chart, ReportError> {
     Ok(c)
 }
 
-/// Fig. SolEta: `delta` vs `omega` on tumbling and helical branch `{1+}`
-/// for each `eta` of [`ETA_FAMILY`] (closed forms, stability not computed).
-pub fn sol_eta(alpha: f64, v: ModelVariant, res: &Resolution) -> Result<Chart, ReportError> {
-    let mut c = Chart::new(
-        format!(
-            "η family, closed forms (no stability) — {}, α = {alpha:.3}",
-            v.name()
-        ),
-        format!("{OMEGA} (log scale)"),
-        "joint angle δ (rad)",
-    )
-    .log_x(true)
-    .legend(LegendPosition::UpperRight);
-    let mut xmax: f64 = 1.0;
-    for (i, &eta) in ETA_FAMILY.iter().enumerate() {
-        let sw = Swimmer::new(Params::slender(alpha, 1.0, eta, 0.0)?, v)?;
-        if let Some(h) = closed_helical(&sw, Twin::Plus, res.samples) {
-            let pts: Vec<(f64, f64)> = h.points.iter().map(|p| (p.omega, p.delta)).collect();
-            xmax = xmax.max(pts.iter().map(|p| p.0).fold(0.0, f64::max).min(200.0));
-            c = add_series(
-                c,
-                Series::new(format!("η = {eta}, helical"), pts)
-                    .color(Color::Palette(i))
-                    .width(3),
-            );
-        }
-        if let Ok(j) = branches::omega_0(&sw) {
-            let pts = closed_tumbling(&sw, j.omega, res.samples / 2);
-            let ser = if i == 0 {
-                Series::new("tumbling (dashed, each η)", pts)
-            } else {
-                Series::unlabeled(pts)
-            };
-            c = add_series(c, ser.dashed().color(Color::Palette(i)).width(2));
-            c = c.with_marker(
-                Marker::new(j.omega, j.delta)
-                    .color(Color::Palette(i))
-                    .size(5),
-            );
+/// Fig. SolEta: one panel per `eta` of [`ETA_FAMILY`], each the
+/// DeltaStab chart ([`delta_stab`]) of that `eta`: tumbling and helical
+/// branches continued from `omega_0` with stability. `summaries` holds one
+/// [`Summary`] per `eta`, in order (see [`sol_eta_summaries`]).
+pub fn sol_eta(summaries: &[Summary], v: ModelVariant) -> Figure {
+    let mut f = Figure::new(3)
+        .title(format!(
+            "Joint angle for six tail lengths η = l₂/l₁ — {}, α = {:.3}",
+            v.name(),
+            summaries.first().map_or(f64::NAN, |s| s.alpha)
+        ))
+        .panel_size(700, 500);
+    for s in summaries {
+        let mut c = delta_stab(s);
+        c.title = format!("η = {}", s.eta);
+        f = f.with_panel(c);
+    }
+    f
+}
+
+/// The summaries (continued diagrams) of Fig. SolEta: the simplified model
+/// at `alpha` for each `eta` of [`ETA_FAMILY`], continued up to
+/// `omega_max = 30`.
+pub fn sol_eta_summaries(alpha: f64, v: ModelVariant, res: &Resolution) -> Result<Vec<Summary>, ReportError> {
+    let mut r = res.clone();
+    r.diagram.omega_max = r.diagram.omega_max.min(30.0);
+    ETA_FAMILY
+        .iter()
+        .map(|&eta| {
+            let sw = Swimmer::new(Params::slender(alpha, 1.0, eta, 0.0)?, v)?;
+            super::summary::summarize(&sw, &r)
+        })
+        .collect()
+}
+
+/// What a conic figure plots against `omega`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ConicQuantity {
+    /// Joint angle `delta` (rad).
+    Delta,
+    /// Speed `t_m V_z / l_1`, signed.
+    Speed,
+    /// Pitch `Delta z / l_1` per field turn, signed.
+    Pitch,
+}
+
+impl ConicQuantity {
+    fn of(self, p: &SwimmerPoint) -> f64 {
+        match self {
+            ConicQuantity::Delta => p.delta,
+            ConicQuantity::Speed => p.vz,
+            ConicQuantity::Pitch => p.pitch,
         }
     }
-    Ok(c.x_range(0.01, xmax.clamp(2.0, 200.0)))
+    fn of_closed(self, p: &branches::BranchPoint) -> f64 {
+        match self {
+            ConicQuantity::Delta => p.delta,
+            ConicQuantity::Speed => p.vz,
+            ConicQuantity::Pitch => p.pitch,
+        }
+    }
+    fn caption(self) -> &'static str {
+        match self {
+            ConicQuantity::Delta => "joint angle δ (rad)",
+            ConicQuantity::Speed => "speed t_m V_z / l₁",
+            ConicQuantity::Pitch => "pitch Δz / l₁ per field turn",
+        }
+    }
+    fn title(self) -> &'static str {
+        match self {
+            ConicQuantity::Delta => "Joint angle",
+            ConicQuantity::Speed => "Swimming speed",
+            ConicQuantity::Pitch => "Pitch",
+        }
+    }
 }
 
-/// Helical branches for an axial field `h` (conic closed forms, all
-/// branches found in `(omega_start, omega_max)`), both twins.
-fn conic_branches(
+/// Labels `{i±}` of conic families by swimming direction: `+` for
+/// `sense > 0`, numbered by order within each sign.
+pub fn family_labels(senses: &[i8]) -> Vec<String> {
+    let (mut np, mut nm) = (0, 0);
+    senses
+        .iter()
+        .map(|&s| {
+            if s > 0 {
+                np += 1;
+                format!("{{{np}+}}")
+            } else {
+                nm += 1;
+                format!("{{{nm}-}}")
+            }
+        })
+        .collect()
+}
+
+/// The conic figures (DeltaCOnic02, DeltaCOnic1, DZ01, DZ00 and the pitch
+/// views): `q` against `omega` at axial field `h` for every helical family
+/// continued by [`crate::analysis::conic_diagram`] (stable solid, unstable
+/// dashed, located bifurcations and step-outs marked; for the speed the
+/// largest `|V_z|` of each family marked), the conic closed forms
+/// ([`branches::helical_branches`]) dotted underneath. If the continuation
+/// fails or finds no family, the closed forms alone, titled "no stability".
+pub fn conic_chart(
     alpha: f64,
     h: f64,
     v: ModelVariant,
     omega_max: f64,
     res: &Resolution,
-) -> Result<Vec<Branch>, ReportError> {
+    q: ConicQuantity,
+) -> Result<Chart, ReportError> {
     let sw = Swimmer::new(Params::slender(alpha, 1.0, 1.0, h)?, v)?;
-    Ok(branches::helical_branches(
-        &sw,
-        (0.05, omega_max),
-        res.samples,
-    )?)
-}
-
-/// The helical families at axial field `h` continued by
-/// [`crate::analysis::conic_diagram`] (stability from the eigenvalues),
-/// drawn as `delta` (`pitch = false`) or pitch vs `omega`, stable solid,
-/// unstable dashed, located bifurcations and step-outs marked; the conic
-/// closed forms ([`branches::helical_branches`]) dotted underneath.
-/// `None` if the continuation fails or finds no family.
-fn conic_continued_chart(
-    alpha: f64,
-    h: f64,
-    v: ModelVariant,
-    omega_max: f64,
-    res: &Resolution,
-    pitch: bool,
-) -> Option<Chart> {
-    let sw = Swimmer::new(Params::slender(alpha, 1.0, 1.0, h).ok()?, v).ok()?;
     let settings = crate::analysis::ConicSettings {
         omega_start: (0.25 * omega_max).min(2.0),
         omega_min: 0.05,
         omega_max,
         ..Default::default()
     };
-    let d = crate::analysis::conic_diagram(&sw, &settings).ok()?;
-    if d.families.is_empty() {
-        return None;
-    }
-    let (title, ylabel) = if pitch {
-        (
-            format!(
-                "Pitch at axial field h = {h} — {}, α = {alpha:.3}",
-                v.name()
-            ),
-            "pitch Δz / l₁ per field turn",
-        )
+    let d = crate::analysis::conic_diagram(&sw, &settings).ok().filter(|d| !d.families.is_empty());
+    let mut c = Chart::new(
+        format!(
+            "{} at axial field h = {h}{} — {}, α = {alpha:.3}",
+            q.title(),
+            if d.is_none() { ", closed form (no stability)" } else { "" },
+            v.name()
+        ),
+        OMEGA,
+        q.caption(),
+    )
+    .x_range(0.0, omega_max)
+    .legend(LegendPosition::UpperRight);
+    let closed = if h == 0.0 {
+        Twin::BOTH
+            .into_iter()
+            .filter_map(|t| closed_helical(&sw, t, res.samples))
+            .collect()
     } else {
-        (
-            format!("Axial field h = {h} — {}, α = {alpha:.3}", v.name()),
-            "joint angle δ (rad)",
-        )
+        branches::helical_branches(&sw, (0.05, omega_max), res.samples).unwrap_or_default()
     };
-    let y: fn(&SwimmerPoint) -> f64 = if pitch { |p| p.pitch } else { |p| p.delta };
-    let mut c = Chart::new(title, OMEGA, ylabel)
-        .x_range(0.0, omega_max)
-        .legend(LegendPosition::UpperRight);
-    if let Ok(bs) = branches::helical_branches(&sw, (0.05, omega_max), res.samples) {
-        for (i, b) in bs.iter().enumerate() {
-            let pts = b
-                .points
-                .iter()
-                .map(|p| (p.omega, if pitch { p.pitch } else { p.delta }))
-                .collect();
-            let ser = if i == 0 {
-                Series::new("closed form", pts)
-            } else {
-                Series::unlabeled(pts)
-            };
-            c = add_series(c, ser.dotted().color(Color::Rgb(90, 90, 90)).width(2));
+    let Some(d) = d else {
+        return Ok(closed_form_series(c, &closed, omega_max, q, false));
+    };
+    c = closed_form_series(c, &closed, omega_max, q, true);
+    let senses: Vec<i8> = d.families.iter().map(|f| f.sense).collect();
+    let labels = family_labels(&senses);
+    let y = |p: &SwimmerPoint| q.of(p);
+    for (i, (f, label)) in d.families.iter().zip(&labels).enumerate() {
+        let pts: Vec<(f64, f64, bool)> = f.branch.points.iter().map(|p| (p.omega, y(p), p.stable())).collect();
+        c = add_stability_series(c, label, &pts, i % 6);
+        for bf in &f.branch.bifurcations {
+            c = bif_marker(c, bf.kind, bf.point.omega, y(&bf.point));
         }
-    }
-    for (i, f) in d.families.iter().enumerate() {
-        let label = format!(
-            "s = {}, V_z {} 0",
-            f.twin.symbol(),
-            if f.sense > 0 { ">" } else { "<" }
-        );
-        c = add_stability_series(c, &label, &branch_pts(&f.branch, y), i % 6);
-        c = bif_markers(c, &f.branch, y);
         if let Some(so) = &f.step_out {
             if let Some(w) = so.omega() {
                 let yv = f
@@ -679,122 +784,193 @@ fn conic_continued_chart(
                 }
             }
         }
+        if q == ConicQuantity::Speed {
+            if let Some(p) = f
+                .branch
+                .points
+                .iter()
+                .filter(|p| p.omega <= omega_max)
+                .max_by(|a, b| a.vz.abs().total_cmp(&b.vz.abs()))
+            {
+                c = c.with_marker(
+                    Marker::new(p.omega, p.vz)
+                        .shape(MarkerShape::Square)
+                        .legend("largest |V_z| of a family")
+                        .size(5)
+                        .color(Color::Palette(6)),
+                );
+            }
+        }
     }
-    Some(c)
+    Ok(c)
 }
 
-fn kind_label(k: &BranchKind) -> String {
-    k.name()
-}
-
-/// Figs. DeltaCOnic02 / DeltaCOnic1: `delta` vs `omega` at axial field `h`.
-pub fn delta_conic(
-    alpha: f64,
-    h: f64,
-    v: ModelVariant,
-    omega_max: f64,
-    res: &Resolution,
-) -> Result<Chart, ReportError> {
-    if let Some(c) = conic_continued_chart(alpha, h, v, omega_max, res, false) {
-        return Ok(c);
-    }
-    let bs = conic_branches(alpha, h, v, omega_max, res)?;
-    let c = Chart::new(
-        format!(
-            "Axial field h = {h}, conic closed form (no stability) — {}",
-            v.name()
-        ),
-        OMEGA,
-        "joint angle δ (rad)",
-    )
-    .x_range(0.0, omega_max)
-    .legend(LegendPosition::UpperRight);
-    Ok(closed_form_series(c, &bs, omega_max, 1.5, |p| p.delta))
-}
-
-/// Closed-form branches `bs` as series of `y(point)` against `omega` (up to
-/// `1.2 omega_max`), twin `-` dashed; a note at `(omega_max/2, y_note)` when
-/// there is none.
-fn closed_form_series(mut c: Chart, bs: &[Branch], omega_max: f64, y_note: f64, y: impl Fn(&branches::BranchPoint) -> f64) -> Chart {
+/// Closed-form branches `bs` as series of `q` against `omega` (up to
+/// `1.2 omega_max`): grey dotted under continued curves (`underneath`),
+/// else coloured, twin `-` dashed; a note when there is none.
+fn closed_form_series(mut c: Chart, bs: &[Branch], omega_max: f64, q: ConicQuantity, underneath: bool) -> Chart {
     for (i, b) in bs.iter().enumerate() {
-        let pts: Vec<(f64, f64)> = b.points.iter().filter(|p| p.omega <= 1.2 * omega_max).map(|p| (p.omega, y(p))).collect();
-        let s = Series::new(kind_label(&b.kind), pts).color(Color::Palette(i)).width(3);
-        let minus = matches!(b.kind, BranchKind::Helical { twin: Twin::Minus, .. });
-        c = add_series(c, if minus { s.dashed() } else { s });
+        let pts: Vec<(f64, f64)> = b
+            .points
+            .iter()
+            .filter(|p| p.omega <= 1.2 * omega_max)
+            .map(|p| (p.omega, q.of_closed(p)))
+            .collect();
+        let s = if underneath {
+            let s = if i == 0 { Series::new("closed forms", pts) } else { Series::unlabeled(pts) };
+            s.dotted().color(Color::Rgb(90, 90, 90)).width(2)
+        } else {
+            let s = Series::new(format!("{}, closed form", user_label(b)), pts).color(Color::Palette(i)).width(3);
+            if median_vz(b) < 0.0 {
+                s.dashed()
+            } else {
+                s
+            }
+        };
+        c = add_series(c, s);
     }
     if c.series.is_empty() {
-        c = c.with_marker(Marker::new(0.5 * omega_max, y_note).label("no helical solution found").size(1));
+        c = c.with_marker(Marker::new(0.5 * omega_max, 0.5).label("no helical solution found").size(1));
     }
     c
 }
 
-/// Figs. DZ01 / DZ00: pitch vs `omega` at axial field `h` (`h = 0`: closed
-/// form of branch `{1+}`; else conic).
-pub fn dz_conic(
-    alpha: f64,
-    h: f64,
-    v: ModelVariant,
-    omega_max: f64,
-    res: &Resolution,
-) -> Result<Chart, ReportError> {
-    if let Some(c) = conic_continued_chart(alpha, h, v, omega_max, res, true) {
-        return Ok(c);
-    }
-    let c = Chart::new(
-        format!(
-            "Pitch at h = {h}, closed form (no stability) — {}",
-            v.name()
-        ),
-        OMEGA,
-        "pitch Δz / l₁ per field turn",
-    )
-    .x_range(0.0, omega_max)
-    .legend(LegendPosition::UpperRight);
-    let bs = if h == 0.0 {
-        let sw = simplified_swimmer(alpha, v)?;
-        Twin::BOTH
-            .into_iter()
-            .filter_map(|t| closed_helical(&sw, t, res.samples))
-            .collect()
-    } else {
-        conic_branches(alpha, h, v, omega_max, res)?
-    };
-    Ok(closed_form_series(c, &bs, omega_max, 0.0, |p| p.pitch))
-}
-
-fn save_chart(
-    c: &Chart,
-    dir: &Path,
-    stem: &str,
-    files: &mut Vec<PathBuf>,
-) -> Result<(), ReportError> {
-    files.extend(c.save(dir, stem)?);
-    Ok(())
-}
+/// Figure stems written per model variant, in order.
+pub const VARIANT_STEMS: [&str; 13] = [
+    "delta_stab",
+    "vz",
+    "dz",
+    "cone",
+    "sol_eta",
+    "delta_conic02",
+    "delta_conic1",
+    "dz01",
+    "dz00",
+    "pitch_conic01",
+    "pitch_conic00",
+    "beta_e_planar",
+    "tumbling_eigen",
+];
 
 /// Every figure stem [`write_all`] writes (each as `.svg` and `.png`).
 pub fn figure_stems() -> Vec<String> {
     let mut v = vec!["w_to_del_planar".to_string()];
     for m in ModelVariant::ALL {
-        for s in [
-            "delta_stab",
-            "vz",
-            "dz",
-            "cone",
-            "sol_eta",
-            "delta_conic02",
-            "delta_conic1",
-            "dz01",
-            "dz00",
-        ] {
+        for s in VARIANT_STEMS {
             v.push(format!("{s}_{}", m.name()));
         }
     }
     v
 }
 
-/// Write every figure (see the module documentation) to `dir`: `simplified`
-/// and `physical` hold one summary per variant, in [`ModelVariant::ALL`] order.
+/// Largest `omega` of the conic figures: five times the optimum frequency.
+pub fn conic_omega_max(s: &Summary) -> f64 {
+    5.0 * s.omega_v.unwrap_or(2.0).max(1.0)
+}
+
+/// One figure of [`build_all`]: a single chart or a grid of panels.
+#[derive(Debug, Clone)]
+pub enum Drawing {
+    /// One chart.
+    Chart(Chart),
+    /// Several panels.
+    Figure(Figure),
+}
+
+impl Drawing {
+    /// The charts drawn (one, or every panel).
+    pub fn charts(&self) -> Vec<&Chart> {
+        match self {
+            Drawing::Chart(c) => vec![c],
+            Drawing::Figure(f) => f.panels.iter().collect(),
+        }
+    }
+
+    /// The layout of every chart as drawn (see [`Chart::layout`]).
+    pub fn layouts(&self) -> Result<Vec<crate::plot::Layout>, crate::plot::PlotError> {
+        match self {
+            Drawing::Chart(c) => Ok(vec![c.layout()?]),
+            Drawing::Figure(f) => f.layouts(),
+        }
+    }
+
+    /// Writes `dir/stem.svg` and `dir/stem.png`.
+    pub fn save(&self, dir: &Path, stem: &str) -> Result<Vec<PathBuf>, ReportError> {
+        Ok(match self {
+            Drawing::Chart(c) => c.save(dir, stem)?,
+            Drawing::Figure(f) => f.save(dir, stem)?,
+        })
+    }
+}
+
+/// Every figure (see the module documentation) as data, with its stem, in
+/// the order of [`figure_stems`]: `simplified` and `physical` hold one
+/// summary per variant, in [`ModelVariant::ALL`] order.
+pub fn build_all(
+    physical: &[PhysicalSummary],
+    simplified: &[PhysicalSummary],
+    res: &Resolution,
+    progress: &mut dyn FnMut(&str),
+) -> Result<Vec<(String, Drawing)>, ReportError> {
+    let mut out = Vec::new();
+    let alpha = simplified
+        .first()
+        .map_or(physical.first().map_or(0.4, |p| p.summary.alpha), |p| {
+            p.summary.alpha
+        });
+    progress("[paper] figure w_to_del_planar");
+    out.push(("w_to_del_planar".to_string(), Drawing::Chart(w_to_del_planar(alpha, res.samples)?)));
+    for (ps, ss) in physical.iter().zip(simplified) {
+        let v = ss.summary.model;
+        let name = v.name();
+        let s = &ss.summary;
+        let sw = simplified_swimmer(s.alpha, v)?;
+        let (psw, _) = physical_swimmer(&ps.physical, v)?;
+        progress(&format!(
+            "[paper] figures for the {name} model: DeltaStab, Vz, Dz, Cone, BetaEsol, BetaEEigl"
+        ));
+        out.push((format!("delta_stab_{name}"), Drawing::Chart(delta_stab(s))));
+        for (q, stem) in [(Quantity2::Vz, "vz"), (Quantity2::Pitch, "dz")] {
+            let fig = Figure::new(2)
+                .title(format!(
+                    "{} — {} model",
+                    if stem == "vz" {
+                        "Swimming speed |V_z|"
+                    } else {
+                        "Pitch |Δz| per field turn"
+                    },
+                    name
+                ))
+                .panel_size(760, 520)
+                .with_panel(quantity_chart(s, &sw, res, q))
+                .with_panel(physical_quantity_chart(ps, &psw, res, q));
+            out.push((format!("{stem}_{name}"), Drawing::Figure(fig)));
+        }
+        out.push((format!("cone_{name}"), Drawing::Chart(cone(s, &sw, res))));
+        progress(&format!(
+            "[paper] figures for the {name} model: SolEta (six continued diagrams), conic h = 0.2, h = 1 (delta, speed), pitch h = 0.1, h = 0"
+        ));
+        let sums = sol_eta_summaries(s.alpha, v, res)?;
+        out.push((format!("sol_eta_{name}"), Drawing::Figure(sol_eta(&sums, v))));
+        let wmax = conic_omega_max(s);
+        for (h, q, stem) in [
+            (0.2, ConicQuantity::Delta, "delta_conic02"),
+            (1.0, ConicQuantity::Delta, "delta_conic1"),
+            (0.2, ConicQuantity::Speed, "dz01"),
+            (1.0, ConicQuantity::Speed, "dz00"),
+            (0.1, ConicQuantity::Pitch, "pitch_conic01"),
+            (0.0, ConicQuantity::Pitch, "pitch_conic00"),
+        ] {
+            out.push((format!("{stem}_{name}"), Drawing::Chart(conic_chart(s.alpha, h, v, wmax, res, q)?)));
+        }
+        let title = format!("{name}, α = {:.3}", s.alpha);
+        out.push((format!("beta_e_planar_{name}"), Drawing::Chart(super::planar::beta_e_planar(&sw, &title, res.samples)?)));
+        out.push((format!("tumbling_eigen_{name}"), Drawing::Chart(super::planar::tumbling_eigen(&sw, &title, res.samples)?)));
+    }
+    Ok(out)
+}
+
+/// Write every figure of [`build_all`] to `dir` (SVG and PNG each).
 pub fn write_all(
     dir: &Path,
     physical: &[PhysicalSummary],
@@ -803,84 +979,8 @@ pub fn write_all(
     progress: &mut dyn FnMut(&str),
 ) -> Result<Vec<PathBuf>, ReportError> {
     let mut files = Vec::new();
-    let alpha = simplified
-        .first()
-        .map_or(physical.first().map_or(0.4, |p| p.summary.alpha), |p| {
-            p.summary.alpha
-        });
-    progress("[paper] figure w_to_del_planar");
-    save_chart(
-        &w_to_del_planar(alpha, res.samples)?,
-        dir,
-        "w_to_del_planar",
-        &mut files,
-    )?;
-    for (ps, ss) in physical.iter().zip(simplified) {
-        let v = ss.summary.model;
-        let name = v.name();
-        let s = &ss.summary;
-        let sw = simplified_swimmer(s.alpha, v)?;
-        let (psw, _) = physical_swimmer(&ps.physical, v)?;
-        progress(&format!(
-            "[paper] figures for the {name} model: DeltaStab, Vz, Dz, Cone"
-        ));
-        save_chart(
-            &delta_stab(s),
-            dir,
-            &format!("delta_stab_{name}"),
-            &mut files,
-        )?;
-        for (q, stem) in [(Quantity2::Vz, "vz"), (Quantity2::Pitch, "dz")] {
-            let fig = Figure::new(2)
-                .title(format!(
-                    "{} — {} model",
-                    if stem == "vz" {
-                        "Swimming speed V_z"
-                    } else {
-                        "Pitch Δz per field turn"
-                    },
-                    name
-                ))
-                .panel_size(760, 520)
-                .with_panel(quantity_chart(s, &sw, res, q))
-                .with_panel(physical_quantity_chart(ps, &psw, res, q));
-            files.extend(fig.save(dir, &format!("{stem}_{name}"))?);
-        }
-        save_chart(&cone(s, &sw, res), dir, &format!("cone_{name}"), &mut files)?;
-        progress(&format!(
-            "[paper] figures for the {name} model: SolEta, conic h = 0.2, h = 1, DZ h = 0.1, h = 0"
-        ));
-        save_chart(
-            &sol_eta(s.alpha, v, res)?,
-            dir,
-            &format!("sol_eta_{name}"),
-            &mut files,
-        )?;
-        let wmax = 5.0 * s.omega_v.unwrap_or(2.0).max(1.0);
-        save_chart(
-            &delta_conic(s.alpha, 0.2, v, wmax, res)?,
-            dir,
-            &format!("delta_conic02_{name}"),
-            &mut files,
-        )?;
-        save_chart(
-            &delta_conic(s.alpha, 1.0, v, wmax, res)?,
-            dir,
-            &format!("delta_conic1_{name}"),
-            &mut files,
-        )?;
-        save_chart(
-            &dz_conic(s.alpha, 0.1, v, wmax, res)?,
-            dir,
-            &format!("dz01_{name}"),
-            &mut files,
-        )?;
-        save_chart(
-            &dz_conic(s.alpha, 0.0, v, wmax, res)?,
-            dir,
-            &format!("dz00_{name}"),
-            &mut files,
-        )?;
+    for (stem, d) in build_all(physical, simplified, res, progress)? {
+        files.extend(d.save(dir, &stem)?);
     }
     Ok(files)
 }

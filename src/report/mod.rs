@@ -12,12 +12,14 @@
 //!   and `nanoswim physical --json`).
 //! * [`csv`]: every continued point of a diagram as one CSV row.
 //! * [`figures`]: the paper's figures built from a diagram and closed forms.
+//! * [`planar`]: the planar tumbling figures (phase and eigenvalues of both states).
 //! * [`paper`]: the whole `nanoswim paper` run: table beside the paper's claims, figures.
 
 pub mod csv;
 pub mod figures;
 pub mod json;
 pub mod paper;
+pub mod planar;
 pub mod summary;
 
 pub use summary::{

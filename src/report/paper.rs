@@ -257,23 +257,16 @@ pub struct PaperRun {
     pub files: Vec<PathBuf>,
 }
 
-/// Run the whole paper report: compute, print the tables on `out`, write the
-/// figures and tables to `dir`; `progress` receives a message before each step.
-///
-/// The step-out search runs up to `res.diagram.omega_max` or 1.5 times the
-/// paper's step-out frequency in the nominal units, whichever is larger.
-pub fn run(
-    dir: &Path,
+/// The summaries behind the headline table: the nominal physical swimmer
+/// (spheroid drag) and the paper's simplified model at the nominal `alpha`
+/// (same `t_m`), one per [`ModelVariant::ALL`] each; the step-out search
+/// covers 1.5 times the paper's claimed step-out.
+pub fn headline(
     res: &Resolution,
-    out: &mut dyn Write,
     progress: &mut dyn FnMut(&str),
-) -> Result<PaperRun, ReportError> {
+) -> Result<(Vec<PhysicalSummary>, Vec<PhysicalSummary>), ReportError> {
     let pp = PhysicalParams::paper_nominal();
     let units = pp.units()?;
-    let io = |e: std::io::Error| ReportError::Io {
-        path: PathBuf::from("<stdout>"),
-        source: e,
-    };
     // the step-out search covers the paper's claim with a margin
     let omega_max = res
         .diagram
@@ -303,6 +296,27 @@ pub fn run(
             summary,
         });
     }
+    Ok((physical, simplified))
+}
+
+/// Run the whole paper report: compute, print the tables on `out`, write the
+/// figures and tables to `dir`; `progress` receives a message before each step.
+///
+/// The step-out search runs up to `res.diagram.omega_max` or 1.5 times the
+/// paper's step-out frequency in the nominal units, whichever is larger.
+pub fn run(
+    dir: &Path,
+    res: &Resolution,
+    out: &mut dyn Write,
+    progress: &mut dyn FnMut(&str),
+) -> Result<PaperRun, ReportError> {
+    let pp = PhysicalParams::paper_nominal();
+    let units = pp.units()?;
+    let io = |e: std::io::Error| ReportError::Io {
+        path: PathBuf::from("<stdout>"),
+        source: e,
+    };
+    let (physical, simplified) = headline(res, progress)?;
     let mut text = String::new();
     let _ = writeln!(text, "nanoswim paper: nominal parameters k = {:e} N m, b = {} T, M = 9000 A/m, l1 = l2 = {:.2} um, r = {:.2} um, mu = {} Pa s", pp.k, pp.b, pp.l1 * 1e6, pp.radius1 * 1e6, pp.mu);
     let _ = writeln!(text, "\n(1) physical parameters (prolate-spheroid drag via PhysicalParams::to_params), t_m from the head's drag:");
