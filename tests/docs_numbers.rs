@@ -132,6 +132,15 @@ fn optimum_table() {
         }
     }
     quotes("docs/branches.md", &table);
+
+    // "{2 s} exists only for small alpha, e.g. alpha = 0.1, not 0.266"
+    let comps = |alpha: f64| {
+        let sw = Swimmer::new(Params::paper_simplified(alpha, 1.0).unwrap(), ModelVariant::FirstPrinciples).unwrap();
+        nanoswim::branches::helical_components(&sw).unwrap().iter().map(|c| c.index).max().unwrap_or(0)
+    };
+    assert!(comps(0.1) >= 2, "a second helical component at alpha = 0.1");
+    assert_eq!(comps(0.266), 1, "only one helical component at alpha = 0.266");
+    quotes("docs/branches.md", "e.g. alpha = 0.1, not 0.266");
 }
 
 /// The conic statements of docs/branches.md, at the alpha and frequency

@@ -562,6 +562,38 @@ fn auto_range(v: &[f64], margin: f64) -> Option<(f64, f64)> {
     (a.is_finite() && b.is_finite() && a < b).then_some((a, b))
 }
 
+/// The parameter interval `[t0, t1]` of the segment `p + t (q - p)`,
+/// `0 <= t <= 1`, inside the rectangle `(x0, x1, y0, y1)` (Liang–Barsky);
+/// `None` if it misses. `strict`: only the open interior counts (touching
+/// an edge is a miss).
+pub(crate) fn liang_barsky(
+    p: (f64, f64),
+    q: (f64, f64),
+    (x0, x1, y0, y1): (f64, f64, f64, f64),
+    strict: bool,
+) -> Option<(f64, f64)> {
+    let (dx, dy) = (q.0 - p.0, q.1 - p.1);
+    let (mut t0, mut t1) = (0.0f64, 1.0f64);
+    for (pk, qk) in [(-dx, p.0 - x0), (dx, x1 - p.0), (-dy, p.1 - y0), (dy, y1 - p.1)] {
+        if pk == 0.0 {
+            if qk < 0.0 || (strict && qk <= 0.0) {
+                return None;
+            }
+        } else {
+            let r = qk / pk;
+            if pk < 0.0 {
+                t0 = t0.max(r);
+            } else {
+                t1 = t1.min(r);
+            }
+            if t0 > t1 || (strict && t0 >= t1) {
+                return None;
+            }
+        }
+    }
+    Some((t0, t1))
+}
+
 /// Clips the polyline `pts` to the rectangle `(x0, x1, y0, y1)` and appends
 /// the visible pieces to `out` (Liang–Barsky per segment).
 fn clip_polyline(
@@ -580,32 +612,9 @@ fn clip_polyline(
     for w in pts.windows(2) {
         let (p, q) = (w[0], w[1]);
         let (dx, dy) = (q.0 - p.0, q.1 - p.1);
-        let (mut t0, mut t1) = (0.0f64, 1.0f64);
-        let mut visible = true;
-        for (pk, qk) in [
-            (-dx, p.0 - x0),
-            (dx, x1 - p.0),
-            (-dy, p.1 - y0),
-            (dy, y1 - p.1),
-        ] {
-            if pk == 0.0 {
-                if qk < 0.0 {
-                    visible = false;
-                    break;
-                }
-            } else {
-                let r = qk / pk;
-                if pk < 0.0 {
-                    t0 = t0.max(r);
-                } else {
-                    t1 = t1.min(r);
-                }
-                if t0 > t1 {
-                    visible = false;
-                    break;
-                }
-            }
-        }
+        let clip = liang_barsky(p, q, (x0, x1, y0, y1), false);
+        let visible = clip.is_some();
+        let (t0, t1) = clip.unwrap_or((0.0, 1.0));
         if !visible {
             if cur.len() > 1 {
                 out.push(std::mem::take(&mut cur));

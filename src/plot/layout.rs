@@ -72,26 +72,7 @@ impl Rect {
     /// Whether the segment `p`–`q` passes through the interior of the box
     /// (Liang–Barsky).
     pub fn hits_segment(&self, p: (f64, f64), q: (f64, f64)) -> bool {
-        let (dx, dy) = (q.0 - p.0, q.1 - p.1);
-        let (mut t0, mut t1) = (0.0f64, 1.0f64);
-        for (pk, qk) in [(-dx, p.0 - self.x0), (dx, self.x1 - p.0), (-dy, p.1 - self.y0), (dy, self.y1 - p.1)] {
-            if pk == 0.0 {
-                if qk <= 0.0 {
-                    return false;
-                }
-            } else {
-                let r = qk / pk;
-                if pk < 0.0 {
-                    t0 = t0.max(r);
-                } else {
-                    t1 = t1.min(r);
-                }
-                if t0 >= t1 {
-                    return false;
-                }
-            }
-        }
-        true
+        super::chart::liang_barsky(p, q, (self.x0, self.x1, self.y0, self.y1), true).is_some()
     }
 
     /// Whether any segment of the polyline passes through the box.

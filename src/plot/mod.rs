@@ -24,6 +24,11 @@
 //! * Missing ranges are the data extent plus a small margin (3 % in x, 6 %
 //!   in y); everything is clipped to the plot window.
 //! * Colours default to the colour-blind-friendly Okabe–Ito [`PALETTE`].
+//! * Marker labels never collide and the legend covers no data: the
+//!   renderer places both first ([`layout`]) and [`Chart::layout`] returns
+//!   the pixel boxes it drew, for tests.
+//! * Dashed and dotted lines are dashed along their arc length in pixels,
+//!   so densely sampled curves are dashed too.
 //!
 //! ```no_run
 //! use nanoswim::plot::{Chart, Series, Marker, MarkerShape, Band};

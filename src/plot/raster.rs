@@ -34,19 +34,25 @@ impl<'a> RasterBackend<'a> {
 
     /// Width (total advance) and height (ascent − descent) of `text`.
     fn layout(&self, text: &str, size: f64) -> (f32, f32) {
-        let sf = self.font.as_scaled(PxScale::from(size as f32));
-        let mut x = 0.0f32;
-        let mut prev = None;
-        for c in text.chars() {
-            let id = sf.glyph_id(c);
-            if let Some(p) = prev {
-                x += sf.kern(p, id);
-            }
-            x += sf.h_advance(id);
-            prev = Some(id);
-        }
-        (x, sf.ascent() - sf.descent())
+        measure(self.font, text, size)
     }
+}
+
+/// Width (total advance, kerning included) and height (ascent − descent)
+/// in pixels of `text` set in `font` at `size`.
+pub(crate) fn measure(font: &FontRef<'_>, text: &str, size: f64) -> (f32, f32) {
+    let sf = font.as_scaled(PxScale::from(size as f32));
+    let mut x = 0.0f32;
+    let mut prev = None;
+    for c in text.chars() {
+        let id = sf.glyph_id(c);
+        if let Some(p) = prev {
+            x += sf.kern(p, id);
+        }
+        x += sf.h_advance(id);
+        prev = Some(id);
+    }
+    (x, sf.ascent() - sf.descent())
 }
 
 impl DrawingBackend for RasterBackend<'_> {

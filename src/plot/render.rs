@@ -166,21 +166,10 @@ where
 /// Width and height in pixels of `text` at font size `size` (the metrics
 /// the PNG is drawn with).
 pub(crate) fn text_extent(text: &str, size: f64) -> (f64, f64) {
-    use ab_glyph::{Font, PxScale, ScaleFont};
     match raster_font() {
         Ok(f) => {
-            let sf = f.as_scaled(PxScale::from(size as f32));
-            let mut x = 0.0f32;
-            let mut prev = None;
-            for c in text.chars() {
-                let id = sf.glyph_id(c);
-                if let Some(p) = prev {
-                    x += sf.kern(p, id);
-                }
-                x += sf.h_advance(id);
-                prev = Some(id);
-            }
-            (x as f64, (sf.ascent() - sf.descent()) as f64)
+            let (w, h) = super::raster::measure(f, text, size);
+            (w as f64, h as f64)
         }
         Err(_) => (0.62 * size * text.chars().count() as f64, 1.2 * size),
     }
@@ -618,6 +607,46 @@ fn draw_shape<DB: DrawingBackend>(
     }
 }
 
+/// The dashes of the pixel polyline `pts`: pieces of arc length `dash`
+/// separated by gaps of arc length `gap`, the pattern running on across
+/// vertices.
+fn dash_polyline(pts: &[(f64, f64)], dash: f64, gap: f64) -> Vec<Vec<(i32, i32)>> {
+    let px = |p: (f64, f64)| (p.0.round() as i32, p.1.round() as i32);
+    let mut out = Vec::new();
+    let (dash, gap) = (dash.max(1.0), gap.max(0.0));
+    let mut on = true;
+    let mut left = dash;
+    let mut cur: Vec<(i32, i32)> = pts.first().map(|&p| vec![px(p)]).unwrap_or_default();
+    for w in pts.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        let len = ((b.0 - a.0).powi(2) + (b.1 - a.1).powi(2)).sqrt();
+        let mut t = 0.0;
+        while len - t > left {
+            t += left;
+            let q = (a.0 + (b.0 - a.0) * t / len, a.1 + (b.1 - a.1) * t / len);
+            if on {
+                cur.push(px(q));
+                if cur.len() >= 2 {
+                    out.push(std::mem::take(&mut cur));
+                }
+                cur.clear();
+            } else {
+                cur = vec![px(q)];
+            }
+            on = !on;
+            left = if on { dash } else { gap };
+        }
+        left -= len - t;
+        if on {
+            cur.push(px(b));
+        }
+    }
+    if on && cur.len() >= 2 {
+        out.push(cur);
+    }
+    out
+}
+
 /// Dash length and gap (pixels) for a stroke of width `w`.
 fn dash_pattern(style: LineStyle, w: u32) -> (u32, u32) {
     match style {
@@ -694,16 +723,20 @@ where
             stroke_width: w,
         };
         let (dash, gap) = dash_pattern(series.style, w);
-        for seg in segs.iter().filter(|seg| seg.len() >= 2 && w > 0) {
-            match series.style {
-                LineStyle::Solid => ctx
-                    .draw_series(LineSeries::new(seg.iter().copied(), style))
-                    .map(|_| ()),
-                _ => ctx
-                    .draw_series(DashedLineSeries::new(seg.iter().copied(), dash, gap, style))
-                    .map(|_| ()),
+        if series.style == LineStyle::Solid {
+            for seg in segs.iter().filter(|seg| seg.len() >= 2 && w > 0) {
+                ctx.draw_series(LineSeries::new(seg.iter().copied(), style))
+                    .map_err(be)?;
             }
-            .map_err(be)?;
+        } else if w > 0 {
+            // dashes laid out along the arc length in pixels, so that a
+            // densely sampled curve is dashed too (not one dash per sample)
+            let pa = ctx.plotting_area().strip_coord_spec();
+            for seg in plan.layout.series.get(i).into_iter().flatten() {
+                for piece in dash_polyline(seg, dash as f64, gap as f64) {
+                    pa.draw(&PathElement::new(piece, style)).map_err(be)?;
+                }
+            }
         }
         let r = (w as i32 + 2).max(3);
         if series.markers {
@@ -923,6 +956,18 @@ mod tests {
         assert_eq!(fmt_tick(0.2, None), "0.2");
         assert_eq!(fmt_tick(1.5e-4, None), "1.5e-4");
         assert_eq!(fmt_tick(200000.0, Some(1e6)), "2e5");
+    }
+
+    #[test]
+    fn dashes_run_on_across_dense_samples() {
+        // 100 px sampled every 1 px: the pattern (10 on, 5 off) spans samples
+        let pts: Vec<(f64, f64)> = (0..=100).map(|i| (i as f64, 0.0)).collect();
+        let d = super::dash_polyline(&pts, 10.0, 5.0);
+        assert_eq!(d.len(), 7, "{d:?}");
+        assert_eq!(d[0].first(), Some(&(0, 0)));
+        assert_eq!(d[0].last(), Some(&(10, 0)));
+        assert_eq!(d[1].first(), Some(&(15, 0)));
+        assert_eq!(d[6].first(), Some(&(90, 0)));
     }
 
     #[test]

@@ -121,7 +121,13 @@ fn bif_marker(chart: Chart, kind: BifurcationKind, x: f64, y: f64) -> Chart {
         BifurcationKind::Fold => (MarkerShape::Triangle, "fold", "LP"),
         BifurcationKind::Hopf => (MarkerShape::Cross, "Hopf", "H"),
     };
-    if x.is_finite() && y.is_finite() && (!chart.log_x || x > 0.0) {
+    let same = |m: &Marker| {
+        m.label.as_deref() == Some(text) && (m.x - x).abs() <= 1e-6 * (1.0 + x.abs()) && (m.y - y).abs() <= 1e-6 * (1.0 + y.abs())
+    };
+    // the families of a conic diagram share their junction: mark it once
+    if chart.markers.iter().any(same) {
+        chart
+    } else if x.is_finite() && y.is_finite() && (!chart.log_x || x > 0.0) {
         chart.with_marker(Marker::new(x, y).shape(shape).legend(legend).label(text).size(6))
     } else {
         chart
