@@ -76,7 +76,15 @@ fn conic_h02_and_h1_equilibria_and_closed_form() {
             let (n, ew, er) = check_points(&sw, f);
             println!("  {}: {n} points, closed form: max rel omega err {ew:.2e}, max rotation err {er:.2e}", f.label);
             assert!(ew < 1e-8 && er < 1e-8, "closed form mismatch: omega {ew:e}, rotation {er:e}");
+            // the user-visible label's sign is the swimming direction (median V_z of the
+            // continued points), never the internal s_psi
+            let mut vz: Vec<f64> = f.branch.points.iter().map(|p| p.vz).collect();
+            vz.sort_by(f64::total_cmp);
+            let median = vz[vz.len() / 2];
+            let sign = if median > 0.0 { '+' } else { '-' };
+            assert!(f.label.starts_with(sign) && !f.label.contains("s="), "h {h}: label `{}` vs median V_z {median}", f.label);
         }
+        assert!(d.families.iter().any(|f| f.label.starts_with('+')) && d.families.iter().any(|f| f.label.starts_with('-')), "h {h}: families of both directions");
         // symmetry lost: the + and - families swim at different |V_z| (measured at omega = 1, 3)
         let plus = d.families.iter().find(|f| f.twin == nanoswim::branches::Twin::Plus).unwrap();
         let minus = d.families.iter().find(|f| f.twin == nanoswim::branches::Twin::Minus).unwrap();

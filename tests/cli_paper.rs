@@ -223,5 +223,25 @@ fn figure_data() {
         // Vz / Dz: the axis says |V_z|, |Δz|
         assert!(get(&format!("vz_{name}")).charts().iter().all(|c| c.y_label.contains("V_z|") && c.y_label.contains('|')));
         assert!(get(&format!("dz_{name}")).charts().iter().all(|c| c.y_label.contains("|Δz|")));
+        // Vz physical panel: the continued helical branch is drawn once round its loop
+        // (fold, delta = 0, mirror); its unstable part runs from the fold down in f and
+        // does not come back over itself (x turns back by at most 5 % of its span)
+        let phys = get(&format!("vz_{name}")).charts().into_iter().find(|c| c.x_label.contains("Hz")).unwrap().clone();
+        let unstable: Vec<&nanoswim::plot::Series> = phys.series.iter().filter(|s| s.label.as_deref().is_some_and(|l| l.starts_with("helical") && l.ends_with("unstable"))).collect();
+        assert!(!unstable.is_empty(), "vz_{name}: no unstable helical series");
+        for s in unstable {
+            let xs: Vec<f64> = s.points.iter().map(|p| p.0).filter(|x| x.is_finite()).collect();
+            let span = xs.iter().copied().fold(f64::NEG_INFINITY, f64::max) - xs.iter().copied().fold(f64::INFINITY, f64::min);
+            let (mut lo, mut hi, mut turns) = (xs[0], xs[0], 0);
+            for &x in &xs {
+                hi = hi.max(x);
+                lo = lo.min(x);
+                if hi - x > 0.05 * span && x - lo > 0.05 * span {
+                    turns += 1;
+                    (lo, hi) = (x, x);
+                }
+            }
+            assert_eq!(turns, 0, "vz_{name}: the unstable helical series ({} points, f span {span} Hz) is traversed more than once", xs.len());
+        }
     }
 }

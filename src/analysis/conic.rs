@@ -111,7 +111,8 @@ pub struct ConicFamily {
     pub sense: i8,
     /// Contains a linearly stable point.
     pub stable_somewhere: bool,
-    /// E.g. `"s=+ V_z<0 stable-part"`.
+    /// User-facing, e.g. `"+ (V_z>0) stable-part"`: the sign is the swimming
+    /// direction (`+` towards `+z`, as [`Self::sense`]), never the internal `s_psi`.
     pub label: String,
     /// The points (first has the smaller `omega`) and bifurcations (oriented the same way).
     pub branch: SwimmerBranch,
@@ -372,13 +373,19 @@ fn family(branch: SwimmerBranch, twin: Twin, stops: (StopReason, StopReason)) ->
         .find(|b| b.kind == BifurcationKind::Fold)
         .or_else(|| branch.bifurcations.iter().filter(at_lock).find(|b| b.kind == BifurcationKind::BranchPoint))
         .map(|b| b.point.omega);
-    let label = format!(
-        "s={} V_z{}0{}",
-        twin.symbol(),
+    let label = family_label(sense, stable_somewhere);
+    ConicFamily { twin, sense, stable_somewhere, label, branch, stops, changes, step_out, junction }
+}
+
+/// The user-visible label of a family swimming towards `sign(sense) z`:
+/// `+` if `V_z > 0`, `-` otherwise (the internal twin `s_psi` is not shown).
+fn family_label(sense: i8, stable_somewhere: bool) -> String {
+    format!(
+        "{} (V_z{}0){}",
+        if sense > 0 { "+" } else { "-" },
         if sense > 0 { ">" } else { "<" },
         if stable_somewhere { " stable-part" } else { " unstable" }
-    );
-    ConicFamily { twin, sense, stable_somewhere, label, branch, stops, changes, step_out, junction }
+    )
 }
 
 /// The diagram for any `h`: all helical families through the closed-form

@@ -381,6 +381,22 @@ fn axis_max(s: &Summary) -> f64 {
     x.min(s.search_limit.max(1.0))
 }
 
+/// The points of `b` to draw in a mirror-blind panel (`|V_z|`, `|Delta z|`
+/// at `h = 0`): a closed branch (fold, `delta = 0`, mirror state) is cut at
+/// its first `delta = 0`, since at `h = 0` the rest is the mirror image of the
+/// part drawn (same `|V_z|`, pitch and stability) and would retrace it.
+fn once_round(b: &SwimmerBranch) -> &[SwimmerPoint] {
+    let p = &b.points;
+    if !b.closed {
+        return p;
+    }
+    match p.windows(2).position(|w| w[0].delta * w[1].delta <= 0.0) {
+        // keep the point nearer delta = 0
+        Some(i) => &p[..if p[i + 1].delta.abs() < p[i].delta.abs() { i + 2 } else { i + 1 }],
+        None => p,
+    }
+}
+
 #[derive(Clone, Copy)]
 enum Quantity2 {
     Vz,
@@ -452,8 +468,7 @@ fn physical_quantity_chart(
         if label == "tumbling" {
             continue;
         }
-        let pts: Vec<(f64, f64, bool)> = b
-            .points
+        let pts: Vec<(f64, f64, bool)> = once_round(b)
             .iter()
             .map(|q| (u.hz(q.omega), conv(q), q.stable()))
             .collect();
