@@ -6,7 +6,7 @@ use super::linalg::Lu;
 use super::problem::{DimAllocator, Problem};
 use nalgebra::{Complex, DMatrix, DVector, DefaultAllocator, OVector, U1};
 
-fn null_vector(m: DMatrix<Complex<f64>>) -> Result<DVector<Complex<f64>>> {
+pub(crate) fn null_vector(m: DMatrix<Complex<f64>>) -> Result<DVector<Complex<f64>>> {
     let n = m.nrows();
     let svd = m.try_svd(false, true, 1e-15, 10_000).ok_or_else(|| ContinuationError::EigenFailed {
         reason: "SVD for the Hopf eigenvectors did not converge".into(),

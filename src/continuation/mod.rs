@@ -65,6 +65,7 @@ mod engine;
 mod error;
 mod hopf;
 pub mod linalg;
+pub mod periodic;
 mod newton;
 mod point;
 mod problem;

@@ -1,0 +1,1000 @@
+//! Periodic orbits of `x' = f(x, p)` by orthogonal collocation, continued
+//! in `p` by pseudo-arclength, with Floquet multipliers and the
+//! bifurcations of cycles.
+//!
+//! ## The boundary-value problem
+//!
+//! In the time `τ = t / T ∈ [0, 1]` an orbit of period `T` solves
+//!
+//! ```text
+//! u'(τ) = T f(u(τ), p),     u(1) = u(0) + ρ,     ∫₀¹ ⟨u − u_old, u_old'⟩ dτ = 0,
+//! ```
+//!
+//! with `ρ = 0` for an ordinary periodic orbit and `ρ = 2π k eᵢ` for a
+//! *rotation* (an angular component advancing by `2π k` per period, AUTO's
+//! rotations; `f` must be `2π`-periodic in that component). The integral phase
+//! condition against the previous orbit `u_old` fixes the time shift.
+//!
+//! ## Discretisation ([`Orbit`])
+//!
+//! `NTST` mesh intervals; on each, `u` is the polynomial of degree `NCOL`
+//! through `NCOL + 1` equidistant nodes, and the equation holds at the `NCOL`
+//! Gauss–Legendre points of the interval (error `O(h^{2 NCOL})` at the mesh
+//! points). Unknowns: the node values, `T` and `p`; equations: collocation,
+//! phase, and the pseudo-arclength condition `⟨X − X_pred, X₀'⟩_W = 0` in the
+//! norm of [`OrbitSettings`]. Every derivative is exact: the Jacobian blocks
+//! `f_x`, `f_p` come from [`Problem::linearize`] (dual-number sweeps), no
+//! finite differences. The Newton systems are solved by faer's sparse LU
+//! (the matrix is block-banded with two dense border rows and columns, so
+//! one Newton step costs `O(NTST)`).
+//!
+//! ## Floquet multipliers and bifurcations
+//!
+//! The linearised collocation equations of one interval map the variation at
+//! its first node to its last (one dense LU of size `n·NCOL`); the product
+//! over the intervals is the monodromy matrix, whose eigenvalues are the
+//! Floquet multipliers ([`Multipliers`]). The multiplier closest to `1` is
+//! the trivial one; `|μ_triv − 1|` is reported at every point
+//! ([`OrbitPoint::trivial_multiplier_error`]) as the accuracy check. Test
+//! functions: fold of cycles `dp/ds`; period doubling `Π (μᵢ + 1)`;
+//! Neimark–Sacker `Π_{i<j} (μᵢ μⱼ − 1)` (nontrivial multipliers); sign
+//! changes are located by the Illinois method in arclength.
+//!
+//! ## Starts
+//!
+//! [`OrbitContinuation::from_hopf`] (a small orbit from the Hopf eigenvector
+//! `q` and the first Lyapunov coefficient `l1`), [`OrbitContinuation::from_orbit`],
+//! [`OrbitContinuation::from_time_series`] (e.g. one period of a simulation),
+//! [`switch_period_doubling`] (onto the doubled orbit).
+//!
+//! ```
+//! use nalgebra::{allocator::Allocator, Const, DefaultAllocator, OVector, Vector2};
+//! use nanoswim::continuation::{DualScalar, Problem};
+//! use nanoswim::continuation::periodic::{OrbitContinuation, OrbitSettings};
+//! /// Hopf normal form with σ = −1, ω = 1.
+//! struct Hopf;
+//! impl Problem for Hopf {
+//!     type N = Const<2>;
+//!     fn dim(&self) -> Const<2> { Const::<2> }
+//!     fn residual<D: DualScalar>(&self, x: &OVector<D, Const<2>>, mu: D) -> OVector<D, Const<2>>
+//!     where DefaultAllocator: Allocator<Const<2>> {
+//!         let r2 = x[0] * x[0] + x[1] * x[1];
+//!         OVector::<D, Const<2>>::new(mu * x[0] - x[1] - x[0] * r2, x[0] + mu * x[1] - x[1] * r2)
+//!     }
+//! }
+//! let settings = OrbitSettings { ntst: 10, max_steps: 20, p_max: 0.5, ..Default::default() };
+//! let cont = OrbitContinuation::from_hopf(&Hopf, &Vector2::zeros(), 0.0, 1.0, None, 0.01, settings).unwrap();
+//! for pt in cont {
+//!     let pt = pt.unwrap();
+//!     let r = pt.orbit.eval(0.3).iter().map(|v| v * v).sum::<f64>().sqrt();
+//!     assert!((r - pt.orbit.p.sqrt()).abs() < 1e-9);
+//! }
+//! ```
+
+mod collocation;
+mod floquet;
+mod settings;
+
+pub use collocation::Orbit;
+pub use floquet::Multipliers;
+pub use settings::{CycleDetection, OrbitSettings};
+
+use super::derivatives::{linearize, second_derivative};
+use super::error::{ContinuationError, Result};
+use super::hopf::null_vector;
+use super::linalg::Lu;
+use super::point::{Bifurcation, BifurcationKind};
+use super::problem::{DimAllocator, Problem};
+use collocation::{assemble, pack, unpack, uniform_mesh, LastRow, PhaseRef, Scheme, SparseLu};
+use nalgebra::{Complex, DMatrix, DVector, DefaultAllocator, Dim, OVector, U1};
+
+/// Kind of a bifurcation of cycles.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CycleBifurcationKind {
+    /// Fold (limit point) of cycles: `dp/ds = 0`, a multiplier through `+1`.
+    Fold,
+    /// Period doubling (flip): a real multiplier through `−1`.
+    PeriodDoubling,
+    /// Neimark–Sacker (torus): a complex pair `e^{±iφ}` through the unit circle.
+    NeimarkSacker,
+}
+
+/// A located bifurcation of cycles.
+#[derive(Clone, Debug)]
+pub struct CycleBifurcation {
+    /// What was detected.
+    pub kind: CycleBifurcationKind,
+    /// The orbit at the located point.
+    pub orbit: Orbit,
+    /// Its multipliers (if computed).
+    pub multipliers: Option<Multipliers>,
+    /// `true` if the zero of the test function was bracketed to `location_tol`.
+    pub located: bool,
+    /// Width (arclength) of the final bracket.
+    pub location_error: f64,
+    /// Index of the point after which it lies.
+    pub step: usize,
+    /// Arclength along the family.
+    pub arclength: f64,
+}
+
+/// One corrected orbit of a family.
+#[derive(Clone, Debug)]
+pub struct OrbitPoint {
+    /// The orbit (its period, parameter, mesh and node values).
+    pub orbit: Orbit,
+    /// Unit tangent `dX/ds`, `X = (u nodes, T, p)`, in the weighted norm.
+    pub tangent: Vec<f64>,
+    /// Arclength from the start.
+    pub arclength: f64,
+    /// Index: `0` is the start.
+    pub step: usize,
+    /// Step that produced it (`0` for the start).
+    pub ds: f64,
+    /// Newton iterations of its correction.
+    pub newton_iterations: usize,
+    /// Floquet multipliers (if `detect.floquet`).
+    pub multipliers: Option<Multipliers>,
+    /// All nontrivial multipliers inside the unit circle (`|μ| ≤ 1 + stability_tol`).
+    pub stable: Option<bool>,
+    /// Bifurcations located between the previous point and this one.
+    pub bifurcations: Vec<CycleBifurcation>,
+}
+
+impl OrbitPoint {
+    /// `dp/ds` (the fold test function).
+    pub fn tangent_p(&self) -> f64 {
+        self.tangent[self.tangent.len() - 1]
+    }
+    /// `dT/ds`.
+    pub fn tangent_period(&self) -> f64 {
+        self.tangent[self.tangent.len() - 2]
+    }
+    /// `|μ_trivial − 1|` (`None` without multipliers).
+    pub fn trivial_multiplier_error(&self) -> Option<f64> {
+        self.multipliers.as_ref().map(|m| m.trivial_error())
+    }
+}
+
+/// Why a run stopped.
+#[derive(Clone, Debug, PartialEq)]
+pub enum OrbitStopReason {
+    /// `max_steps` points were computed.
+    MaxSteps,
+    /// The last point left `[p_min, p_max]`.
+    ParameterBound,
+    /// The last orbit's period exceeded `period_max`.
+    PeriodBound,
+    /// An error stopped the run (the points before it are kept).
+    Error(ContinuationError),
+}
+
+/// A computed family of orbits.
+#[derive(Clone, Debug)]
+pub struct OrbitBranch {
+    /// All points, start first.
+    pub points: Vec<OrbitPoint>,
+    /// All located bifurcations in order.
+    pub bifurcations: Vec<CycleBifurcation>,
+    /// Why the run ended.
+    pub stop_reason: OrbitStopReason,
+}
+
+/// Diagonal weights of the norm: node spacing for the states, `w_T`, `θ²`.
+fn norm_weights(o: &Orbit, s: &OrbitSettings) -> Vec<f64> {
+    let mut w = Vec::with_capacity(o.u.len() + 2);
+    for j in 0..o.ntst {
+        let h = (o.mesh[j + 1] - o.mesh[j]) / o.ncol as f64;
+        for _ in 0..o.ncol * o.n {
+            w.push(h);
+        }
+    }
+    w.push(s.period_weight);
+    w.push(s.theta * s.theta);
+    w
+}
+
+fn wdot(w: &[f64], a: &[f64], b: &[f64]) -> f64 {
+    w.iter().zip(a).zip(b).map(|((w, a), b)| w * a * b).sum()
+}
+
+fn max_abs(v: &[f64]) -> f64 {
+    v.iter().fold(0.0, |m, x| m.max(x.abs()))
+}
+
+/// Newton on the collocation system from `x0`.
+fn newton<P: Problem>(
+    problem: &P,
+    s: &Scheme,
+    set: &OrbitSettings,
+    template: &Orbit,
+    x0: &[f64],
+    phase: &PhaseRef,
+    last: &LastRow<'_>,
+    w: &[f64],
+) -> Result<(Vec<f64>, usize)>
+where
+    DefaultAllocator: DimAllocator<P::N>,
+{
+    let mut x = x0.to_vec();
+    let mut res = f64::INFINITY;
+    for it in 1..=set.newton_max_iter {
+        let o = unpack(template, &x);
+        let sys = assemble(problem, &o, s, phase, last, true)?;
+        let lu = SparseLu::new(x.len(), &sys.triplets)?;
+        let rhs: Vec<f64> = sys.f.iter().map(|v| -v).collect();
+        let dx = lu.solve(&rhs)?;
+        for (xi, d) in x.iter_mut().zip(&dx) {
+            *xi += d;
+        }
+        let o = unpack(template, &x);
+        if !o.is_finite() || o.period <= 0.0 {
+            break;
+        }
+        let f = match assemble(problem, &o, s, phase, last, false) {
+            Ok(sys) => sys.f,
+            Err(_) => break,
+        };
+        res = max_abs(&f);
+        let step = wdot(w, &dx, &dx).sqrt();
+        let scale = 1.0 + wdot(w, &x, &x).sqrt();
+        if step <= set.newton_tol * scale && res <= set.residual_tol * (1.0 + o.period) {
+            return Ok((x, it));
+        }
+        if !res.is_finite() || step > 1e6 * scale {
+            break;
+        }
+    }
+    Err(ContinuationError::NewtonFailed { iterations: set.newton_max_iter, residual: res })
+}
+
+/// Unit tangent at a corrected orbit, oriented along `t_prev`, and `T f_x`
+/// at the collocation points.
+fn tangent_at<P: Problem>(
+    problem: &P,
+    s: &Scheme,
+    o: &Orbit,
+    phase: &PhaseRef,
+    t_prev: &[f64],
+    w: &[f64],
+) -> Result<(Vec<f64>, Vec<f64>)>
+where
+    DefaultAllocator: DimAllocator<P::N>,
+{
+    let x = pack(o);
+    let sys = assemble(problem, o, s, phase, &LastRow::Arclength { pred: &x, tangent: t_prev, weights: w }, true)?;
+    let lu = SparseLu::new(x.len(), &sys.triplets)?;
+    let mut rhs = vec![0.0; x.len()];
+    rhs[x.len() - 1] = 1.0;
+    let mut t = lu.solve(&rhs)?;
+    let nrm = wdot(w, &t, &t).sqrt();
+    if !(nrm > 0.0) || !nrm.is_finite() {
+        return Err(ContinuationError::SingularJacobian { context: "orbit tangent" });
+    }
+    t.iter_mut().for_each(|v| *v /= nrm);
+    Ok((t, sys.tfx))
+}
+
+fn multipliers_of(o: &Orbit, s: &Scheme, tfx: &[f64]) -> Result<(Multipliers, DMatrix<f64>, Vec<DMatrix<f64>>)> {
+    let blocks = floquet::transfer_blocks(o, s, tfx)?;
+    let mono = floquet::monodromy(o.n, s.m, &blocks);
+    let ev = floquet::eigenvalues(&mono)?;
+    if ev.iter().any(|c| !c.re.is_finite() || !c.im.is_finite()) {
+        return Err(ContinuationError::EigenFailed { reason: "non-finite Floquet multiplier".into() });
+    }
+    Ok((floquet::split_multipliers(ev), mono, blocks))
+}
+
+/// Floquet multipliers of a corrected orbit (computed from the collocation
+/// system at the orbit; `T f_x` is re-evaluated).
+pub fn floquet_multipliers<P: Problem>(problem: &P, orbit: &Orbit) -> Result<Multipliers>
+where
+    DefaultAllocator: DimAllocator<P::N>,
+{
+    check_orbit(problem, orbit)?;
+    let s = Scheme::new(orbit.ncol);
+    let phase = PhaseRef::new(orbit, &s);
+    let sys = assemble(problem, orbit, &s, &phase, &LastRow::FixedP(orbit.p), true)?;
+    Ok(multipliers_of(orbit, &s, &sys.tfx)?.0)
+}
+
+#[derive(Clone, Copy, Debug)]
+struct Tests {
+    fold: f64,
+    pd: f64,
+    ns: f64,
+}
+
+fn tests_of(tangent: &[f64], m: Option<&Multipliers>) -> Tests {
+    let fold = tangent[tangent.len() - 1];
+    let (pd, ns) = match m {
+        None => (f64::NAN, f64::NAN),
+        Some(m) => {
+            let mut pd = Complex::new(1.0, 0.0);
+            let mut ns = Complex::new(1.0, 0.0);
+            let v = &m.nontrivial;
+            for (i, a) in v.iter().enumerate() {
+                pd *= a + 1.0;
+                for b in v.iter().skip(i + 1) {
+                    ns *= a * b - 1.0;
+                }
+            }
+            (pd.re, ns.re)
+        }
+    };
+    Tests { fold, pd, ns }
+}
+
+/// Internal state carried with each point.
+#[derive(Clone, Debug)]
+struct State {
+    point: OrbitPoint,
+    phase: PhaseRef,
+    weights: Vec<f64>,
+    tests: Tests,
+}
+
+/// Pseudo-arclength continuation of periodic orbits, one [`OrbitPoint`] per
+/// [`Iterator::next`] (the first is the corrected start).
+///
+/// Each step: predictor `X_pred = X₀ + Δs X₀'`; Newton on the collocation
+/// system with the pseudo-arclength row; new tangent from the same matrix
+/// with right-hand side `(0, …, 0, 1)`, normalised; step halved on a
+/// Newton failure or a turn above `max_angle` (`StepCollapsed` below
+/// `ds_min`), grown by `step_growth` after ≤ 3 iterations; multipliers and
+/// test functions at the new point, sign changes located. The run stops at
+/// `max_steps`, outside `[p_min, p_max]`, above `period_max`, or on an error.
+pub struct OrbitContinuation<'a, P: Problem>
+where
+    DefaultAllocator: DimAllocator<P::N>,
+{
+    problem: &'a P,
+    settings: OrbitSettings,
+    scheme: Scheme,
+    last: Option<State>,
+    pending: Option<OrbitPoint>,
+    ds: f64,
+    steps: usize,
+    stop: Option<OrbitStopReason>,
+    done: bool,
+}
+
+fn check_orbit<P: Problem>(problem: &P, o: &Orbit) -> Result<()>
+where
+    DefaultAllocator: DimAllocator<P::N>,
+{
+    let n = problem.dim().value();
+    if o.n != n {
+        return Err(ContinuationError::DimensionMismatch { expected: n, got: o.n });
+    }
+    if o.u.len() != n * o.ntst * o.ncol || o.mesh.len() != o.ntst + 1 || o.rotation.len() != n {
+        return Err(ContinuationError::DimensionMismatch { expected: n * o.ntst * o.ncol, got: o.u.len() });
+    }
+    if o.ntst < 2 || o.ncol == 0 || o.ncol > 7 {
+        return Err(ContinuationError::InvalidSettings { field: "ntst/ncol", reason: "orbit needs ntst >= 2 and ncol in 1..=7".into() });
+    }
+    if !o.is_finite() || o.period <= 0.0 {
+        return Err(ContinuationError::NonFinite { context: "start orbit (period must be > 0)" });
+    }
+    Ok(())
+}
+
+fn rotation_of(settings: &OrbitSettings, n: usize) -> Result<Vec<f64>> {
+    if settings.rotation.is_empty() {
+        Ok(vec![0.0; n])
+    } else if settings.rotation.len() != n {
+        Err(ContinuationError::DimensionMismatch { expected: n, got: settings.rotation.len() })
+    } else {
+        Ok(settings.rotation.clone())
+    }
+}
+
+impl<'a, P: Problem> OrbitContinuation<'a, P>
+where
+    DefaultAllocator: DimAllocator<P::N>,
+{
+    fn build(problem: &'a P, settings: OrbitSettings, orbit: Orbit, tangent: Vec<f64>, iters: usize, tfx: Vec<f64>) -> Result<Self> {
+        let scheme = Scheme::new(orbit.ncol);
+        let phase = PhaseRef::new(&orbit, &scheme);
+        let weights = norm_weights(&orbit, &settings);
+        let multipliers = if settings.detect.floquet { Some(multipliers_of(&orbit, &scheme, &tfx)?.0) } else { None };
+        let stable = multipliers.as_ref().map(|m| m.unstable(settings.stability_tol) == 0);
+        let tests = tests_of(&tangent, multipliers.as_ref());
+        let point = OrbitPoint {
+            orbit,
+            tangent,
+            arclength: 0.0,
+            step: 0,
+            ds: 0.0,
+            newton_iterations: iters,
+            multipliers,
+            stable,
+            bifurcations: Vec::new(),
+        };
+        let ds = settings.ds;
+        Ok(OrbitContinuation {
+            problem,
+            scheme,
+            last: Some(State { point: point.clone(), phase, weights, tests }),
+            pending: Some(point),
+            ds,
+            steps: 0,
+            stop: None,
+            done: false,
+            settings,
+        })
+    }
+
+    /// Start from an orbit guess (e.g. a point of an earlier family): it is
+    /// resampled onto the settings' uniform mesh (`ntst`, `ncol`) if its
+    /// discretisation differs, corrected by Newton at fixed `p`, and the
+    /// continuation goes in `settings.direction` (initial tangent `dX/dp`).
+    /// The settings' `rotation`, if given, replaces the orbit's.
+    pub fn from_orbit(problem: &'a P, orbit: &Orbit, settings: OrbitSettings) -> Result<Self> {
+        settings.validate()?;
+        check_orbit(problem, orbit)?;
+        let mut o = orbit.clone();
+        if !settings.rotation.is_empty() {
+            o.rotation = rotation_of(&settings, o.n)?;
+        }
+        if o.ntst != settings.ntst || o.ncol != settings.ncol {
+            let mesh = uniform_mesh(settings.ntst);
+            let src = o.clone();
+            let mut u = Vec::with_capacity(o.n * settings.ntst * settings.ncol);
+            for j in 0..settings.ntst {
+                for i in 0..settings.ncol {
+                    u.extend(src.eval(mesh[j] + (mesh[j + 1] - mesh[j]) * i as f64 / settings.ncol as f64));
+                }
+            }
+            o = Orbit { ntst: settings.ntst, ncol: settings.ncol, mesh, u, ..src };
+        }
+        if o.p < settings.p_min || o.p > settings.p_max {
+            return Err(ContinuationError::InvalidSettings {
+                field: "p_min/p_max",
+                reason: format!("start parameter {} lies outside [p_min, p_max]", o.p),
+            });
+        }
+        let scheme = Scheme::new(o.ncol);
+        let phase = PhaseRef::new(&o, &scheme);
+        let w = norm_weights(&o, &settings);
+        let (x, iters) = newton(problem, &scheme, &settings, &o, &pack(&o), &phase, &LastRow::FixedP(o.p), &w).map_err(|e| match e {
+            ContinuationError::NewtonFailed { residual, .. } => ContinuationError::StartOffBranch { p: o.p, residual },
+            e => e,
+        })?;
+        let o = unpack(&o, &x);
+        let phase = PhaseRef::new(&o, &scheme);
+        let sys = assemble(problem, &o, &scheme, &phase, &LastRow::FixedP(o.p), true)?;
+        let lu = SparseLu::new(x.len(), &sys.triplets)?;
+        let mut rhs = vec![0.0; x.len()];
+        rhs[x.len() - 1] = 1.0;
+        let mut t = lu.solve(&rhs)?;
+        let nrm = wdot(&w, &t, &t).sqrt() * settings.direction.sign();
+        t.iter_mut().for_each(|v| *v /= nrm);
+        Self::build(problem, settings, o, t, iters, sys.tfx)
+    }
+
+    /// Start from one period of a time series `(tᵢ, xᵢ)`, `t` increasing,
+    /// `t_last − t_0` taken as the period guess (linear interpolation onto the
+    /// mesh nodes), then as [`OrbitContinuation::from_orbit`]. For a rotation
+    /// set `settings.rotation` (the samples are not reduced modulo `2π`).
+    pub fn from_time_series(problem: &'a P, t: &[f64], x: &[Vec<f64>], p: f64, settings: OrbitSettings) -> Result<Self> {
+        settings.validate()?;
+        let n = problem.dim().value();
+        if t.len() < 3 || t.len() != x.len() {
+            return Err(ContinuationError::DimensionMismatch { expected: t.len().max(3), got: x.len() });
+        }
+        if x.iter().any(|v| v.len() != n) {
+            return Err(ContinuationError::DimensionMismatch { expected: n, got: x[0].len() });
+        }
+        if t.iter().any(|v| !v.is_finite()) || x.iter().flatten().any(|v| !v.is_finite()) || !p.is_finite() {
+            return Err(ContinuationError::NonFinite { context: "time series" });
+        }
+        if t.windows(2).any(|w| w[1] <= w[0]) {
+            return Err(ContinuationError::InvalidSettings { field: "t", reason: "times must increase".into() });
+        }
+        let period = t[t.len() - 1] - t[0];
+        let rotation = rotation_of(&settings, n)?;
+        let mesh = uniform_mesh(settings.ntst);
+        let mut u = Vec::with_capacity(n * settings.ntst * settings.ncol);
+        let mut k = 0;
+        for j in 0..settings.ntst {
+            for i in 0..settings.ncol {
+                let tau = mesh[j] + (mesh[j + 1] - mesh[j]) * i as f64 / settings.ncol as f64;
+                let tt = t[0] + tau * period;
+                while k + 2 < t.len() && t[k + 1] < tt {
+                    k += 1;
+                }
+                let a = ((tt - t[k]) / (t[k + 1] - t[k])).clamp(0.0, 1.0);
+                u.extend((0..n).map(|c| x[k][c] * (1.0 - a) + x[k + 1][c] * a));
+            }
+        }
+        let o = Orbit { n, ntst: settings.ntst, ncol: settings.ncol, mesh, u, period, p, rotation };
+        Self::from_orbit(problem, &o, settings)
+    }
+
+    /// Start at a Hopf point `(x0, p0)` with critical eigenvalues `±iω`: the
+    /// first orbit is `u(τ) ≈ x_eq(p) + ε φ(τ)`, `φ = √2 Re(q e^{2πiτ})`,
+    /// `f_x q = iω q`, `|q| = 1` (so `(∫|φ|²)^{1/2} = 1` and `ε` is the
+    /// orbit's RMS distance from the equilibrium), `T = 2π/ω`, with
+    /// `p − p0 = −ω l1 ε² / (2 Re λ'(p0))` from the normal form
+    /// (`l1` in Kuznetsov's normalisation, [`crate::continuation::first_lyapunov_coefficient`];
+    /// with `l1 = None` the guess is `p = p0`). It is corrected at fixed
+    /// projection `⟨u − u_guess, φ⟩ = 0` (period and `p` free), and the family
+    /// is continued outward in amplitude.
+    pub fn from_hopf(
+        problem: &'a P,
+        x0: &OVector<f64, P::N>,
+        p0: f64,
+        omega: f64,
+        l1: Option<f64>,
+        amplitude: f64,
+        settings: OrbitSettings,
+    ) -> Result<Self> {
+        settings.validate()?;
+        let n = problem.dim().value();
+        if x0.nrows() != n {
+            return Err(ContinuationError::DimensionMismatch { expected: n, got: x0.nrows() });
+        }
+        if !omega.is_finite() || omega <= 0.0 || !amplitude.is_finite() || amplitude <= 0.0 {
+            return Err(ContinuationError::InvalidSettings {
+                field: "omega/amplitude",
+                reason: "must be finite and > 0".into(),
+            });
+        }
+        if !p0.is_finite() || x0.iter().any(|v| !v.is_finite()) {
+            return Err(ContinuationError::NonFinite { context: "Hopf point" });
+        }
+        let lin = linearize(problem, x0, p0);
+        if !lin.is_finite() {
+            return Err(ContinuationError::NonFinite { context: "Jacobian at the Hopf point" });
+        }
+        let a = DMatrix::<Complex<f64>>::from_fn(n, n, |i, j| {
+            Complex::from(lin.fx[(i, j)]) - if i == j { Complex::new(0.0, omega) } else { Complex::from(0.0) }
+        });
+        let mut q = null_vector(a)?;
+        let qn = q.iter().map(|c| c.norm_sqr()).sum::<f64>().sqrt();
+        q /= Complex::from(qn);
+        // Parameter guess from the normal form.
+        let nd = problem.dim();
+        let lu = Lu::new(lin.fx.clone(), "f_x at the Hopf point")?;
+        let xp = -lu.solve(&lin.fp);
+        let mut dp = 0.0;
+        if let Some(l1) = l1.filter(|v| v.is_finite()) {
+            let at = DMatrix::<Complex<f64>>::from_fn(n, n, |i, j| {
+                Complex::from(lin.fx[(j, i)]) + if i == j { Complex::new(0.0, omega) } else { Complex::from(0.0) }
+            });
+            let pv = null_vector(at)?;
+            let qr = OVector::<f64, P::N>::from_iterator_generic(nd, U1, q.iter().map(|c| c.re));
+            let qi = OVector::<f64, P::N>::from_iterator_generic(nd, U1, q.iter().map(|c| c.im));
+            let br = second_derivative(problem, x0, p0, (&qr, 0.0), (&xp, 1.0));
+            let bi = second_derivative(problem, x0, p0, (&qi, 0.0), (&xp, 1.0));
+            let apq = DVector::from_iterator(n, (0..n).map(|i| Complex::new(br[i], bi[i])));
+            let num: Complex<f64> = pv.iter().zip(apq.iter()).map(|(a, b)| a.conj() * b).sum();
+            let den: Complex<f64> = pv.iter().zip(q.iter()).map(|(a, b)| a.conj() * b).sum();
+            let lam_p = num / den;
+            if lam_p.re.is_finite() && lam_p.re.abs() > 1e-14 {
+                dp = -omega * l1 * amplitude * amplitude / (2.0 * lam_p.re);
+            }
+        }
+        let rotation = vec![0.0; n];
+        let mesh = uniform_mesh(settings.ntst);
+        let mut base = Vec::with_capacity(n * settings.ntst * settings.ncol);
+        let mut mode = Vec::with_capacity(base.capacity());
+        let two_pi = 2.0 * std::f64::consts::PI;
+        for j in 0..settings.ntst {
+            for i in 0..settings.ncol {
+                let tau = mesh[j] + (mesh[j + 1] - mesh[j]) * i as f64 / settings.ncol as f64;
+                let e = Complex::new(0.0, two_pi * tau).exp();
+                for c in 0..n {
+                    base.push(x0[c] + xp[c] * dp);
+                    mode.push(std::f64::consts::SQRT_2 * (q[c] * e).re);
+                }
+            }
+        }
+        let o = Orbit { n, ntst: settings.ntst, ncol: settings.ncol, mesh, u: base, period: two_pi / omega, p: p0 + dp, rotation };
+        Self::along_mode(problem, settings, o, mode, amplitude)
+    }
+
+    /// Start at the Hopf point of an equilibrium branch
+    /// ([`crate::continuation::Bifurcation`] of kind `Hopf`), see
+    /// [`OrbitContinuation::from_hopf`].
+    pub fn from_hopf_bifurcation(problem: &'a P, hopf: &Bifurcation<P::N>, amplitude: f64, settings: OrbitSettings) -> Result<Self> {
+        let info = match (hopf.kind, hopf.hopf) {
+            (BifurcationKind::Hopf, Some(info)) => info,
+            _ => {
+                return Err(ContinuationError::InvalidSettings { field: "hopf", reason: "not a Hopf bifurcation".into() });
+            }
+        };
+        Self::from_hopf(problem, &hopf.x, hopf.p, info.omega, info.l1, amplitude, settings)
+    }
+
+    /// Correct `base + ε ψ` (ψ the mode normalised in the weighted norm) at
+    /// fixed projection on ψ, then continue outward along ψ.
+    fn along_mode(problem: &'a P, settings: OrbitSettings, base: Orbit, mode: Vec<f64>, eps: f64) -> Result<Self> {
+        let scheme = Scheme::new(base.ncol);
+        let w = norm_weights(&base, &settings);
+        let nu = base.u.len();
+        let mut tm = mode;
+        tm.push(0.0);
+        tm.push(0.0);
+        let nrm = wdot(&w, &tm, &tm).sqrt();
+        if !(nrm > 0.0) {
+            return Err(ContinuationError::SingularJacobian { context: "zero start mode" });
+        }
+        tm.iter_mut().for_each(|v| *v /= nrm);
+        let mut pred = pack(&base);
+        for i in 0..nu {
+            pred[i] += eps * tm[i];
+        }
+        let guess = unpack(&base, &pred);
+        let phase = PhaseRef::new(&guess, &scheme);
+        let last = LastRow::Arclength { pred: &pred, tangent: &tm, weights: &w };
+        let (x, iters) = newton(problem, &scheme, &settings, &base, &pred, &phase, &last, &w).map_err(|e| match e {
+            ContinuationError::NewtonFailed { residual, .. } => ContinuationError::StartOffBranch { p: base.p, residual },
+            e => e,
+        })?;
+        let o = unpack(&base, &x);
+        let (t, tfx) = tangent_at(problem, &scheme, &o, &phase, &tm, &w)?;
+        Self::build(problem, settings, o, t, iters, tfx)
+    }
+
+    /// The settings in use.
+    pub fn settings(&self) -> &OrbitSettings {
+        &self.settings
+    }
+
+    /// Why the run stopped (once it has).
+    pub fn stop_reason(&self) -> Option<&OrbitStopReason> {
+        self.stop.as_ref()
+    }
+
+    /// Correct at arclength `s` from the state `st`.
+    fn correct_at(&self, st: &State, s: f64) -> Result<(OrbitPoint, PhaseRef, Tests, Vec<DMatrix<f64>>)> {
+        let o0 = &st.point.orbit;
+        let x0 = pack(o0);
+        let pred: Vec<f64> = x0.iter().zip(&st.point.tangent).map(|(x, t)| x + s * t).collect();
+        let last = LastRow::Arclength { pred: &pred, tangent: &st.point.tangent, weights: &st.weights };
+        let (x, iters) = newton(self.problem, &self.scheme, &self.settings, o0, &pred, &st.phase, &last, &st.weights)?;
+        let o = unpack(o0, &x);
+        let (t, tfx) = tangent_at(self.problem, &self.scheme, &o, &st.phase, &st.point.tangent, &st.weights)?;
+        let (multipliers, blocks) = if self.settings.detect.floquet {
+            let (m, _, b) = multipliers_of(&o, &self.scheme, &tfx)?;
+            (Some(m), b)
+        } else {
+            (None, Vec::new())
+        };
+        let stable = multipliers.as_ref().map(|m| m.unstable(self.settings.stability_tol) == 0);
+        let tests = tests_of(&t, multipliers.as_ref());
+        let phase = PhaseRef::new(&o, &self.scheme);
+        let point = OrbitPoint {
+            orbit: o,
+            tangent: t,
+            arclength: st.point.arclength + s,
+            step: st.point.step + 1,
+            ds: s,
+            newton_iterations: iters,
+            multipliers,
+            stable,
+            bifurcations: Vec::new(),
+        };
+        Ok((point, phase, tests, blocks))
+    }
+
+    /// Locate a zero of test `which` between `st` (s = 0) and `s1`.
+    fn locate(&self, st: &State, s1: f64, g1: f64, which: fn(&Tests) -> f64, kind: CycleBifurcationKind) -> CycleBifurcation {
+        let (mut a, mut ga) = (0.0, which(&st.tests));
+        let (mut b, mut gb) = (s1, g1);
+        let mut best: Option<OrbitPoint> = None;
+        let mut side = 0i32;
+        let mut located = false;
+        for _ in 0..60 {
+            if (b - a).abs() <= self.settings.location_tol {
+                located = true;
+                break;
+            }
+            let mut s = (a * gb - b * ga) / (gb - ga);
+            if !s.is_finite() || s <= a.min(b) || s >= a.max(b) {
+                s = 0.5 * (a + b);
+            }
+            let (pt, _, tests, _) = match self.correct_at(st, s) {
+                Ok(v) => v,
+                Err(_) => break,
+            };
+            let g = which(&tests);
+            best = Some(pt);
+            if g == 0.0 {
+                located = true;
+                a = s;
+                b = s;
+                break;
+            }
+            if g.signum() == ga.signum() {
+                a = s;
+                ga = g;
+                if side == -1 {
+                    gb *= 0.5;
+                }
+                side = -1;
+            } else {
+                b = s;
+                gb = g;
+                if side == 1 {
+                    ga *= 0.5;
+                }
+                side = 1;
+            }
+        }
+        let pt = match best {
+            Some(p) => p,
+            None => st.point.clone(),
+        };
+        CycleBifurcation {
+            kind,
+            orbit: pt.orbit.clone(),
+            multipliers: pt.multipliers.clone(),
+            located,
+            location_error: (b - a).abs(),
+            step: st.point.step,
+            arclength: pt.arclength,
+        }
+    }
+
+    fn step(&mut self) -> Result<OrbitPoint> {
+        let st = self.last.clone().ok_or(ContinuationError::NonFinite { context: "no current point" })?;
+        loop {
+            if self.ds < self.settings.ds_min {
+                return Err(ContinuationError::StepCollapsed { p: st.point.orbit.p, ds: self.ds });
+            }
+            let ds = self.ds;
+            let (mut pt, phase, tests, _) = match self.correct_at(&st, ds) {
+                Ok(v) => v,
+                Err(_) => {
+                    self.ds *= 0.5;
+                    continue;
+                }
+            };
+            let cos = wdot(&st.weights, &pt.tangent, &st.point.tangent).clamp(-1.0, 1.0);
+            if cos.acos() > self.settings.max_angle {
+                self.ds *= 0.5;
+                continue;
+            }
+            let det = self.settings.detect;
+            let g0 = st.tests;
+            let checks: [(bool, fn(&Tests) -> f64, CycleBifurcationKind); 3] = [
+                (det.fold, |t| t.fold, CycleBifurcationKind::Fold),
+                (det.floquet && det.period_doubling, |t| t.pd, CycleBifurcationKind::PeriodDoubling),
+                (det.floquet && det.neimark_sacker, |t| t.ns, CycleBifurcationKind::NeimarkSacker),
+            ];
+            for (on, which, kind) in checks {
+                let (a, b) = (which(&g0), which(&tests));
+                if on && a.is_finite() && b.is_finite() && a * b < 0.0 {
+                    let bif = self.locate(&st, ds, b, which, kind);
+                    if confirm(&bif) {
+                        pt.bifurcations.push(bif);
+                    }
+                }
+            }
+            pt.bifurcations.sort_by(|x, y| x.arclength.total_cmp(&y.arclength));
+            if pt.newton_iterations <= 3 {
+                self.ds = (self.ds * self.settings.step_growth).min(self.settings.ds_max);
+            } else if pt.newton_iterations * 10 >= self.settings.newton_max_iter * 7 {
+                self.ds *= 0.5;
+            }
+            // The returned point is the corrected orbit; a redistributed mesh
+            // (the orbit interpolated onto it) is only the base of the next step.
+            let mut base = pt.clone();
+            let mut weights = st.weights.clone();
+            let mut phase = phase;
+            if self.settings.adapt_every > 0 && (pt.step % self.settings.adapt_every) == 0 {
+                if let Ok((o, t)) = adapt_mesh(&pt.orbit, &pt.tangent) {
+                    base.orbit = o;
+                    base.tangent = t;
+                    weights = norm_weights(&base.orbit, &self.settings);
+                    let nrm = wdot(&weights, &base.tangent, &base.tangent).sqrt();
+                    base.tangent.iter_mut().for_each(|v| *v /= nrm);
+                    phase = PhaseRef::new(&base.orbit, &self.scheme);
+                }
+            }
+            self.last = Some(State { point: base, phase, weights, tests });
+            return Ok(pt);
+        }
+    }
+
+    /// The next point, or `None` once the run has stopped.
+    pub fn next_point(&mut self) -> Option<Result<OrbitPoint>> {
+        if let Some(p) = self.pending.take() {
+            return Some(Ok(p));
+        }
+        if self.done {
+            return None;
+        }
+        if self.steps >= self.settings.max_steps {
+            self.done = true;
+            self.stop = Some(OrbitStopReason::MaxSteps);
+            return None;
+        }
+        self.steps += 1;
+        match self.step() {
+            Ok(pt) => {
+                if pt.orbit.p < self.settings.p_min || pt.orbit.p > self.settings.p_max {
+                    self.done = true;
+                    self.stop = Some(OrbitStopReason::ParameterBound);
+                } else if pt.orbit.period > self.settings.period_max {
+                    self.done = true;
+                    self.stop = Some(OrbitStopReason::PeriodBound);
+                }
+                Some(Ok(pt))
+            }
+            Err(e) => {
+                self.done = true;
+                self.stop = Some(OrbitStopReason::Error(e.clone()));
+                Some(Err(e))
+            }
+        }
+    }
+
+    /// Run to the end and collect the family.
+    pub fn run(mut self) -> OrbitBranch {
+        let mut points = Vec::new();
+        let mut bifurcations = Vec::new();
+        while let Some(r) = self.next_point() {
+            match r {
+                Ok(p) => {
+                    bifurcations.extend(p.bifurcations.iter().cloned());
+                    points.push(p);
+                }
+                Err(_) => break,
+            }
+        }
+        let stop_reason = self.stop.clone().unwrap_or(OrbitStopReason::MaxSteps);
+        OrbitBranch { points, bifurcations, stop_reason }
+    }
+}
+
+/// A located candidate is kept if its multipliers show the event:
+/// period doubling a real multiplier near `−1`, Neimark–Sacker a complex
+/// pair near the unit circle (a neutral saddle, `μ₁ μ₂ = 1` with real
+/// multipliers, is dropped).
+fn confirm(b: &CycleBifurcation) -> bool {
+    let Some(m) = &b.multipliers else { return b.kind == CycleBifurcationKind::Fold };
+    let tol = if b.located { 1e-3 } else { 5e-2 };
+    match b.kind {
+        CycleBifurcationKind::Fold => true,
+        CycleBifurcationKind::PeriodDoubling => m.nontrivial.iter().any(|z| (z + 1.0).norm() < tol),
+        CycleBifurcationKind::NeimarkSacker => m
+            .nontrivial
+            .iter()
+            .any(|z| z.im.abs() > 1e-6 && (z.norm() - 1.0).abs() < tol),
+    }
+}
+
+impl<P: Problem> Iterator for OrbitContinuation<'_, P>
+where
+    DefaultAllocator: DimAllocator<P::N>,
+{
+    type Item = Result<OrbitPoint>;
+    fn next(&mut self) -> Option<Self::Item> {
+        self.next_point()
+    }
+}
+
+/// Redistribute the mesh so that each interval carries an equal share of
+/// `∫ |u^{(NCOL)}|^{1/NCOL} dτ` (AUTO's rule: the `NCOL`-th derivative,
+/// constant on each interval, estimated from the node values, its
+/// piecewise-constant density integrated and inverted); the orbit and the
+/// tangent are interpolated onto the new mesh.
+fn adapt_mesh(o: &Orbit, tangent: &[f64]) -> Result<(Orbit, Vec<f64>)> {
+    let m = o.ncol;
+    let n = o.n;
+    // The NCOL-th derivative of the interpolant on each interval: the NCOL-th
+    // finite difference of the equidistant nodes over (h/NCOL)^NCOL.
+    let mut binom = vec![1.0; m + 1];
+    for i in 1..=m {
+        binom[i] = binom[i - 1] * (m - i + 1) as f64 / i as f64;
+    }
+    let mut dens = vec![0.0; o.ntst];
+    for j in 0..o.ntst {
+        let h = o.mesh[j + 1] - o.mesh[j];
+        let hi = h / m as f64;
+        let mut d = 0.0f64;
+        for a in 0..n {
+            let mut v = 0.0;
+            for i in 0..=m {
+                let sgn = if (m - i) % 2 == 0 { 1.0 } else { -1.0 };
+                v += sgn * binom[i] * o.node(j, i)[a];
+            }
+            d = d.max((v / hi.powi(m as i32)).abs());
+        }
+        dens[j] = d.powf(1.0 / m as f64).max(1e-12);
+    }
+    // Smooth the density (neighbour average, periodic) for a stable mesh.
+    let nn = o.ntst;
+    let sm: Vec<f64> = (0..nn).map(|j| 0.25 * dens[(j + nn - 1) % nn] + 0.5 * dens[j] + 0.25 * dens[(j + 1) % nn]).collect();
+    let mut cum = vec![0.0; nn + 1];
+    for j in 0..nn {
+        cum[j + 1] = cum[j] + sm[j] * (o.mesh[j + 1] - o.mesh[j]);
+    }
+    let total = cum[nn];
+    if !(total > 0.0) || !total.is_finite() {
+        return Err(ContinuationError::NonFinite { context: "mesh density" });
+    }
+    let mut mesh = vec![0.0; nn + 1];
+    mesh[nn] = 1.0;
+    let mut j = 0;
+    for k in 1..nn {
+        let target = total * k as f64 / nn as f64;
+        while cum[j + 1] < target {
+            j += 1;
+        }
+        mesh[k] = o.mesh[j] + (target - cum[j]) / sm[j];
+    }
+    if mesh.windows(2).any(|w| !(w[1] > w[0])) {
+        return Err(ContinuationError::NonFinite { context: "adapted mesh" });
+    }
+    let new = o.remesh(&mesh);
+    let nu = o.u.len();
+    let t_orbit = Orbit { u: tangent[..nu].to_vec(), rotation: vec![0.0; n], ..o.clone() };
+    let mut t = t_orbit.remesh(&mesh).u;
+    t.push(tangent[nu]);
+    t.push(tangent[nu + 1]);
+    Ok((new, t))
+}
+
+/// Start the family of doubled orbits at a located period doubling: the
+/// doubled orbit (period `2T`, `2 NTST` intervals) plus `ε` times the
+/// critical eigenfunction (the variational solution over two periods from
+/// the eigenvector of `μ ≈ −1`), corrected at fixed projection on it.
+/// `settings.ntst` is replaced by `2 NTST` of the orbit.
+pub fn switch_period_doubling<'a, P: Problem>(
+    problem: &'a P,
+    pd: &CycleBifurcation,
+    amplitude: f64,
+    settings: OrbitSettings,
+) -> Result<OrbitContinuation<'a, P>>
+where
+    DefaultAllocator: DimAllocator<P::N>,
+{
+    if pd.kind != CycleBifurcationKind::PeriodDoubling {
+        return Err(ContinuationError::BranchSwitchFailed { reason: "not a period doubling".into() });
+    }
+    let o = &pd.orbit;
+    check_orbit(problem, o)?;
+    let s = Scheme::new(o.ncol);
+    let phase = PhaseRef::new(o, &s);
+    let sys = assemble(problem, o, &s, &phase, &LastRow::FixedP(o.p), true)?;
+    let (m, mono, blocks) = multipliers_of(o, &s, &sys.tfx)?;
+    let mu = m
+        .nontrivial
+        .iter()
+        .min_by(|a, b| (*a + 1.0).norm().total_cmp(&(*b + 1.0).norm()))
+        .copied()
+        .ok_or_else(|| ContinuationError::BranchSwitchFailed { reason: "no multiplier".into() })?;
+    if (mu + 1.0).norm() > 0.05 || mu.im.abs() > 1e-6 {
+        return Err(ContinuationError::BranchSwitchFailed { reason: format!("no multiplier near -1 (closest {mu})") });
+    }
+    let v = floquet::real_eigenvector(&mono, mu.re)?;
+    let (w1, _) = floquet::propagate(o.n, s.m, &blocks, &v);
+    let mut mode = w1.clone();
+    mode.extend(w1.iter().map(|x| x * mu.re));
+    let mut mesh: Vec<f64> = o.mesh.iter().map(|t| 0.5 * t).collect();
+    mesh.extend(o.mesh[1..].iter().map(|t| 0.5 + 0.5 * t));
+    let mut u = o.u.clone();
+    for k in 0..o.nodes() {
+        for a in 0..o.n {
+            u.push(o.u[k * o.n + a] + o.rotation[a]);
+        }
+    }
+    let doubled = Orbit {
+        n: o.n,
+        ntst: 2 * o.ntst,
+        ncol: o.ncol,
+        mesh,
+        u,
+        period: 2.0 * o.period,
+        p: o.p,
+        rotation: o.rotation.iter().map(|r| 2.0 * r).collect(),
+    };
+    let settings = OrbitSettings { ntst: 2 * o.ntst, ncol: o.ncol, ..settings };
+    settings.validate()?;
+    OrbitContinuation::along_mode(problem, settings, doubled, mode, amplitude)
+}
