@@ -13,6 +13,7 @@ pub mod branch;
 pub mod conic;
 pub mod diagram;
 pub mod error;
+pub mod orbit;
 pub mod problem;
 
 pub use branch::{continue_branch, start_from_guess, SwimmerBifurcation, SwimmerBranch, SwimmerPoint};

@@ -90,9 +90,11 @@ impl Multipliers {
         (self.trivial - Complex::new(1.0, 0.0)).norm()
     }
 
-    /// Number of nontrivial multipliers with `|μ| > 1 + tol`.
+    /// Number of nontrivial multipliers with `|μ| > 1 + max(tol, 10 |μ_triv − 1|)`
+    /// (a multiplier is counted unstable only beyond the measured accuracy).
     pub fn unstable(&self, tol: f64) -> usize {
-        self.nontrivial.iter().filter(|m| m.norm() > 1.0 + tol).count()
+        let t = tol.max(10.0 * self.trivial_error());
+        self.nontrivial.iter().filter(|m| m.norm() > 1.0 + t).count()
     }
 }
 

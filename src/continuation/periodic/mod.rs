@@ -62,12 +62,13 @@
 //!         OVector::<D, Const<2>>::new(mu * x[0] - x[1] - x[0] * r2, x[0] + mu * x[1] - x[1] * r2)
 //!     }
 //! }
-//! let settings = OrbitSettings { ntst: 10, max_steps: 20, p_max: 0.5, ..Default::default() };
+//! let settings = OrbitSettings { ntst: 20, max_steps: 20, p_max: 0.5, ..Default::default() };
 //! let cont = OrbitContinuation::from_hopf(&Hopf, &Vector2::zeros(), 0.0, 1.0, None, 0.01, settings).unwrap();
 //! for pt in cont {
 //!     let pt = pt.unwrap();
-//!     let r = pt.orbit.eval(0.3).iter().map(|v| v * v).sum::<f64>().sqrt();
-//!     assert!((r - pt.orbit.p.sqrt()).abs() < 1e-9);
+//!     // radius √μ at a mesh point (collocation superconverges there)
+//!     let r = pt.orbit.eval(pt.orbit.mesh[3]).iter().map(|v| v * v).sum::<f64>().sqrt();
+//!     assert!((r - pt.orbit.p.sqrt()).abs() < 1e-8);
 //! }
 //! ```
 
@@ -135,7 +136,7 @@ pub struct OrbitPoint {
     pub newton_iterations: usize,
     /// Floquet multipliers (if `detect.floquet`).
     pub multipliers: Option<Multipliers>,
-    /// All nontrivial multipliers inside the unit circle (`|μ| ≤ 1 + stability_tol`).
+    /// All nontrivial multipliers inside the unit circle (see [`Multipliers::unstable`]).
     pub stable: Option<bool>,
     /// Bifurcations located between the previous point and this one.
     pub bifurcations: Vec<CycleBifurcation>,

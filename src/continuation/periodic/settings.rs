@@ -66,7 +66,7 @@ pub struct OrbitSettings {
     pub detect: CycleDetection,
     /// Arclength tolerance of the bifurcation location.
     pub location_tol: f64,
-    /// A multiplier counts as unstable when `|μ| > 1 + stability_tol`.
+    /// A multiplier counts as unstable when `|μ| > 1 + max(stability_tol, 10 |μ_triv − 1|)`.
     pub stability_tol: f64,
     /// Initial direction in `p` (starts from an orbit or a time series; a
     /// Hopf or period-doubling start goes out in amplitude).
@@ -99,7 +99,7 @@ impl Default for OrbitSettings {
             period_weight: 1.0,
             detect: CycleDetection::default(),
             location_tol: 1e-9,
-            stability_tol: 1e-6,
+            stability_tol: 1e-9,
             direction: Direction::Forward,
             rotation: Vec::new(),
             adapt_every: 0,

@@ -1,0 +1,137 @@
+//! The swimmer's periodic orbits in the rotating frame: the family born at
+//! the printed model's Hopf step-out, continued by the generic collocation
+//! engine ([`crate::continuation::periodic`]) on [`SwimmerProblem`].
+//!
+//! An orbit of the rotating-frame field is a periodic motion of the swimmer
+//! relative to the field; its observables are averaged by the collocation
+//! quadrature: the mean swimming speed `⟨V_z⟩ = (1/T) ∫₀ᵀ V_z(x(t)) dt`
+//! (units `l_1/t_m`, the sign convention of the equilibrium branches: the
+//! `+` twin has `V_z > 0`), the ranges of the joint angle `delta` and of the
+//! nutation angle `theta` (ZXZ Euler angle of the head relative to the
+//! rotating frame), the Floquet multipliers and the stability.
+
+use super::error::AnalysisError;
+use super::problem::SwimmerProblem;
+use super::diagram::{bifurcation_diagram, DiagramSettings, StepOut};
+use crate::continuation::periodic::{floquet_multipliers, CycleBifurcation, Orbit, OrbitContinuation, OrbitSettings, OrbitStopReason};
+use crate::continuation::{BifurcationKind, HopfInfo};
+use crate::model::chart::EulerAngles;
+use crate::model::{ExpChart, Swimmer};
+use nalgebra::{Complex, Vector3};
+
+/// One periodic orbit of the swimmer with its observables.
+#[derive(Debug, Clone)]
+pub struct SwimmerOrbit {
+    /// `omega = Omega t_m`.
+    pub omega: f64,
+    /// Period `T` (units `t_m`).
+    pub period: f64,
+    /// Turns of the head about the field axis relative to the field per period (slips).
+    pub slips: u32,
+    /// `⟨V_z⟩ t_m / l_1` over one period.
+    pub mean_vz: f64,
+    /// Nontrivial Floquet multipliers, largest modulus first.
+    pub multipliers: Vec<Complex<f64>>,
+    /// `|μ_trivial − 1|` (accuracy check).
+    pub trivial_multiplier_error: f64,
+    /// All nontrivial multipliers inside the unit circle.
+    pub stable: bool,
+    /// `(min, max)` of `delta` (rad) over the orbit's nodes.
+    pub delta_range: (f64, f64),
+    /// `(min, max)` of `theta` (rad) over the orbit's nodes.
+    pub theta_range: (f64, f64),
+    /// The discretised orbit (state `(u, delta)` in the chart `chart`).
+    pub orbit: Orbit,
+    /// The orientation chart of `orbit`.
+    pub chart: ExpChart,
+}
+
+/// Instantaneous `V_z t_m / l_1` at a state `x = (u, delta)` of the chart.
+pub fn orbit_vz(sw: &Swimmer, chart: &ExpChart, x: &[f64], omega: f64) -> Result<f64, AnalysisError> {
+    let q = chart.rotation(&Vector3::new(x[0], x[1], x[2]));
+    let r = sw.body_rates_at(&q, x[3], omega)?;
+    Ok((q * r.v_body)[2])
+}
+
+/// Observables and multipliers of a corrected orbit of [`SwimmerProblem`].
+pub fn summarize(sw: &Swimmer, chart: &ExpChart, orbit: &Orbit) -> Result<SwimmerOrbit, AnalysisError> {
+    let problem = SwimmerProblem::new(*sw, *chart);
+    let m = floquet_multipliers(&problem, orbit)?;
+    let mut err = None;
+    let mean_vz = orbit.mean(|x| match orbit_vz(sw, chart, x, orbit.p) {
+        Ok(v) => v,
+        Err(e) => {
+            err = Some(e);
+            f64::NAN
+        }
+    });
+    if let Some(e) = err {
+        return Err(e);
+    }
+    let mut th = (f64::INFINITY, f64::NEG_INFINITY);
+    for (_, x) in orbit.time_series() {
+        let q = chart.rotation(&Vector3::new(x[0], x[1], x[2]));
+        let t = EulerAngles::from_rotation(&q).theta;
+        th = (th.0.min(t), th.1.max(t));
+    }
+    Ok(SwimmerOrbit {
+        omega: orbit.p,
+        period: orbit.period,
+        slips: 0,
+        mean_vz,
+        stable: m.unstable(OrbitSettings::default().stability_tol) == 0,
+        trivial_multiplier_error: m.trivial_error(),
+        multipliers: m.nontrivial,
+        delta_range: orbit.range(3),
+        theta_range: th,
+        orbit: orbit.clone(),
+        chart: *chart,
+    })
+}
+
+/// The orbit family born at the Hopf step-out of the stable helical branch.
+#[derive(Debug, Clone)]
+pub struct HopfOrbitFamily {
+    /// `omega_s` and the Hopf data (`omega` here is the crossing frequency `|Im λ|`).
+    pub omega_s: f64,
+    /// Crossing frequency and first Lyapunov coefficient.
+    pub hopf: HopfInfo,
+    /// The orbits in continuation order.
+    pub orbits: Vec<SwimmerOrbit>,
+    /// Located bifurcations of cycles along the family.
+    pub bifurcations: Vec<CycleBifurcation>,
+    /// Why the continuation ended.
+    pub stop: OrbitStopReason,
+}
+
+/// Continue the orbits born at the Hopf step-out of `sw`'s stable helical
+/// branch (found by [`bifurcation_diagram`] up to `omega_max`), starting
+/// with RMS amplitude `amplitude` (see
+/// [`OrbitContinuation::from_hopf`]); the family goes where the normal form
+/// sends it (forward in `omega` for `l1 < 0`, backward for `l1 > 0`).
+///
+/// Errors: [`AnalysisError::InvalidSettings`] if the step-out is not a
+/// Hopf point; engine and model errors otherwise.
+pub fn hopf_orbit_family(sw: &Swimmer, omega_max: f64, amplitude: f64, settings: OrbitSettings) -> Result<HopfOrbitFamily, AnalysisError> {
+    let d = bifurcation_diagram(sw, &DiagramSettings { omega_max, ..DiagramSettings::default() })?;
+    let StepOut::Hopf { omega: omega_s, .. } = d.step_out else {
+        return Err(AnalysisError::InvalidSettings { field: "swimmer", reason: "the step-out is not a Hopf point" });
+    };
+    let helical = d.stable_helical().ok_or(AnalysisError::InvalidSettings { field: "swimmer", reason: "no stable helical branch" })?;
+    let bif = helical
+        .branch
+        .bifurcations
+        .iter()
+        .filter(|b| b.kind == BifurcationKind::Hopf && b.hopf.is_some())
+        .min_by(|a, b| (a.raw.p - omega_s).abs().total_cmp(&(b.raw.p - omega_s).abs()))
+        .ok_or(AnalysisError::InvalidSettings { field: "swimmer", reason: "the stable helical branch has no Hopf point" })?;
+    let hopf = bif.hopf.ok_or(AnalysisError::InvalidSettings { field: "swimmer", reason: "Hopf point without data" })?;
+    let problem = SwimmerProblem::new(*sw, bif.chart);
+    let branch = OrbitContinuation::from_hopf_bifurcation(&problem, &bif.raw, amplitude, settings)?.run();
+    let orbits = branch
+        .points
+        .iter()
+        .map(|p| summarize(sw, &bif.chart, &p.orbit))
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(HopfOrbitFamily { omega_s: bif.raw.p, hopf, orbits, bifurcations: branch.bifurcations, stop: branch.stop_reason })
+}
