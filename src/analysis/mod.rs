@@ -14,6 +14,7 @@ pub mod conic;
 pub mod diagram;
 pub mod error;
 pub mod helical;
+pub mod orbit;
 pub mod problem;
 
 pub use branch::{continue_branch, start_from_guess, SwimmerBifurcation, SwimmerBranch, SwimmerPoint};

@@ -32,7 +32,7 @@ where
     Ok((if scale > 0.0 { smin / scale } else { f64::INFINITY }, v))
 }
 
-fn null_vector(m: DMatrix<Complex<f64>>) -> Result<(DVector<Complex<f64>>, f64)> {
+pub(crate) fn null_vector(m: DMatrix<Complex<f64>>) -> Result<(DVector<Complex<f64>>, f64)> {
     let n = m.nrows();
     let svd = m.try_svd(false, true, 1e-15, 10_000).ok_or_else(|| ContinuationError::EigenFailed {
         reason: "SVD for the Hopf eigenvectors did not converge".into(),

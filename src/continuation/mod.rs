@@ -72,6 +72,7 @@ mod error;
 mod fold;
 mod hopf;
 pub mod linalg;
+pub mod periodic;
 mod newton;
 mod point;
 mod problem;
