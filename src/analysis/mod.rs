@@ -11,11 +11,13 @@
 
 pub mod branch;
 pub mod conic;
+pub mod curves;
 pub mod diagram;
 pub mod error;
 pub mod problem;
 
 pub use branch::{continue_branch, start_from_guess, SwimmerBifurcation, SwimmerBranch, SwimmerPoint};
+pub use curves::{generalized_hopf_points, omega0_curve, step_out_curve, AlphaProblem, SwimmerCurve, SwimmerCurvePoint, SwimmerCurveSettings, SwimmerSpecialPoint};
 pub use conic::{conic_closed_form_at, conic_diagram, point_twin, ConicDiagram, ConicFamily, ConicRoot, ConicSettings, StabilityChange};
 pub use diagram::{bifurcation_diagram, first_loss_of_stability, Diagram, DiagramSettings, HelicalBranch, StepOut};
 pub use error::AnalysisError;

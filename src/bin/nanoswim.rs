@@ -72,6 +72,8 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// A curve of bifurcations in two parameters: omega_0 or the step-out against a model parameter.
+    Curve(CurveArgs),
     /// Time integration over a range of frequencies (in parallel), regime transitions by bisection.
     Sweep {
         /// Lowest frequency (Hz, > 0).
@@ -92,6 +94,120 @@ enum Command {
         #[arg(long)]
         csv: Option<PathBuf>,
     },
+}
+
+/// Which curve `nanoswim curve` continues.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+enum CurveWhat {
+    /// The tumbling-to-helical pitchfork omega_0.
+    Omega0,
+    /// The step-out (Hopf or fold) of the stable helical branch.
+    StepOut,
+}
+
+/// Arguments of `nanoswim curve`.
+#[derive(Args, Debug)]
+struct CurveArgs {
+    /// omega0 or step-out.
+    #[arg(value_enum)]
+    what: CurveWhat,
+    /// The parameter along the curve (alpha: joint stiffness over magnetic torque).
+    #[arg(long, default_value = "alpha")]
+    param: String,
+    /// Lower end of the parameter range (> 0).
+    #[arg(long, allow_negative_numbers = true)]
+    from: f64,
+    /// Upper end of the parameter range (> from).
+    #[arg(long, allow_negative_numbers = true)]
+    to: f64,
+    /// Values at which a point is placed exactly (comma-separated, within [from, to]).
+    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+    at: Vec<f64>,
+    /// Model variant.
+    #[arg(long, default_value = "first-principles", value_parser = parse_model)]
+    model: ModelVariant,
+    /// Value of alpha where the step-out curve is started (default: the first --at value, else the geometric mean of the range).
+    #[arg(long, allow_negative_numbers = true)]
+    alpha: Option<f64>,
+    /// Tail-to-head length ratio (> 0).
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
+    eta: f64,
+    /// Axial field component (0: planar field).
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    h: f64,
+    /// Print one JSON object.
+    #[arg(long)]
+    json: bool,
+    /// Write the points as CSV ("-": standard output).
+    #[arg(long)]
+    csv: Option<PathBuf>,
+}
+
+fn curve_point_json(p: &nanoswim::analysis::SwimmerCurvePoint) -> serde_json::Value {
+    let mut o = serde_json::json!({ "value": p.value, "omega": p.omega, "delta": p.delta, "type": p.kind });
+    if let Some(l1) = p.l1 {
+        o["l1"] = serde_json::json!(l1);
+    }
+    if let Some(im) = p.imag {
+        o["imag"] = serde_json::json!(im);
+    }
+    o
+}
+
+fn run_curve(a: CurveArgs) -> Result<(), String> {
+    use nanoswim::analysis::{omega0_curve, step_out_curve, SwimmerCurveSettings};
+    if a.param != "alpha" {
+        return Err(format!("--param {}: only alpha is continued so far", a.param));
+    }
+    if !(a.from.is_finite() && a.to.is_finite() && a.from > 0.0) {
+        return Err(format!("--from {} --to {}: alpha must be finite and > 0", a.from, a.to));
+    }
+    if a.from >= a.to {
+        return Err(format!("--from {} must be < --to {}", a.from, a.to));
+    }
+    if let Some(v) = a.at.iter().find(|v| !(**v >= a.from && **v <= a.to)) {
+        return Err(format!("--at {v} lies outside [{}, {}]", a.from, a.to));
+    }
+    if !(a.json || a.csv.is_some()) {
+        return Err("give --json or --csv FILE".into());
+    }
+    let p = Params::slender(a.from, 1.0, a.eta, a.h).map_err(|e| format!("invalid parameters: {e}"))?;
+    let sw = Swimmer::new(p, a.model).map_err(|e| format!("invalid parameters: {e}"))?;
+    let mut s = SwimmerCurveSettings::new(a.from, a.to);
+    s.at = a.at.clone();
+    let curve = match a.what {
+        CurveWhat::Omega0 => omega0_curve(&sw, &s),
+        CurveWhat::StepOut => {
+            let start = a.alpha.or_else(|| a.at.first().copied()).unwrap_or((a.from * a.to).sqrt());
+            step_out_curve(&sw, start, &s)
+        }
+    }
+    .map_err(|e| e.to_string())?;
+    if let Some(path) = &a.csv {
+        let mut t = String::from("value,omega,delta,type,l1\n");
+        for p in &curve.points {
+            t.push_str(&format!("{},{},{},{},{}\n", p.value, p.omega, p.delta, p.kind, p.l1.map(|v| v.to_string()).unwrap_or_default()));
+        }
+        write_out(path, &t)?;
+    }
+    if a.json {
+        let mut o = serde_json::json!({
+            "kind": curve.kind,
+            "param": a.param,
+            "model": a.model.name(),
+            "eta": a.eta,
+            "h": a.h,
+            "points": curve.points.iter().map(curve_point_json).collect::<Vec<_>>(),
+            "at": curve.at.iter().map(curve_point_json).collect::<Vec<_>>(),
+            "special": curve.special.iter().map(|c| serde_json::json!({ "type": c.kind, "value": c.value, "omega": c.omega, "delta": c.delta })).collect::<Vec<_>>(),
+        });
+        if let Some((v, r)) = &curve.search_limit {
+            o["search_limit"] = serde_json::json!(v);
+            o["reason"] = serde_json::json!(r);
+        }
+        println!("{o}");
+    }
+    Ok(())
 }
 
 fn parse_model(s: &str) -> Result<ModelVariant, String> {
@@ -251,6 +367,7 @@ fn write_out(path: &std::path::Path, text: &str) -> Result<(), String> {
 
 fn run(cli: Cli) -> Result<(), String> {
     match cli.command {
+        Command::Curve(a) => run_curve(a),
         Command::Paper { out, samples } => {
             let res = Resolution {
                 samples: samples as usize,

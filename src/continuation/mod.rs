@@ -59,6 +59,7 @@
 //! assert!((folds[0].p - 2.0 / (3.0 * 3f64.sqrt())).abs() < 1e-8);
 //! ```
 
+pub mod codim2;
 pub mod derivatives;
 pub mod detection;
 mod engine;

@@ -1,0 +1,65 @@
+//! Two-parameter continuation on the swimmer: steps of the printed model's
+//! step-out Hopf curve in (ln omega, ln alpha), and the whole omega_0(alpha)
+//! curve over [1e-3, 1e3].
+
+use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
+use nanoswim::analysis::{bifurcation_diagram, omega0_curve, AlphaProblem, DiagramSettings, SwimmerCurveSettings};
+use nanoswim::continuation::codim2::{CurveContinuation, CurveKind, CurveSettings, CurveStart, CurveSystem};
+use nanoswim::continuation::BifurcationKind;
+use nanoswim::model::{ModelVariant, Params, Swimmer};
+use std::hint::black_box;
+
+const STEPS: usize = 10;
+
+fn bench(c: &mut Criterion) {
+    let alpha = 0.4;
+    let sw = Swimmer::new(Params::paper_simplified(alpha, 1.0).unwrap(), ModelVariant::PaperPrinted).unwrap();
+    let d = bifurcation_diagram(&sw, &DiagramSettings::default()).unwrap();
+    let w = d.step_out.omega().unwrap();
+    let bif = d
+        .stable_helical()
+        .unwrap()
+        .branch
+        .bifurcations
+        .iter()
+        .filter(|b| b.kind == BifurcationKind::Hopf)
+        .min_by(|a, b| (a.point.omega - w).abs().total_cmp(&(b.point.omega - w).abs()))
+        .unwrap()
+        .clone();
+    let problem = AlphaProblem::new(&sw, bif.chart).unwrap();
+    let sys = CurveSystem::new(&problem, CurveKind::Hopf).unwrap();
+    let start = CurveStart { x: bif.raw.x, p1: bif.raw.p.ln(), p2: alpha.ln(), omega: bif.hopf.unwrap().omega };
+    let mut s = CurveSettings::default();
+    s.continuation.ds = 0.02;
+    s.continuation.ds_max = 0.02;
+    for (name, lyap) in [("hopf curve, 10 steps (swimmer, with l1)", true), ("hopf curve, 10 steps (swimmer, no codim-2 tests)", false)] {
+        let mut st = s.clone();
+        st.lyapunov = lyap;
+        st.detect_codim2 = lyap;
+        c.bench_function(name, |b| {
+            b.iter_batched(
+                || {
+                    let mut it = CurveContinuation::new(&sys, &start, st.clone()).unwrap();
+                    it.next_step(); // the start point
+                    it
+                },
+                |mut it| {
+                    for _ in 0..STEPS {
+                        black_box(it.next_step().unwrap().unwrap().point.p2);
+                    }
+                },
+                BatchSize::SmallInput,
+            )
+        });
+    }
+    let fp = Swimmer::new(Params::paper_simplified(1.0, 1.0).unwrap(), ModelVariant::FirstPrinciples).unwrap();
+    let mut g = c.benchmark_group("omega0");
+    g.sample_size(10);
+    g.bench_function("omega_0(alpha) whole curve over [1e-3, 1e3]", |b| {
+        b.iter(|| black_box(omega0_curve(&fp, &SwimmerCurveSettings::new(1e-3, 1e3)).unwrap().points.len()))
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

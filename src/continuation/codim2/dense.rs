@@ -1,0 +1,159 @@
+//! Small dense kernels generic over the dual scalar: the Jacobian `f_x` by
+//! nested dual numbers, and Gaussian elimination (real and complex) of the
+//! bordered systems, so that the test functions themselves can be
+//! differentiated by the engine's dual-number sweeps.
+
+use super::super::problem::{DualScalar, StateDim};
+use super::problem2::Problem2;
+use nalgebra::allocator::Allocator;
+use nalgebra::{DefaultAllocator, OVector};
+use num_dual::Dual;
+
+/// `f(x, p1, p2)` and `f_x` (row-major `n × n`) at a (dual) point: `n`
+/// passes of the residual in `Dual<D>`.
+pub(crate) fn value_and_jacobian<P: Problem2, D: DualScalar>(
+    problem: &P,
+    x: &OVector<D, P::N>,
+    p1: D,
+    p2: D,
+) -> (OVector<D, P::N>, Vec<D>)
+where
+    DefaultAllocator: Allocator<P::N>,
+{
+    let n = x.nrows();
+    let mut jac = vec![D::zero(); n * n];
+    let mut xd: OVector<Dual<D>, P::N> = x.map(|v| Dual::new(v, D::zero()));
+    let q1 = Dual::new(p1, D::zero());
+    let q2 = Dual::new(p2, D::zero());
+    let mut f = x.clone();
+    for j in 0..n {
+        xd[j].eps = D::one();
+        let r = problem.residual2(&xd, q1, q2);
+        xd[j].eps = D::zero();
+        for i in 0..n {
+            jac[i * n + j] = r[i].eps;
+            if j == 0 {
+                f[i] = r[i].re;
+            }
+        }
+    }
+    (f, jac)
+}
+
+/// Solve the square system `a y = rhs` (row-major, size `m`) by Gaussian
+/// elimination with partial pivoting on the real parts; `None` if a pivot
+/// vanishes or is not finite.
+pub(crate) fn solve<D: DualScalar>(mut a: Vec<D>, mut rhs: Vec<D>, m: usize) -> Option<Vec<D>> {
+    for k in 0..m {
+        let piv = (k..m).max_by(|&i, &j| a[i * m + k].re().abs().total_cmp(&a[j * m + k].re().abs()))?;
+        let pv = a[piv * m + k];
+        if !(pv.re().is_finite() && pv.re() != 0.0) {
+            return None;
+        }
+        if piv != k {
+            for j in 0..m {
+                a.swap(k * m + j, piv * m + j);
+            }
+            rhs.swap(k, piv);
+        }
+        let inv = pv.recip();
+        for i in k + 1..m {
+            // (no skip on a zero multiplier: dual numbers compare by their
+            // real parts only, and the derivative parts must be eliminated too)
+            let l = a[i * m + k] * inv;
+            for j in k..m {
+                let t = a[k * m + j];
+                a[i * m + j] -= l * t;
+            }
+            let t = rhs[k];
+            rhs[i] -= l * t;
+        }
+    }
+    for k in (0..m).rev() {
+        let mut s = rhs[k];
+        for j in k + 1..m {
+            s -= a[k * m + j] * rhs[j];
+        }
+        rhs[k] = s / a[k * m + k];
+    }
+    Some(rhs)
+}
+
+/// Solve the complex system `(ar + i ai) y = rhs` as the real system of size
+/// `2m` `[[ar, −ai], [ai, ar]] (yr, yi) = (rr, ri)`. Returns `(yr, yi)`.
+pub(crate) fn solve_complex<D: DualScalar>(ar: &[D], ai: &[D], rr: &[D], ri: &[D], m: usize) -> Option<(Vec<D>, Vec<D>)> {
+    let mm = 2 * m;
+    let mut a = vec![D::zero(); mm * mm];
+    for i in 0..m {
+        for j in 0..m {
+            a[i * mm + j] = ar[i * m + j];
+            a[i * mm + m + j] = -ai[i * m + j];
+            a[(m + i) * mm + j] = ai[i * m + j];
+            a[(m + i) * mm + m + j] = ar[i * m + j];
+        }
+    }
+    let mut rhs = rr.to_vec();
+    rhs.extend_from_slice(ri);
+    let y = solve(a, rhs, mm)?;
+    Some((y[..m].to_vec(), y[m..].to_vec()))
+}
+
+/// Bordered solve `[[a, b], [cᵀ, 0]] (v, σ) = (0, 1)` for an `n × n` block `a`
+/// (row-major); returns `(v, σ)`.
+pub(crate) fn bordered_sigma<D: DualScalar>(a: &[D], b: &[f64], c: &[f64], n: usize) -> Option<(Vec<D>, D)> {
+    let m = n + 1;
+    let mut mat = vec![D::zero(); m * m];
+    for i in 0..n {
+        for j in 0..n {
+            mat[i * m + j] = a[i * n + j];
+        }
+        mat[i * m + n] = D::from(b[i]);
+        mat[n * m + i] = D::from(c[i]);
+    }
+    let mut rhs = vec![D::zero(); m];
+    rhs[n] = D::one();
+    let y = solve(mat, rhs, m)?;
+    Some((y[..n].to_vec(), y[n]))
+}
+
+/// Complex bordered solve `[[a − iωI, b], [cᴴ, 0]] (v, σ) = (0, 1)` with real
+/// `a` (row-major), complex borders `b = br + i bi`, `c = cr + i ci`; returns
+/// `(v_re, v_im, σ_re, σ_im)`.
+#[allow(clippy::too_many_arguments, clippy::type_complexity)]
+pub(crate) fn bordered_sigma_complex<D: DualScalar>(
+    a: &[D],
+    omega: D,
+    br: &[f64],
+    bi: &[f64],
+    cr: &[f64],
+    ci: &[f64],
+    n: usize,
+) -> Option<(Vec<D>, Vec<D>, D, D)> {
+    let m = n + 1;
+    let mut mr = vec![D::zero(); m * m];
+    let mut mi = vec![D::zero(); m * m];
+    for i in 0..n {
+        for j in 0..n {
+            mr[i * m + j] = a[i * n + j];
+        }
+        mi[i * m + i] = -omega;
+        mr[i * m + n] = D::from(br[i]);
+        mi[i * m + n] = D::from(bi[i]);
+        // cᴴ = conj(c)ᵀ
+        mr[n * m + i] = D::from(cr[i]);
+        mi[n * m + i] = D::from(-ci[i]);
+    }
+    let mut rr = vec![D::zero(); m];
+    rr[n] = D::one();
+    let ri = vec![D::zero(); m];
+    let (yr, yi) = solve_complex(&mr, &mi, &rr, &ri, m)?;
+    Some((yr[..n].to_vec(), yi[..n].to_vec(), yr[n], yi[n]))
+}
+
+/// `OVector` of the problem's dimension from the first `n` entries of `z`.
+pub(crate) fn head<N: StateDim, D: DualScalar>(nd: N, z: &[D]) -> OVector<D, N>
+where
+    DefaultAllocator: Allocator<N>,
+{
+    OVector::<D, N>::from_iterator_generic(nd, nalgebra::U1, z.iter().copied())
+}

@@ -1,0 +1,90 @@
+//! The swimmer's two-parameter curves against the closed forms and the
+//! one-parameter engine.
+
+use nanoswim::analysis::{bifurcation_diagram, generalized_hopf_points, omega0_curve, step_out_curve, DiagramSettings, StepOut, SwimmerCurveSettings};
+use nanoswim::branches::{omega_0, tumbling_omega};
+use nanoswim::model::{ModelVariant, Params, Swimmer};
+
+fn swimmer(alpha: f64, variant: ModelVariant) -> Swimmer {
+    Swimmer::new(Params::paper_simplified(alpha, 1.0).unwrap(), variant).unwrap()
+}
+
+#[test]
+fn omega0_alpha_matches_the_closed_form_over_six_decades() {
+    let sw = swimmer(1.0, ModelVariant::FirstPrinciples);
+    let mut s = SwimmerCurveSettings::new(1e-3, 1e3);
+    s.at = vec![1e-3, 0.01, 0.37, 1.0, 42.0, 1e3];
+    let curve = omega0_curve(&sw, &s).unwrap();
+    assert!(curve.search_limit.is_none(), "{:?}", curve.search_limit);
+    assert_eq!(curve.at.len(), s.at.len());
+    let mut compared = 0;
+    for (i, p) in curve.at.iter().chain(curve.points.iter().step_by(7)).enumerate() {
+        let a = p.value;
+        if i < s.at.len() {
+            assert!((a - s.at[i]).abs() <= 1e-12 * s.at[i]);
+        }
+        let sa = swimmer(a, ModelVariant::FirstPrinciples);
+        // on planar tumbling: omega = alpha delta / r_dz(delta) (closed form)
+        let wt = tumbling_omega(&sa, p.delta).unwrap();
+        assert!((p.omega - wt).abs() <= 1e-9 * wt, "alpha {a}: {} vs tumbling closed form {wt}", p.omega);
+        // at the junction with the helical branch (closed form, where its scan finds it):
+        // omega_0 = alpha delta / r_dz(delta) at the junction's delta (the helical
+        // closed form is 0/0-like at the junction and loses digits there)
+        if let Ok(j) = omega_0(&sa) {
+            compared += 1;
+            assert!((p.delta - j.delta).abs() <= 1e-9 * j.delta, "alpha {a}: delta {} vs {}", p.delta, j.delta);
+            assert!((p.omega - j.omega_tumbling).abs() <= 1e-9 * j.omega_tumbling, "alpha {a}: {} vs closed form {}", p.omega, j.omega_tumbling);
+            assert!((p.omega - j.omega).abs() <= 1e-7 * j.omega, "alpha {a}: {} vs helical closed form {}", p.omega, j.omega);
+        }
+    }
+    assert_eq!(curve.at.len(), s.at.len());
+    assert!(compared >= 10, "only {compared} points compared with the junction");
+    // the range is covered to both ends (the end points are the requested ones)
+    let first = curve.points.iter().chain(curve.at.iter()).map(|p| p.value).fold(f64::INFINITY, f64::min);
+    let last = curve.points.iter().chain(curve.at.iter()).map(|p| p.value).fold(0.0, f64::max);
+    assert!(first <= 1e-3 * (1.0 + 1e-9) && last >= 1e3 * (1.0 - 1e-9), "{first} {last}");
+}
+
+#[test]
+fn printed_model_step_out_hopf_curve_and_generalized_hopf_points() {
+    let sw = swimmer(0.4, ModelVariant::PaperPrinted);
+    let mut s = SwimmerCurveSettings::new(0.03, 1.5);
+    s.at = vec![0.05, 0.4, 1.0];
+    let curve = step_out_curve(&sw, 0.4, &s).unwrap();
+    assert!(curve.points.iter().all(|p| p.kind == "hopf"));
+    // each requested point agrees with the one-parameter engine's step-out there
+    for p in &curve.at {
+        let d = bifurcation_diagram(&swimmer(p.value, ModelVariant::PaperPrinted), &DiagramSettings::default()).unwrap();
+        match d.step_out {
+            StepOut::Hopf { omega, l1, .. } => {
+                assert!((p.omega - omega).abs() <= 1e-7 * omega, "alpha {}: {} vs one-parameter {}", p.value, p.omega, omega);
+                // l1's magnitude depends on the chart (the eigenvector normalisation), its sign does not
+                let (a, b) = (p.l1.unwrap(), l1.unwrap());
+                assert!(a * b > 0.0, "l1 {a} vs {b}");
+            }
+            other => panic!("alpha {}: step-out {other:?}", p.value),
+        }
+    }
+    // l1 < 0 at alpha = 0.4, > 0 at 0.05 and at 1: two generalised Hopf points between
+    let l1_at = |a: f64| curve.at.iter().find(|p| (p.value - a).abs() < 1e-9 * a).unwrap().l1.unwrap();
+    assert!(l1_at(0.4) < 0.0 && l1_at(0.05) > 0.0 && l1_at(1.0) > 0.0);
+    let gh = generalized_hopf_points(&curve);
+    assert_eq!(gh.len(), 2, "{gh:?}");
+    assert!(gh.iter().any(|g| g.value > 0.05 && g.value < 0.4) && gh.iter().any(|g| g.value > 0.4 && g.value < 1.0));
+    // the sign of l1 changes exactly across each located point
+    for g in &gh {
+        let below = curve.points.iter().filter(|p| p.value < g.value * (1.0 - 1e-3)).max_by(|a, b| a.value.total_cmp(&b.value)).unwrap();
+        let above = curve.points.iter().filter(|p| p.value > g.value * (1.0 + 1e-3)).min_by(|a, b| a.value.total_cmp(&b.value)).unwrap();
+        assert!(below.l1.unwrap() * above.l1.unwrap() < 0.0);
+    }
+}
+
+#[test]
+fn bad_ranges_are_typed_errors() {
+    let sw = swimmer(1.0, ModelVariant::FirstPrinciples);
+    assert!(omega0_curve(&sw, &SwimmerCurveSettings::new(2.0, 1.0)).is_err());
+    assert!(omega0_curve(&sw, &SwimmerCurveSettings::new(-1.0, 1.0)).is_err());
+    let mut s = SwimmerCurveSettings::new(0.5, 1.5);
+    s.at = vec![3.0];
+    assert!(omega0_curve(&sw, &s).is_err());
+}
