@@ -88,3 +88,30 @@ fn bad_ranges_are_typed_errors() {
     s.at = vec![3.0];
     assert!(omega0_curve(&sw, &s).is_err());
 }
+
+#[path = "common/cli.rs"]
+mod cli;
+
+#[test]
+fn cli_curve_bad_ranges_and_json() {
+    for args in [
+        ["curve", "omega0", "--param", "alpha", "--from", "2", "--to", "1", "--json"],
+        ["curve", "omega0", "--param", "alpha", "--from", "-1", "--to", "1", "--json"],
+        ["curve", "omega0", "--param", "alpha", "--from", "1", "--to", "1", "--json"],
+    ] {
+        let (code, out, err) = cli::run(&args);
+        assert_ne!(code, 0, "{args:?}");
+        assert!(out.is_empty());
+        assert_eq!(err.trim().lines().count(), 1, "{err}");
+    }
+    let (code, out, _) = cli::run(&["curve", "omega0", "--param", "alpha", "--from", "0.5", "--to", "1.5", "--at", "1", "--json"]);
+    assert_eq!(code, 0);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["kind"], "omega0");
+    let at = &v["at"][0];
+    assert_eq!(at["type"], "pitchfork");
+    // omega_0 at alpha = 1 from the closed form
+    let j = omega_0(&swimmer(1.0, ModelVariant::FirstPrinciples)).unwrap();
+    let w = at["omega"].as_f64().unwrap();
+    assert!((w - j.omega_tumbling).abs() <= 1e-9 * j.omega_tumbling, "{w} vs {}", j.omega_tumbling);
+}
