@@ -65,6 +65,7 @@
 //! ```
 
 pub mod bialternate;
+pub mod codim2;
 pub mod derivatives;
 pub mod detection;
 mod engine;
