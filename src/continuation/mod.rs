@@ -69,6 +69,7 @@ mod newton;
 mod point;
 mod problem;
 mod settings;
+pub mod sparse;
 mod stability;
 mod switching;
 

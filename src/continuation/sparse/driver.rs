@@ -1,0 +1,757 @@
+//! The sparse pseudo-arclength driver: the dense engine's predictor–corrector
+//! and step control on sparse data structures.
+
+use super::eigen::{rightmost, EigenRequest, Spectrum};
+use super::lu::{BorderedLu, ShiftedLu};
+use super::pattern::{linearize_coloured, Colouring, SparseLinearization, SparsityPattern};
+use super::{SparseProblem, SparseSettings};
+use crate::continuation::detection::illinois;
+use crate::continuation::error::{ContinuationError, Result};
+use crate::continuation::linalg::Weights;
+use crate::continuation::point::{Bifurcation, BifurcationKind, Branch, HopfInfo, Point, StopReason};
+use crate::continuation::settings::ContinuationSettings;
+use crate::continuation::stability::Stability;
+use crate::continuation::StartPoint;
+use nalgebra::{Complex, DVector, Dyn};
+use std::cell::RefCell;
+
+/// Largest accepted contraction of the chord iteration before a refresh
+/// (as in the dense engine).
+const CHORD_MAX_RATE: f64 = 0.25;
+/// Cap on chord updates before full Newton.
+const CHORD_MAX_UPDATES: usize = 30;
+
+/// A corrected point with its linearisation.
+#[derive(Clone)]
+struct Corr {
+    x: DVector<f64>,
+    p: f64,
+    lin: SparseLinearization,
+    iterations: usize,
+}
+
+/// Everything evaluated at a corrected point.
+#[derive(Clone)]
+struct Sample {
+    c: Corr,
+    tx: DVector<f64>,
+    tp: f64,
+    spec: Option<Spectrum>,
+}
+
+/// The sparse linear algebra of a run (factorisations reused along it).
+struct Work {
+    pattern: SparsityPattern,
+    colouring: Colouring,
+    bordered: BorderedLu,
+    shifted: ShiftedLu,
+}
+
+/// Pseudo-arclength continuation of a large sparse problem, one [`Point`]
+/// per [`Iterator::next`] call: the same algorithm, settings, step control
+/// and output as [`crate::continuation::Continuation`], on sparse data.
+///
+/// * `f_x` lives on the problem's [`SparsityPattern`] (declared, or
+///   detected once at the start) and is assembled from one `Dual64` sweep
+///   per colour of a column colouring, plus one for `f_p`.
+/// * Every linear solve uses faer's sparse LU of the bordered matrix
+///   `[[f_x, f_p], [c_xᵀ, c_p]]` (size `n + 1`, the pattern of `f_x` with a full
+///   last row and column); its symbolic factorisation is computed once and
+///   reused for every point. The corrector is the chord iteration with the
+///   Jacobian of the predictor (refreshed when the updates shrink by less
+///   than 4x), falling back to full Newton, accepted by Newton's criterion.
+/// * Stability: the [`SparseSettings::nev`] eigenvalues of `f_x` nearest the
+///   shift `σ`, by shift-invert Krylov–Schur on the sparse LU of `f_x − σ I`
+///   ([`Spectrum`]); `Point::stability` holds these tracked eigenvalues (not
+///   all `n`). Whenever the unstable count changes between two points, both
+///   are recomputed with twice as many eigenvalues and another start
+///   vector, and the larger computation is kept.
+/// * Test functions: fold = sign change of `τ_p`; Hopf = the count of
+///   unstable non-real tracked eigenvalues changes by ±2 together with the
+///   unstable count (located on the real part of the critical pair); branch
+///   point = a real tracked eigenvalue crosses zero without a fold (located
+///   on that eigenvalue), so branch points need `detect.stability`.
+///   [`Point::bp_test`] is `±1`, starting at `+1` and changing sign at every
+///   detected branch point. Hopf points carry `ω`; `l1` is `None` on this path.
+///
+/// No `n × n` dense matrix is formed: the largest dense arrays are the
+/// Krylov basis (`n ×` Krylov dimension) and vectors of length `n`.
+pub struct SparseContinuation<'a, P: SparseProblem> {
+    problem: &'a P,
+    settings: ContinuationSettings,
+    sparse: SparseSettings,
+    weights: Weights<Dyn>,
+    work: RefCell<Work>,
+    last: Option<(Point<Dyn>, Sample)>,
+    pending: Option<(Point<Dyn>, Sample)>,
+    spectra: Vec<Option<Spectrum>>,
+    ds: f64,
+    steps: usize,
+    bp_sign: f64,
+    stop: Option<StopReason>,
+    done: bool,
+}
+
+fn max_abs(v: &DVector<f64>) -> f64 {
+    v.iter().fold(0.0f64, |m, a| if a.is_nan() { f64::NAN } else { m.max(a.abs()) })
+}
+
+impl<'a, P: SparseProblem> SparseContinuation<'a, P> {
+    /// Start from a guess `(x0, p0)`: as [`crate::continuation::Continuation::new`]
+    /// (Newton at fixed `p` with the sparse LU of `f_x`, then the tangent), with
+    /// the sparse settings validated too.
+    pub fn new(problem: &'a P, x0: &DVector<f64>, p0: f64, settings: ContinuationSettings, sparse: SparseSettings) -> Result<Self> {
+        settings.validate()?;
+        sparse.validate()?;
+        let n = problem.dim().0;
+        if n == 0 || x0.nrows() != n {
+            return Err(ContinuationError::DimensionMismatch { expected: n.max(1), got: x0.nrows() });
+        }
+        if !p0.is_finite() || x0.iter().any(|v| !v.is_finite()) {
+            return Err(ContinuationError::NonFinite { context: "start point" });
+        }
+        if p0 < settings.p_min || p0 > settings.p_max {
+            return Err(ContinuationError::InvalidSettings {
+                field: "p_min/p_max",
+                reason: format!("start parameter {p0} lies outside [p_min, p_max]"),
+            });
+        }
+        let weights = Weights::new(problem.state_weights(), Dyn(n), settings.theta)?;
+        let work = Self::work(problem, x0, p0)?;
+        let mut me = Self::empty(problem, settings, sparse, weights, work);
+        let c = me.correct_fixed_p(x0, p0)?;
+        let moved = me.weights.norm(&(&c.x - x0), 0.0);
+        if moved > me.settings.max_start_correction {
+            let residual = max_abs(&problem.residual(x0, p0));
+            return Err(ContinuationError::StartOffBranch { p: p0, residual });
+        }
+        let zero = DVector::zeros(n);
+        let (mut tx, mut tp) = me.tangent(&c.lin, &zero, 1.0)?;
+        let sign = me.settings.direction.sign();
+        tx *= sign;
+        tp *= sign;
+        me.start_with(c, tx, tp)?;
+        Ok(me)
+    }
+
+    /// Start from a point on the branch with a direction (no correction at
+    /// fixed `p`): as [`crate::continuation::Continuation::from_start`].
+    pub fn from_start(problem: &'a P, start: &StartPoint<Dyn>, settings: ContinuationSettings, sparse: SparseSettings) -> Result<Self> {
+        settings.validate()?;
+        sparse.validate()?;
+        let n = problem.dim().0;
+        for v in [&start.x, &start.tangent_x] {
+            if n == 0 || v.nrows() != n {
+                return Err(ContinuationError::DimensionMismatch { expected: n.max(1), got: v.nrows() });
+            }
+        }
+        if !start.p.is_finite() || !start.tangent_p.is_finite() || start.x.iter().chain(start.tangent_x.iter()).any(|v| !v.is_finite()) {
+            return Err(ContinuationError::NonFinite { context: "start point" });
+        }
+        let weights = Weights::new(problem.state_weights(), Dyn(n), settings.theta)?;
+        let work = Self::work(problem, &start.x, start.p)?;
+        let mut me = Self::empty(problem, settings, sparse, weights, work);
+        let lin = me.linearize(&start.x, start.p);
+        if !lin.is_finite() {
+            return Err(ContinuationError::NonFinite { context: "residual or Jacobian at the start" });
+        }
+        let res = max_abs(&lin.f);
+        if res > me.settings.residual_tol {
+            return Err(ContinuationError::StartOffBranch { p: start.p, residual: res });
+        }
+        let (tx, tp) = me.tangent(&lin, &start.tangent_x, start.tangent_p)?;
+        me.start_with(Corr { x: start.x.clone(), p: start.p, lin, iterations: 0 }, tx, tp)?;
+        Ok(me)
+    }
+
+    fn work(problem: &P, x: &DVector<f64>, p: f64) -> Result<Work> {
+        let pattern = match problem.jacobian_pattern() {
+            Some(pt) => {
+                if pt.n() != x.nrows() {
+                    return Err(ContinuationError::DimensionMismatch { expected: x.nrows(), got: pt.n() });
+                }
+                pt
+            }
+            None => SparsityPattern::detect(problem, x, p)?,
+        };
+        let colouring = pattern.colouring();
+        let bordered = BorderedLu::new(&pattern)?;
+        let shifted = ShiftedLu::new(&pattern)?;
+        Ok(Work { pattern, colouring, bordered, shifted })
+    }
+
+    fn empty(problem: &'a P, settings: ContinuationSettings, sparse: SparseSettings, weights: Weights<Dyn>, work: Work) -> Self {
+        SparseContinuation {
+            problem,
+            ds: settings.ds,
+            settings,
+            sparse,
+            weights,
+            work: RefCell::new(work),
+            last: None,
+            pending: None,
+            spectra: Vec::new(),
+            steps: 0,
+            bp_sign: 1.0,
+            stop: None,
+            done: false,
+        }
+    }
+
+    fn start_with(&mut self, c: Corr, tx: DVector<f64>, tp: f64) -> Result<()> {
+        let spec = if self.settings.detect.stability { Some(self.spectrum(&c.lin, self.sparse.nev, 1)?) } else { None };
+        let smp = Sample { c, tx, tp, spec };
+        let pt = self.make_point(&smp, 0.0, 0, 0.0)?;
+        self.pending = Some((pt, smp));
+        Ok(())
+    }
+
+    /// The sparsity pattern of `f_x` in use.
+    pub fn pattern(&self) -> SparsityPattern {
+        self.work.borrow().pattern.clone()
+    }
+
+    /// Number of colours of the column colouring (dual sweeps per Jacobian, plus one for `f_p`).
+    pub fn n_colours(&self) -> usize {
+        self.work.borrow().colouring.n_colours()
+    }
+
+    /// The tracked spectra of the points yielded so far (index = step),
+    /// with the radius and the certificate of each unstable count.
+    pub fn spectra(&self) -> &[Option<Spectrum>] {
+        &self.spectra
+    }
+
+    /// The settings in use.
+    pub fn settings(&self) -> &ContinuationSettings {
+        &self.settings
+    }
+
+    /// The step size that the next step will try.
+    pub fn current_ds(&self) -> f64 {
+        self.ds
+    }
+
+    /// Why the iteration stopped (`None` while it is still running).
+    pub fn stop_reason(&self) -> Option<&StopReason> {
+        if self.done || self.stop.is_some() {
+            self.stop.as_ref()
+        } else {
+            None
+        }
+    }
+
+    fn linearize(&self, x: &DVector<f64>, p: f64) -> SparseLinearization {
+        let w = self.work.borrow();
+        linearize_coloured(self.problem, &w.pattern, &w.colouring, x, p)
+    }
+
+    /// Factor `[[f_x, f_p], [W t]]` (`t = (t_x, t_p)`, `W` the norm weights).
+    fn factor_bordered(&self, lin: &SparseLinearization, tx: &DVector<f64>, tp: f64) -> Result<()> {
+        let cx = tx.component_mul(&self.weights.wx);
+        let cp = self.weights.wp * tp;
+        let mut k = tx.nrows();
+        let mut big = tp.abs();
+        for (j, v) in tx.iter().enumerate() {
+            if v.abs() > big {
+                big = v.abs();
+                k = j;
+            }
+        }
+        let mut w = self.work.borrow_mut();
+        let Work { pattern, bordered, .. } = &mut *w;
+        bordered.factor(pattern, &lin.fx, lin.fp.as_slice(), cx.as_slice(), cp, k)
+    }
+
+    fn solve_bordered(&self, rhs: &mut [f64]) -> Result<()> {
+        self.work.borrow().bordered.solve_in_place(rhs)
+    }
+
+    /// Newton at fixed `p` with the sparse LU of `f_x`.
+    fn correct_fixed_p(&self, x0: &DVector<f64>, p: f64) -> Result<Corr> {
+        let s = &self.settings;
+        let mut x = x0.clone();
+        let (mut last_step, mut prev_step, mut res) = (f64::INFINITY, f64::INFINITY, f64::INFINITY);
+        for k in 0..=s.newton_max_iter {
+            let lin = self.linearize(&x, p);
+            if !lin.is_finite() {
+                return Err(ContinuationError::NonFinite { context: "residual or Jacobian at the start" });
+            }
+            res = max_abs(&lin.f);
+            let stalled = k >= 2 && last_step > 0.5 * prev_step;
+            if res <= s.residual_tol && (last_step <= s.newton_tol || res == 0.0 || stalled || k == s.newton_max_iter) {
+                return Ok(Corr { x, p, lin, iterations: k });
+            }
+            if k == s.newton_max_iter {
+                break;
+            }
+            let mut dx: Vec<f64> = lin.f.iter().map(|v| -v).collect();
+            {
+                let mut w = self.work.borrow_mut();
+                w.shifted.factor(&lin.fx, 0.0).map_err(|_| ContinuationError::SingularJacobian { context: "f_x at the start point" })?;
+                let lu = w.shifted.lu().ok_or(ContinuationError::SingularJacobian { context: "f_x at the start point" })?;
+                faer::prelude::Solve::solve_in_place(lu, faer::MatMut::from_column_major_slice_mut(&mut dx, x.nrows(), 1));
+            }
+            let dx = DVector::from_vec(dx);
+            prev_step = last_step;
+            last_step = self.weights.norm(&dx, 0.0);
+            if !last_step.is_finite() {
+                break;
+            }
+            x += dx;
+        }
+        Err(ContinuationError::StartOffBranch { p, residual: res })
+    }
+
+    /// Unit tangent from `[[f_x, f_p], [W t_prev]] τ = (0, 1)`.
+    fn tangent(&self, lin: &SparseLinearization, tx_prev: &DVector<f64>, tp_prev: f64) -> Result<(DVector<f64>, f64)> {
+        let n = lin.f.nrows();
+        self.factor_bordered(lin, tx_prev, tp_prev)?;
+        let mut rhs = vec![0.0; n + 1];
+        rhs[n] = 1.0;
+        self.solve_bordered(&mut rhs)?;
+        let tp = rhs[n];
+        rhs.truncate(n);
+        let tx = DVector::from_vec(rhs);
+        let nrm = self.weights.norm(&tx, tp);
+        if !nrm.is_finite() || nrm == 0.0 {
+            return Err(ContinuationError::NonFinite { context: "tangent" });
+        }
+        Ok((tx / nrm, tp / nrm))
+    }
+
+    /// One bordered solve `(Δx, Δp)` for the right-hand side `−(f, g)`.
+    fn bordered_step(&self, f: &DVector<f64>, g: f64) -> Result<(DVector<f64>, f64)> {
+        let n = f.nrows();
+        let mut rhs: Vec<f64> = f.iter().map(|v| -v).collect();
+        rhs.push(-g);
+        self.solve_bordered(&mut rhs)?;
+        let dp = rhs[n];
+        rhs.truncate(n);
+        Ok((DVector::from_vec(rhs), dp))
+    }
+
+    /// Chord corrector from the predictor (as the dense engine's), `None` on any difficulty.
+    fn correct_chord(&self, x_pred: &DVector<f64>, p_pred: f64, tx: &DVector<f64>, tp: f64) -> Option<Corr> {
+        let s = &self.settings;
+        let w = &self.weights;
+        let lin0 = self.linearize(x_pred, p_pred);
+        if !lin0.is_finite() {
+            return None;
+        }
+        if max_abs(&lin0.f) <= s.residual_tol {
+            return Some(Corr { x: x_pred.clone(), p: p_pred, lin: lin0, iterations: 0 });
+        }
+        self.factor_bordered(&lin0, tx, tp).ok()?;
+        let mut jacobians = 1usize;
+        let mut x = x_pred.clone();
+        let mut p = p_pred;
+        let mut f = lin0.f;
+        let mut g = 0.0;
+        let mut prev_step = f64::INFINITY;
+        let mut updates = 0usize;
+        while updates < CHORD_MAX_UPDATES {
+            let (dx, dp) = self.bordered_step(&f, g).ok()?;
+            let step = w.norm(&dx, dp);
+            if !step.is_finite() {
+                return None;
+            }
+            if step > s.newton_tol && step > CHORD_MAX_RATE * prev_step {
+                if jacobians >= s.newton_max_iter {
+                    return None;
+                }
+                let lin = self.linearize(&x, p);
+                if !lin.is_finite() {
+                    return None;
+                }
+                self.factor_bordered(&lin, tx, tp).ok()?;
+                jacobians += 1;
+                prev_step = f64::INFINITY;
+                continue;
+            }
+            updates += 1;
+            x += dx;
+            p += dp;
+            prev_step = step;
+            f = self.problem.residual(&x, p);
+            if f.iter().any(|v| !v.is_finite()) {
+                return None;
+            }
+            if step <= s.newton_tol {
+                if max_abs(&f) <= s.residual_tol {
+                    let lin = self.linearize(&x, p);
+                    if !lin.is_finite() || max_abs(&lin.f) > s.residual_tol {
+                        return None;
+                    }
+                    let iterations = jacobians + (usize::BITS - (updates - 1).leading_zeros()) as usize;
+                    return Some(Corr { x, p, lin, iterations });
+                }
+                return None;
+            }
+            g = w.dot(tx, tp, &(&x - x_pred), p - p_pred);
+        }
+        None
+    }
+
+    /// Full Newton on the bordered system with the hyperplane through the
+    /// predictor, started at `(x_start, p_start)` (as the dense engine's).
+    #[allow(clippy::too_many_arguments)]
+    fn correct_newton(&self, x_start: &DVector<f64>, p_start: f64, x_pred: &DVector<f64>, p_pred: f64, tx: &DVector<f64>, tp: f64) -> Result<Corr> {
+        let s = &self.settings;
+        let w = &self.weights;
+        let mut x = x_start.clone();
+        let mut p = p_start;
+        let g0 = w.dot(tx, tp, &(&x - x_pred), p - p_pred);
+        let mut last_step = if g0 == 0.0 { 0.0 } else { f64::INFINITY };
+        let (mut prev_step, mut res) = (f64::INFINITY, f64::INFINITY);
+        let mut best: Option<Corr> = None;
+        let mut best_res = f64::INFINITY;
+        for k in 0..=s.newton_max_iter {
+            let lin = self.linearize(&x, p);
+            if !lin.is_finite() {
+                return Err(ContinuationError::NonFinite { context: "residual or Jacobian during correction" });
+            }
+            res = max_abs(&lin.f);
+            let stalled = k >= 2 && last_step > 0.5 * prev_step;
+            if res <= s.residual_tol && (last_step <= s.newton_tol || stalled || k == s.newton_max_iter) {
+                return Ok(Corr { x, p, lin, iterations: k });
+            }
+            if k == s.newton_max_iter {
+                break;
+            }
+            let g = w.dot(tx, tp, &(&x - x_pred), p - p_pred);
+            if let Err(e) = self.factor_bordered(&lin, tx, tp) {
+                if res <= s.residual_tol && g.abs() <= s.newton_tol {
+                    return Ok(Corr { x, p, lin, iterations: k });
+                }
+                return Err(e);
+            }
+            let (dx, dp) = self.bordered_step(&lin.f, g)?;
+            prev_step = last_step;
+            last_step = w.norm(&dx, dp);
+            if res <= s.residual_tol && res < best_res {
+                best_res = res;
+                best = Some(Corr { x: x.clone(), p, lin, iterations: k });
+            }
+            if !last_step.is_finite() {
+                break;
+            }
+            x += dx;
+            p += dp;
+        }
+        best.ok_or(ContinuationError::NewtonFailed { iterations: s.newton_max_iter, residual: res })
+    }
+
+    fn spectrum(&self, lin: &SparseLinearization, nev: usize, seed: u64) -> Result<Spectrum> {
+        let req = EigenRequest {
+            nev,
+            shift: self.sparse.shift,
+            tol: self.sparse.eig_tol,
+            max_restarts: self.sparse.max_restarts,
+            krylov_dim: self.sparse.krylov_dim,
+            stability_tol: self.settings.stability_tol,
+            seed,
+        };
+        let mut w = self.work.borrow_mut();
+        let Work { pattern, shifted, .. } = &mut *w;
+        rightmost(pattern, lin, shifted, &req)
+    }
+
+    fn stability_of(spec: &Spectrum) -> Stability<Dyn> {
+        let ev = DVector::from_vec(spec.eigenvalues.clone());
+        Stability { eigenvalues: ev, n_unstable: spec.n_unstable, n_unstable_complex: spec.n_unstable_complex, stable: spec.n_unstable == 0 }
+    }
+
+    fn make_point(&self, smp: &Sample, arclength: f64, step: usize, ds: f64) -> Result<Point<Dyn>> {
+        self.problem.validate(&smp.c.x, smp.c.p).map_err(ContinuationError::Domain)?;
+        Ok(Point {
+            x: smp.c.x.clone(),
+            p: smp.c.p,
+            tangent_x: smp.tx.clone(),
+            tangent_p: smp.tp,
+            arclength,
+            step,
+            ds,
+            newton_iterations: smp.c.iterations,
+            bp_test: self.bp_sign,
+            stability: smp.spec.as_ref().map(Self::stability_of),
+            bifurcations: Vec::new(),
+        })
+    }
+
+    fn advance(&mut self) -> Result<(Point<Dyn>, Sample)> {
+        let s = self.settings.clone();
+        let (prev, prev_smp) = self.last.clone().expect("advance is called after the start point");
+        let cos_max = s.max_angle.cos();
+        let mut ds = self.ds;
+        loop {
+            let x_pred = &prev.x + &prev.tangent_x * ds;
+            let p_pred = prev.p + prev.tangent_p * ds;
+            let attempt = match self.correct_chord(&x_pred, p_pred, &prev.tangent_x, prev.tangent_p) {
+                Some(c) => Ok(c),
+                None => self.correct_newton(&x_pred, p_pred, &x_pred, p_pred, &prev.tangent_x, prev.tangent_p),
+            }
+            .and_then(|c| self.tangent(&c.lin, &prev.tangent_x, prev.tangent_p).map(|t| (c, t)));
+            match attempt {
+                Ok((c, (tx, tp))) => {
+                    let cosang = self.weights.dot(&tx, tp, &prev.tangent_x, prev.tangent_p);
+                    if cosang < cos_max && 0.5 * ds >= s.ds_min {
+                        ds *= 0.5;
+                        continue;
+                    }
+                    let iters = c.iterations;
+                    let spec = if s.detect.stability { Some(self.spectrum(&c.lin, self.sparse.nev, 1)?) } else { None };
+                    let mut smp = Sample { c, tx, tp, spec };
+                    let mut prev_smp = prev_smp.clone();
+                    self.confirm_counts(&mut prev_smp, &mut smp)?;
+                    let bifs = self.detect(&prev, &prev_smp, &smp, ds)?;
+                    let n_bp = bifs.iter().filter(|b| b.kind == BifurcationKind::BranchPoint).count();
+                    if n_bp % 2 == 1 {
+                        self.bp_sign = -self.bp_sign;
+                    }
+                    let mut pt = self.make_point(&smp, prev.arclength + ds, prev.step + 1, ds)?;
+                    pt.bifurcations = bifs;
+                    let mut next = ds;
+                    if iters <= 3 {
+                        next = (ds * s.step_growth).min(s.ds_max);
+                    } else if iters as f64 >= 0.7 * s.newton_max_iter as f64 {
+                        next = (0.5 * ds).max(s.ds_min);
+                    }
+                    self.ds = next;
+                    return Ok((pt, smp));
+                }
+                Err(ContinuationError::NewtonFailed { .. } | ContinuationError::NonFinite { .. } | ContinuationError::SingularJacobian { .. }) => {
+                    ds *= 0.5;
+                    if ds < s.ds_min {
+                        return Err(ContinuationError::StepCollapsed { p: prev.p, ds });
+                    }
+                }
+                Err(e) => return Err(e),
+            }
+        }
+    }
+
+    /// When the unstable count changes, recompute both ends with twice the
+    /// eigenvalues (another start vector) and keep the larger computation.
+    fn confirm_counts(&self, a: &mut Sample, b: &mut Sample) -> Result<()> {
+        let (Some(sa), Some(sb)) = (&a.spec, &b.spec) else { return Ok(()) };
+        if sa.n_unstable == sb.n_unstable && sa.n_unstable_complex == sb.n_unstable_complex {
+            return Ok(());
+        }
+        let nev = (2 * self.sparse.nev).min(self.sparse.nev_max.max(self.sparse.nev));
+        if nev > sa.eigenvalues.len() {
+            a.spec = Some(self.spectrum(&a.c.lin, nev, 7)?);
+        }
+        if nev > sb.eigenvalues.len() {
+            b.spec = Some(self.spectrum(&b.c.lin, nev, 7)?);
+        }
+        Ok(())
+    }
+
+    /// Correction on the hyperplane through `prev + σ τ_prev` started from
+    /// the interpolation of the bracket ends, and its test data.
+    fn sample_at(&self, prev: &Point<Dyn>, sigma: f64, (sa, ta): (f64, &Sample), (sb, tb): (f64, &Sample), with_spectrum: bool) -> Result<Sample> {
+        let lam = if sb != sa { (sigma - sa) / (sb - sa) } else { 0.0 };
+        let xs = &ta.c.x + (&tb.c.x - &ta.c.x) * lam;
+        let ps = ta.c.p + (tb.c.p - ta.c.p) * lam;
+        let corr = |sg: f64| {
+            let xp = &prev.x + &prev.tangent_x * sg;
+            let pp = prev.p + prev.tangent_p * sg;
+            self.correct_newton(&xs, ps, &xp, pp, &prev.tangent_x, prev.tangent_p)
+        };
+        let c = match corr(sigma) {
+            Err(ContinuationError::SingularJacobian { .. }) => corr(sigma + 0.1 * self.settings.location_tol)?,
+            r => r?,
+        };
+        let (tx, tp) = match self.tangent(&c.lin, &prev.tangent_x, prev.tangent_p) {
+            Ok(t) => t,
+            Err(ContinuationError::SingularJacobian { .. }) => (prev.tangent_x.clone(), prev.tangent_p),
+            Err(e) => return Err(e),
+        };
+        let nev = ta.spec.as_ref().map(|s| s.eigenvalues.len()).unwrap_or(self.sparse.nev).max(self.sparse.nev);
+        let spec = if with_spectrum { Some(self.spectrum(&c.lin, nev, 1)?) } else { None };
+        Ok(Sample { c, tx, tp, spec })
+    }
+
+    fn detect(&self, prev: &Point<Dyn>, e0: &Sample, e1: &Sample, ds: f64) -> Result<Vec<Bifurcation<Dyn>>> {
+        let s = &self.settings;
+        let mut out = Vec::new();
+        let fold = s.detect.fold && e0.tp * e1.tp < 0.0;
+        let (mut hopf_ref, mut real_cross) = (None, false);
+        if let (Some(s0), Some(s1)) = (&e0.spec, &e1.spec) {
+            let du = s1.n_unstable as i64 - s0.n_unstable as i64;
+            let dc = s1.n_unstable_complex as i64 - s0.n_unstable_complex as i64;
+            if s.detect.hopf && dc.abs() == 2 && du == dc {
+                // the crossing pair: the stable pair with the largest real part
+                // on one side, the unstable pair with the smallest on the other
+                let tol = s.stability_tol;
+                let (before, after) = if dc > 0 { (s0, s1) } else { (s1, s0) };
+                let stable = crossing_pair(&before.eigenvalues, |l| l.re <= tol, true);
+                let unstable = crossing_pair(&after.eigenvalues, |l| l.re > tol, false);
+                if let (Some(l0), Some(l1)) = (stable, unstable) {
+                    hopf_ref = Some(0.5 * (l0.im + l1.im));
+                }
+            }
+            real_cross = (du - dc).abs() == 1;
+        }
+        let bp = s.detect.branch_point && real_cross && !fold;
+        let tol = s.location_tol;
+        let unstable = |sm: &Sample| sm.spec.as_ref().map(|st| st.n_unstable);
+        let finish = |kind: BifurcationKind, sigma: f64, value: f64, located: bool, width: f64, smp: Sample, hopf: Option<HopfInfo>| Bifurcation {
+            kind,
+            located,
+            location_error: width,
+            p: smp.c.p,
+            x: smp.c.x,
+            tangent_x: smp.tx,
+            tangent_p: smp.tp,
+            arclength: prev.arclength + sigma,
+            step: prev.step,
+            eigenvalues: smp.spec.map(|st| DVector::from_vec(st.eigenvalues)),
+            unstable_before: unstable(e0),
+            unstable_after: unstable(e1),
+            test_value: value,
+            hopf,
+        };
+        if fold {
+            let g = |sg: f64, a: (f64, &Sample), b: (f64, &Sample)| self.sample_at(prev, sg, a, b, false).map(|sm| (sm.tp, sm));
+            let loc = illinois(g, 0.0, e0.tp, e0.clone(), ds, e1.tp, e1.clone(), tol);
+            let mut smp = loc.data;
+            if s.detect.stability {
+                smp.spec = Some(self.spectrum(&smp.c.lin, self.sparse.nev, 1)?);
+            }
+            out.push(finish(BifurcationKind::Fold, loc.sigma, loc.value, loc.located, loc.width, smp, None));
+        }
+        if bp {
+            // the real eigenvalue that crosses: the (r + 1)-th largest real
+            // one, with r the smaller count of unstable real eigenvalues
+            let r = match (&e0.spec, &e1.spec) {
+                (Some(a), Some(b)) => (a.n_unstable - a.n_unstable_complex).min(b.n_unstable - b.n_unstable_complex),
+                _ => 0,
+            };
+            let val = move |sm: &Sample| sm.spec.as_ref().and_then(|st| nth_real(&st.eigenvalues, r)).unwrap_or(f64::NAN);
+            let (g0, g1) = (val(e0), val(e1));
+            if g0 * g1 < 0.0 {
+                let g = |sg: f64, a: (f64, &Sample), b: (f64, &Sample)| self.sample_at(prev, sg, a, b, true).map(|sm| (val(&sm), sm));
+                let loc = illinois(g, 0.0, g0, e0.clone(), ds, g1, e1.clone(), tol);
+                let smp = loc.data;
+                // the continued branch's tangent, interpolated (the bordered
+                // solve next to the branch point gives the crossing direction)
+                let lam = if ds > 0.0 { (loc.sigma / ds).clamp(0.0, 1.0) } else { 0.0 };
+                let tx = &e0.tx * (1.0 - lam) + &e1.tx * lam;
+                let tp = e0.tp * (1.0 - lam) + e1.tp * lam;
+                let nrm = self.weights.norm(&tx, tp);
+                let smp = if nrm.is_finite() && nrm > 0.0 { Sample { tx: tx / nrm, tp: tp / nrm, ..smp } } else { smp };
+                out.push(finish(BifurcationKind::BranchPoint, loc.sigma, loc.value, loc.located, loc.width, smp, None));
+            }
+        }
+        if let Some(wref) = hopf_ref {
+            let re_crit = |sm: &Sample| sm.spec.as_ref().and_then(|st| critical_pair(&st.eigenvalues, Some(wref))).map(|l| l.re).unwrap_or(f64::NAN);
+            let (g0, g1) = (re_crit(e0), re_crit(e1));
+            if g0 * g1 < 0.0 {
+                let g = |sg: f64, a: (f64, &Sample), b: (f64, &Sample)| self.sample_at(prev, sg, a, b, true).map(|sm| (re_crit(&sm), sm));
+                let loc = illinois(g, 0.0, g0, e0.clone(), ds, g1, e1.clone(), tol);
+                let lam = loc.data.spec.as_ref().and_then(|st| critical_pair(&st.eigenvalues, Some(wref)));
+                if let Some(lam) = lam {
+                    let info = HopfInfo { omega: lam.im.abs(), l1: None, criticality: None };
+                    out.push(finish(BifurcationKind::Hopf, loc.sigma, loc.value, loc.located, loc.width, loc.data, Some(info)));
+                }
+            }
+        }
+        out.sort_by(|a, b| a.arclength.total_cmp(&b.arclength));
+        Ok(out)
+    }
+
+    /// Compute the next point (same as [`Iterator::next`]).
+    pub fn next_point(&mut self) -> Option<Result<Point<Dyn>>> {
+        if self.done {
+            return None;
+        }
+        if let Some((pt, smp)) = self.pending.take() {
+            self.spectra.push(smp.spec.clone());
+            self.last = Some((pt.clone(), smp));
+            return Some(Ok(pt));
+        }
+        if self.stop.is_some() {
+            self.done = true;
+            return None;
+        }
+        match self.advance() {
+            Ok((pt, smp)) => {
+                self.steps += 1;
+                if pt.p < self.settings.p_min || pt.p > self.settings.p_max {
+                    self.stop = Some(StopReason::ParameterBound);
+                } else if self.steps >= self.settings.max_steps {
+                    self.stop = Some(StopReason::MaxSteps);
+                }
+                self.spectra.push(smp.spec.clone());
+                self.last = Some((pt.clone(), smp));
+                Some(Ok(pt))
+            }
+            Err(e) => {
+                self.stop = Some(StopReason::Error(e.clone()));
+                self.done = true;
+                Some(Err(e))
+            }
+        }
+    }
+
+    /// Run to the end and collect the branch (as [`crate::continuation::Continuation::run`]).
+    pub fn run(mut self) -> Branch<Dyn> {
+        let mut points = Vec::new();
+        let mut bifurcations = Vec::new();
+        while let Some(r) = self.next_point() {
+            match r {
+                Ok(pt) => {
+                    bifurcations.extend(pt.bifurcations.iter().cloned());
+                    points.push(pt);
+                }
+                Err(_) => break,
+            }
+        }
+        Branch { points, bifurcations, stop_reason: self.stop.clone().unwrap_or(StopReason::MaxSteps) }
+    }
+}
+
+impl<P: SparseProblem> Iterator for SparseContinuation<'_, P> {
+    type Item = Result<Point<Dyn>>;
+    fn next(&mut self) -> Option<Self::Item> {
+        self.next_point()
+    }
+}
+
+/// The tracked eigenvalue with `Im λ > 0` closest to `ω_ref` in imaginary
+/// part (or closest to the axis if `None`).
+fn critical_pair(ev: &[Complex<f64>], omega_ref: Option<f64>) -> Option<Complex<f64>> {
+    let mut best: Option<(f64, Complex<f64>)> = None;
+    for l in ev {
+        if l.im > 0.0 && l.im.abs() > 1e-9 * (1.0 + l.norm()) {
+            let key = match omega_ref {
+                Some(w) => (l.im - w).abs(),
+                None => l.re.abs(),
+            };
+            if best.is_none_or(|(k, _)| key < k) {
+                best = Some((key, *l));
+            }
+        }
+    }
+    best.map(|(_, l)| l)
+}
+
+/// Among the tracked non-real eigenvalues with `Im λ > 0` satisfying `keep`,
+/// the one with the largest (`largest = true`) or smallest real part.
+fn crossing_pair(ev: &[Complex<f64>], keep: impl Fn(&Complex<f64>) -> bool, largest: bool) -> Option<Complex<f64>> {
+    let c = ev.iter().filter(|l| l.im > 0.0 && l.im.abs() > 1e-9 * (1.0 + l.norm()) && keep(l)).copied();
+    if largest {
+        c.max_by(|a, b| a.re.total_cmp(&b.re))
+    } else {
+        c.min_by(|a, b| a.re.total_cmp(&b.re))
+    }
+}
+
+/// The `r`-th (from 0) largest real tracked eigenvalue.
+fn nth_real(ev: &[Complex<f64>], r: usize) -> Option<f64> {
+    let mut re: Vec<f64> = ev.iter().filter(|l| l.im.abs() <= 1e-9 * (1.0 + l.norm())).map(|l| l.re).collect();
+    re.sort_by(|a, b| b.total_cmp(a));
+    re.get(r).copied()
+}

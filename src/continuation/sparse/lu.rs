@@ -1,0 +1,230 @@
+//! Sparse LU factorisations (faer) of the bordered Jacobian
+//! `[[f_x, f_p], [c_xᵀ, c_p]]` and of the shifted Jacobian `f_x − σ I`, each
+//! with its symbolic factorisation (column ordering, elimination structure)
+//! computed once and reused for every numeric factorisation along the branch.
+
+use super::pattern::SparsityPattern;
+use crate::continuation::error::{ContinuationError, Result};
+use faer::prelude::Solve;
+use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
+use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
+use faer::MatMut;
+
+/// A fixed sparsity structure with a reusable symbolic LU and the last
+/// numeric factorisation.
+#[derive(Clone, Debug)]
+pub(crate) struct SparseFactor {
+    n: usize,
+    col_ptr: Vec<usize>,
+    row_idx: Vec<usize>,
+    symbolic: SymbolicLu<usize>,
+    numeric: Option<Lu<usize, f64>>,
+    context: &'static str,
+}
+
+impl SparseFactor {
+    fn new(n: usize, col_ptr: Vec<usize>, row_idx: Vec<usize>, context: &'static str) -> Result<Self> {
+        let sym = SymbolicSparseColMatRef::new_checked(n, n, &col_ptr, None, &row_idx);
+        let symbolic = SymbolicLu::try_new(sym)
+            .map_err(|_| ContinuationError::SingularJacobian { context })?;
+        Ok(SparseFactor { n, col_ptr, row_idx, symbolic, numeric: None, context })
+    }
+
+    /// Numeric factorisation of the matrix with this structure and `values`.
+    fn factor(&mut self, values: &[f64]) -> Result<()> {
+        self.numeric = None;
+        if values.iter().any(|v| !v.is_finite()) {
+            return Err(ContinuationError::NonFinite { context: self.context });
+        }
+        let sym = SymbolicSparseColMatRef::new_checked(self.n, self.n, &self.col_ptr, None, &self.row_idx);
+        let a = SparseColMatRef::new(sym, values);
+        let lu = Lu::try_new_with_symbolic(self.symbolic.clone(), a)
+            .map_err(|_| ContinuationError::SingularJacobian { context: self.context })?;
+        self.numeric = Some(lu);
+        Ok(())
+    }
+
+    /// Solve `A y = b` in place; a non-finite solution (zero pivot) is
+    /// [`ContinuationError::SingularJacobian`].
+    pub(crate) fn solve_in_place(&self, b: &mut [f64]) -> Result<()> {
+        let lu = self.numeric.as_ref().ok_or(ContinuationError::SingularJacobian { context: self.context })?;
+        lu.solve_in_place(MatMut::from_column_major_slice_mut(b, self.n, 1));
+        if b.iter().any(|v| !v.is_finite()) {
+            return Err(ContinuationError::SingularJacobian { context: self.context });
+        }
+        Ok(())
+    }
+
+    /// The last numeric factorisation (for the shift-invert operator).
+    pub(crate) fn numeric(&self) -> Option<&Lu<usize, f64>> {
+        self.numeric.as_ref()
+    }
+}
+
+/// The bordered matrix `M = [[f_x, f_p], [c_xᵀ, c_p]]` of size `n + 1`.
+///
+/// A dense last row would make the symbolic LU dense (the structure of the
+/// LU factors with partial pivoting is bounded by that of `MᵀM`), so `M` is
+/// factored as a rank-one update of the sparse matrix
+/// `M₀ = [[f_x, f_p], [c_k e_kᵀ]]` whose last row keeps only the entry `k`
+/// where the tangent `τ` is largest (Keller's local parametrisation, regular
+/// wherever the branch is): with `M = M₀ + e_{n+1} uᵀ`,
+/// `M⁻¹ r = y − w (uᵀ y) / (1 + uᵀ w)`, `y = M₀⁻¹ r`, `w = M₀⁻¹ e_{n+1}`
+/// (Sherman–Morrison). One symbolic factorisation per index `k` in use is
+/// kept.
+#[derive(Clone, Debug)]
+pub(crate) struct BorderedLu {
+    n: usize,
+    cache: Vec<(usize, SparseFactor)>,
+    current: usize,
+    values: Vec<f64>,
+    u: Vec<f64>,
+    w: Vec<f64>,
+    denom: f64,
+}
+
+impl BorderedLu {
+    pub(crate) fn new(pattern: &SparsityPattern) -> Result<Self> {
+        let n = pattern.n();
+        let mut me = BorderedLu { n, cache: Vec::new(), current: 0, values: Vec::new(), u: vec![0.0; n + 1], w: vec![0.0; n + 1], denom: 1.0 };
+        me.select(pattern, n)?;
+        Ok(me)
+    }
+
+    /// Make the structure with last-row entry `k` current.
+    fn select(&mut self, pattern: &SparsityPattern, k: usize) -> Result<()> {
+        if let Some(pos) = self.cache.iter().position(|(kk, _)| *kk == k) {
+            self.current = pos;
+            return Ok(());
+        }
+        let n = self.n;
+        let mut col_ptr = Vec::with_capacity(n + 2);
+        let mut row_idx = Vec::with_capacity(pattern.nnz() + n + 2);
+        col_ptr.push(0);
+        for j in 0..n {
+            row_idx.extend_from_slice(pattern.col(j));
+            if j == k {
+                row_idx.push(n);
+            }
+            col_ptr.push(row_idx.len());
+        }
+        row_idx.extend(0..=n);
+        col_ptr.push(row_idx.len());
+        let f = SparseFactor::new(n + 1, col_ptr, row_idx, "sparse bordered Jacobian")?;
+        self.cache.push((k, f));
+        self.current = self.cache.len() - 1;
+        Ok(())
+    }
+
+    /// Factor `[[f_x, f_p], [c_xᵀ, c_p]]`, with `k` the index of the largest
+    /// tangent component (`n` for the parameter).
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn factor(&mut self, pattern: &SparsityPattern, fx: &[f64], fp: &[f64], cx: &[f64], cp: f64, k: usize) -> Result<()> {
+        let n = self.n;
+        self.select(pattern, k)?;
+        let nnz = pattern.nnz() + n + 1 + usize::from(k < n);
+        self.values.clear();
+        self.values.reserve(nnz);
+        for j in 0..n {
+            let (a, b) = (pattern.col_ptr()[j], pattern.col_ptr()[j + 1]);
+            self.values.extend_from_slice(&fx[a..b]);
+            if j == k {
+                self.values.push(cx[j]);
+            }
+        }
+        self.values.extend_from_slice(fp);
+        self.values.push(if k == n { cp } else { 0.0 });
+        let factor = &mut self.cache[self.current].1;
+        factor.factor(&self.values)?;
+        for j in 0..n {
+            self.u[j] = if j == k { 0.0 } else { cx[j] };
+        }
+        self.u[n] = if k == n { 0.0 } else { cp };
+        self.w.iter_mut().for_each(|v| *v = 0.0);
+        self.w[n] = 1.0;
+        factor.solve_in_place(&mut self.w)?;
+        let uw: f64 = self.u.iter().zip(&self.w).map(|(a, b)| a * b).sum();
+        self.denom = 1.0 + uw;
+        if !(self.denom.abs() > 64.0 * f64::EPSILON * (1.0 + uw.abs())) {
+            return Err(ContinuationError::SingularJacobian { context: "sparse bordered Jacobian" });
+        }
+        Ok(())
+    }
+
+    pub(crate) fn solve_in_place(&self, b: &mut [f64]) -> Result<()> {
+        self.cache[self.current].1.solve_in_place(b)?;
+        let uy: f64 = self.u.iter().zip(b.iter()).map(|(a, c)| a * c).sum();
+        let t = uy / self.denom;
+        for (bi, wi) in b.iter_mut().zip(&self.w) {
+            *bi -= wi * t;
+        }
+        Ok(())
+    }
+}
+
+/// `f_x − σ I` on the pattern of `f_x` plus the diagonal.
+#[derive(Clone, Debug)]
+pub(crate) struct ShiftedLu {
+    /// For each entry of the shifted structure: the index into the `f_x`
+    /// values, or `usize::MAX` for an added diagonal.
+    source: Vec<usize>,
+    diag: Vec<usize>,
+    factor: SparseFactor,
+    values: Vec<f64>,
+    pub(crate) shift: f64,
+}
+
+impl ShiftedLu {
+    pub(crate) fn new(pattern: &SparsityPattern) -> Result<Self> {
+        let n = pattern.n();
+        let mut col_ptr = Vec::with_capacity(n + 1);
+        let mut row_idx = Vec::new();
+        let mut source = Vec::new();
+        let mut diag = vec![0usize; n];
+        col_ptr.push(0);
+        for j in 0..n {
+            let base = pattern.col_ptr()[j];
+            let col = pattern.col(j);
+            let mut placed = false;
+            for (k, &i) in col.iter().enumerate() {
+                if !placed && i > j {
+                    diag[j] = row_idx.len();
+                    row_idx.push(j);
+                    source.push(usize::MAX);
+                    placed = true;
+                }
+                if i == j {
+                    diag[j] = row_idx.len();
+                    placed = true;
+                }
+                row_idx.push(i);
+                source.push(base + k);
+            }
+            if !placed {
+                diag[j] = row_idx.len();
+                row_idx.push(j);
+                source.push(usize::MAX);
+            }
+            col_ptr.push(row_idx.len());
+        }
+        let values = vec![0.0; row_idx.len()];
+        let factor = SparseFactor::new(n, col_ptr, row_idx, "shifted Jacobian f_x - sigma I")?;
+        Ok(ShiftedLu { source, diag, factor, values, shift: 0.0 })
+    }
+
+    /// Factor `f_x − σ I`.
+    pub(crate) fn factor(&mut self, fx: &[f64], sigma: f64) -> Result<()> {
+        for (v, &s) in self.values.iter_mut().zip(&self.source) {
+            *v = if s == usize::MAX { 0.0 } else { fx[s] };
+        }
+        for &d in &self.diag {
+            self.values[d] -= sigma;
+        }
+        self.shift = sigma;
+        self.factor.factor(&self.values)
+    }
+
+    pub(crate) fn lu(&self) -> Option<&Lu<usize, f64>> {
+        self.factor.numeric()
+    }
+}

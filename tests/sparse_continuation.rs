@@ -1,0 +1,395 @@
+//! The sparse continuation path on discretised PDEs: 2-D Bratu folds,
+//! Brusselator Hopf and Turing thresholds (closed forms of the discrete
+//! system), agreement with the dense engine, and no `n × n` allocation.
+
+use nalgebra::{allocator::Allocator, DVector, DefaultAllocator, Dyn, OVector};
+use nanoswim::continuation::sparse::*;
+use nanoswim::continuation::*;
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+// ---- largest single allocation of the current thread --------------------
+
+struct Tracking;
+thread_local! {
+    static TRACK: Cell<bool> = const { Cell::new(false) };
+    static LARGEST: Cell<usize> = const { Cell::new(0) };
+}
+unsafe impl GlobalAlloc for Tracking {
+    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
+        let _ = TRACK.try_with(|t| {
+            if t.get() {
+                let _ = LARGEST.try_with(|m| m.set(m.get().max(l.size())));
+            }
+        });
+        unsafe { System.alloc(l) }
+    }
+    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
+        unsafe { System.dealloc(p, l) }
+    }
+    unsafe fn realloc(&self, p: *mut u8, l: Layout, new: usize) -> *mut u8 {
+        let _ = TRACK.try_with(|t| {
+            if t.get() {
+                let _ = LARGEST.try_with(|m| m.set(m.get().max(new)));
+            }
+        });
+        unsafe { System.realloc(p, l, new) }
+    }
+}
+#[global_allocator]
+static GLOBAL: Tracking = Tracking;
+
+// ---- problems ------------------------------------------------------------
+
+/// 2-D Bratu `Δu + λ eᵘ = 0` on the unit square, zero Dirichlet data,
+/// 5-point differences on an `N × N` interior grid (`h = 1/(N+1)`).
+struct Bratu2 {
+    m: usize,
+}
+impl Problem for Bratu2 {
+    type N = Dyn;
+    fn dim(&self) -> Dyn {
+        Dyn(self.m * self.m)
+    }
+    fn residual<D: DualScalar>(&self, u: &OVector<D, Dyn>, lam: D) -> OVector<D, Dyn>
+    where
+        DefaultAllocator: Allocator<Dyn>,
+    {
+        let m = self.m;
+        let h2 = ((m + 1) as f64).powi(2);
+        let zero = D::from(0.0);
+        OVector::<D, Dyn>::from_fn(m * m, |k, _| {
+            let (i, j) = (k % m, k / m);
+            let w = if i > 0 { u[k - 1] } else { zero };
+            let e = if i + 1 < m { u[k + 1] } else { zero };
+            let s = if j > 0 { u[k - m] } else { zero };
+            let n = if j + 1 < m { u[k + m] } else { zero };
+            (w + e + s + n - u[k] * 4.0) * h2 + lam * u[k].exp()
+        })
+    }
+}
+impl SparseProblem for Bratu2 {
+    fn jacobian_pattern(&self) -> Option<SparsityPattern> {
+        let m = self.m;
+        let mut e = Vec::new();
+        for k in 0..m * m {
+            let (i, j) = (k % m, k / m);
+            e.push((k, k));
+            if i > 0 {
+                e.push((k, k - 1));
+            }
+            if i + 1 < m {
+                e.push((k, k + 1));
+            }
+            if j > 0 {
+                e.push((k, k - m));
+            }
+            if j + 1 < m {
+                e.push((k, k + m));
+            }
+        }
+        SparsityPattern::from_entries(m * m, e).ok()
+    }
+}
+
+/// Brusselator `u_t = D_u u_xx + A − (B+1)u + u²v`, `v_t = D_v v_xx + Bu − u²v`
+/// on `[0, L]`, Neumann, `n` cells (cell-centred, `h = L/n`, mirrored ghost
+/// cells), unknowns interleaved `(u_0, v_0, u_1, v_1, ...)`, parameter `B`.
+/// The discrete Laplacian has eigenvalues `−μ_k`, `μ_k = (4/h²) sin²(kπ/(2n))`.
+struct Bruss {
+    n: usize,
+    a: f64,
+    len: f64,
+    du: f64,
+    dv: f64,
+}
+impl Bruss {
+    fn mu(&self, k: usize) -> f64 {
+        let h = self.len / self.n as f64;
+        4.0 / (h * h) * (k as f64 * std::f64::consts::PI / (2.0 * self.n as f64)).sin().powi(2)
+    }
+    fn state(&self, b: f64) -> DVector<f64> {
+        DVector::from_fn(2 * self.n, |i, _| if i % 2 == 0 { self.a } else { b / self.a })
+    }
+}
+impl Problem for Bruss {
+    type N = Dyn;
+    fn dim(&self) -> Dyn {
+        Dyn(2 * self.n)
+    }
+    fn residual<D: DualScalar>(&self, x: &OVector<D, Dyn>, b: D) -> OVector<D, Dyn>
+    where
+        DefaultAllocator: Allocator<Dyn>,
+    {
+        let n = self.n;
+        let h = self.len / n as f64;
+        let ih2 = 1.0 / (h * h);
+        OVector::<D, Dyn>::from_fn(2 * n, |r, _| {
+            let i = r / 2;
+            let (l, rr) = (if i > 0 { i - 1 } else { i }, if i + 1 < n { i + 1 } else { i });
+            let (u, v) = (x[2 * i], x[2 * i + 1]);
+            if r % 2 == 0 {
+                let lap = (x[2 * l] + x[2 * rr] - u * 2.0) * ih2;
+                lap * self.du + self.a - (b + 1.0) * u + u * u * v
+            } else {
+                let lap = (x[2 * l + 1] + x[2 * rr + 1] - v * 2.0) * ih2;
+                lap * self.dv + b * u - u * u * v
+            }
+        })
+    }
+}
+impl SparseProblem for Bruss {} // pattern detected
+
+fn fold_of(branch: &Branch<Dyn>) -> &Bifurcation<Dyn> {
+    branch.bifurcations.iter().find(|b| b.kind == BifurcationKind::Fold).expect("a fold")
+}
+
+fn bratu_settings() -> ContinuationSettings {
+    ContinuationSettings { ds: 0.1, ds_max: 0.5, p_min: -1.0, p_max: 8.0, max_steps: 200, ..Default::default() }
+}
+
+fn bratu_fold(m: usize) -> (Branch<Dyn>, usize) {
+    let pr = Bratu2 { m };
+    let mut s = bratu_settings();
+    s.max_steps = 60;
+    let run = SparseContinuation::new(&pr, &DVector::zeros(m * m), 0.0, s, SparseSettings::default()).unwrap();
+    let colours = run.n_colours();
+    // stop once past the fold
+    let mut points = Vec::new();
+    let mut bifs = Vec::new();
+    for r in run {
+        let pt = r.unwrap();
+        let past = pt.tangent_p < 0.0 && pt.p < 6.0;
+        bifs.extend(pt.bifurcations.iter().cloned());
+        points.push(pt);
+        if past {
+            break;
+        }
+    }
+    (Branch { points, bifurcations: bifs, stop_reason: StopReason::MaxSteps }, colours)
+}
+
+// ---- 2-D Bratu -------------------------------------------------------------
+
+#[test]
+fn bratu2d_discrete_folds_n20_n40() {
+    for (m, reference) in [(20, 6.804690882680), (40, 6.807229187631)] {
+        let (branch, colours) = bratu_fold(m);
+        assert!(colours <= 7, "5-point stencil colours: {colours}");
+        let f = fold_of(&branch);
+        assert!(f.located);
+        assert!((f.p - reference).abs() <= 1e-10 * reference, "N = {m}: fold {} vs {reference}", f.p);
+        // a simple real eigenvalue crosses zero at the fold
+        assert_eq!((f.unstable_before, f.unstable_after), (Some(0), Some(1)));
+        let rightmost = f.eigenvalues.as_ref().unwrap()[0];
+        assert!(rightmost.norm() <= 1e-6 * 8.0 * ((m + 1) as f64).powi(2), "{rightmost}");
+        // the lower branch is stable: the first point is the trivial state at λ = 0,
+        // whose rightmost eigenvalue is -2π² h-corrected: -(8/h²) sin²(πh/2)
+        let h = 1.0 / (m + 1) as f64;
+        let l0 = -8.0 / (h * h) * (std::f64::consts::PI * h / 2.0).sin().powi(2);
+        let st = branch.points[0].stability.as_ref().unwrap();
+        assert!((st.eigenvalues[0].re - l0).abs() <= 1e-9 * l0.abs(), "{} vs {l0}", st.eigenvalues[0]);
+        assert!(st.stable);
+    }
+}
+
+/// Slow (N = 80 and 100): run with `cargo test --release -- --ignored`.
+#[test]
+#[ignore]
+fn bratu2d_folds_n80_n100_converge_at_second_order() {
+    let continuum = 6.80812442259;
+    let mut grids = vec![(40usize, 6.807229187631)];
+    for m in [80usize, 100] {
+        grids.push((m, fold_of(&bratu_fold(m).0).p));
+    }
+    for w in grids.windows(2) {
+        let ((m0, f0), (m1, f1)) = (w[0], w[1]);
+        let (h0, h1) = (1.0 / (m0 + 1) as f64, 1.0 / (m1 + 1) as f64);
+        // monotone approach from below at second order: the error ratio is (h0/h1)²
+        let ratio = (continuum - f0) / (continuum - f1);
+        assert!((ratio - (h0 / h1).powi(2)).abs() <= 0.05 * ratio, "N = {m0}, {m1}: ratio {ratio}");
+        // Richardson extrapolation of the two grids recovers the continuum fold
+        let rich = (f1 * h0 * h0 - f0 * h1 * h1) / (h0 * h0 - h1 * h1);
+        assert!((rich - continuum).abs() <= 1e-6 * continuum, "{rich}");
+    }
+}
+
+// ---- Brusselator ------------------------------------------------------------
+
+fn bruss_run(pr: &Bruss, b0: f64, b1: f64, nev: usize) -> Branch<Dyn> {
+    let s = ContinuationSettings { ds: 0.05, ds_max: 0.2, p_min: 0.0, p_max: b1, max_steps: 400, ..Default::default() };
+    let sp = SparseSettings { nev, ..Default::default() };
+    SparseContinuation::new(pr, &pr.state(b0), b0, s, sp).unwrap().run()
+}
+
+#[test]
+fn brusselator_hopf_first_n1000() {
+    // Turing needs B >= (1 + A sqrt(D_u/D_v))² = 14.7: the Hopf points of the
+    // modes k = 0, 1 (trace_k = B − 1 − A² − (D_u + D_v) μ_k = 0) come first
+    let pr = Bruss { n: 1000, a: 2.0, len: 10.0, du: 1.0, dv: 0.5 };
+    let a2 = pr.a * pr.a;
+    let b_h = |k: usize| 1.0 + a2 + (pr.du + pr.dv) * pr.mu(k);
+    // ω² = det of the mode's 2x2 block at its Hopf point
+    let omega = |k: usize| {
+        let (m, b) = (pr.mu(k), b_h(k));
+        ((1.0 - b + pr.du * m) * (a2 + pr.dv * m) + b * a2).sqrt()
+    };
+    let branch = bruss_run(&pr, 4.0, b_h(1) + 0.1, 8);
+    let bifs = &branch.bifurcations;
+    assert!(bifs.len() >= 2, "{:?}", bifs.iter().map(|b| (b.kind, b.p)).collect::<Vec<_>>());
+    for (k, b) in bifs.iter().take(2).enumerate() {
+        assert_eq!(b.kind, BifurcationKind::Hopf);
+        assert!(b.located);
+        assert!((b.p - b_h(k)).abs() <= 1e-8 * b_h(k), "mode {k}: {} vs {}", b.p, b_h(k));
+        assert!((b.hopf.unwrap().omega - omega(k)).abs() <= 1e-8 * omega(k));
+        assert_eq!((b.unstable_before, b.unstable_after), (Some(2 * k), Some(2 * k + 2)));
+    }
+    assert!((omega(0) - pr.a).abs() <= 1e-12 * pr.a);
+    assert_eq!(branch.points.last().unwrap().stability.as_ref().unwrap().n_unstable, 4);
+}
+
+#[test]
+fn brusselator_turing_first_n1000() {
+    let pr = Bruss { n: 1000, a: 2.0, len: 10.0, du: 1.0, dv: 8.0 };
+    let a2 = pr.a * pr.a;
+    let mut bk: Vec<(f64, usize)> = (1..pr.n)
+        .map(|k| {
+            let m = pr.mu(k);
+            ((1.0 + pr.du * m) * (a2 + pr.dv * m) / (pr.dv * m), k)
+        })
+        .collect();
+    bk.sort_by(|x, y| x.0.total_cmp(&y.0));
+    let (b1, b2) = (bk[0].0, bk[1].0);
+    assert!(b2 < 1.0 + a2 && b2 - b1 > 1e-3, "{bk:?}");
+    let branch = bruss_run(&pr, 2.0, 0.5 * (b2 + (bk[2].0.min(1.0 + a2))), 8);
+    let bifs = &branch.bifurcations;
+    assert!(bifs.len() >= 2, "{:?}", bifs.iter().map(|b| (b.kind, b.p)).collect::<Vec<_>>());
+    for (b, (bref, after)) in bifs.iter().zip([(b1, 1), (b2, 2)]) {
+        assert_eq!(b.kind, BifurcationKind::BranchPoint);
+        assert!(b.located);
+        assert!((b.p - bref).abs() <= 1e-8 * bref, "{} vs {bref}", b.p);
+        assert_eq!(b.unstable_after, Some(after));
+    }
+    assert_eq!(branch.points.last().unwrap().stability.as_ref().unwrap().n_unstable, 2);
+    // the trivial state stays on the branch: u = A, v = B/A
+    for pt in &branch.points {
+        let want = pr.state(pt.p);
+        assert!((&pt.x - &want).amax() <= 1e-9 * want.amax());
+    }
+}
+
+// ---- agreement with the dense engine ---------------------------------------
+
+fn fixed_steps(p_max: f64, ds: f64) -> ContinuationSettings {
+    ContinuationSettings { ds, ds_min: ds, ds_max: ds, step_growth: 1.0, max_angle: 3.0, p_min: -1.0, p_max, max_steps: 90, ..Default::default() }
+}
+
+fn agree(dense: &Branch<Dyn>, sparse: &Branch<Dyn>, nev: usize) {
+    assert_eq!(dense.points.len(), sparse.points.len());
+    for (d, s) in dense.points.iter().zip(&sparse.points) {
+        let sc = 1.0 + d.x.amax();
+        assert!((d.p - s.p).abs() <= 1e-9 * (1.0 + d.p.abs()), "p {} vs {}", d.p, s.p);
+        assert!((&d.x - &s.x).amax() <= 1e-9 * sc);
+        assert!((d.tangent_p - s.tangent_p).abs() <= 1e-7);
+        assert!((&d.tangent_x - &s.tangent_x).amax() <= 1e-7 * (1.0 + d.tangent_x.amax()));
+        let (ds, ss) = (d.stability.as_ref().unwrap(), s.stability.as_ref().unwrap());
+        assert_eq!(ds.n_unstable, ss.n_unstable);
+        assert_eq!(ds.n_unstable_complex, ss.n_unstable_complex);
+        // the tracked eigenvalues are the nev dense ones nearest 0
+        let mut all: Vec<_> = ds.eigenvalues.iter().copied().collect();
+        all.sort_by(|a, b| a.norm().total_cmp(&b.norm()));
+        let scale = all.last().unwrap().norm();
+        for l in &all[..nev.min(ss.eigenvalues.len()) - 1] {
+            assert!(ss.eigenvalues.iter().any(|m| (m - l).norm() <= 1e-8 * scale), "{l} not in {:?}", ss.eigenvalues);
+        }
+    }
+    let kinds = |b: &Branch<Dyn>| b.bifurcations.iter().map(|x| x.kind).collect::<Vec<_>>();
+    assert_eq!(kinds(dense), kinds(sparse));
+    for (a, b) in dense.bifurcations.iter().zip(&sparse.bifurcations) {
+        assert!((a.p - b.p).abs() <= 1e-9 * (1.0 + a.p.abs()), "{:?} {} vs {}", a.kind, a.p, b.p);
+        assert_eq!((a.unstable_before, a.unstable_after), (b.unstable_before, b.unstable_after));
+    }
+}
+
+#[test]
+fn sparse_and_dense_agree_point_by_point() {
+    let nev = 8;
+    let sp = SparseSettings { nev, ..Default::default() };
+    // Bratu N = 8 (64 unknowns) through its fold
+    let pr = Bratu2 { m: 8 };
+    let x0 = DVector::zeros(64);
+    let dense = Continuation::new(&pr, &x0, 0.0, fixed_steps(8.0, 0.1)).unwrap().run();
+    let sparse = SparseContinuation::new(&pr, &x0, 0.0, fixed_steps(8.0, 0.1), sp.clone()).unwrap().run();
+    assert!(dense.bifurcations.iter().any(|b| b.kind == BifurcationKind::Fold), "{:?} {:?}", dense.stop_reason, dense.points.iter().map(|p| p.p).collect::<Vec<_>>());
+    agree(&dense, &sparse, nev);
+    // Brusselator n = 10 (20 unknowns) through two Hopf points
+    let br = Bruss { n: 10, a: 2.0, len: 10.0, du: 1.0, dv: 0.5 };
+    let x0 = br.state(4.5);
+    let dense = Continuation::new(&br, &x0, 4.5, fixed_steps(5.6, 0.02)).unwrap().run();
+    let sparse = SparseContinuation::new(&br, &x0, 4.5, fixed_steps(5.6, 0.02), sp.clone()).unwrap().run();
+    assert!(dense.bifurcations.iter().filter(|b| b.kind == BifurcationKind::Hopf).count() >= 2);
+    agree(&dense, &sparse, nev);
+    // the automatic switch: dense below `dense_below` (all 20 eigenvalues), sparse above
+    let auto_dense = continuation_auto(&br, &x0, 4.5, fixed_steps(5.6, 0.02), SparseSettings { dense_below: 21, ..sp.clone() }).unwrap();
+    let auto_sparse = continuation_auto(&br, &x0, 4.5, fixed_steps(5.6, 0.02), SparseSettings { dense_below: 20, ..sp }).unwrap();
+    assert_eq!(auto_dense.points[0].stability.as_ref().unwrap().eigenvalues.len(), 20);
+    assert_eq!(auto_sparse.points[0].stability.as_ref().unwrap().eigenvalues.len(), nev);
+}
+
+// ---- memory, colouring, errors ---------------------------------------------
+
+#[test]
+fn no_dense_n_by_n_allocation_on_the_sparse_path() {
+    let pr = Bratu2 { m: 40 };
+    let n = 1600;
+    TRACK.with(|t| t.set(true));
+    let run = SparseContinuation::new(&pr, &DVector::zeros(n), 0.0, bratu_settings(), SparseSettings::default()).unwrap();
+    let pts: Vec<_> = run.take(8).map(|r| r.unwrap()).collect();
+    TRACK.with(|t| t.set(false));
+    let largest = LARGEST.with(|m| m.get());
+    assert_eq!(pts.len(), 8);
+    // an n × n f64 matrix is 20.5 MB; the largest block here is the Krylov
+    // basis (n × 65) or the LU factors
+    assert!(largest < n * n * 8 / 4, "largest allocation {largest} bytes");
+}
+
+#[test]
+fn detected_pattern_and_coloured_jacobian_match_the_dense_one() {
+    let pr = Bruss { n: 30, a: 2.0, len: 5.0, du: 1.0, dv: 3.0 };
+    let x = DVector::from_fn(60, |i, _| 1.0 + 0.1 * (i as f64).sin());
+    let pat = SparsityPattern::detect(&pr, &x, 3.0).unwrap();
+    // per cell: u row touches u_{i±1}, u_i, v_i; v row v_{i±1}, u_i, v_i
+    assert_eq!(pat.nnz(), 60 * 4 - 4);
+    let col = pat.colouring();
+    let lin = linearize_coloured(&pr, &pat, &col, &x, 3.0);
+    let dense = linearize(&pr, &x, 3.0);
+    for j in 0..60 {
+        for i in 0..60 {
+            let v = pat.position(i, j).map(|k| lin.fx[k]).unwrap_or(0.0);
+            assert!((v - dense.fx[(i, j)]).abs() <= 1e-12 * dense.fx.amax(), "({i}, {j})");
+        }
+    }
+    assert!((&lin.fp - &dense.fp).amax() <= 1e-14);
+    let v = DVector::from_fn(60, |i, _| (i as f64).cos());
+    let (f, jv) = jacobian_vector_product(&pr, &x, 3.0, &v, 0.5);
+    assert!((&f - &dense.f).amax() <= 1e-14);
+    let want = &dense.fx * &v + &dense.fp * 0.5;
+    assert!((jv - &want).amax() <= 1e-12 * want.amax());
+}
+
+#[test]
+fn bad_input_gives_typed_errors() {
+    let pr = Bratu2 { m: 5 };
+    let x0 = DVector::zeros(25);
+    let s = bratu_settings();
+    let bad = |sp: SparseSettings| SparseContinuation::new(&pr, &x0, 0.0, s.clone(), sp).err();
+    assert!(matches!(bad(SparseSettings { nev: 0, ..Default::default() }), Some(ContinuationError::InvalidSettings { field: "nev", .. })));
+    assert!(matches!(bad(SparseSettings { shift: f64::NAN, ..Default::default() }), Some(ContinuationError::InvalidSettings { field: "shift", .. })));
+    assert!(matches!(bad(SparseSettings { eig_tol: 0.0, ..Default::default() }), Some(ContinuationError::InvalidSettings { field: "eig_tol", .. })));
+    let wrong = SparseContinuation::new(&pr, &DVector::zeros(24), 0.0, s.clone(), SparseSettings::default()).err();
+    assert!(matches!(wrong, Some(ContinuationError::DimensionMismatch { expected: 25, got: 24 })));
+    let mut nan = x0.clone();
+    nan[3] = f64::NAN;
+    let e = SparseContinuation::new(&pr, &nan, 0.0, s, SparseSettings::default()).err();
+    assert!(matches!(e, Some(ContinuationError::NonFinite { .. })));
+}
