@@ -29,7 +29,7 @@ use super::hopf::first_lyapunov_coefficient;
 use super::linalg::Weights;
 use super::derivatives::linearize;
 use super::newton::{correct_arclength_from, tangent, Corrected, TangentInfo};
-use super::point::{Bifurcation, BifurcationKind, Criticality, HopfInfo, Point};
+use super::point::{Accuracy, Bifurcation, BifurcationKind, Criticality, HopfInfo, Point};
 use super::problem::{DimAllocator, Problem};
 use super::settings::ContinuationSettings;
 use super::stability::{is_complex, stability, Stability};
@@ -192,7 +192,7 @@ where
         if !lin.is_finite() {
             return Err(ContinuationError::NonFinite { context: "residual or Jacobian at a branch point" });
         }
-        evaluate(Corrected { x: pt.x.clone(), p: pt.p, lin, iterations: 0 })
+        evaluate(Corrected::at(pt.x.clone(), pt.p, lin))
     };
     // z(σ): Newton on the hyperplane through z₀ + σ τ₀, warm-started from the
     // linear interpolation of the corrected bracket ends (much closer to the
@@ -229,10 +229,12 @@ where
         } else {
             (smp.t.tx, smp.t.tp)
         };
+        let accuracy = Accuracy { x: loc.width * tx.amax() + smp.c.err_x, p: loc.width * tp.abs() + smp.c.err_p };
         Bifurcation {
         kind,
-        located: loc.located,
+        located: loc.located && smp.c.converged,
         location_error: loc.width,
+        accuracy,
         p: smp.c.p,
         x: smp.c.x,
         tangent_x: tx,

@@ -5,8 +5,9 @@ use super::derivatives::linearize;
 use super::detection::detect_between;
 use super::error::{ContinuationError, Result};
 use super::linalg::Weights;
-use super::newton::{correct_arclength, correct_fixed_p, tangent, Corrected, TangentInfo};
-use super::point::{Branch, Point, StopReason};
+use super::newton::{correct_arclength, correct_fixed_p, residual_ok, tangent, Corrected, TangentInfo};
+use super::fold::locate_fold;
+use super::point::{Accuracy, Bifurcation, BifurcationKind, Branch, Point, StopReason};
 use super::problem::{DimAllocator, Problem, StateDim};
 use super::settings::ContinuationSettings;
 use super::stability::stability;
@@ -20,7 +21,8 @@ pub struct StartPoint<N: StateDim>
 where
     DefaultAllocator: DimAllocator<N>,
 {
-    /// State (must satisfy `‖f(x, p)‖_∞ ≤ residual_tol`).
+    /// State (must pass the residual test: `‖f(x, p)‖_∞ ≤ residual_tol · ‖f‖_ref`,
+    /// see [`crate::continuation::ContinuationSettings::residual_tol`]).
     pub x: OVector<f64, N>,
     /// Parameter.
     pub p: f64,
@@ -46,8 +48,10 @@ where
 ///    iterations they stand for;
 /// 3. new tangent from `[[f_x, f_p], [τ₀ᵀ W]] τ = (0, 1)`, normalised, so that
 ///    `⟨τ₀, τ⟩_w > 0`;
-/// 4. step control: on Newton failure, or if the angle `acos⟨τ₀, τ⟩_w`
-///    exceeds `max_angle`, `Δs` is halved and the step retried
+/// 4. step control: on Newton failure, if the angle `acos⟨τ₀, τ⟩_w`
+///    exceeds `max_angle`, or if the secant `z − z₀` makes an angle larger
+///    than `max_angle` with `τ₀` or with `τ` (the corrector jumped to another
+///    branch: parallel tangents, oblique secant), `Δs` is halved and the step retried
 ///    ([`ContinuationError::StepCollapsed`] below `ds_min`); after an easy
 ///    correction (≤ 3 iterations) `Δs ← min(step_growth Δs, ds_max)`, after a
 ///    hard one (≥ 70 % of `newton_max_iter`) `Δs ← Δs / 2`;
@@ -139,7 +143,7 @@ where
     /// Start from a point already on the branch with a given direction
     /// (no correction at fixed `p`; `direction` in the settings is ignored).
     /// Fails with [`ContinuationError::StartOffBranch`] if
-    /// `‖f(x, p)‖_∞ > residual_tol`.
+    /// the start fails the residual test (`‖f(x, p)‖_∞ > residual_tol · ‖f‖_ref`).
     pub fn from_start(problem: &'a P, start: &StartPoint<P::N>, settings: ContinuationSettings) -> Result<Self> {
         settings.validate()?;
         let nd = problem.dim();
@@ -156,12 +160,11 @@ where
         if !lin.is_finite() {
             return Err(ContinuationError::NonFinite { context: "residual or Jacobian at the start" });
         }
-        let res = lin.f.amax();
-        if res > settings.residual_tol {
-            return Err(ContinuationError::StartOffBranch { p: start.p, residual: res });
+        if !residual_ok(&lin, &start.x, start.p, &settings) {
+            return Err(ContinuationError::StartOffBranch { p: start.p, residual: lin.f.amax() });
         }
         let t = tangent(&lin, &start.tangent_x, start.tangent_p, &weights)?;
-        let c = Corrected { x: start.x.clone(), p: start.p, lin, iterations: 0 };
+        let c = Corrected::at(start.x.clone(), start.p, lin);
         Self::started(problem, settings, weights, c, t)
     }
 
@@ -215,6 +218,51 @@ where
         })
     }
 
+    /// Replace a fold located by bracketing with the solution of the
+    /// minimally augmented fold system ([`super::fold`]) when Newton on it
+    /// converges within one step `ds` of the bracket estimate (then
+    /// `located`). Otherwise (a degenerate fold) the better of the two
+    /// estimates (by their error estimates) is kept, `located` only if the
+    /// two agree to the update tolerance, and the accuracy covers their
+    /// distance.
+    fn refine_fold(&self, b: &mut Bifurcation<P::N>, ds: f64) {
+        let (s, w) = (&self.settings, &self.weights);
+        let Ok(fp) = locate_fold(self.problem, &b.x, b.p, &b.tangent_x, s, w) else {
+            b.located = false;
+            return;
+        };
+        if !(fp.x.iter().all(|v| v.is_finite()) && fp.p.is_finite()) || w.norm(&(&fp.x - &b.x), fp.p - b.p) > ds {
+            b.located = false;
+            return;
+        }
+        let (dx, dp) = ((&fp.x - &b.x).amax(), (fp.p - b.p).abs());
+        // the bracket estimate's own accuracy is inconsistent with the
+        // distance to the fold system's iterate: take the iterate
+        let inconsistent = fp.err_x.is_finite() && fp.err_p.is_finite() && (fp.err_x < dx || fp.err_p < dp);
+        if fp.converged || inconsistent {
+            let nrm = w.norm(&fp.v, 0.0);
+            let sign = if fp.v.dot(&b.tangent_x) < 0.0 { -1.0 } else { 1.0 };
+            if b.eigenvalues.is_some() {
+                b.eigenvalues = stability(&fp.lin.fx, s.stability_tol).ok().map(|st| st.eigenvalues);
+            }
+            b.tangent_x = fp.v * (sign / nrm);
+            b.tangent_p = 0.0;
+            b.x = fp.x;
+            b.p = fp.p;
+            b.test_value = 0.0;
+            b.located = fp.converged;
+            b.accuracy = Accuracy { x: fp.err_x, p: fp.err_p };
+        } else {
+            // a degenerate fold: the bracket estimate stays, located only if
+            // both estimates agree to the update tolerance
+            let tol_x = s.newton_tol * (1.0 + b.x.amax());
+            let tol_p = s.newton_tol * (1.0 + b.p.abs());
+            b.located = dx <= tol_x && dp <= tol_p;
+            let (ex, ep) = if fp.err_x.is_finite() && fp.err_p.is_finite() { (fp.err_x, fp.err_p) } else { (0.0, 0.0) };
+            b.accuracy = Accuracy { x: b.accuracy.x.max(dx + ex), p: b.accuracy.p.max(dp + ep) };
+        }
+    }
+
     /// The settings in use.
     pub fn settings(&self) -> &ContinuationSettings {
         &self.settings
@@ -253,7 +301,16 @@ where
             match attempt {
                 Ok((c, t)) => {
                     let cosang = w.dot(&t.tx, t.tp, &prev.tangent_x, prev.tangent_p);
-                    if cosang < cos_max && 0.5 * ds >= s.ds_min {
+                    // jump guard: on a smooth branch the secant lies between
+                    // the two tangents; a corrector that landed on another
+                    // branch gives a secant oblique to both (its distance from
+                    // the predictor is tan(angle) times the step)
+                    let (sx, sp) = (&c.x - &prev.x, c.p - prev.p);
+                    let sn = w.norm(&sx, sp);
+                    let jumped = sn > 0.0
+                        && (w.dot(&sx, sp, &prev.tangent_x, prev.tangent_p) < cos_max * sn
+                            || w.dot(&sx, sp, &t.tx, t.tp) < cos_max * sn);
+                    if (cosang < cos_max || jumped) && 0.5 * ds >= s.ds_min {
                         ds *= 0.5;
                         continue;
                     }
@@ -261,7 +318,12 @@ where
                     let step = prev.step + 1;
                     let arclength = prev.arclength + ds;
                     let mut pt = self.make_point(c, t.tx, t.tp, t.det_sign, arclength, step, ds)?;
-                    pt.bifurcations = detect_between(self.problem, s, w, prev, &pt)?;
+                    let mut found = detect_between(self.problem, s, w, prev, &pt)?;
+                    for b in found.iter_mut().filter(|b| b.kind == BifurcationKind::Fold) {
+                        self.refine_fold(b, ds);
+                    }
+                    found.retain(|b| b.p >= s.p_min && b.p <= s.p_max);
+                    pt.bifurcations = found;
                     let mut next = ds;
                     if iters <= 3 {
                         next = (ds * s.step_growth).min(s.ds_max);
