@@ -137,31 +137,43 @@ fn regular_field_is_smooth_through_gimbal_lock() {
     assert!(sw.regular_field(&chart, &Vector4::new(0.0, 0.0, 0.4, 1.0)).is_ok());
 }
 
-/// Translation invariance (the rates do not depend on x, y, z) and time
-/// invariance in the rotating frame (shifting t and phi together).
+/// Translation and time invariance of the motion, on lab trajectories of the
+/// full 7-DOF model: a swimmer started at a shifted position follows the
+/// shifted trajectory, and one started a time `tau` later with its heading
+/// turned by `omega tau` follows the original trajectory turned by
+/// `R_z(omega tau)` about the field axis and delayed by `tau`.
 #[test]
 fn translation_and_time_invariance() {
+    use nanoswim::simulate::{integrate, Frame, IntegratorSettings, State};
     let mut rng = Rng::new(24);
-    for _ in 0..50 {
+    let settings = IntegratorSettings::default();
+    for _ in 0..6 {
         let p = general_params(&mut rng);
         let sw = Swimmer::first_principles(p).unwrap();
         let qa = random_qa(&mut rng);
-        let q0 = SVector::<f64, 7>::from_column_slice(&[0.0, 0.0, 0.0, qa[0], qa[1], qa[2], qa[3]]);
-        let mut q1 = q0;
-        q1[0] = 3.0;
-        q1[1] = -7.0;
-        q1[2] = 11.0;
-        let r0 = sw.full_rates(&q0, 0.0).unwrap();
-        assert!((sw.full_rates(&q1, 0.0).unwrap() - r0).norm() < 1e-12);
-        let tau = rng.uniform(0.0, 5.0);
-        let mut q2 = q0;
-        q2[3] += p.omega * tau;
-        let r2 = sw.full_rates(&q2, tau).unwrap();
-        // velocities rotate with the frame, rates are equal
-        let v = rot_z(p.omega * tau) * Vector3::new(r0[0], r0[1], r0[2]);
-        assert!((Vector3::new(r2[0], r2[1], r2[2]) - v).norm() < 1e-11);
-        for i in 3..7 {
-            assert!((r2[i] - r0[i]).abs() < 1e-11);
+        let span = 4.0 * std::f64::consts::PI / p.omega.abs();
+        let dt = span / 16.0;
+        let base = State::from_euler(0.0, Vector3::zeros(), qa[0], qa[1], qa[2], qa[3]);
+        let t0 = integrate(&sw, Frame::Lab, &base, span, dt, &settings).unwrap();
+        let scale = t0.samples.iter().map(|s| s.position.norm()).fold(1.0, f64::max);
+        // translation
+        let shift = Vector3::new(rng.uniform(-10.0, 10.0), rng.uniform(-10.0, 10.0), rng.uniform(-10.0, 10.0));
+        let shifted = State { position: shift, ..base };
+        let t1 = integrate(&sw, Frame::Lab, &shifted, span, dt, &settings).unwrap();
+        assert_eq!(t0.samples.len(), t1.samples.len());
+        for (a, b) in t0.samples.iter().zip(&t1.samples) {
+            assert!((b.position - shift - a.position).norm() < 1e-7 * (scale + shift.norm()), "translated path");
+            assert!((b.orientation - a.orientation).amax() < 1e-7 && (b.delta - a.delta).abs() < 1e-7);
+        }
+        // time: start at tau with phi advanced by omega tau
+        let tau = rng.uniform(0.1, 3.0);
+        let turn = rot_z(p.omega * tau);
+        let later = State { t: tau, position: Vector3::zeros(), orientation: turn * base.orientation, delta: base.delta };
+        let t2 = integrate(&sw, Frame::Lab, &later, tau + span, dt, &settings).unwrap();
+        for (a, b) in t0.samples.iter().zip(&t2.samples) {
+            assert!((b.t - tau - a.t).abs() < 1e-12 * (1.0 + b.t));
+            assert!((b.position - turn * a.position).norm() < 1e-7 * scale, "delayed path");
+            assert!((b.orientation - turn * a.orientation).amax() < 1e-7 && (b.delta - a.delta).abs() < 1e-7);
         }
     }
 }
