@@ -78,7 +78,25 @@ fn simulate_regimes() {
     assert_eq!((r1[1].as_str(), r4[1].as_str(), r20[1].as_str()), ("tumbling", "helical", "asynchronous"));
     let num = |r: &[String], i: usize| -> f64 { r[i].parse().unwrap() };
     assert!(num(&r1, 2).abs() < 1e-3, "tumbling V_z {}", r1[2]);
-    assert!((num(&r4, 2) - (-4.4806)).abs() < 1e-3, "helical V_z {}", r4[2]);
+    // the helical V_z is the continued equilibrium's at 4 Hz (printed to 4 decimals)
+    let p = PhysicalParams::paper_nominal();
+    let units = p.units().unwrap();
+    let sw = Swimmer::new(p.to_params(4.0).unwrap(), ModelVariant::FirstPrinciples).unwrap();
+    let vz4 = num(&r4, 2);
+    let d = nanoswim::analysis::bifurcation_diagram(&sw, &nanoswim::analysis::DiagramSettings::default()).unwrap();
+    let omega = units.omega(4.0);
+    let best = d
+        .helical
+        .iter()
+        .flat_map(|h| h.branch.points.windows(2))
+        .filter(|w| (w[0].omega - omega) * (w[1].omega - omega) <= 0.0 && w[0].stable() && w[1].stable())
+        .map(|w| {
+            let s = (omega - w[0].omega) / (w[1].omega - w[0].omega);
+            units.um_per_s(w[0].vz + s * (w[1].vz - w[0].vz))
+        })
+        .min_by(|a, b| (a - vz4).abs().total_cmp(&(b - vz4).abs()))
+        .expect("a stable helical state at 4 Hz");
+    assert!((vz4 - best).abs() <= 1e-3 * best.abs(), "helical V_z {} vs continued {best}", r4[2]);
     assert!(num(&r4, 3).abs() < 1e-3, "helical slip {}", r4[3]);
     assert!((num(&r20, 3) - (-10.84)).abs() < 0.05, "asynchronous slip {}", r20[3]);
 }

@@ -1,8 +1,25 @@
 //! Regimes at the paper's nominal physical parameters (4, 20, 40 Hz), from the
 //! paper's start, with their evidence; and a coarse sweep with bisection.
 
+use nanoswim::branches::{helical_point_at_delta, Twin};
 use nanoswim::model::{ModelVariant, PhysicalParams, Swimmer};
 use nanoswim::simulate::*;
+
+/// The closed-form helical branch through a simulated end state: at the
+/// simulated joint angle `|delta|` the closed form gives the equilibrium's
+/// frequency `omega(delta)` and state; returns (omega(delta), V_z in um/s,
+/// theta) of the twin swimming the same way as `vz`.
+fn closed_form_helical(f_hz: f64, delta: f64, vz: f64) -> (f64, f64, f64) {
+    let p = PhysicalParams::paper_nominal();
+    let units = p.units().unwrap();
+    let sw = Swimmer::new(p.to_params(f_hz).unwrap(), ModelVariant::FirstPrinciples).unwrap();
+    let b = Twin::BOTH
+        .iter()
+        .filter_map(|&t| helical_point_at_delta(&sw, delta.abs(), t).ok())
+        .find(|b| b.vz * vz > 0.0)
+        .expect("a closed-form twin swimming that way");
+    (b.omega, units.um_per_s(b.vz), b.theta)
+}
 
 fn report(f: f64, v: ModelVariant) -> SimulationReport {
     let r = simulate(&PhysicalParams::paper_nominal(), f, v, &RunSettings::default()).unwrap();
@@ -20,8 +37,12 @@ fn nominal_regimes_at_4_20_40_hz() {
     let r4 = report(4.0, fp);
     assert_eq!(r4.regime, Regime::Helical);
     assert!(r4.settled && r4.evidence.max_span() < 1e-9);
-    assert!((r4.vz_um_s - (-4.4806)).abs() < 1e-3, "{}", r4.vz_um_s);
-    assert!((r4.delta - 0.98149).abs() < 1e-4 && (r4.theta - 1.88893).abs() < 1e-4);
+    // the simulation settles on the closed-form helical equilibrium
+    let (omega, vz, theta) = closed_form_helical(4.0, r4.delta, r4.vz);
+    assert!((omega - r4.omega).abs() < 1e-7 * r4.omega, "closed-form omega(delta) {omega} vs the field's {}", r4.omega);
+    assert!((r4.vz_um_s - vz).abs() < 1e-6 * vz.abs(), "V_z {} vs closed form {vz}", r4.vz_um_s);
+    let pi = std::f64::consts::PI;
+    assert!((r4.theta - theta).abs() < 1e-6 || (r4.theta - (pi - theta)).abs() < 1e-6, "theta {} vs {theta}", r4.theta);
     let r20 = report(20.0, fp);
     assert_eq!(r20.regime, Regime::Asynchronous);
     assert!(r20.beta.is_none() && r20.evidence.beta_span > 100.0);

@@ -439,8 +439,9 @@ fn drag_model_versus_simplified_at_nominal_alpha() {
         })
         .collect();
     let nominal = diagrams().iter().filter(|c| c.0.starts_with("nominal"));
+    let nominal_cases = nominal.clone();
     let mut rows = Vec::new();
-    for (name, _, d) in nominal.chain(simplified.iter()) {
+    for (name, _, d) in nominal_cases.chain(simplified.iter()) {
         let w0 = d.omega_0.as_ref().expect("omega_0").point.omega;
         let so = match &d.step_out {
             StepOut::Hopf { omega, l1, imag, .. } => format!("Hopf omega {omega:.4} = {:.2} Hz (|Im| {imag:.3}, l1 {l1:?})", units.hz(*omega)),
@@ -450,8 +451,12 @@ fn drag_model_versus_simplified_at_nominal_alpha() {
         println!("{name:<44} omega_0 {w0:.5} = {:.4} Hz; step-out {so}", units.hz(w0));
         rows.push((name.clone(), units.hz(w0), d.step_out.clone()));
     }
-    // the drag model moves omega_0 by ~10 % only; both are far below the paper's 6.5 Hz
-    for r in &rows {
-        assert!(r.1 > 1.2 && r.1 < 1.5, "{}: omega_0 {} Hz", r.0, r.1);
+    // omega_0 of every diagram is the closed-form junction, in Hz through t_m:
+    // f_0 = omega_0 / (2 pi t_m)
+    let t_m = units.t_m;
+    for ((name, sw, _), r) in nominal.clone().chain(simplified.iter()).zip(&rows) {
+        let w0 = nanoswim::branches::omega_0(sw).unwrap().omega;
+        let f0 = w0 / (2.0 * std::f64::consts::PI * t_m);
+        assert!((r.1 - f0).abs() <= 1e-9 * f0, "{name}: omega_0 {} Hz vs closed form {f0} Hz", r.1);
     }
 }
