@@ -70,7 +70,7 @@ fn bratu_fold(m: usize) -> (Branch<Dyn>, usize) {
             break;
         }
     }
-    (Branch { points, bifurcations: bifs, stop_reason: StopReason::MaxSteps }, colours)
+    (Branch { points, bifurcations: bifs, warnings: Vec::new(), stop_reason: StopReason::MaxSteps }, colours)
 }
 
 // ---- 2-D Bratu -------------------------------------------------------------

@@ -8,7 +8,7 @@ use super::{SparseProblem, SparseSettings};
 use crate::continuation::detection::illinois;
 use crate::continuation::error::{ContinuationError, Result};
 use crate::continuation::linalg::Weights;
-use crate::continuation::point::{Bifurcation, BifurcationKind, Branch, HopfInfo, Point, StopReason};
+use crate::continuation::point::{Accuracy, Bifurcation, BifurcationKind, Branch, HopfInfo, Point, StopReason};
 use crate::continuation::settings::ContinuationSettings;
 use crate::continuation::stability::Stability;
 use crate::continuation::StartPoint;
@@ -473,6 +473,7 @@ impl<'a, P: SparseProblem> SparseContinuation<'a, P> {
             step,
             ds,
             newton_iterations: smp.c.iterations,
+            warnings: Vec::new(),
             bp_test: self.bp_sign,
             stability: smp.spec.as_ref().map(Self::stability_of),
             bifurcations: Vec::new(),
@@ -601,6 +602,7 @@ impl<'a, P: SparseProblem> SparseContinuation<'a, P> {
             kind,
             located,
             location_error: width,
+            accuracy: Accuracy { x: width * smp.tx.amax(), p: width * smp.tp.abs() },
             p: smp.c.p,
             x: smp.c.x,
             tangent_x: smp.tx,
@@ -709,7 +711,7 @@ impl<'a, P: SparseProblem> SparseContinuation<'a, P> {
                 Err(_) => break,
             }
         }
-        Branch { points, bifurcations, stop_reason: self.stop.clone().unwrap_or(StopReason::MaxSteps) }
+        Branch { points, bifurcations, warnings: Vec::new(), stop_reason: self.stop.clone().unwrap_or(StopReason::MaxSteps) }
     }
 }
 
