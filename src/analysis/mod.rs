@@ -7,7 +7,7 @@
 //! numerics). Stability is judged from the eigenvalues of the Jacobian of the
 //! rotating-frame field in exponential coordinates, which are the same in any
 //! chart at an equilibrium and free of the Euler chart's artifact at
-//! `theta = pi` (ERRATA item 13).
+//! `theta = pi` (`docs/errata.md` item 13).
 
 pub mod branch;
 pub mod conic;

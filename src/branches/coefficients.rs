@@ -16,7 +16,7 @@
 //! never from the paper's tables. For the simplified model (`eta = 1`, slender
 //! links) they relate to the paper's eq. SimEquaAiBi by
 //! `r_xx = -sin(d) a_1 / 4`, `r_xy = -sin(d) b_1 / 4`, `r_yx = a_2`, `r_yy = b_2`,
-//! `r_zz = a_3`, `r_dz = -a_4 = a_3 / 2` (ERRATA 6, 7).
+//! `r_zz = a_3`, `r_dz = -a_4 = a_3 / 2` (`docs/errata.md` items 6, 7).
 
 use super::error::BranchError;
 use crate::model::{DualScalar, Swimmer};

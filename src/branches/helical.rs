@@ -8,12 +8,12 @@
 //! * `P = r_yx S_p + r_yy C_p`, `u = -alpha delta / r_dz` (`u = omega cos theta`, row delta);
 //! * eq. HeBeta (row y'): `sin beta = -omega P`;
 //! * row z' with row delta: `cos beta = K = (alpha delta / r_dz)(r_zz - P C_p)/S_p`,
-//!   independent of `omega` (this is the corrected eq. scalatHe, ERRATA 14:
+//!   independent of `omega` (this is the corrected eq. scalatHe, `docs/errata.md` item 14:
 //!   `-(alpha delta/a_4)(a_3 - Y) = cos beta * (-s b_1/sqrt(a_1^2+b_1^2))`);
 //! * `omega^2 = (1 - K^2) / P^2` (the closed form of eq. scalatHe for `omega^2`);
 //! * eq. HeTheta: `theta = acos(u / omega) = acos(-alpha delta / (omega r_dz))`.
 //!
-//! Existence (ERRATA 14): `|K| <= 1` and `|alpha delta / (omega r_dz)| <= 1`.
+//! Existence (`docs/errata.md` item 14): `|K| <= 1` and `|alpha delta / (omega r_dz)| <= 1`.
 //! The second becomes an equality exactly where the helical family meets planar
 //! tumbling (`theta = pi`, see [`super::tumbling`]). The twins are mirror
 //! images: `K`, `P`, `sin psi`, `cos psi` change sign, `omega`, `theta` do not,

@@ -8,9 +8,9 @@
 //!   for the simplified model `r_dz = a_3/2 = -a_4`, i.e.
 //!   `omega = 3 alpha delta (3 - cos d)/(3 + cos d)` (first principles) or
 //!   `omega = 2 alpha delta (9 - cos^2 d)/(6 + cos d (4 + cos d / 3))` (printed `a_3`);
-//! * eq. TmbBpmP (corrected, ERRATA 8): `sin(psi - beta) = omega r_zz(delta)`.
+//! * eq. TmbBpmP (corrected, `docs/errata.md` item 8): `sin(psi - beta) = omega r_zz(delta)`.
 //!
-//! Only the planar phase `beta - psi` is physical at the gimbal lock (ERRATA 13).
+//! Only the planar phase `beta - psi` is physical at the gimbal lock (`docs/errata.md` item 13).
 //! The two roots `psi - beta = asin(omega r_zz)` ([`TumblingState::A`]) and
 //! `pi - asin(omega r_zz)` ([`TumblingState::B`]) are the two physical tumbling
 //! states; the paper's four chart branches a-d are chart points of these two.

@@ -7,7 +7,7 @@
 //! `A(q) = R(delta) diag(R_1^T, E(theta, psi), 1)` and
 //! `b(q, t) = (0, t_1 x R_1^T B(t), -alpha delta)` with the field
 //! `B(t) = (cos(omega t), sin(omega t), h)` (counter-clockwise about `+z` for
-//! `omega > 0`; ERRATA item 1). Units: lengths `l_1`, time `t_m`, torques `b m`.
+//! `omega > 0`; `docs/errata.md` item 1). Units: lengths `l_1`, time `t_m`, torques `b m`.
 //! Rows are body-frame force (3), torque about the head centre (3), joint moment (1).
 
 use super::chart::{euler_rate_matrix, euler_zxz};

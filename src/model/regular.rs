@@ -5,7 +5,7 @@
 //! is `u' = J_r^{-1}(u) w_rel`, `delta' = delta'`, with `(w_rel, delta')` from
 //! the body-frame balance ([`super::swimmer`]). Nothing here divides by
 //! `sin(theta)`: the field is finite and smooth through `theta = pi`, so planar
-//! tumbling can be integrated and linearised honestly (ERRATA item 13).
+//! tumbling can be integrated and linearised honestly (`docs/errata.md` item 13).
 
 use super::chart::{so3_exp_and_right_jacobian_inv, so3_exp_and_right_jacobian_inv_derivatives, EulerAngles, ExpChart};
 use super::error::ModelError;

@@ -6,7 +6,7 @@ use super::scalar::{c, DualScalar};
 ///
 /// The two differ only in the frame-rotation coupling of the `z'`-torque and
 /// joint rows (the coefficient `a_3(delta)`, and `a_4 = -a_3/2`, of the
-/// paper's eq. SimEquaAiBi; ERRATA item 6):
+/// paper's eq. SimEquaAiBi; `docs/errata.md` item 6):
 ///
 /// * first principles: `a_3 = 2 (3 + cos d) / (3 (3 - cos d))`,
 /// * printed: `a_3 = (6 + cos d (4 + cos d / 3)) / (9 - cos^2 d)`.
@@ -59,7 +59,7 @@ impl ModelVariant {
 }
 
 /// `a_3(delta) = 2 (3 + cos d) / (3 (3 - cos d))`, the first-principles
-/// frame-rotation coefficient of the simplified model (ERRATA item 6).
+/// frame-rotation coefficient of the simplified model (`docs/errata.md` item 6).
 pub fn a3_first_principles<D: DualScalar>(delta: D) -> D {
     let cd = delta.cos();
     (cd + c::<D>(3.0)) * c::<D>(2.0) / ((c::<D>(3.0) - cd) * c::<D>(3.0))

@@ -7,7 +7,7 @@
 //!
 //! * the **phase** is `beta` unwrapped in time; when the window is planar
 //!   (`max |sin theta| < planar_tol`) `beta` is not defined (gimbal lock of the
-//!   ZXZ chart, ERRATA 13) and the physical in-plane phase `beta - psi`
+//!   ZXZ chart, `docs/errata.md` item 13) and the physical in-plane phase `beta - psi`
 //!   (at `theta = pi`) or `beta + psi` (at `theta = 0`) is used instead;
 //! * the **spans** are `max - min` of the phase, `theta` and `delta` over the window;
 //! * the **slip rate** is the phase drift per time over `2 pi`:
