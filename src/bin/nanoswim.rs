@@ -253,9 +253,12 @@ fn non_negative(s: &str) -> Result<f64, String> {
 /// Common options of the commands that run the step-out search.
 #[derive(Args, Debug, Clone)]
 struct Search {
-    /// Step-out search limit in omega = Omega t_m (for h != 0 it must exceed 2, where the helical families are started).
+    /// Continuation limit in omega = Omega t_m (for h != 0 it must exceed 2, where the helical families are started).
     #[arg(long, default_value_t = Resolution::default().diagram.omega_max, value_parser = positive, allow_hyphen_values = true)]
     omega_max: f64,
+    /// Limit of the closed-form step-out search past the continuation, in omega (h = 0; at least --omega-max).
+    #[arg(long, default_value_t = Resolution::default().diagram.search_max, value_parser = positive, allow_hyphen_values = true)]
+    search_max: f64,
 }
 
 #[derive(Args, Debug, Clone)]
@@ -332,7 +335,10 @@ impl Physical {
 }
 
 fn resolution(search: &Search) -> Resolution {
-    Resolution::default().with_omega_max(search.omega_max)
+    let mut r = Resolution::default();
+    r.diagram.omega_max = search.omega_max;
+    r.diagram.search_max = search.search_max.max(search.omega_max);
+    r
 }
 
 fn dimless_swimmer(d: &Dimless) -> Result<Swimmer, String> {
