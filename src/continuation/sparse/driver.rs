@@ -8,7 +8,7 @@ use super::{SparseProblem, SparseSettings};
 use crate::continuation::detection::illinois;
 use crate::continuation::error::{ContinuationError, Result};
 use crate::continuation::linalg::Weights;
-use crate::continuation::point::{Bifurcation, BifurcationKind, Branch, HopfInfo, Point, StopReason};
+use crate::continuation::point::{Accuracy, Bifurcation, BifurcationKind, Branch, HopfInfo, Point, StopReason};
 use crate::continuation::settings::ContinuationSettings;
 use crate::continuation::stability::Stability;
 use crate::continuation::StartPoint;
@@ -597,7 +597,10 @@ impl<'a, P: SparseProblem> SparseContinuation<'a, P> {
         let bp = s.detect.branch_point && real_cross && !fold;
         let tol = s.location_tol;
         let unstable = |sm: &Sample| sm.spec.as_ref().map(|st| st.n_unstable);
-        let finish = |kind: BifurcationKind, sigma: f64, value: f64, located: bool, width: f64, smp: Sample, hopf: Option<HopfInfo>| Bifurcation {
+        // estimated error of a bracketed point: the bracket width along the tangent
+        let finish = |kind: BifurcationKind, sigma: f64, value: f64, located: bool, width: f64, smp: Sample, hopf: Option<HopfInfo>| {
+            let (smp_tx_max, smp_tp_abs) = (smp.tx.amax(), smp.tp.abs());
+            Bifurcation {
             kind,
             located,
             location_error: width,
@@ -611,7 +614,9 @@ impl<'a, P: SparseProblem> SparseContinuation<'a, P> {
             unstable_before: unstable(e0),
             unstable_after: unstable(e1),
             test_value: value,
+            accuracy: Accuracy { x: width * smp_tx_max, p: width * smp_tp_abs },
             hopf,
+        }
         };
         if fold {
             let g = |sg: f64, a: (f64, &Sample), b: (f64, &Sample)| self.sample_at(prev, sg, a, b, false).map(|sm| (sm.tp, sm));
