@@ -605,7 +605,6 @@ impl<'a, P: SparseProblem> SparseContinuation<'a, P> {
             kind,
             located,
             location_error: width,
-            accuracy: Accuracy { x: width * smp.tx.amax(), p: width * smp.tp.abs() },
             p: smp.c.p,
             x: smp.c.x,
             tangent_x: smp.tx,
