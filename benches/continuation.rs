@@ -28,7 +28,7 @@ impl Problem for Field4 {
 }
 
 fn settings() -> ContinuationSettings {
-    ContinuationSettings { ds: 0.02, ds_max: 0.05, max_steps: usize::MAX, ..Default::default() }
+    ContinuationSettings { ds: 0.02, ds_max: 0.05, max_steps: usize::MAX, ..ContinuationSettings::within(-1e6, 1e6) }
 }
 
 fn bench(c: &mut Criterion) {

@@ -82,7 +82,10 @@ fn is_invalid(r: Result<Continuation<'_, Pitchfork>>, field: &str) -> bool {
 #[test]
 fn invalid_settings() {
     let x = Vector1::new(1.0);
-    let d = ContinuationSettings::default;
+    let d = || ContinuationSettings::within(-10.0, 10.0);
+    // the parameter interval is required: the all-default settings are refused
+    assert!(is_invalid(Continuation::new(&Pitchfork, &x, 1.0, ContinuationSettings::default()), "p_min/p_max"));
+    assert!(ContinuationSettings { p_max: 2.0, ..Default::default() }.validate().is_ok());
     assert!(d().validate().is_ok());
     assert!(is_invalid(Continuation::new(&Pitchfork, &x, 1.0, ContinuationSettings { ds: -0.1, ..d() }), "ds"));
     assert!(is_invalid(Continuation::new(&Pitchfork, &x, 1.0, ContinuationSettings { ds: f64::NAN, ..d() }), "ds"));
@@ -111,7 +114,7 @@ fn invalid_settings() {
 
 #[test]
 fn nan_start() {
-    let s = ContinuationSettings::default();
+    let s = ContinuationSettings::within(-10.0, 10.0);
     assert!(matches!(
         Continuation::new(&Pitchfork, &Vector1::new(f64::NAN), 1.0, s.clone()),
         Err(ContinuationError::NonFinite { .. })
@@ -127,29 +130,29 @@ fn nan_start() {
 #[test]
 fn singular_start() {
     // x = 0 at p = 0 is the pitchfork point itself: f_x = 0.
-    let r = Continuation::new(&Pitchfork, &Vector1::new(0.0), 0.0, ContinuationSettings::default());
+    let r = Continuation::new(&Pitchfork, &Vector1::new(0.0), 0.0, ContinuationSettings::within(-10.0, 10.0));
     assert!(matches!(r, Err(ContinuationError::SingularJacobian { .. })), "{:?}", r.err());
 }
 
 #[test]
 fn start_off_branch() {
-    let r = Continuation::new(&NoBranch, &Vector1::new(0.3), 0.0, ContinuationSettings::default());
+    let r = Continuation::new(&NoBranch, &Vector1::new(0.3), 0.0, ContinuationSettings::within(-10.0, 10.0));
     assert!(matches!(r, Err(ContinuationError::StartOffBranch { .. })), "{:?}", r.err());
     // converges, but too far from the guess
-    let s = ContinuationSettings { max_start_correction: 0.1, ..Default::default() };
+    let s = ContinuationSettings { max_start_correction: 0.1, ..ContinuationSettings::within(-10.0, 10.0) };
     let r = Continuation::new(&Pitchfork, &Vector1::new(1.6), 1.0, s);
     assert!(matches!(r, Err(ContinuationError::StartOffBranch { .. })), "{:?}", r.err());
     // a StartPoint that is not on the branch
     let start = StartPoint::new(Vector1::new(0.5), 1.0, Vector1::new(1.0), 0.0);
-    let r = Continuation::from_start(&Pitchfork, &start, ContinuationSettings::default());
+    let r = Continuation::from_start(&Pitchfork, &start, ContinuationSettings::within(-10.0, 10.0));
     assert!(matches!(r, Err(ContinuationError::StartOffBranch { .. })), "{:?}", r.err());
 }
 
 #[test]
 fn dimension_mismatch() {
-    let r = Continuation::new(&Linear { n: 3 }, &DVector::zeros(2), 0.0, ContinuationSettings::default());
+    let r = Continuation::new(&Linear { n: 3 }, &DVector::zeros(2), 0.0, ContinuationSettings::within(-10.0, 10.0));
     assert!(matches!(r, Err(ContinuationError::DimensionMismatch { expected: 3, got: 2 })));
-    let r = Continuation::new(&Linear { n: 0 }, &DVector::zeros(0), 0.0, ContinuationSettings::default());
+    let r = Continuation::new(&Linear { n: 0 }, &DVector::zeros(0), 0.0, ContinuationSettings::within(-10.0, 10.0));
     assert!(matches!(r, Err(ContinuationError::DimensionMismatch { .. })));
 }
 

@@ -47,8 +47,9 @@ pub struct ConicSettings {
 
 impl Default for ConicSettings {
     fn default() -> Self {
-        let continuation = ContinuationSettings { ds: 0.01, ds_max: 0.25, max_steps: 4000, ..ContinuationSettings::default() };
-        ConicSettings { omega_start: 2.0, omega_min: 0.05, omega_max: 20.0, continuation }
+        let (omega_min, omega_max) = (0.05, 20.0);
+        let continuation = ContinuationSettings { ds: 0.01, ds_max: 0.25, max_steps: 4000, ..ContinuationSettings::within(omega_min, omega_max) };
+        ConicSettings { omega_start: 2.0, omega_min, omega_max, continuation }
     }
 }
 

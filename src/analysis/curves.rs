@@ -152,7 +152,8 @@ pub struct SwimmerCurveSettings {
 impl SwimmerCurveSettings {
     /// Range `[from, to]` with the default step control.
     pub fn new(from: f64, to: f64) -> Self {
-        let continuation = ContinuationSettings { ds: 0.02, ds_max: 0.3, ds_min: 1e-9, max_steps: 2000, ..Default::default() };
+        let bounds = ContinuationSettings::within(from.ln() - 1e-9, to.ln() + 1e-9);
+        let continuation = ContinuationSettings { ds: 0.02, ds_max: 0.3, ds_min: 1e-9, max_steps: 2000, ..bounds };
         SwimmerCurveSettings { from, to, at: Vec::new(), continuation }
     }
 

@@ -31,8 +31,11 @@ pub struct DiagramSettings {
 
 impl Default for DiagramSettings {
     fn default() -> Self {
-        let continuation = ContinuationSettings { ds: 0.01, ds_max: 0.25, max_steps: 5000, ..ContinuationSettings::default() };
-        DiagramSettings { omega_start: 0.02, omega_max: 100.0, search_max: 1e5, continuation }
+        let (omega_start, omega_max) = (0.02, 100.0);
+        // the bounds are set from omega_start and omega_max at every run
+        let bounds = ContinuationSettings::within(0.5 * omega_start, omega_max);
+        let continuation = ContinuationSettings { ds: 0.01, ds_max: 0.25, max_steps: 5000, ..bounds };
+        DiagramSettings { omega_start, omega_max, search_max: 1e5, continuation }
     }
 }
 

@@ -160,7 +160,7 @@ fn curve_point_json(p: &nanoswim::analysis::SwimmerCurvePoint) -> serde_json::Va
 fn run_curve(a: CurveArgs) -> Result<(), Failure> {
     use nanoswim::analysis::{omega0_curve, step_out_curve, SwimmerCurveSettings};
     if a.param != "alpha" {
-        return Err(format!("--param {}: only alpha is continued so far", a.param).into());
+        return Err(format!("--param {}: curves are continued in alpha only (eta, h and k are not supported)", a.param).into());
     }
     if !(a.from.is_finite() && a.to.is_finite() && a.from > 0.0) {
         return Err(format!("--from {} --to {}: alpha must be finite and > 0", a.from, a.to).into());

@@ -58,8 +58,15 @@ pub struct ContinuationSettings {
     /// Maximum number of continuation steps (points after the start).
     pub max_steps: usize,
     /// Lower bound on `p`: the run stops at the first point with `p < p_min`.
+    ///
+    /// **Required** together with [`ContinuationSettings::p_max`]: the
+    /// defaults are `-inf` and `+inf`, and [`ContinuationSettings::validate`]
+    /// refuses a run with both bounds infinite (it would only end after
+    /// `max_steps`). Set the interval with [`ContinuationSettings::within`]
+    /// or the two fields; one of them may stay infinite.
     pub p_min: f64,
-    /// Upper bound on `p`: the run stops at the first point with `p > p_max`.
+    /// Upper bound on `p`: the run stops at the first point with `p > p_max`
+    /// (required, see [`ContinuationSettings::p_min`]).
     pub p_max: f64,
     /// Newton convergence, update test (AUTO's `EPSU`/`EPSL`), relative to
     /// the state's size: the last update satisfies
@@ -132,11 +139,17 @@ fn positive_finite(field: &'static str, v: f64) -> Result<()> {
 }
 
 impl ContinuationSettings {
+    /// The default settings on the parameter interval `[p_min, p_max]`
+    /// (the one part of the settings without a default).
+    pub fn within(p_min: f64, p_max: f64) -> Self {
+        ContinuationSettings { p_min, p_max, ..Default::default() }
+    }
+
     /// Check every field; returns the first violation as
     /// [`ContinuationError::InvalidSettings`].
     ///
     /// Requirements: `0 < ds_min ≤ ds ≤ ds_max` (all finite), `max_steps ≥ 1`,
-    /// `p_min < p_max` (not NaN, may be infinite), tolerances finite and `> 0`,
+    /// `p_min < p_max` (not NaN, at most one of them infinite), tolerances finite and `> 0`,
     /// `newton_max_iter ≥ 1`, `0 < max_angle ≤ π`, `step_growth ≥ 1`, `theta > 0`,
     /// `stability_tol ≥ 0`, `max_start_correction > 0` (may be infinite),
     /// and `detect.hopf ⇒ detect.stability`.
@@ -161,6 +174,12 @@ impl ContinuationSettings {
         }
         if self.p_min >= self.p_max {
             return Err(bad("p_min", "must be < p_max"));
+        }
+        if self.p_min == f64::NEG_INFINITY && self.p_max == f64::INFINITY {
+            return Err(bad(
+                "p_min/p_max",
+                "the parameter interval is required: set p_min and/or p_max (with both infinite a run ends only after max_steps)",
+            ));
         }
         positive_finite("newton_tol", self.newton_tol)?;
         positive_finite("residual_tol", self.residual_tol)?;
