@@ -10,6 +10,9 @@ use nanoswim::continuation::{
 };
 use std::f64::consts::PI;
 
+mod common;
+use common::problems::{Brusselator, HopfNormal};
+
 /// Classical RK4 with `steps` steps (an integrator independent of the collocation code).
 fn rk4<P: Problem<N = Const<3>>>(pb: &P, x0: &[f64], p: f64, t: f64, steps: usize) -> Vec<f64> {
     let h = t / steps as f64;
@@ -25,32 +28,9 @@ fn rk4<P: Problem<N = Const<3>>>(pb: &P, x0: &[f64], p: f64, t: f64, steps: usiz
     vec![x[0], x[1], x[2]]
 }
 
-/// x' = μx − ωy + σx(x²+y²), y' = ωx + μy + σy(x²+y²), parameter μ.
-struct HopfNormalForm {
-    omega: f64,
-    sigma: f64,
-}
-impl Problem for HopfNormalForm {
-    type N = Const<2>;
-    fn dim(&self) -> Const<2> {
-        Const::<2>
-    }
-    fn residual<D: DualScalar>(&self, x: &OVector<D, Const<2>>, mu: D) -> OVector<D, Const<2>>
-    where
-        DefaultAllocator: Allocator<Const<2>>,
-    {
-        let r2 = x[0] * x[0] + x[1] * x[1];
-        let s = r2 * self.sigma;
-        OVector::<D, Const<2>>::new(
-            mu * x[0] - x[1] * self.omega + x[0] * s,
-            x[0] * self.omega + mu * x[1] + x[1] * s,
-        )
-    }
-}
-
 #[test]
 fn hopf_normal_form_radius_period_and_multiplier_along_the_family() {
-    let pb = HopfNormalForm { omega: 2.0, sigma: -1.5 };
+    let pb = HopfNormal { omega: 2.0, sigma: -1.5 };
     let l1 = first_lyapunov_coefficient(&pb, &Vector2::zeros(), 0.0, 2.0).unwrap();
     assert!((l1 - 2.0 * -1.5 / 2.0).abs() < 1e-12);
     let settings = OrbitSettings { ntst: 20, ncol: 4, max_steps: 40, p_max: 1.0, ds: 0.02, ..Default::default() };
@@ -142,24 +122,6 @@ fn bautin_fold_of_cycles_and_multipliers_on_both_families() {
         }
     }
     assert!(small > 3 && large > 3, "{small} small, {large} large");
-}
-
-/// Brusselator x' = A − (B+1)x + x²y, y' = Bx − x²y, parameter B.
-struct Brusselator {
-    a: f64,
-}
-impl Problem for Brusselator {
-    type N = Const<2>;
-    fn dim(&self) -> Const<2> {
-        Const::<2>
-    }
-    fn residual<D: DualScalar>(&self, x: &OVector<D, Const<2>>, b: D) -> OVector<D, Const<2>>
-    where
-        DefaultAllocator: Allocator<Const<2>>,
-    {
-        let x2y = x[0] * x[0] * x[1];
-        OVector::<D, Const<2>>::new(-(b + 1.0) * x[0] + x2y + self.a, b * x[0] - x2y)
-    }
 }
 
 #[test]
