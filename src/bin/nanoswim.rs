@@ -280,7 +280,7 @@ struct Dimless {
 }
 
 /// Physical parameters; every default is the paper's nominal set
-/// ([`PhysicalParams::paper_nominal`], checked by `tests/cli_errors.rs`).
+/// ([`PhysicalParams::paper_nominal`], checked by `tests/cli/cli_errors.rs`).
 #[derive(Args, Debug, Clone)]
 struct Physical {
     /// Joint stiffness k (N m / rad).

@@ -28,7 +28,7 @@
 //!   with `R` the first-principles [`articulated_resistance`] (7x7), then
 //!   `R_1' = R_1 [w]_x`, `r' = R_1 v_body`. This formulation does not use
 //!   the reduction to the rotating frame, so agreement of the two frames is a
-//!   real check of it (see `tests/simulate_frames.rs`).
+//!   real check of it (see `tests/simulate/simulate_frames.rs`).
 //!
 //! The ODE solver is the explicit Dormand-Prince pair of the `ode_solvers`
 //! crate (see `docs/simulation.md` for the measured comparison with the implicit

@@ -89,8 +89,8 @@ fn bad_ranges_are_typed_errors() {
     assert!(omega0_curve(&sw, &s).is_err());
 }
 
-#[path = "common/cli.rs"]
-mod cli;
+
+use crate::common::cli;
 
 #[test]
 fn cli_curve_bad_ranges_and_json() {

@@ -6,7 +6,7 @@
 use nalgebra::{allocator::Allocator, Const, DefaultAllocator, OVector, Vector1, Vector2};
 use nanoswim::continuation::*;
 
-mod common;
+use crate::common;
 use common::problems::*;
 
 /// A pitchfork on a *curved* trivial branch, in distorted coordinates:

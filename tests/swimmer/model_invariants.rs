@@ -2,7 +2,7 @@
 //! system is the Schur complement of the full one, the two charts describe the
 //! same dynamics, and the symmetries of the physics hold.
 
-mod common;
+use crate::common;
 use common::Rng;
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3, Vector4};
 use num_dual::Dual64;

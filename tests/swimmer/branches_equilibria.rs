@@ -2,7 +2,7 @@
 //! paper's printed expressions (PaperPrinted variant, after ERRATA), and the
 //! helical/tumbling junction.
 
-mod common;
+use crate::common;
 use common::Rng;
 use nalgebra::Vector4;
 use nanoswim::branches::*;

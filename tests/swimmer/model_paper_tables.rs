@@ -2,7 +2,7 @@
 //! eq. SimEqua and Table tab.R2, after exactly the ERRATA corrections; and
 //! each uncorrected printed item shown NOT to agree.
 
-mod common;
+use crate::common;
 use common::Rng;
 use nalgebra::{Matrix3, Matrix4, SMatrix, Vector3, Vector4};
 use nanoswim::model::resistance::articulated_resistance;

@@ -4,7 +4,7 @@ use nanoswim::model::{ModelVariant, PhysicalParams};
 use nanoswim::simulate::{self, RunSettings};
 use serde_json::Value;
 
-mod common;
+use crate::common;
 use common::cli::run;
 
 #[test]

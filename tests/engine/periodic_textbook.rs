@@ -10,7 +10,7 @@ use nanoswim::continuation::{
 };
 use std::f64::consts::PI;
 
-mod common;
+use crate::common;
 use common::problems::{Brusselator, HopfNormal};
 
 /// Classical RK4 with `steps` steps (an integrator independent of the collocation code).

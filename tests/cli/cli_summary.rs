@@ -5,7 +5,7 @@ use nanoswim::model::{ModelVariant, Params, PhysicalParams, Swimmer};
 use nanoswim::report::{self, Resolution};
 use serde_json::Value;
 
-mod common;
+use crate::common;
 use common::cli::run;
 
 fn json(args: &[&str]) -> Value {

@@ -4,7 +4,7 @@
 use nalgebra::{allocator::Allocator, Const, DVector, DefaultAllocator, OVector, Vector1};
 use nanoswim::continuation::*;
 
-mod common;
+use crate::common;
 use common::problems::Bratu;
 
 

@@ -7,7 +7,7 @@ use nalgebra::{DefaultAllocator, Vector1, Vector2, Vector3};
 use common::Rng;
 use nanoswim::continuation::*;
 
-mod common;
+use crate::common;
 use common::problems::*;
 
 fn of_kind<N: StateDim>(b: &Branch<N>, kind: BifurcationKind) -> Vec<&Bifurcation<N>>

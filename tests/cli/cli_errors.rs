@@ -1,7 +1,7 @@
 //! Bad arguments: a one-line error on stderr and a non-zero exit, never a panic.
 
 
-mod common;
+use crate::common;
 use common::cli::run;
 use std::process::{Command, Stdio};
 

@@ -3,7 +3,7 @@
 //! garbage from a seeded generator, returns a typed error or an `Ok` without
 //! NaN, never panics; plus the specific reproducers of bad library input.
 
-mod common;
+use crate::common;
 use common::Rng;
 use nanoswim::analysis::{bifurcation_diagram, start_from_guess, AnalysisError, DiagramSettings};
 use nanoswim::branches::{self, RootTolerance, TumblingState};

@@ -3,7 +3,7 @@
 use nalgebra::{allocator::Allocator, Const, DVector, DefaultAllocator, Dyn, Matrix2, OVector, Vector1, Vector2};
 use nanoswim::continuation::*;
 
-mod common;
+use crate::common;
 use common::problems::*;
 
 
