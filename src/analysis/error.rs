@@ -16,6 +16,9 @@ pub enum AnalysisError {
     /// A closed-form branch computation failed.
     #[error(transparent)]
     Branch(#[from] crate::branches::BranchError),
+    /// A time integration failed (boxed: the simulation error is large).
+    #[error(transparent)]
+    Simulation(Box<crate::simulate::SimError>),
     /// Invalid analysis settings.
     #[error("invalid analysis setting `{field}`: {reason}")]
     InvalidSettings {

@@ -9,6 +9,7 @@
 //! chart at an equilibrium and free of the Euler chart's artifact at
 //! `theta = pi` (`docs/errata.md` item 13).
 
+pub mod asynchronous;
 pub mod branch;
 pub mod conic;
 pub mod curves;
@@ -18,10 +19,11 @@ pub mod helical;
 pub mod orbit;
 pub mod problem;
 
+pub use asynchronous::{asynchronous_motion, AsynchronousMotion, AsynchronousSettings, MotionKind, SampledMeans};
 pub use branch::{continue_branch, start_from_guess, SwimmerBifurcation, SwimmerBranch, SwimmerPoint};
 pub use curves::{generalized_hopf_points, omega0_curve, step_out_curve, AlphaProblem, SwimmerCurve, SwimmerCurvePoint, SwimmerCurveSettings, SwimmerSpecialPoint};
 pub use conic::{conic_closed_form_at, conic_diagram, point_twin, ConicDiagram, ConicFamily, ConicRoot, ConicSettings, StabilityChange};
 pub use diagram::{bifurcation_diagram, first_loss_of_stability, step_out_search, Diagram, DiagramSettings, HelicalBranch, SearchReason, StepOut};
 pub use error::AnalysisError;
 pub use helical::{locate_hopf, ClosedFormHopf, HelicalLinearization};
-pub use problem::SwimmerProblem;
+pub use problem::{SlipProblem, SwimmerProblem};

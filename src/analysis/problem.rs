@@ -2,7 +2,8 @@
 //! in exponential coordinates, continued in the field frequency `omega`.
 
 use crate::continuation::{DualScalar, Linearization, Problem};
-use crate::model::{ExpChart, Swimmer};
+use crate::model::slip::SLIP_CHART_LIMIT;
+use crate::model::{ExpChart, SlipChart, Swimmer};
 use nalgebra::{allocator::Allocator, Const, DefaultAllocator, Matrix4, OVector, Vector3, Vector4};
 
 /// Largest `|u|` accepted in a chart before the run stops (re-centre the chart there).
@@ -85,5 +86,66 @@ impl Problem for SwimmerProblem {
 
     fn name(&self) -> &str {
         "two-link swimmer (rotating frame, exponential chart)"
+    }
+}
+
+/// `x' = f(x, omega)` with `x = (gamma, a, b, delta)` in a [`SlipChart`]
+/// (head orientation `Q = R_z(gamma) exp([(a, b, 0)]_x) Q_0` relative to the
+/// rotating frame; see [`crate::model::slip`]), continued in `omega = Omega t_m`.
+///
+/// `f` is `2 pi`-periodic in the twist `gamma`, so an asynchronous motion in
+/// which the head falls `k` turns behind the field per period is a periodic
+/// orbit with the rotation `(-2 pi k, 0, 0, 0)`. The domain check stops a run
+/// that leaves `|delta| < pi` or the chart's swing limit.
+#[derive(Debug, Clone, Copy)]
+pub struct SlipProblem {
+    /// The model (its own `omega` is ignored: the parameter is used instead).
+    pub swimmer: Swimmer,
+    /// The orientation chart.
+    pub chart: SlipChart,
+}
+
+impl SlipProblem {
+    /// A problem in the chart `chart`.
+    pub fn new(swimmer: Swimmer, chart: SlipChart) -> Self {
+        SlipProblem { swimmer, chart }
+    }
+}
+
+impl Problem for SlipProblem {
+    type N = Const<4>;
+
+    fn dim(&self) -> Const<4> {
+        Const::<4>
+    }
+
+    fn residual<D: DualScalar>(&self, x: &OVector<D, Const<4>>, p: D) -> OVector<D, Const<4>>
+    where
+        DefaultAllocator: Allocator<Const<4>>,
+    {
+        self.swimmer
+            .slip_field_at(&self.chart, x, p)
+            .unwrap_or_else(|_| Vector4::repeat(D::from(f64::NAN)))
+    }
+
+    fn validate(&self, x: &OVector<f64, Const<4>>, p: f64) -> Result<(), String>
+    where
+        DefaultAllocator: Allocator<Const<4>>,
+    {
+        let s = SlipChart::swing(x.as_slice());
+        if s >= SLIP_CHART_LIMIT {
+            return Err(format!("left the slip chart (swing angle {s:.3} >= {SLIP_CHART_LIMIT})"));
+        }
+        if x[3].abs() >= std::f64::consts::PI {
+            return Err(format!("joint angle |delta| = {:.4} reached pi (links overlap)", x[3].abs()));
+        }
+        if !p.is_finite() {
+            return Err("omega is not finite".into());
+        }
+        Ok(())
+    }
+
+    fn name(&self) -> &str {
+        "two-link swimmer (rotating frame, twist-swing slip chart)"
     }
 }

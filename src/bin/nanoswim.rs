@@ -1,7 +1,8 @@
 //! `nanoswim`: the command-line front door of the crate (see `nanoswim --help`).
 //!
-//! Commands: `paper`, `summary`, `physical`, `branch` (continuation and
-//! closed forms) and `simulate`, `sweep` (time integration). Every number
+//! Commands: `paper`, `summary`, `physical`, `branch`, `curve` (continuation and
+//! closed forms), `orbit`, `orbits` (periodic orbits after step-out) and
+//! `simulate`, `sweep` (time integration). Every number
 //! comes from the library (`nanoswim::analysis`, `nanoswim::branches`,
 //! `nanoswim::simulate`), every table, record and picture from
 //! `nanoswim::report`. Bad arguments give a one-line error and exit code 2;
@@ -77,6 +78,31 @@ enum Command {
     },
     /// A curve of bifurcations in two parameters: omega_0 or the step-out against a model parameter.
     Curve(CurveArgs),
+    /// The motion after step-out at one frequency: the periodic orbit in the frame rotating with the field (period, slips, mean V_z, Floquet multipliers), found from a time integration and corrected by collocation.
+    Orbit {
+        #[command(flatten)]
+        at: OrbitArgs,
+        /// Print one JSON object (keys omega or f_hz, kind, period or period_s, slips, slip_hz, mean_vz or mean_vz_um_s, floquet, stable, delta_range, theta_range).
+        #[arg(long)]
+        json: bool,
+    },
+    /// The family of orbits through the orbit at one frequency, continued in frequency both ways, as CSV (one row per orbit; bifurcations of cycles as rows with an event).
+    Orbits {
+        #[command(flatten)]
+        at: OrbitArgs,
+        /// Lower end of the frequency range (the unit of the selection: Hz with --f-hz, omega with --omega).
+        #[arg(long, value_parser = positive, allow_hyphen_values = true)]
+        from: f64,
+        /// Upper end of the frequency range (> from).
+        #[arg(long, value_parser = positive, allow_hyphen_values = true)]
+        to: f64,
+        /// Largest number of continuation steps in each direction.
+        #[arg(long, default_value_t = 300, value_parser = clap::value_parser!(u32).range(1..=100000), allow_negative_numbers = true)]
+        max_steps: u32,
+        /// Output CSV file ("-": standard output).
+        #[arg(long)]
+        csv: PathBuf,
+    },
     /// Time integration over a range of frequencies (in parallel), regime transitions by bisection.
     Sweep {
         /// Lowest frequency (Hz, > 0).
@@ -97,6 +123,133 @@ enum Command {
         #[arg(long)]
         csv: Option<PathBuf>,
     },
+}
+
+/// Where `nanoswim orbit` and `orbits` look: a physical frequency (with the
+/// physical flags of `simulate`) or a dimensionless one (with --alpha).
+#[derive(Args, Debug, Clone)]
+struct OrbitArgs {
+    /// Field frequency f (Hz) at the physical parameters.
+    #[arg(long, value_parser = positive, allow_hyphen_values = true, conflicts_with_all = ["omega", "alpha", "eta"], required_unless_present = "omega")]
+    f_hz: Option<f64>,
+    /// Dimensionless field frequency omega = Omega t_m (needs --alpha; of the physical flags only --h and --model apply).
+    #[arg(long, value_parser = positive, allow_hyphen_values = true, requires = "alpha")]
+    omega: Option<f64>,
+    /// Stiffness alpha = k/(b m) (> 0), with --omega.
+    #[arg(long, value_parser = positive, allow_hyphen_values = true)]
+    alpha: Option<f64>,
+    /// Tail-to-head length ratio eta = l2/l1 (slender links), with --omega [default: 1].
+    #[arg(long, value_parser = positive, allow_hyphen_values = true)]
+    eta: Option<f64>,
+    #[command(flatten)]
+    phys: Physical,
+    /// Transient integrated before the orbit search (t_m).
+    #[arg(long, default_value_t = nanoswim::analysis::AsynchronousSettings::default().transient, value_parser = non_negative, allow_hyphen_values = true)]
+    transient: f64,
+    /// Longest time searched for a closing stretch after the transient (t_m).
+    #[arg(long, default_value_t = nanoswim::analysis::AsynchronousSettings::default().max_window, value_parser = positive, allow_hyphen_values = true)]
+    window: f64,
+    /// Largest number of slips (or oscillations) per period searched.
+    #[arg(long, default_value_t = nanoswim::analysis::AsynchronousSettings::default().max_slips, value_parser = clap::value_parser!(u32).range(1..=1000), allow_negative_numbers = true)]
+    max_slips: u32,
+    /// Mesh intervals of the collocation (NTST; NCOL = 4).
+    #[arg(long, default_value_t = nanoswim::analysis::AsynchronousSettings::default().orbit.ntst as u32, value_parser = clap::value_parser!(u32).range(4..=2000), allow_negative_numbers = true)]
+    ntst: u32,
+}
+
+/// The swimmer, its units (physical selection) and `omega` of an orbit selection.
+fn orbit_swimmer(a: &OrbitArgs) -> Result<(Swimmer, Option<nanoswim::model::Units>, f64), String> {
+    match (a.f_hz, a.omega, a.alpha) {
+        (Some(f), _, _) => {
+            let pp = a.phys.params();
+            let units = pp.units().map_err(|e| format!("invalid parameters: {e}"))?;
+            let p = pp.to_params(f).map_err(|e| format!("invalid parameters: {e}"))?;
+            let sw = Swimmer::new(p, a.phys.model).map_err(|e| format!("invalid parameters: {e}"))?;
+            Ok((sw, Some(units), p.omega))
+        }
+        (None, Some(w), Some(alpha)) => {
+            let p = Params::slender(alpha, w, a.eta.unwrap_or(1.0), a.phys.h).map_err(|e| format!("invalid parameters: {e}"))?;
+            let sw = Swimmer::new(p, a.phys.model).map_err(|e| format!("invalid parameters: {e}"))?;
+            Ok((sw, None, w))
+        }
+        _ => Err("give --f-hz F, or --omega W with --alpha A".into()),
+    }
+}
+
+fn orbit_settings(a: &OrbitArgs) -> nanoswim::analysis::AsynchronousSettings {
+    let mut s = nanoswim::analysis::AsynchronousSettings { transient: a.transient, max_window: a.window, max_slips: a.max_slips, ..Default::default() };
+    s.orbit.ntst = a.ntst as usize;
+    s
+}
+
+fn orbit(a: OrbitArgs, json: bool) -> Result<(), Failure> {
+    let (sw, units, omega) = orbit_swimmer(&a)?;
+    let m = nanoswim::analysis::asynchronous_motion(&sw, &orbit_settings(&a)).map_err(|e| analysis_failed(&sw, e))?;
+    if json {
+        let v = match (&units, a.f_hz) {
+            (Some(u), Some(f)) => report::json::orbit_physical_json(f, u, omega, &m),
+            _ => report::json::orbit_json(omega, &m),
+        };
+        emit(&format!("{v}\n"))
+    } else {
+        emit(&report::paper::orbit_text(omega, units.as_ref(), &m))
+    }
+}
+
+fn orbits(a: OrbitArgs, from: f64, to: f64, max_steps: u32, csv: PathBuf) -> Result<(), Failure> {
+    use nanoswim::analysis::orbit::{continue_orbit_family, summarize};
+    use nanoswim::continuation::Direction;
+    if from >= to {
+        return Err(format!("--from {from} must be < --to {to}").into());
+    }
+    let (sw, units, omega) = orbit_swimmer(&a)?;
+    let to_omega = |v: f64| units.map_or(v, |u| u.omega(v));
+    let (w_lo, w_hi) = (to_omega(from), to_omega(to));
+    if !(omega >= w_lo && omega <= w_hi) {
+        return Err(format!("the start frequency lies outside [--from, --to] = [{from}, {to}]").into());
+    }
+    let m = nanoswim::analysis::asynchronous_motion(&sw, &orbit_settings(&a)).map_err(|e| analysis_failed(&sw, e))?;
+    let Some(start) = m.orbit else {
+        return Err(format!("no orbit to continue at the start frequency: {}", m.reason).into());
+    };
+    let mut rows = Vec::new();
+    for (k, dir) in [Direction::Backward, Direction::Forward].into_iter().enumerate() {
+        let s = nanoswim::continuation::periodic::OrbitSettings {
+            ntst: a.ntst as usize,
+            ncol: 4,
+            ds: 0.01,
+            ds_max: 0.2,
+            max_steps: max_steps as usize,
+            p_min: w_lo,
+            p_max: w_hi,
+            direction: dir,
+            ..Default::default()
+        };
+        let fam = continue_orbit_family(&sw, &start, s).map_err(|e| analysis_failed(&sw, e))?;
+        let mut part = Vec::new();
+        for (i, o) in fam.orbits.into_iter().enumerate() {
+            if k == 1 && i == 0 {
+                continue; // the start, already written
+            }
+            part.push((o, ""));
+            for b in fam.bifurcations.iter().filter(|b| b.step == i) {
+                let name = match b.kind {
+                    nanoswim::continuation::periodic::CycleBifurcationKind::Fold => "fold",
+                    nanoswim::continuation::periodic::CycleBifurcationKind::PeriodDoubling => "period-doubling",
+                    nanoswim::continuation::periodic::CycleBifurcationKind::NeimarkSacker => "neimark-sacker",
+                };
+                part.push((summarize(&sw, &start.chart, &b.orbit).map_err(|e| analysis_failed(&sw, e))?, name));
+            }
+        }
+        if k == 0 {
+            part.reverse();
+        }
+        rows.extend(part);
+        if let nanoswim::continuation::periodic::OrbitStopReason::Error(e) = &fam.stop {
+            eprintln!("note: the {} continuation stopped: {e}", if k == 0 { "downward" } else { "upward" });
+        }
+    }
+    write_out(&csv, &report::csv::orbit_family_csv(&rows, units.as_ref()))
 }
 
 /// Which curve `nanoswim curve` continues.
@@ -503,6 +656,8 @@ fn sweep(f_min: f64, f_max: f64, n: u32, tol_hz: f64, phys: Physical, csv: Optio
 fn run(cli: Cli) -> Result<(), Failure> {
     match cli.command {
         Command::Curve(a) => run_curve(a),
+        Command::Orbit { at, json } => orbit(at, json),
+        Command::Orbits { at, from, to, max_steps, csv } => orbits(at, from, to, max_steps, csv),
         Command::Paper { out, samples } => paper(out, samples),
         Command::Summary { dimless, json } => summary(dimless, json),
         Command::Physical { phys, search, json, csv } => physical(phys, search, json, csv),

@@ -7,6 +7,7 @@
 //! * [`swimmer`]: body-frame balance in the frame rotating with the field.
 //! * [`reduced`]: the 4-DOF system `A'(q_a) q_a' = g(q_a)` in the ZXZ Euler chart.
 //! * [`regular`]: the same dynamics in exponential coordinates, regular at `theta = pi`.
+//! * [`slip`]: a twist-swing chart in which motions that slip behind the field are periodic orbits.
 //! * [`chart`]: rotations, Euler angles with an explicit gimbal lock, SO(3) exp/log.
 //! * [`variant`]: first-principles versus the paper's printed coefficients.
 //!
@@ -23,6 +24,7 @@ pub mod reduced;
 pub mod regular;
 pub mod resistance;
 pub mod scalar;
+pub mod slip;
 pub mod swimmer;
 pub mod variant;
 
@@ -32,6 +34,7 @@ pub use params::{DragCoefficients, LinkDrag, Params};
 pub use physical::{PhysicalParams, Units};
 pub use regular::{euler_to_regular, regular_to_euler};
 pub use resistance::ReducedResistance;
+pub use slip::SlipChart;
 pub use crate::scalar::DualScalar;
 pub use swimmer::{BodyRates, Swimmer};
 pub use variant::ModelVariant;

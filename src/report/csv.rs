@@ -107,3 +107,37 @@ pub fn sweep_csv(sw: &crate::simulate::Sweep) -> String {
     }
     s
 }
+
+/// One row per orbit of a continued family, in continuation order:
+/// `omega` (or, with `units`, `f_hz`), `period` (`t_m`; or `period_s`),
+/// `slips`, `mean_vz` (`l_1/t_m`; or `mean_vz_um_s`), `stable`,
+/// `max_multiplier` (largest `|μ|` of the nontrivial multipliers),
+/// `multipliers` (`re+imi` separated by `;`), `trivial_multiplier_error`,
+/// `delta_min`, `delta_max`, and `event` (empty for an ordinary point;
+/// `fold`, `period-doubling` or `neimark-sacker` for a located bifurcation of cycles).
+pub fn orbit_family_csv(rows: &[(crate::analysis::orbit::SwimmerOrbit, &str)], units: Option<&crate::model::Units>) -> String {
+    let mut s = String::from(if units.is_some() {
+        "f_hz,period_s,slips,mean_vz_um_s,stable,max_multiplier,multipliers,trivial_multiplier_error,delta_min,delta_max,event\n"
+    } else {
+        "omega,period,slips,mean_vz,stable,max_multiplier,multipliers,trivial_multiplier_error,delta_min,delta_max,event\n"
+    });
+    for (o, event) in rows {
+        let (p, t, v) = match units {
+            Some(u) => (u.hz(o.omega), o.period * u.t_m, u.um_per_s(o.mean_vz)),
+            None => (o.omega, o.period, o.mean_vz),
+        };
+        let max = o.multipliers.iter().map(|m| m.norm()).fold(0.0, f64::max);
+        let mult: Vec<String> = o.multipliers.iter().map(|m| format!("{}{:+}i", m.re, m.im)).collect();
+        let _ = writeln!(
+            s,
+            "{p},{t},{},{v},{},{max},{},{},{},{},{event}",
+            o.slips,
+            o.stable,
+            mult.join(";"),
+            o.trivial_multiplier_error,
+            o.delta_range.0,
+            o.delta_range.1
+        );
+    }
+    s
+}

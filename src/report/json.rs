@@ -87,3 +87,65 @@ pub fn simulation_json(r: &SimulationReport) -> Value {
         "beta": num(r.beta),
     })
 }
+
+/// The record of `nanoswim orbit` (dimensionless): `omega`, `kind`
+/// (`periodic` | `quasi-periodic` | `none`), `reason`, and for a computed
+/// orbit `period` (`t_m`), `slips` (turns behind the field per period),
+/// `slip_rate` (turns per `t_m`, negative: lagging), `mean_vz` (`l_1/t_m`,
+/// the branches' sign convention), `floquet` (the nontrivial multipliers as
+/// `{re, im}`), `trivial_multiplier_error`, `stable`, `delta_range`,
+/// `theta_range` (`[min, max]`, rad); `sampled` holds the long-time means of
+/// the integration that found it (`time`, `mean_vz`, `mean_vz_error`, `slip_rate`).
+pub fn orbit_json(omega: f64, m: &crate::analysis::AsynchronousMotion) -> Value {
+    let o = m.orbit.as_ref();
+    json!({
+        "omega": omega,
+        "kind": m.kind.name(),
+        "reason": m.reason,
+        "period": num(o.map(|o| o.period)),
+        "slips": o.map(|o| o.slips),
+        "slip_rate": num(o.map(|o| o.slip_rate)),
+        "mean_vz": num(o.map(|o| o.mean_vz)),
+        "floquet": o.map(|o| floquet(&o.multipliers)),
+        "trivial_multiplier_error": num(o.map(|o| o.trivial_multiplier_error)),
+        "stable": o.map(|o| o.stable),
+        "delta_range": o.map(|o| [o.delta_range.0, o.delta_range.1]),
+        "theta_range": o.map(|o| [o.theta_range.0, o.theta_range.1]),
+        "sampled": {
+            "time": m.sampled.time,
+            "mean_vz": num(Some(m.sampled.mean_vz)),
+            "mean_vz_error": num(Some(m.sampled.mean_vz_error)),
+            "slip_rate": num(Some(m.sampled.slip_rate)),
+        },
+    })
+}
+
+/// The record of `nanoswim orbit --f-hz` (physical units): `f_hz`,
+/// `period_s`, `slip_hz` (negative: lagging, as `simulate`'s), `mean_vz_um_s`,
+/// `sampled_vz_um_s`, `sampled_vz_error_um_s`, `t_m_s`, and the
+/// dimensionless record's `kind`, `reason`, `slips`, `floquet`, `stable`,
+/// `delta_range`, `theta_range`, `omega`.
+pub fn orbit_physical_json(f_hz: f64, units: &crate::model::Units, omega: f64, m: &crate::analysis::AsynchronousMotion) -> Value {
+    let o = m.orbit.as_ref();
+    let mut v = orbit_json(omega, m);
+    let extra = json!({
+        "f_hz": f_hz,
+        "t_m_s": units.t_m,
+        "period_s": num(o.map(|o| o.period * units.t_m)),
+        "slip_hz": num(o.map(|o| o.slip_rate / units.t_m)),
+        "mean_vz_um_s": num(o.map(|o| units.um_per_s(o.mean_vz))),
+        "sampled_vz_um_s": num(Some(units.um_per_s(m.sampled.mean_vz))),
+        "sampled_vz_error_um_s": num(Some(units.um_per_s(m.sampled.mean_vz_error))),
+    });
+    if let (Some(obj), Value::Object(add)) = (v.as_object_mut(), extra) {
+        for k in ["period", "slip_rate", "mean_vz", "sampled"] {
+            obj.remove(k);
+        }
+        obj.extend(add);
+    }
+    v
+}
+
+fn floquet(m: &[nalgebra::Complex<f64>]) -> Value {
+    Value::Array(m.iter().map(|c| json!({ "re": c.re, "im": c.im })).collect())
+}

@@ -443,6 +443,50 @@ pub fn simulation_text(r: &crate::simulate::SimulationReport) -> String {
     o
 }
 
+/// What `nanoswim orbit` prints: the kind of motion, and for a computed
+/// orbit its period, slips, mean `V_z` and multipliers (physical units when
+/// `units` is given).
+pub fn orbit_text(omega: f64, units: Option<&crate::model::Units>, m: &crate::analysis::AsynchronousMotion) -> String {
+    let mut o = String::new();
+    match units {
+        Some(u) => {
+            let _ = writeln!(o, "f = {} Hz (omega = {}): {}", short(u.hz(omega)), num(omega, 5), m.kind.name());
+        }
+        None => {
+            let _ = writeln!(o, "omega = {}: {}", num(omega, 5), m.kind.name());
+        }
+    }
+    let _ = writeln!(o, "  {}", m.reason);
+    if let Some(orb) = &m.orbit {
+        match units {
+            Some(u) => {
+                let _ = writeln!(
+                    o,
+                    "  period = {} s   slips = {}   slip = {} Hz   mean V_z = {} um/s",
+                    num(orb.period * u.t_m, 6),
+                    orb.slips,
+                    num(orb.slip_rate / u.t_m, 6),
+                    num(u.um_per_s(orb.mean_vz), 6)
+                );
+            }
+            None => {
+                let _ = writeln!(o, "  period = {} t_m   slips = {}   mean V_z = {} l_1/t_m", num(orb.period, 6), orb.slips, num(orb.mean_vz, 6));
+            }
+        }
+        let mults: Vec<String> = orb.multipliers.iter().map(|c| format!("{}{:+.6}i (|mu| = {})", num(c.re, 6), c.im, num(c.norm(), 6))).collect();
+        let _ = writeln!(o, "  Floquet multipliers: {}   {}", mults.join(", "), if orb.stable { "stable" } else { "unstable" });
+        let _ = writeln!(
+            o,
+            "  delta in [{}, {}] rad   theta in [{}, {}] rad",
+            num(orb.delta_range.0, 5),
+            num(orb.delta_range.1, 5),
+            num(orb.theta_range.0, 5),
+            num(orb.theta_range.1, 5)
+        );
+    }
+    o
+}
+
 /// A table of a frequency sweep ([`crate::simulate::sweep()`]) and its transitions.
 pub fn sweep_text(sw: &crate::simulate::Sweep) -> String {
     let mut o = String::new();

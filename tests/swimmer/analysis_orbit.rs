@@ -2,7 +2,7 @@
 //! a direct time integration of the rotating-frame field started on them.
 
 use nalgebra::Vector4;
-use nanoswim::analysis::orbit::{hopf_orbit_family, orbit_vz, SwimmerOrbit};
+use nanoswim::analysis::orbit::{hopf_orbit_family, orbit_vz, OrbitChart, SwimmerOrbit};
 use nanoswim::analysis::SwimmerProblem;
 use nanoswim::continuation::periodic::OrbitSettings;
 use nanoswim::continuation::Problem;
@@ -15,7 +15,8 @@ fn printed(alpha: f64) -> Swimmer {
 /// RK4 over one period from the orbit's start; returns the end state and the
 /// Simpson mean of V_z along the way.
 fn integrate(sw: &Swimmer, o: &SwimmerOrbit, steps: usize) -> (Vector4<f64>, f64) {
-    let pb = SwimmerProblem::new(*sw, o.chart);
+    let OrbitChart::Exp(chart) = o.chart else { panic!("no-slip orbit") };
+    let pb = SwimmerProblem::new(*sw, chart);
     let w = o.omega;
     let h = o.period / steps as f64;
     let x0 = o.orbit.eval(0.0);

@@ -1,0 +1,227 @@
+//! A chart of SO(3) for motions that wind about the field axis (slips).
+//!
+//! The head orientation relative to the rotating frame is written
+//!
+//! `Q = R_z(gamma) exp([v]_x) Q_0`,  `v = (a, b, 0)`,
+//!
+//! a *twist* `gamma` about the field's rotation axis `z` after a *swing*
+//! `exp([v]_x)` about a horizontal axis, applied to a base orientation `Q_0`.
+//! The twist is an angle: `gamma -> gamma + 2 pi` gives the same orientation,
+//! so a motion in which the head slips `k` times behind the field is a
+//! periodic orbit with `gamma(T) = gamma(0) - 2 pi k` (a *rotation* in AUTO's
+//! terms), which the collocation engine continues without reducing angles.
+//!
+//! The chart is regular wherever the swing angle `|v|` is below `pi`, that is
+//! everywhere except the one direction `Q Q_0^T e_z = -e_z`. With the default
+//! base `Q_0 = R_x(pi)` (planar tumbling, `theta = pi`) that is `theta = 0`
+//! only: planar motion with `theta = pi` sits at `v = 0`, in the middle of the
+//! chart, where the ZXZ Euler chart is singular.
+//!
+//! Kinematics. With `Q' = Q [w]_x` (body angular velocity `w` relative to the
+//! rotating frame) and `J_r` the right Jacobian of SO(3),
+//!
+//! `Q_0 w = gamma' exp(-[v]) e_z + J_r(v) (a', b', 0)`;
+//!
+//! multiplying by `J_r^{-1}(v)` and using `J_r^{-1}(v) exp(-[v]) = J_r^{-1}(-v)`,
+//!
+//! `y = J_r^{-1}(v) Q_0 w = gamma' z + (a', b', 0)`,  `z = J_r^{-1}(-v) e_z`,
+//!
+//! so `gamma' = y_3 / z_3`, `a' = y_1 - gamma' z_1`, `b' = y_2 - gamma' z_2`,
+//! with `z_3 = (t/2) cot(t/2)`, `t = |v|`: positive for `t < pi`.
+
+use super::chart::{nearest_rotation, rot_x, rot_z, so3_exp, so3_right_jacobian_inv};
+use super::error::ModelError;
+use super::scalar::{c, DualScalar};
+use super::swimmer::{check_finite, Swimmer};
+use nalgebra::{Matrix3, Vector3, Vector4};
+use std::f64::consts::PI;
+
+/// Swing angles `|v|` at or beyond this are outside the chart (`z_3 <= 0.01`
+/// there: the twist rate would be amplified a hundredfold).
+pub const SLIP_CHART_LIMIT: f64 = 3.1;
+
+/// The twist-swing chart `Q = R_z(gamma) exp([(a, b, 0)]_x) Q_0` (see the module docs).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SlipChart {
+    /// The base orientation `Q_0` (a rotation matrix).
+    pub base: Matrix3<f64>,
+}
+
+impl SlipChart {
+    /// Chart with base `base` (re-orthonormalised).
+    pub fn new(base: Matrix3<f64>) -> Self {
+        SlipChart { base: nearest_rotation(&base).into_inner() }
+    }
+
+    /// Base `R_x(pi)`: centred on planar motion with `theta = pi`, singular only at `theta = 0`.
+    pub fn planar() -> Self {
+        SlipChart { base: rot_x(PI) }
+    }
+
+    /// Base the identity: centred on `theta = 0`, singular only at `theta = pi`.
+    pub fn upright() -> Self {
+        SlipChart { base: Matrix3::identity() }
+    }
+
+    /// `Q(gamma, a, b) = R_z(gamma) exp([(a, b, 0)]_x) Q_0`.
+    pub fn rotation<D: DualScalar>(&self, gamma: D, a: D, b: D) -> Matrix3<D> {
+        rot_z(gamma) * so3_exp(&Vector3::new(a, b, D::zero())) * self.base.map(c::<D>)
+    }
+
+    /// Coordinates `(gamma, a, b)` of the orientation `q`, with `gamma` the
+    /// representative nearest `gamma_ref` (so that a sampled motion can be
+    /// unwrapped). `None` where the chart is singular or beyond
+    /// [`SLIP_CHART_LIMIT`].
+    ///
+    /// With `M = q Q_0^T` and `m = M e_z`: the swing `S` is the rotation by
+    /// `acos(m_z)` about `e_z x m` (taking `e_z` to `m`), the twist is
+    /// `R_z(gamma) = S^T M`, and `exp([v]) = R_z(-gamma) S R_z(gamma)`.
+    pub fn coordinates(&self, q: &Matrix3<f64>, gamma_ref: f64) -> Option<Vector3<f64>> {
+        let m = nearest_rotation(&(q * self.base.transpose())).into_inner();
+        let mz = m.column(2).into_owned();
+        let angle = mz[2].clamp(-1.0, 1.0).acos();
+        if angle >= SLIP_CHART_LIMIT {
+            return None;
+        }
+        let axis = Vector3::z().cross(&mz);
+        let s = if axis.norm() > 1e-300 { axis / axis.norm() * angle } else { Vector3::zeros() };
+        let swing = so3_exp(&s);
+        let twist = swing.transpose() * m;
+        let g0 = twist[(1, 0)].atan2(twist[(0, 0)]);
+        let gamma = g0 + 2.0 * PI * ((gamma_ref - g0) / (2.0 * PI)).round();
+        let v = rot_z(-gamma) * s;
+        Some(Vector3::new(gamma, v[0], v[1]))
+    }
+
+    /// A chart whose singular direction stays as far as possible from the
+    /// orientations `qs`: the chart with base `Q_0` is singular where
+    /// `Q b = -e_z`, `b = Q_0^T e_z`, so `b` is chosen among 26 directions
+    /// (the cube's faces, edges and corners) to maximise its smallest angle
+    /// to the body directions `-Q^T e_z`; `Q_0` turns `b` to `e_z` by the
+    /// shortest rotation (`R_x(pi)` for `b = -e_z`: [`SlipChart::planar`]).
+    /// Returns the chart and that smallest angle (rad).
+    pub fn avoiding<'a>(qs: impl Iterator<Item = &'a Matrix3<f64>> + Clone) -> (Self, f64) {
+        let mut best = (SlipChart::planar(), -1.0);
+        for i in -1i32..=1 {
+            for j in -1i32..=1 {
+                for k in -1i32..=1 {
+                    if i == 0 && j == 0 && k == 0 {
+                        continue;
+                    }
+                    let b = Vector3::new(i as f64, j as f64, k as f64).normalize();
+                    let worst = qs
+                        .clone()
+                        .map(|q| {
+                            let d = -(q.transpose() * Vector3::z());
+                            d.dot(&b).clamp(-1.0, 1.0).acos()
+                        })
+                        .fold(PI, f64::min);
+                    if worst > best.1 + 1e-12 {
+                        best = (SlipChart::turning(&b), worst);
+                    }
+                }
+            }
+        }
+        best
+    }
+
+    /// The chart whose base turns the body direction `b` (unit) to `e_z`.
+    fn turning(b: &Vector3<f64>) -> Self {
+        let axis = b.cross(&Vector3::z());
+        if axis.norm() < 1e-12 {
+            return if b[2] > 0.0 { SlipChart::upright() } else { SlipChart::planar() };
+        }
+        let angle = b[2].clamp(-1.0, 1.0).acos();
+        SlipChart { base: so3_exp(&(axis.normalize() * angle)) }
+    }
+
+    /// The swing angle `|v| = |(a, b)|` of a state (the distance to the
+    /// chart's singular direction is `pi - |v|`).
+    pub fn swing(x: &[f64]) -> f64 {
+        x[1].hypot(x[2])
+    }
+}
+
+impl Swimmer {
+    /// `x' = f(x)` for `x = (gamma, a, b, delta)` in the [`SlipChart`] at the
+    /// field frequency `omega` (units `1/t_m`): the body balance gives the
+    /// relative angular velocity `w` and `delta'`; the chart's kinematics
+    /// (module docs) give `(gamma', a', b')`.
+    ///
+    /// Errors: those of [`Swimmer::body_rates_at`], and
+    /// [`ModelError::Singular`] at swing angles `|v| >= SLIP_CHART_LIMIT`.
+    pub fn slip_field_at<D: DualScalar>(&self, chart: &SlipChart, x: &Vector4<D>, omega: D) -> Result<Vector4<D>, ModelError> {
+        for v in x.iter() {
+            check_finite("slip-chart state", v.re())?;
+        }
+        let v = Vector3::new(x[1], x[2], D::zero());
+        if x[1].re().hypot(x[2].re()) >= SLIP_CHART_LIMIT {
+            return Err(ModelError::Singular { reason: "swing angle of the slip chart reached its limit (re-base the chart)" });
+        }
+        let q = chart.rotation(x[0], x[1], x[2]);
+        let r = self.body_rates_at(&q, x[3], omega)?;
+        let w0 = chart.base.map(c::<D>) * r.w_rel;
+        let y = so3_right_jacobian_inv(&v) * w0;
+        let z = so3_right_jacobian_inv(&(-v)) * Vector3::new(D::zero(), D::zero(), D::one());
+        let gd = y[2] / z[2];
+        Ok(Vector4::new(gd, y[0] - gd * z[0], y[1] - gd * z[1], r.delta_dot))
+    }
+
+    /// Head-centre velocity in rotating-frame components (`l_1/t_m`; its
+    /// `z` component is the lab `V_z`) at a slip-chart state.
+    pub fn slip_head_velocity<D: DualScalar>(&self, chart: &SlipChart, x: &Vector4<D>, omega: D) -> Result<Vector3<D>, ModelError> {
+        let q = chart.rotation(x[0], x[1], x[2]);
+        let r = self.body_rates_at(&q, x[3], omega)?;
+        Ok(q * r.v_body)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::chart::hat;
+    use crate::model::{ModelVariant, Params};
+
+    /// `coordinates` inverts `rotation`, with the twist unwrapped to the reference.
+    #[test]
+    fn coordinates_invert_rotation() {
+        for chart in [SlipChart::planar(), SlipChart::upright(), SlipChart::new(crate::model::chart::euler_zxz(0.3, 2.0, -1.0))] {
+            for (g, a, b) in [(0.3, 0.2, -0.1), (-7.0, 1.5, 2.0), (12.0, 0.0, 0.0), (1.0, -2.9, 0.4)] {
+                let q = chart.rotation(g, a, b);
+                let x = chart.coordinates(&q, g + 0.4).unwrap();
+                assert!((x - Vector3::new(g, a, b)).amax() < 1e-12, "{x} vs {g} {a} {b}");
+            }
+        }
+        // the singular direction is refused
+        assert!(SlipChart::planar().coordinates(&Matrix3::identity(), 0.0).is_none());
+        // a chart avoiding planar motion at theta = pi is the planar chart, and
+        // its base turns b = Q_0^T e_z to e_z
+        let planar: Vec<_> = (0..8).map(|i| rot_z(i as f64) * rot_x(PI)).collect();
+        let (c, margin) = SlipChart::avoiding(planar.iter());
+        assert!((margin - PI).abs() < 1e-12 && (c.base - SlipChart::planar().base).amax() < 1e-12);
+        let tilted = [crate::model::chart::euler_zxz(0.2, 1.0, 0.3), crate::model::chart::euler_zxz(2.0, 2.5, -1.0)];
+        let (c, margin) = SlipChart::avoiding(tilted.iter());
+        for q in &tilted {
+            let x = c.coordinates(q, 0.0).unwrap();
+            assert!(PI - x[1].hypot(x[2]) >= margin - 1e-9, "swing {} margin {margin}", x[1].hypot(x[2]));
+        }
+    }
+
+    /// The field reproduces the body angular velocity: `Q^T dQ/dt = [w]`,
+    /// with `dQ/dt` from a dual-number derivative of the chart along `x'`.
+    #[test]
+    fn field_reproduces_angular_velocity() {
+        use num_dual::Dual64;
+        let sw = Swimmer::new(Params::paper_simplified(0.7, 2.0).unwrap(), ModelVariant::FirstPrinciples).unwrap();
+        let chart = SlipChart::planar();
+        for x in [Vector4::new(0.4, 0.3, -0.2, 0.5), Vector4::new(-3.0, 2.0, 1.5, -1.0), Vector4::new(0.0, 0.0, 0.0, 0.2)] {
+            let f = sw.slip_field_at(&chart, &x, 2.0).unwrap();
+            let q = chart.rotation(x[0], x[1], x[2]);
+            let w = sw.body_rates_at(&q, x[3], 2.0).unwrap().w_rel;
+            let xd: Vec<Dual64> = (0..3).map(|i| Dual64::new(x[i], f[i])).collect();
+            let qd = chart.rotation(xd[0], xd[1], xd[2]).map(|d| d.eps);
+            let k = q.transpose() * qd;
+            assert!((k - hat(&w)).amax() < 1e-12 * w.amax().max(1.0), "{k} vs {}", hat(&w));
+        }
+    }
+}
