@@ -29,7 +29,7 @@
 use super::error::AnalysisError;
 use super::orbit::{summarize, OrbitChart, SwimmerOrbit};
 use super::problem::SlipProblem;
-use crate::continuation::periodic::{OrbitContinuation, OrbitSettings};
+use crate::continuation::periodic::{adapted_mesh_orbit, Orbit, OrbitContinuation, OrbitSettings};
 use crate::model::{SlipChart, Swimmer};
 use crate::simulate::{integrate, Frame, IntegratorSettings, Sample, State};
 use std::f64::consts::PI;
@@ -213,7 +213,7 @@ fn correct_stretch(
     ea: &(f64, [f64; 4]),
     eb: &(f64, [f64; 4]),
     settings: &OrbitSettings,
-) -> Result<crate::continuation::periodic::Orbit, crate::continuation::ContinuationError> {
+) -> Result<Orbit, crate::continuation::ContinuationError> {
     let (ta, xa) = *ea;
     let (tb, xb) = *eb;
     let eps = 1e-9 * (tb - ta);
@@ -243,7 +243,7 @@ fn correct_stretch(
 /// repeats itself after `d < m` of them, the stretch `[0, d/m]` corrected on
 /// its own (an orbit found from a slowly decaying transient can be the
 /// `m/d`-fold cover of the true one).
-fn shortest_cover(problem: &SlipProblem, o: &crate::continuation::periodic::Orbit, m: usize, settings: &OrbitSettings) -> Option<crate::continuation::periodic::Orbit> {
+fn shortest_cover(problem: &SlipProblem, o: &Orbit, m: usize, settings: &OrbitSettings) -> Option<Orbit> {
     let x0 = o.eval(0.0);
     let scale = 1.0 + x0.iter().fold(0.0f64, |a, v| a.max(v.abs()));
     for d in (1..m).filter(|d| m % d == 0) {
@@ -265,6 +265,59 @@ fn shortest_cover(problem: &SlipProblem, o: &crate::continuation::periodic::Orbi
         }
     }
     None
+}
+
+/// Accuracy target of the trivial Floquet multiplier, `|μ_triv - 1|`.
+pub const TRIVIAL_MULTIPLIER_TARGET: f64 = 1e-9;
+
+/// Refine the mesh of a corrected orbit until its trivial multiplier is
+/// within [`TRIVIAL_MULTIPLIER_TARGET`] of 1: redistribute the mesh by AUTO's
+/// rule and correct again; if that is not enough, halve every interval
+/// (up to 8 times the original `NTST`).
+fn refine(sw: &Swimmer, problem: &SlipProblem, mut o: Orbit, settings: &OrbitSettings) -> Result<Orbit, AnalysisError> {
+    let chart = OrbitChart::Slip(problem.chart);
+    let limit = 8 * settings.ntst;
+    for _ in 0..6 {
+        if chart.multipliers(sw, &o)?.trivial_error() <= TRIVIAL_MULTIPLIER_TARGET {
+            break;
+        }
+        let mut a = adapted_mesh_orbit(&o)?;
+        let err = |orb: &Orbit| -> Result<f64, AnalysisError> { Ok(chart.multipliers(sw, orb)?.trivial_error()) };
+        let mut os = settings.clone();
+        os.ntst = a.ntst;
+        os.rotation = o.rotation.clone();
+        os.p_min = os.p_min.min(o.p);
+        os.p_max = os.p_max.max(o.p);
+        let corrected = |orb: &Orbit, os: &OrbitSettings| -> Option<Orbit> {
+            let mut c = OrbitContinuation::from_orbit(problem, orb, os.clone()).ok()?;
+            match c.next_point() {
+                Some(Ok(p)) => Some(p.orbit),
+                _ => None,
+            }
+        };
+        let Some(c) = corrected(&a, &os) else { break };
+        if err(&c)? <= TRIVIAL_MULTIPLIER_TARGET || a.ntst * 2 > limit {
+            o = c;
+            continue;
+        }
+        // halve every interval of the adapted mesh
+        let mut mesh = Vec::with_capacity(2 * a.ntst + 1);
+        for w in a.mesh.windows(2) {
+            mesh.push(w[0]);
+            mesh.push(0.5 * (w[0] + w[1]));
+        }
+        mesh.push(1.0);
+        a = c.remesh(&mesh);
+        os.ntst = a.ntst;
+        match corrected(&a, &os) {
+            Some(c2) => o = c2,
+            None => {
+                o = c;
+                break;
+            }
+        }
+    }
+    Ok(o)
 }
 
 /// Find the asynchronous motion of `sw` (at its own `omega`) from
@@ -340,7 +393,7 @@ pub fn asynchronous_motion(sw: &Swimmer, settings: &AsynchronousSettings) -> Res
                 match correct_stretch(&problem, omega, &t, &x, ea, eb, &settings.orbit) {
                     Ok(o) => {
                         let o = shortest_cover(&problem, &o, m, &settings.orbit).unwrap_or(o);
-                        found = Some((o, d));
+                        found = Some((refine(sw, &problem, o, &settings.orbit)?, d));
                         break;
                     }
                     Err(e) => last_failure = Some((m, d, e)),
@@ -365,7 +418,7 @@ pub fn asynchronous_motion(sw: &Swimmer, settings: &AsynchronousSettings) -> Res
     let (kind, reason) = if orbit.stable {
         (MotionKind::Periodic, format!("a stable periodic orbit with {what} per period (found from a stretch closing to {d:.1e} rad)"))
     } else if outside_pair {
-        (MotionKind::QuasiPeriodic, format!("the orbit with {what} per period is unstable through a complex pair of multipliers (past a Neimark-Sacker point)"))
+        (MotionKind::QuasiPeriodic, format!("the orbit with {what} per period found near the simulated motion is unstable through a complex pair of multipliers (|mu| = {:.6}): the motion is not on it; the means are the simulation's", orbit.multipliers[0].norm()))
     } else {
         (MotionKind::Periodic, format!("a periodic orbit with {what} per period, unstable through a real multiplier"))
     };

@@ -5,6 +5,7 @@
 #[path = "../common/mod.rs"]
 mod common;
 
+mod analysis_asynchronous;
 mod analysis_conic;
 mod analysis_curves;
 mod analysis_orbit;

@@ -879,6 +879,14 @@ where
     }
 }
 
+/// `o` on a mesh of the same size redistributed by AUTO's rule (see
+/// [`OrbitSettings::adapt_every`]): each interval carries an equal share of
+/// `∫ |u^{(NCOL)}|^{1/NCOL} dτ`. The orbit is interpolated, not corrected.
+pub fn adapted_mesh_orbit(o: &Orbit) -> Result<Orbit> {
+    let zeros = vec![0.0; o.u.len() + 2];
+    Ok(adapt_mesh(o, &zeros)?.0)
+}
+
 /// Redistribute the mesh so that each interval carries an equal share of
 /// `∫ |u^{(NCOL)}|^{1/NCOL} dτ` (AUTO's rule: the `NCOL`-th derivative,
 /// constant on each interval, estimated from the node values, its
