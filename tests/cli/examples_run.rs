@@ -98,5 +98,10 @@ fn simulate_regimes() {
         .expect("a stable helical state at 4 Hz");
     assert!((vz4 - best).abs() <= 1e-3 * best.abs(), "helical V_z {} vs continued {best}", r4[2]);
     assert!(num(&r4, 3).abs() < 1e-3, "helical slip {}", r4[3]);
-    assert!((num(&r20, 3) - (-10.84)).abs() < 0.05, "asynchronous slip {}", r20[3]);
+    // the orbit the 20 Hz motion settles on (collocation); the example's
+    // default window misses at most 1/30 turn per t_m
+    let sw20 = nanoswim::model::Swimmer::new(nanoswim::model::PhysicalParams::paper_nominal().to_params(20.0).unwrap(), nanoswim::model::ModelVariant::FirstPrinciples).unwrap();
+    let o = nanoswim::analysis::asynchronous_motion(&sw20, &Default::default()).unwrap().orbit.unwrap();
+    let slip = o.slip_rate / units.t_m;
+    assert!((num(&r20, 3) - slip).abs() < 1.0 / 30.0 / units.t_m, "asynchronous slip {} vs the orbit's {slip}", r20[3]);
 }

@@ -31,6 +31,16 @@ fn report(f: f64, v: ModelVariant) -> SimulationReport {
     r
 }
 
+/// Slip (Hz) and mean V_z (um/s) of the periodic orbit at `f` (nominal parameters).
+fn orbit_slip_and_vz(f: f64) -> (f64, f64) {
+    let pp = nanoswim::model::PhysicalParams::paper_nominal();
+    let u = pp.units().unwrap();
+    let sw = nanoswim::model::Swimmer::new(pp.to_params(f).unwrap(), ModelVariant::FirstPrinciples).unwrap();
+    let m = nanoswim::analysis::asynchronous_motion(&sw, &Default::default()).unwrap();
+    let o = m.orbit.unwrap();
+    (o.slip_rate / u.t_m, u.um_per_s(o.mean_vz))
+}
+
 #[test]
 fn nominal_regimes_at_4_20_40_hz() {
     let fp = ModelVariant::FirstPrinciples;
@@ -46,10 +56,21 @@ fn nominal_regimes_at_4_20_40_hz() {
     let r20 = report(20.0, fp);
     assert_eq!(r20.regime, Regime::Asynchronous);
     assert!(r20.beta.is_none() && r20.evidence.beta_span > 100.0);
-    assert!((r20.slip_hz - (-10.84)).abs() < 0.05, "{}", r20.slip_hz);
     let r40 = report(40.0, fp);
     assert_eq!(r40.regime, Regime::Asynchronous);
-    assert!((r40.slip_hz - (-31.6)).abs() < 0.3, "{}", r40.slip_hz);
+    // against the periodic orbit the motion settles on (collocation, checked
+    // against a lab-frame integration in tests/swimmer/analysis_asynchronous.rs):
+    // the default 30 t_m window after a 100 t_m transient misses at most one
+    // slip's phase excursion, 1/30 turn per t_m, at 20 Hz; at 40 Hz the
+    // orbit's slowest multiplier is 0.998 per slip, so the transient has not
+    // died out within the default run: 2 % is all it gives there
+    let t_m = nanoswim::model::PhysicalParams::paper_nominal().units().unwrap().t_m;
+    for (r, f) in [(&r20, 20.0), (&r40, 40.0)] {
+        let (slip_orbit, vz_orbit) = orbit_slip_and_vz(f);
+        let bound = if f == 20.0 { 1.0 / 30.0 / t_m } else { 0.02 * slip_orbit.abs() };
+        assert!((r.slip_hz - slip_orbit).abs() < bound, "{f} Hz: simulated slip {} vs orbit {slip_orbit} (bound {bound})", r.slip_hz);
+        assert!(r.vz_um_s * vz_orbit > 0.0, "{f} Hz: the same direction as the orbit");
+    }
     assert!(r40.vz_um_s.abs() < r20.vz_um_s.abs() && r20.vz_um_s.abs() < r4.vz_um_s.abs());
     // the paper-printed coupling gives the same regimes here
     for (f, want) in [(4.0, Regime::Helical), (20.0, Regime::Asynchronous), (40.0, Regime::Asynchronous)] {

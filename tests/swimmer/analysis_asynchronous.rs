@@ -15,6 +15,10 @@ use nanoswim::analysis::{asynchronous_motion, AsynchronousSettings, MotionKind};
 use nanoswim::model::{ModelVariant, Params, PhysicalParams, Swimmer};
 use nanoswim::simulate::{integrate, Frame, IntegratorSettings, State};
 
+fn docs() -> String {
+    std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/periodic.md")).unwrap()
+}
+
 fn nominal(f_hz: f64) -> (Swimmer, nanoswim::model::Units) {
     let pp = PhysicalParams::paper_nominal();
     (Swimmer::new(pp.to_params(f_hz).unwrap(), ModelVariant::FirstPrinciples).unwrap(), pp.units().unwrap())
@@ -47,6 +51,7 @@ fn check(sw: &Swimmer, o: &SwimmerOrbit, frame: Frame) {
 
 #[test]
 fn nominal_20_and_40_hz_are_one_slip_orbits() {
+    let (mut quoted, mut vzs) = (Vec::new(), Vec::new());
     for (f, slip_ref, vz_ref, vz_tol) in [(20.0, 10.833, -0.7612, 5e-4), (40.0, 31.100, -0.17007, 1e-4)] {
         let (sw, u) = nominal(f);
         let m = asynchronous_motion(&sw, &AsynchronousSettings::default()).unwrap();
@@ -64,6 +69,13 @@ fn nominal_20_and_40_hz_are_one_slip_orbits() {
         assert!((vz - vz_ref).abs() < vz_tol * vz_ref.abs(), "{f} Hz: V_z {vz} um/s vs {vz_ref}");
         // one slip per period: the slip frequency is the inverse period
         assert!((slip_hz.abs() * o.period * u.t_m - 1.0).abs() < 1e-12);
+        quoted.push(format!("{:.4} Hz", slip_hz.abs()));
+        quoted.push(format!("{:.3}", o.multipliers[0].norm()));
+        vzs.push(vz);
+    }
+    quoted.push(format!("{:.5} µm/s and {:.6} µm/s", vzs[0], vzs[1]).replace('-', "−"));
+    for q in quoted {
+        assert!(docs().contains(&q), "docs/periodic.md quotes {q}");
     }
 }
 
@@ -147,4 +159,6 @@ fn nominal_family_ends_inside_the_hysteresis_window() {
     let nanoswim::analysis::StepOut::Fold { omega, .. } = d.step_out else { panic!("the nominal step-out is a fold: {:?}", d.step_out) };
     let f_fold = u.hz(omega);
     assert!(f_b < f_fold && f_fold - f_b < 1.0, "window [{f_b}, {f_fold}] Hz");
+    let q = format!("Neimark–Sacker point at {f_b:.3} Hz, below the stable helical branch's fold\n  at {f_fold:.2} Hz");
+    assert!(docs().contains(&q), "docs/periodic.md quotes: {q}");
 }
