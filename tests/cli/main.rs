@@ -6,6 +6,7 @@
 mod common;
 
 mod cli_errors;
+mod cli_orbit;
 mod cli_paper;
 mod cli_simulate;
 mod cli_summary;
