@@ -83,3 +83,56 @@ fn alpha_1_hard_step_out_unstable_orbits_below_omega_s() {
     }
     check_against_integration(&sw, fam.orbits.last().unwrap(), vz_scale);
 }
+
+/// The first Lyapunov coefficient against the amplitude law of the computed
+/// orbits, an independent route to the same number: near a Hopf point the
+/// orbits of RMS amplitude `ε` sit at `p − p0 = κ ε² + O(ε⁴)` with
+/// `κ = −ω l1 / (2 Re λ'(p0))` (normal form, `⟨q, q⟩ = 1`). `κ` is fitted
+/// from the collocation orbits (RMS distance from the Hopf equilibrium,
+/// extrapolated to `ε → 0`), `Re λ'` by a central difference of the
+/// eigenvalues along the branch tangent; both printed-model cases.
+#[test]
+fn swimmer_l1_matches_the_orbit_amplitude_law() {
+    use nanoswim::analysis::{bifurcation_diagram, DiagramSettings};
+    use nanoswim::continuation::BifurcationKind;
+    for alpha in [0.4, 1.0] {
+        let sw = printed(alpha);
+        let d = bifurcation_diagram(&sw, &DiagramSettings { omega_max: 100.0, ..Default::default() }).unwrap();
+        let hb = d.stable_helical().unwrap();
+        let bif = hb.branch.bifurcations.iter().filter(|b| b.kind == BifurcationKind::Hopf && b.hopf.is_some()).min_by(|a, b| a.raw.p.total_cmp(&b.raw.p)).unwrap();
+        let info = bif.hopf.unwrap();
+        let (l1, w) = (info.l1.unwrap(), info.omega);
+        let pb = SwimmerProblem::new(sw, bif.chart);
+        // Re λ' by a central difference along the unit branch tangent
+        let re_crit = |s: f64| {
+            let x = bif.raw.x + bif.raw.tangent_x * s;
+            let p = bif.raw.p + bif.raw.tangent_p * s;
+            let j = pb.linearize(&x, p).fx;
+            j.complex_eigenvalues().iter().filter(|c| (c.im.abs() - w).abs() < 0.1 * w).map(|c| c.re).fold(f64::NEG_INFINITY, f64::max)
+        };
+        let h = 1e-4;
+        let dlam = (re_crit(h) - re_crit(-h)) / (2.0 * h * bif.raw.tangent_p);
+        let kappa_l1 = -w * l1 / (2.0 * dlam);
+        // orbits of small amplitude from the engine
+        let settings = OrbitSettings { ntst: 20, ncol: 4, max_steps: 6, ds: 2e-4, ds_max: 1e-3, ..Default::default() };
+        let fam = hopf_orbit_family(&sw, 100.0, 1e-3, settings).unwrap();
+        let x0 = bif.raw.x;
+        let pts: Vec<(f64, f64)> = fam
+            .orbits
+            .iter()
+            .map(|o| {
+                let e2 = o.orbit.mean(|x| (0..4).map(|i| (x[i] - x0[i]).powi(2)).sum::<f64>());
+                (e2, o.omega - fam.omega_s)
+            })
+            .collect();
+        // linear fit of (p - p0)/ε² against ε², extrapolated to ε = 0
+        let n = pts.len() as f64;
+        let xs: Vec<f64> = pts.iter().map(|(e2, _)| *e2).collect();
+        let ys: Vec<f64> = pts.iter().map(|(e2, dp)| dp / e2).collect();
+        let (mx, my) = (xs.iter().sum::<f64>() / n, ys.iter().sum::<f64>() / n);
+        let slope = xs.iter().zip(&ys).map(|(x, y)| (x - mx) * (y - my)).sum::<f64>() / xs.iter().map(|x| (x - mx).powi(2)).sum::<f64>();
+        let kappa_orbits = my - slope * mx;
+        eprintln!("alpha {alpha}: l1 {l1:e}, Re lambda' {dlam:e}, kappa from l1 {kappa_l1:e}, from orbits {kappa_orbits:e} (eps^2 {:e}..{:e})", xs[0], xs[xs.len() - 1]);
+        assert!((kappa_orbits - kappa_l1).abs() < 5e-3 * kappa_l1.abs(), "alpha {alpha}: kappa {kappa_orbits} (orbits) vs {kappa_l1} (l1)");
+    }
+}
