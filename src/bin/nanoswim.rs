@@ -72,7 +72,9 @@ enum Command {
         f_hz: f64,
         #[command(flatten)]
         phys: Physical,
-        /// Print one JSON object (keys regime, vz_um_s, slip_hz, delta, theta, beta, settled).
+        #[command(flatten)]
+        window: Window,
+        /// Print one JSON object (keys regime, vz_um_s, slip_hz, delta, theta, beta, settled, vz_uncertainty_um_s, slip_uncertainty_hz).
         #[arg(long)]
         json: bool,
     },
@@ -250,6 +252,20 @@ fn orbits(a: OrbitArgs, from: f64, to: f64, max_steps: u32, csv: PathBuf) -> Res
         }
     }
     write_out(&csv, &report::csv::orbit_family_csv(&rows, units.as_ref()))
+}
+
+/// The averaging window of `simulate`.
+#[derive(Args, Debug, Clone)]
+struct Window {
+    /// Shortest analysis window (t_m); asynchronous motion is averaged over further windows until its means converge.
+    #[arg(long, default_value_t = nanoswim::simulate::RunSettings::default().window_time, value_parser = positive, allow_hyphen_values = true)]
+    window: f64,
+    /// Longest run, transient included (t_m).
+    #[arg(long, default_value_t = nanoswim::simulate::RunSettings::default().max_time, value_parser = positive, allow_hyphen_values = true)]
+    max_time: f64,
+    /// Relative convergence of the asynchronous means of V_z and slip (between the two halves of the windows).
+    #[arg(long, default_value_t = nanoswim::simulate::RunSettings::default().mean_tol, value_parser = positive, allow_hyphen_values = true)]
+    mean_tol: f64,
 }
 
 /// Which curve `nanoswim curve` continues.
@@ -602,9 +618,10 @@ fn branch(dimless: Dimless, csv: PathBuf) -> Result<(), Failure> {
     write_out(&csv, &summary_csv(&s)?)
 }
 
-fn simulate(f_hz: f64, phys: Physical, json: bool) -> Result<(), Failure> {
+fn simulate(f_hz: f64, phys: Physical, window: Window, json: bool) -> Result<(), Failure> {
     let pp = phys.params();
-    let r = nanoswim::simulate::simulate(&pp, f_hz, phys.model, &nanoswim::simulate::RunSettings::default())
+    let rs = nanoswim::simulate::RunSettings { window_time: window.window, max_time: window.max_time, mean_tol: window.mean_tol, ..Default::default() };
+    let r = nanoswim::simulate::simulate(&pp, f_hz, phys.model, &rs)
         .map_err(|e| e.to_string())?;
     if json {
         emit(&format!("{}\n", report::json::simulation_json(&r)))
@@ -661,7 +678,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
         Command::Paper { out, samples } => paper(out, samples),
         Command::Summary { dimless, json } => summary(dimless, json),
         Command::Physical { phys, search, json, csv } => physical(phys, search, json, csv),
-        Command::Simulate { f_hz, phys, json } => simulate(f_hz, phys, json),
+        Command::Simulate { f_hz, phys, window, json } => simulate(f_hz, phys, window, json),
         Command::Sweep { f_min, f_max, n, tol_hz, phys, csv } => sweep(f_min, f_max, n, tol_hz, phys, csv),
         Command::Branch { dimless, csv } => branch(dimless, csv),
     }

@@ -75,7 +75,10 @@ pub fn physical_json(p: &PhysicalSummary) -> Value {
 /// (final joint angle and tilt, rad) and `beta` (final phase, rad; `null`
 /// where it is not defined), as reported by [`crate::simulate::simulate`];
 /// plus `settled` (boolean: `false` when the run reached its time limit
-/// while the motion was still changing, the regime then being provisional).
+/// while the motion was still changing, the regime then being provisional,
+/// or, for asynchronous motion, before its means converged to the run's
+/// `mean_tol`) and `vz_uncertainty_um_s`, `slip_uncertainty_hz` (estimated
+/// errors of the means, [`crate::simulate::RunResult::uncertainty`]).
 pub fn simulation_json(r: &SimulationReport) -> Value {
     json!({
         "settled": r.settled,
@@ -85,6 +88,8 @@ pub fn simulation_json(r: &SimulationReport) -> Value {
         "delta": num(Some(r.delta)),
         "theta": num(Some(r.theta)),
         "beta": num(r.beta),
+        "vz_uncertainty_um_s": num(Some(r.vz_uncertainty_um_s)),
+        "slip_uncertainty_hz": num(Some(r.slip_uncertainty_hz)),
     })
 }
 

@@ -25,5 +25,5 @@ pub mod sweep;
 pub use error::SimError;
 pub use integrate::{integrate, Frame, IntegratorSettings, Method, Sample, SolverStats, State, Trajectory, MAX_SAMPLES, MAX_SPAN, MAX_TOL, MIN_H_MAX};
 pub use regime::{classify, unwrap_angles, ClassifySettings, Evidence, PhaseKind, Regime};
-pub use run::{run_swimmer, simulate, RunResult, RunSettings, SimulationReport, MAX_RUN_TIME, MAX_SAMPLES_PER_PERIOD, MAX_WINDOW_PERIODS};
+pub use run::{run_swimmer, simulate, RunResult, RunSettings, SimulationReport, Uncertainty, MAX_RUN_TIME, MAX_SAMPLES_PER_PERIOD, MAX_WINDOW_PERIODS};
 pub use sweep::{bisect, linear_frequencies, sweep, sweep_with_progress, Sweep, Transition, MAX_FREQUENCIES};

@@ -31,6 +31,12 @@ pub struct RunSettings {
     /// A window whose largest span is below `decay_ratio` times the previous
     /// one is still decaying: integrate another window (default 0.8).
     pub decay_ratio: f64,
+    /// Asynchronous motion: further windows are integrated until the means
+    /// of `V_z` and of the slip rate over all windows since the motion was
+    /// found asynchronous change by at most `mean_tol` relative between the
+    /// first and the second half of those windows (default `1e-4`), or
+    /// `max_time` is reached ([`RunResult::uncertainty`]).
+    pub mean_tol: f64,
 }
 
 impl Default for RunSettings {
@@ -46,6 +52,7 @@ impl Default for RunSettings {
             samples_per_period: 32,
             max_time: 2000.0,
             decay_ratio: 0.8,
+            mean_tol: 1e-4,
         }
     }
 }
@@ -87,6 +94,9 @@ impl RunSettings {
         }
         if self.samples_per_period < 4 {
             return Err(SimError::InvalidSetting { name: "samples_per_period", value: self.samples_per_period as f64, reason: "must be >= 4" });
+        }
+        if !(self.mean_tol > 0.0 && self.mean_tol < 1.0) {
+            return Err(SimError::InvalidSetting { name: "mean_tol", value: self.mean_tol, reason: "must be in (0, 1)" });
         }
         if !(self.decay_ratio > 0.0 && self.decay_ratio < 1.0) {
             return Err(SimError::InvalidSetting { name: "decay_ratio", value: self.decay_ratio, reason: "must be in (0, 1)" });
@@ -187,6 +197,15 @@ fn in_hz(cause: String, f_hz: f64, units: &Units) -> SimError {
     SimError::TooCostly { cause: format!("f = {f_hz:e} Hz (t_m = {:.3e} s): {cause}", units.t_m) }
 }
 
+/// Estimated errors of the long-time means ([`RunResult::uncertainty`]).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Uncertainty {
+    /// Of the mean `V_z`, `l_1/t_m`.
+    pub vz: f64,
+    /// Of the slip rate, turns per `t_m`.
+    pub slip_rate: f64,
+}
+
 /// Outcome of [`run_swimmer`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct RunResult {
@@ -195,8 +214,14 @@ pub struct RunResult {
     /// Its evidence.
     pub evidence: Evidence,
     /// False when `max_time` was reached while the spans were still shrinking
-    /// (the regime is then provisional: slow convergence near a bifurcation).
+    /// (the regime is then provisional: slow convergence near a bifurcation),
+    /// or, for asynchronous motion, before the means converged to `mean_tol`.
     pub settled: bool,
+    /// Estimated error of the evidence's mean `V_z` (`l_1/t_m`) and slip
+    /// rate (turns per `t_m`): half the difference of their means over the
+    /// first and the second half of the asynchronous windows (0 for a
+    /// synchronous state, whose window is steady).
+    pub uncertainty: Uncertainty,
     /// The last analysis window (samples every `T / samples_per_period`).
     pub window: Trajectory,
     /// Solver work of the whole run.
@@ -246,10 +271,107 @@ fn run_checked(sw: &Swimmer, settings: &RunSettings) -> Result<RunResult, SimErr
         let at_limit = ev.t_end - t0 >= settings.max_time;
         if regime.is_synchronous() || !decaying || at_limit {
             let settled = regime.is_synchronous() || !decaying;
-            return Ok(RunResult { regime, evidence: ev, settled, window: w, stats });
+            if regime.is_synchronous() || at_limit {
+                return Ok(RunResult { regime, evidence: ev, settled, window: w, stats, uncertainty: Uncertainty::default() });
+            }
+            return converge_means(sw, settings, t0, n_win * period, dt, w, ev, stats);
         }
         prev = Some(span);
         state = w.last().ok_or(SimError::TooShort { reason: "empty window" })?.state();
+    }
+}
+
+/// Crossings of the unwrapped phase through the section `level + 2 pi j`
+/// (a Poincaré section: the state is the same point of a one-slip orbit at
+/// every crossing), as `(t, z, j)` with `t` and `z` interpolated linearly.
+struct Sections {
+    level: f64,
+    /// Unwrapped phase at the last sample seen (continuity across windows).
+    last: Option<(f64, f64, f64)>,
+    /// Every crossing so far.
+    events: Vec<(f64, f64, f64)>,
+}
+
+impl Sections {
+    fn feed(&mut self, w: &Trajectory) {
+        let raw: Vec<f64> = w.samples.iter().map(|s| s.rotating_euler.first).collect();
+        let mut ph = super::regime::unwrap_angles(&raw);
+        if let (Some((_, _, p_last)), Some(p0)) = (self.last, ph.first().copied()) {
+            let shift = 2.0 * PI * ((p_last - p0) / (2.0 * PI)).round();
+            ph.iter_mut().for_each(|v| *v += shift);
+        }
+        for (s, p) in w.samples.iter().zip(&ph) {
+            let cur = (s.t, s.position[2], *p);
+            if let Some((t0, z0, p0)) = self.last {
+                let (k0, k1) = (((p0 - self.level) / (2.0 * PI)).floor(), ((cur.2 - self.level) / (2.0 * PI)).floor());
+                if k0 != k1 && cur.2 != p0 {
+                    let j = k0.max(k1);
+                    let a = ((self.level + 2.0 * PI * j) - p0) / (cur.2 - p0);
+                    self.events.push((t0 + a * (cur.0 - t0), z0 + a * (cur.1 - z0), j));
+                }
+            } else {
+                self.level = cur.2;
+                self.events.push((cur.0, cur.1, 0.0));
+            }
+            self.last = Some(cur);
+        }
+    }
+
+    /// Mean `V_z` and slip rate between events `a` and `b`.
+    fn mean(&self, a: usize, b: usize) -> (f64, f64) {
+        let (ea, eb) = (self.events[a], self.events[b]);
+        ((eb.1 - ea.1) / (eb.0 - ea.0), (eb.2 - ea.2) / (eb.0 - ea.0))
+    }
+}
+
+/// Asynchronous motion: integrate further windows of length `len` after `w`
+/// until the means over whole slips (between crossings of one phase section,
+/// [`Sections`]) agree between the first and the second half of the
+/// windows to `mean_tol` (or `max_time`); the evidence then carries those
+/// means, the spans and final values of the last window.
+#[allow(clippy::too_many_arguments)]
+fn converge_means(
+    sw: &Swimmer,
+    settings: &RunSettings,
+    t0: f64,
+    len: f64,
+    dt: f64,
+    mut w: Trajectory,
+    mut ev: Evidence,
+    mut stats: SolverStats,
+) -> Result<RunResult, SimError> {
+    let first = ev;
+    let mut sec = Sections { level: 0.0, last: None, events: Vec::new() };
+    sec.feed(&w);
+    // index of the last event at the end of each window
+    let mut ends = vec![sec.events.len() - 1];
+    loop {
+        let n = sec.events.len();
+        let enough = ends.len() >= 4 && n >= 3;
+        let (vz, slip, unc) = if enough && sec.events[n - 1].2 != sec.events[0].2 {
+            let mid = ends[ends.len() / 2];
+            let all = sec.mean(0, n - 1);
+            let (a, b) = (sec.mean(0, mid), sec.mean(mid, n - 1));
+            (all.0, all.1, Uncertainty { vz: 0.5 * (a.0 - b.0).abs(), slip_rate: 0.5 * (a.1 - b.1).abs() })
+        } else {
+            (ev.mean_velocity[2], ev.slip_rate, Uncertainty { vz: f64::INFINITY, slip_rate: f64::INFINITY })
+        };
+        let converged = enough && unc.vz <= settings.mean_tol * vz.abs() && unc.slip_rate <= settings.mean_tol * slip.abs();
+        let at_limit = ev.t_end - t0 + len > settings.max_time;
+        if converged || at_limit {
+            let mut e = ev;
+            e.t_start = first.t_start;
+            e.periods = (e.t_end - e.t_start) / (2.0 * PI) * sw.params().omega.abs();
+            e.mean_velocity[2] = vz;
+            e.slip_rate = slip;
+            return Ok(RunResult { regime: Regime::Asynchronous, evidence: e, settled: converged, window: w, stats, uncertainty: unc });
+        }
+        let state = w.last().ok_or(SimError::TooShort { reason: "empty window" })?.state();
+        w = integrate(sw, settings.frame, &state, state.t + len, dt, &settings.integrator)?;
+        add(&mut stats, &w.stats);
+        ev = classify(&w, f64::NEG_INFINITY, &settings.classify)?.1;
+        sec.feed(&w);
+        ends.push(sec.events.len() - 1);
     }
 }
 
@@ -286,6 +408,10 @@ pub struct SimulationReport {
     pub evidence: Evidence,
     /// See [`RunResult::settled`].
     pub settled: bool,
+    /// Estimated error of `vz_um_s` (um/s), see [`RunResult::uncertainty`].
+    pub vz_uncertainty_um_s: f64,
+    /// Estimated error of `slip_hz` (Hz).
+    pub slip_uncertainty_hz: f64,
     /// Solver work.
     pub stats: SolverStats,
 }
@@ -310,6 +436,8 @@ impl SimulationReport {
             },
             evidence: ev,
             settled: run.settled,
+            vz_uncertainty_um_s: units.um_per_s(run.uncertainty.vz),
+            slip_uncertainty_hz: run.uncertainty.slip_rate / units.t_m,
             stats: run.stats,
         }
     }

@@ -16,7 +16,7 @@ fn simulate_json_equals_library() {
     keys.sort();
     assert_eq!(
         keys,
-        ["beta", "delta", "regime", "settled", "slip_hz", "theta", "vz_um_s"]
+        ["beta", "delta", "regime", "settled", "slip_hz", "slip_uncertainty_hz", "theta", "vz_um_s", "vz_uncertainty_um_s"]
     );
     let r = simulate::simulate(
         &PhysicalParams::paper_nominal(),

@@ -60,16 +60,19 @@ fn nominal_regimes_at_4_20_40_hz() {
     assert_eq!(r40.regime, Regime::Asynchronous);
     // against the periodic orbit the motion settles on (collocation, checked
     // against a lab-frame integration in tests/swimmer/analysis_asynchronous.rs):
-    // the default 30 t_m window after a 100 t_m transient misses at most one
-    // slip's phase excursion, 1/30 turn per t_m, at 20 Hz; at 40 Hz the
-    // orbit's slowest multiplier is 0.998 per slip, so the transient has not
-    // died out within the default run: 2 % is all it gives there
-    let t_m = nanoswim::model::PhysicalParams::paper_nominal().units().unwrap().t_m;
+    // simulate averages over whole slips until the two halves of its windows
+    // agree to mean_tol = 1e-4. At 20 Hz that converges; at 40 Hz the orbit's
+    // slowest multiplier is 0.998 per slip and the default 2000 t_m end the
+    // run first (settled = false); either way the orbit lies within the
+    // reported uncertainty (three of them: the estimate is a half difference)
     for (r, f) in [(&r20, 20.0), (&r40, 40.0)] {
         let (slip_orbit, vz_orbit) = orbit_slip_and_vz(f);
-        let bound = if f == 20.0 { 1.0 / 30.0 / t_m } else { 0.02 * slip_orbit.abs() };
-        assert!((r.slip_hz - slip_orbit).abs() < bound, "{f} Hz: simulated slip {} vs orbit {slip_orbit} (bound {bound})", r.slip_hz);
-        assert!(r.vz_um_s * vz_orbit > 0.0, "{f} Hz: the same direction as the orbit");
+        assert_eq!(r.settled, f == 20.0, "{f} Hz: settled {}", r.settled);
+        assert!((r.slip_hz - slip_orbit).abs() <= 3.0 * r.slip_uncertainty_hz, "{f} Hz: slip {} +- {} vs orbit {slip_orbit}", r.slip_hz, r.slip_uncertainty_hz);
+        assert!((r.vz_um_s - vz_orbit).abs() <= 3.0 * r.vz_uncertainty_um_s, "{f} Hz: V_z {} +- {} vs orbit {vz_orbit}", r.vz_um_s, r.vz_uncertainty_um_s);
+        if r.settled {
+            assert!(r.slip_uncertainty_hz <= 1e-4 * r.slip_hz.abs() && r.vz_uncertainty_um_s <= 1e-4 * r.vz_um_s.abs());
+        }
     }
     assert!(r40.vz_um_s.abs() < r20.vz_um_s.abs() && r20.vz_um_s.abs() < r4.vz_um_s.abs());
     // the paper-printed coupling gives the same regimes here
