@@ -297,3 +297,76 @@ fn bad_input_gives_typed_errors() {
     let e = SparseContinuation::new(&pr, &nan, 0.0, s, SparseSettings::default()).err();
     assert!(matches!(e, Some(ContinuationError::NonFinite { .. })));
 }
+
+// ---- the engine's corrector and fold solver on the sparse path -------------
+
+/// `s · f` of a problem: the same solution set, the same branch.
+struct Scaled<P> {
+    inner: P,
+    s: f64,
+}
+impl<P: Problem<N = Dyn>> Problem for Scaled<P> {
+    type N = Dyn;
+    fn dim(&self) -> Dyn {
+        self.inner.dim()
+    }
+    fn residual<D: DualScalar>(&self, u: &nalgebra::OVector<D, Dyn>, lam: D) -> nalgebra::OVector<D, Dyn>
+    where
+        nalgebra::DefaultAllocator: nalgebra::allocator::Allocator<Dyn>,
+    {
+        self.inner.residual(u, lam).map(|v| v * self.s)
+    }
+}
+impl<P: SparseProblem> SparseProblem for Scaled<P> {
+    fn jacobian_pattern(&self) -> Option<SparsityPattern> {
+        self.inner.jacobian_pattern()
+    }
+}
+
+#[test]
+fn sparse_fold_solves_the_minimally_augmented_system() {
+    let (branch, _) = bratu_fold(20);
+    let f = fold_of(&branch);
+    let reference = 6.804690882680;
+    // converged Newton on the fold system, not a bracket
+    assert!(f.located);
+    assert_eq!(f.test_value, 0.0);
+    assert_eq!(f.tangent_p, 0.0);
+    assert!(f.accuracy.p <= 1e-10 * reference, "{:?}", f.accuracy);
+    assert!((f.p - reference).abs() <= 1e-10 * reference, "{} vs {reference}", f.p);
+    // the point solves f = 0 and f_x has a zero eigenvalue there: the
+    // tracked eigenvalue nearest 0 is zero relative to ‖f_x‖ ≈ 8/h²
+    let pr = Bratu2 { m: 20 };
+    let h2 = 21.0f64 * 21.0;
+    let res = pr.residual(&f.x, f.p).amax();
+    assert!(res <= 1e-10 * 8.0 * h2 * (1.0 + f.x.amax()), "{res}");
+    let ev = f.eigenvalues.as_ref().unwrap();
+    let nearest = ev.iter().map(|l| l.norm()).fold(f64::INFINITY, f64::min);
+    assert!(nearest <= 1e-9 * 8.0 * h2, "{nearest}");
+}
+
+#[test]
+fn scaling_f_gives_the_same_branch_on_the_sparse_path() {
+    let n = 120;
+    let run = |s: f64| {
+        let pr = Scaled { inner: sparse_common::Bratu1 { n }, s };
+        let mut st = ContinuationSettings { ds: 0.1, ds_max: 0.5, p_min: -1.0, p_max: 3.6, max_steps: 40, ..Default::default() };
+        st.detect = Detection { stability: false, hopf: false, branch_point: false, ..st.detect };
+        SparseContinuation::new(&pr, &DVector::zeros(n), 0.0, st, SparseSettings::default()).unwrap().run()
+    };
+    let base = run(1.0);
+    let fold = fold_of(&base).p;
+    // continuum fold 3.513830719 (second-order discretisation error at n = 120)
+    assert!((fold - 3.513830719).abs() <= 1e-3 * 3.513830719, "{fold}");
+    for s in [1e-8, 1e-4, 1e4, 1e8] {
+        let b = run(s);
+        assert_eq!(b.points.len(), base.points.len(), "s = {s}");
+        for (a, c) in base.points.iter().zip(&b.points) {
+            assert!((a.p - c.p).abs() <= 1e-9 * (1.0 + a.p.abs()), "s = {s}: p {} vs {}", a.p, c.p);
+            assert!((&a.x - &c.x).amax() <= 1e-9 * (1.0 + a.x.amax()), "s = {s}");
+        }
+        let fs = fold_of(&b);
+        assert!(fs.located, "s = {s}");
+        assert!((fs.p - fold).abs() <= 1e-10 * fold, "s = {s}: fold {} vs {fold}", fs.p);
+    }
+}

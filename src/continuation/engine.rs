@@ -6,8 +6,9 @@ use super::detection::detect_between;
 use super::error::{ContinuationError, Result};
 use super::linalg::Weights;
 use super::newton::{correct_arclength, correct_fixed_p, residual_ok, tangent, Corrected, TangentInfo};
-use super::fold::locate_fold;
-use super::point::{Accuracy, Bifurcation, BifurcationKind, Branch, Point, StopReason};
+use super::fold::refine_fold_with;
+use super::solver::DenseSolver;
+use super::point::{Bifurcation, BifurcationKind, Branch, Point, StopReason};
 use super::problem::{DimAllocator, Problem, StateDim};
 use super::settings::ContinuationSettings;
 use super::stability::stability;
@@ -242,48 +243,14 @@ where
         })
     }
 
-    /// Replace a fold located by bracketing with the solution of the
-    /// minimally augmented fold system ([`super::fold`]) when Newton on it
-    /// converges within one step `ds` of the bracket estimate (then
-    /// `located`). Otherwise (a degenerate fold) the better of the two
-    /// estimates (by their error estimates) is kept, `located` only if the
-    /// two agree to the update tolerance, and the accuracy covers their
-    /// distance.
+    /// Refine a bracketed fold on the minimally augmented system
+    /// ([`refine_fold_with`], dense), with the eigenvalues at the new point.
     fn refine_fold(&self, b: &mut Bifurcation<P::N>, ds: f64) {
         let (s, w) = (&self.settings, &self.weights);
-        let Ok(fp) = locate_fold(self.problem, &b.x, b.p, &b.tangent_x, s, w) else {
-            b.located = false;
-            return;
-        };
-        if !(fp.x.iter().all(|v| v.is_finite()) && fp.p.is_finite()) || w.norm(&(&fp.x - &b.x), fp.p - b.p) > ds {
-            b.located = false;
-            return;
-        }
-        let (dx, dp) = ((&fp.x - &b.x).amax(), (fp.p - b.p).abs());
-        // the bracket estimate's own accuracy is inconsistent with the
-        // distance to the fold system's iterate: take the iterate
-        let inconsistent = fp.err_x.is_finite() && fp.err_p.is_finite() && (fp.err_x < dx || fp.err_p < dp);
-        if fp.converged || inconsistent {
-            let nrm = w.norm(&fp.v, 0.0);
-            let sign = if fp.v.dot(&b.tangent_x) < 0.0 { -1.0 } else { 1.0 };
+        if let Some(lin) = refine_fold_with(&mut DenseSolver::new(), self.problem, b, ds, s, w) {
             if b.eigenvalues.is_some() {
-                b.eigenvalues = stability(&fp.lin.fx, s.stability_tol).ok().map(|st| st.eigenvalues);
+                b.eigenvalues = stability(&lin.fx, s.stability_tol).ok().map(|st| st.eigenvalues);
             }
-            b.tangent_x = fp.v * (sign / nrm);
-            b.tangent_p = 0.0;
-            b.x = fp.x;
-            b.p = fp.p;
-            b.test_value = 0.0;
-            b.located = fp.converged;
-            b.accuracy = Accuracy { x: fp.err_x, p: fp.err_p };
-        } else {
-            // a degenerate fold: the bracket estimate stays, located only if
-            // both estimates agree to the update tolerance
-            let tol_x = s.newton_tol * (1.0 + b.x.amax());
-            let tol_p = s.newton_tol * (1.0 + b.p.abs());
-            b.located = dx <= tol_x && dp <= tol_p;
-            let (ex, ep) = if fp.err_x.is_finite() && fp.err_p.is_finite() { (fp.err_x, fp.err_p) } else { (0.0, 0.0) };
-            b.accuracy = Accuracy { x: b.accuracy.x.max(dx + ex), p: b.accuracy.p.max(dp + ep) };
         }
     }
 

@@ -16,24 +16,25 @@
 //! at a degenerate one (a fold that is also a branch point) it does not, and
 //! the caller reports the point as not located.
 
-use super::derivatives::{linearize, second_derivative, Linearization};
+use super::derivatives::Linearization;
 use super::error::{ContinuationError, Result};
-use super::linalg::{extend, split_ext, Lu, Weights};
-use super::newton::{max_abs, relative_update, residual_ok};
+use super::linalg::Weights;
+use super::newton::{max_abs, relative_update, residual_ok_with};
+use super::point::{Accuracy, Bifurcation};
 use super::problem::{DimAllocator, Problem, StateDim};
 use super::settings::ContinuationSettings;
-use nalgebra::{DefaultAllocator, Dim, OMatrix, OVector, U1};
+use super::solver::BorderedSolver;
+use nalgebra::{DefaultAllocator, OVector, U1};
 
-
-/// Outcome of [`locate_fold`].
-pub(crate) struct FoldPoint<N: StateDim>
+/// Outcome of [`locate_fold_with`].
+pub(crate) struct FoldPoint<N: StateDim, L = Linearization<N>>
 where
     DefaultAllocator: DimAllocator<N>,
 {
     pub x: OVector<f64, N>,
     pub p: f64,
     /// Linearisation at `(x, p)`.
-    pub lin: Linearization<N>,
+    pub lin: L,
     /// Null vector of `f_x` (unit Euclidean norm).
     pub v: OVector<f64, N>,
     /// `true` if the update and residual tests held (quadratic convergence).
@@ -44,41 +45,29 @@ where
     pub err_p: f64,
 }
 
-/// `[[a, b], [cᵀ, d]]` of size `n + 1`.
-fn border<N: StateDim>(a: &OMatrix<f64, N, N>, b: &OVector<f64, N>, c: &OVector<f64, N>, d: f64) -> OMatrix<f64, N::Ext, N::Ext>
-where
-    DefaultAllocator: DimAllocator<N>,
-{
-    let (nd, _) = a.shape_generic();
-    let n = nd.value();
-    let ext = nd.extended();
-    OMatrix::<f64, N::Ext, N::Ext>::from_fn_generic(ext, ext, |i, j| match (i < n, j < n) {
-        (true, true) => a[(i, j)],
-        (true, false) => b[i],
-        (false, true) => c[j],
-        (false, false) => d,
-    })
-}
-
 /// Newton on the minimally augmented fold system from `(x0, p0)` with the
 /// approximate null vector `v0` (for example the `x`-part of the branch
 /// tangent there), at most `5 · newton_max_iter` iterations (a degenerate
 /// fold converges linearly). Returns the last iterate with its convergence flag and
 /// error estimate (infinite if the iteration diverged); errors only on
 /// non-finite values or singular matrices.
-pub(crate) fn locate_fold<P: Problem>(
+///
+/// Any [`BorderedSolver`] does the linear algebra: every matrix of the
+/// iteration is bordered (`[[f_x, b], [cᵀ, 0]]` and its transpose for `v`, `g`
+/// and `w`, then `[[f_x, f_p], [g_xᵀ, g_p]]` for the update).
+pub(crate) fn locate_fold_with<P: Problem, B: BorderedSolver<P::N>>(
+    solver: &mut B,
     problem: &P,
     x0: &OVector<f64, P::N>,
     p0: f64,
     v0: &OVector<f64, P::N>,
     s: &ContinuationSettings,
     w: &Weights<P::N>,
-) -> Result<FoldPoint<P::N>>
+) -> Result<FoldPoint<P::N, B::Lin>>
 where
     DefaultAllocator: DimAllocator<P::N>,
 {
-    let nd = problem.dim();
-    let n = nd.value();
+    let (nd, _) = x0.shape_generic();
     let unit = |v: &OVector<f64, P::N>| {
         let nr = v.norm();
         if nr.is_finite() && nr > 0.0 {
@@ -87,25 +76,23 @@ where
             Err(ContinuationError::NonFinite { context: "null vector at a fold" })
         }
     };
+    let zero = OVector::<f64, P::N>::zeros_generic(nd, U1);
     let mut b = unit(v0)?;
     let mut c = b.clone();
     let mut x = x0.clone();
     let mut p = p0;
-    let mut e_last = OVector::<f64, <P::N as StateDim>::Ext>::zeros_generic(nd.extended(), U1);
-    e_last[n] = 1.0;
     let (mut rel, mut prev_rel) = (f64::INFINITY, f64::INFINITY);
     let (mut err_x, mut err_p) = (f64::INFINITY, f64::INFINITY);
     // a degenerate fold converges only linearly: a larger budget
     let max_iter = 5 * s.newton_max_iter;
     for k in 0..=max_iter {
-        let lin = linearize(problem, &x, p);
-        if !lin.is_finite() {
+        let lin = solver.linearize(problem, &x, p);
+        if !B::is_finite(&lin) {
             return Err(ContinuationError::NonFinite { context: "residual or Jacobian at a fold" });
         }
-        let m = Lu::new(border(&lin.fx, &b, &c, 0.0), "bordered f_x at a fold")?;
-        let (v, g) = split_ext(&m.solve(&e_last), nd);
-        let mt = Lu::new(border(&lin.fx.transpose(), &c, &b, 0.0), "bordered f_xᵀ at a fold")?;
-        let (wl, _) = split_ext(&mt.solve(&e_last), nd);
+        solver.factor(&lin, &b, &c, 0.0, (&c, 0.0), "bordered f_x at a fold")?;
+        let (v, g) = solver.solve(&zero, 1.0)?;
+        let (wl, _) = solver.solve_transpose(&zero, 1.0)?;
         // With contraction rate ρ = rel / prev_rel the remaining error is about
         // ρ/(1 − ρ) times the last update: negligible once Newton converges
         // quadratically, about the update itself at a degenerate fold (linear
@@ -120,31 +107,17 @@ where
         } else {
             f64::INFINITY
         };
-        let converged = k >= 1 && rel * factor <= s.newton_tol && residual_ok(&lin, &x, p, s);
+        let converged = k >= 1 && rel * factor <= s.newton_tol && residual_ok_with(&*solver, &lin, &x, p, s);
         if converged || k == max_iter {
             let v = unit(&v)?;
             let (err_x, err_p) = (err_x * factor, err_p * factor);
             return Ok(FoldPoint { x, p, lin, v, converged, err_x, err_p });
         }
         // g_z = −wᵀ B((v, 0), e_j), j = 0..n (e_n the p-direction)
-        let zero = OVector::<f64, P::N>::zeros_generic(nd, U1);
-        let mut ej = zero.clone();
-        let mut gz = OVector::<f64, <P::N as StateDim>::Ext>::zeros_generic(nd.extended(), U1);
-        for j in 0..=n {
-            let bv = if j < n {
-                ej[j] = 1.0;
-                let r = second_derivative(problem, &x, p, (&v, 0.0), (&ej, 0.0));
-                ej[j] = 0.0;
-                r
-            } else {
-                second_derivative(problem, &x, p, (&v, 0.0), (&zero, 1.0))
-            };
-            gz[j] = -wl.dot(&bv);
-        }
-        let (gx, gp) = split_ext(&gz, nd);
-        let jac = Lu::new(border(&lin.fx, &lin.fp, &gx, gp), "Jacobian of the fold system")?;
-        let dz = jac.solve(&(-extend(&lin.f, g)));
-        let (dx, dp) = split_ext(&dz, nd);
+        let (gx, gp) = solver.contracted_hessian(problem, &x, p, &wl, &v);
+        let (gx, gp) = (-gx, -gp);
+        solver.factor(&lin, B::fp(&lin), &gx, gp, (&v, 0.0), "Jacobian of the fold system")?;
+        let (dx, dp) = solver.solve(&(-B::f(&lin)), -g)?;
         x += &dx;
         p += dp;
         prev_rel = rel;
@@ -158,4 +131,58 @@ where
         c = unit(&v)?;
     }
     Err(ContinuationError::NewtonFailed { iterations: max_iter, residual: f64::NAN })
+}
+
+/// Replace a fold located by bracketing with the solution of the
+/// minimally augmented fold system ([`locate_fold_with`]) when Newton on it
+/// converges within one step `ds` of the bracket estimate (then
+/// `located`). Otherwise (a degenerate fold) the better of the two
+/// estimates (by their error estimates) is kept, `located` only if the
+/// two agree to the update tolerance, and the accuracy covers their
+/// distance. Returns the linearisation at the new point when `b` was moved
+/// there (the caller recomputes the eigenvalues from it).
+pub(crate) fn refine_fold_with<P: Problem, B: BorderedSolver<P::N>>(
+    solver: &mut B,
+    problem: &P,
+    b: &mut Bifurcation<P::N>,
+    ds: f64,
+    s: &ContinuationSettings,
+    w: &Weights<P::N>,
+) -> Option<B::Lin>
+where
+    DefaultAllocator: DimAllocator<P::N>,
+{
+    let Ok(fp) = locate_fold_with(solver, problem, &b.x, b.p, &b.tangent_x, s, w) else {
+        b.located = false;
+        return None;
+    };
+    if !(fp.x.iter().all(|v| v.is_finite()) && fp.p.is_finite()) || w.norm(&(&fp.x - &b.x), fp.p - b.p) > ds {
+        b.located = false;
+        return None;
+    }
+    let (dx, dp) = ((&fp.x - &b.x).amax(), (fp.p - b.p).abs());
+    // the bracket estimate's own accuracy is inconsistent with the
+    // distance to the fold system's iterate: take the iterate
+    let inconsistent = fp.err_x.is_finite() && fp.err_p.is_finite() && (fp.err_x < dx || fp.err_p < dp);
+    if fp.converged || inconsistent {
+        let nrm = w.norm(&fp.v, 0.0);
+        let sign = if fp.v.dot(&b.tangent_x) < 0.0 { -1.0 } else { 1.0 };
+        b.tangent_x = fp.v * (sign / nrm);
+        b.tangent_p = 0.0;
+        b.x = fp.x;
+        b.p = fp.p;
+        b.test_value = 0.0;
+        b.located = fp.converged;
+        b.accuracy = Accuracy { x: fp.err_x, p: fp.err_p };
+        Some(fp.lin)
+    } else {
+        // a degenerate fold: the bracket estimate stays, located only if
+        // both estimates agree to the update tolerance
+        let tol_x = s.newton_tol * (1.0 + b.x.amax());
+        let tol_p = s.newton_tol * (1.0 + b.p.abs());
+        b.located = dx <= tol_x && dp <= tol_p;
+        let (ex, ep) = if fp.err_x.is_finite() && fp.err_p.is_finite() { (fp.err_x, fp.err_p) } else { (0.0, 0.0) };
+        b.accuracy = Accuracy { x: b.accuracy.x.max(dx + ex), p: b.accuracy.p.max(dp + ep) };
+        None
+    }
 }

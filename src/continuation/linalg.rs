@@ -3,7 +3,6 @@
 //! branch-point test function), the weighted inner product, and the bordered
 //! (extended) Jacobian.
 
-use super::derivatives::Linearization;
 use super::error::{ContinuationError, Result};
 use super::problem::{DimAllocator, StateDim};
 use nalgebra::allocator::Allocator;
@@ -112,6 +111,31 @@ where
         y
     }
 
+    /// Solve `Aᵀ y = b` (`Aᵀ = Uᵀ Lᵀ P`).
+    pub fn solve_transpose(&self, b: &OVector<f64, D>) -> OVector<f64, D> {
+        let n = self.lu.nrows();
+        let mut z = b.clone();
+        for j in 0..n {
+            let mut s = z[j];
+            for i in 0..j {
+                s -= self.lu[(i, j)] * z[i];
+            }
+            z[j] = s / self.lu[(j, j)];
+        }
+        for j in (0..n).rev() {
+            let mut s = z[j];
+            for i in j + 1..n {
+                s -= self.lu[(i, j)] * z[i];
+            }
+            z[j] = s;
+        }
+        let mut y = z.clone();
+        for i in 0..n {
+            y[self.perm[i]] = z[i];
+        }
+        y
+    }
+
     /// `sign(det A)` (±1).
     pub fn det_sign(&self) -> f64 {
         self.sign
@@ -176,29 +200,30 @@ where
     }
 }
 
-/// The bordered Jacobian `[[f_x, f_p], [c_xᵀ, c_p]]` of size `n + 1`.
-pub(crate) fn bordered<N: StateDim>(
-    lin: &Linearization<N>,
-    cx: &OVector<f64, N>,
-    cp: f64,
+/// `[[a, b], [cᵀ, d]]` of size `n + 1`.
+pub(crate) fn border<N: StateDim>(
+    a: &OMatrix<f64, N, N>,
+    b: &OVector<f64, N>,
+    c: &OVector<f64, N>,
+    d: f64,
 ) -> OMatrix<f64, N::Ext, N::Ext>
 where
     DefaultAllocator: DimAllocator<N>,
 {
-    let (nd, _) = lin.fx.shape_generic();
+    let (nd, _) = a.shape_generic();
     let ext = nd.extended();
     let n = nd.value();
     let mut m = OMatrix::<f64, N::Ext, N::Ext>::zeros_generic(ext, ext);
     for j in 0..n {
         for i in 0..n {
-            m[(i, j)] = lin.fx[(i, j)];
+            m[(i, j)] = a[(i, j)];
         }
-        m[(n, j)] = cx[j];
+        m[(n, j)] = c[j];
     }
     for i in 0..n {
-        m[(i, n)] = lin.fp[i];
+        m[(i, n)] = b[i];
     }
-    m[(n, n)] = cp;
+    m[(n, n)] = d;
     m
 }
 

@@ -75,6 +75,7 @@ mod hopf;
 pub mod linalg;
 pub mod periodic;
 mod newton;
+mod solver;
 mod point;
 mod problem;
 mod settings;

@@ -22,22 +22,24 @@
 //! correction is flagged as not converged ([`Corrected::converged`]), with its
 //! last update as the error estimate.
 
-use super::derivatives::{linearize, Linearization};
+use super::derivatives::Linearization;
 use super::error::{ContinuationError, Result};
-use super::linalg::{bordered, extend, split_ext, Lu, Weights};
+use super::linalg::Weights;
 use super::problem::{DimAllocator, Problem, StateDim};
 use super::settings::ContinuationSettings;
-use nalgebra::{DefaultAllocator, OVector};
+use super::solver::{BorderedSolver, DenseSolver};
+use nalgebra::{DefaultAllocator, OVector, U1};
 
-/// A point corrected onto the branch, with the linearisation at that point.
+/// A point corrected onto the branch, with the linearisation `L` at that
+/// point (dense [`Linearization`] by default).
 #[derive(Clone)]
-pub(crate) struct Corrected<N: StateDim>
+pub(crate) struct Corrected<N: StateDim, L = Linearization<N>>
 where
     DefaultAllocator: DimAllocator<N>,
 {
     pub x: OVector<f64, N>,
     pub p: f64,
-    pub lin: Linearization<N>,
+    pub lin: L,
     pub iterations: usize,
     /// The update test held at acceptance (not a stall or the iteration budget).
     pub converged: bool,
@@ -47,12 +49,12 @@ where
     pub err_p: f64,
 }
 
-impl<N: StateDim> Corrected<N>
+impl<N: StateDim, L> Corrected<N, L>
 where
     DefaultAllocator: DimAllocator<N>,
 {
     /// A point taken as it is (no correction), e.g. an accepted branch point.
-    pub(crate) fn at(x: OVector<f64, N>, p: f64, lin: Linearization<N>) -> Self {
+    pub(crate) fn at(x: OVector<f64, N>, p: f64, lin: L) -> Self {
         Corrected { x, p, lin, iterations: 0, converged: true, err_x: 0.0, err_p: 0.0 }
     }
 }
@@ -68,28 +70,27 @@ where
 /// `‖f_x‖_∞ (‖x‖_∞ + 1) + ‖f_p‖_∞ (|p| + 1)` (`‖f_x‖_∞` the maximum row sum),
 /// the magnitude of `f`'s linear terms; the round-off floor of `f` at a
 /// solution is about `ε` times this. Scales like `f`.
-pub(crate) fn residual_scale<N: StateDim>(lin: &Linearization<N>, x: &OVector<f64, N>, p: f64) -> f64
+pub(crate) fn residual_scale_with<N: StateDim, B: BorderedSolver<N>>(solver: &B, lin: &B::Lin, x: &OVector<f64, N>, p: f64) -> f64
 where
     DefaultAllocator: DimAllocator<N>,
 {
-    let n = lin.fx.nrows();
-    let mut fx = 0.0f64;
-    for i in 0..n {
-        let mut r = 0.0;
-        for j in 0..n {
-            r += lin.fx[(i, j)].abs();
-        }
-        fx = fx.max(r);
-    }
-    fx * (max_abs(x) + 1.0) + max_abs(&lin.fp) * (p.abs() + 1.0)
+    solver.fx_norm_inf(lin) * (max_abs(x) + 1.0) + max_abs(B::fp(lin)) * (p.abs() + 1.0)
 }
 
 /// `‖f‖_∞ ≤ residual_tol · residual_scale` (see the module documentation).
+pub(crate) fn residual_ok_with<N: StateDim, B: BorderedSolver<N>>(solver: &B, lin: &B::Lin, x: &OVector<f64, N>, p: f64, s: &ContinuationSettings) -> bool
+where
+    DefaultAllocator: DimAllocator<N>,
+{
+    max_abs(B::f(lin)) <= s.residual_tol * residual_scale_with(solver, lin, x, p)
+}
+
+/// [`residual_ok_with`] for a dense linearisation.
 pub(crate) fn residual_ok<N: StateDim>(lin: &Linearization<N>, x: &OVector<f64, N>, p: f64, s: &ContinuationSettings) -> bool
 where
     DefaultAllocator: DimAllocator<N>,
 {
-    max_abs(&lin.f) <= s.residual_tol * residual_scale(lin, x, p)
+    residual_ok_with(&DenseSolver::new(), lin, x, p, s)
 }
 
 /// Relative size of an update `(Δx, Δp)` landing at `(x, p)`:
@@ -108,7 +109,7 @@ where
     }
 }
 
-/// Newton at fixed `p` on `f(x, p) = 0` with the `n × n` Jacobian `f_x`.
+/// Newton at fixed `p` on `f(x, p) = 0` with the dense Jacobian ([`correct_fixed_p_with`]).
 pub(crate) fn correct_fixed_p<P: Problem>(
     problem: &P,
     x0: &OVector<f64, P::N>,
@@ -119,27 +120,45 @@ pub(crate) fn correct_fixed_p<P: Problem>(
 where
     DefaultAllocator: DimAllocator<P::N>,
 {
+    correct_fixed_p_with(&mut DenseSolver::new(), problem, x0, p, s, w)
+}
+
+/// Newton at fixed `p` on `f(x, p) = 0`: each update solves
+/// `[[f_x, f_p], [0, 1]] (Δx, Δp) = (−f, 0)`, i.e. `f_x Δx = −f`, `Δp = 0`.
+pub(crate) fn correct_fixed_p_with<P: Problem, B: BorderedSolver<P::N>>(
+    solver: &mut B,
+    problem: &P,
+    x0: &OVector<f64, P::N>,
+    p: f64,
+    s: &ContinuationSettings,
+    w: &Weights<P::N>,
+) -> Result<Corrected<P::N, B::Lin>>
+where
+    DefaultAllocator: DimAllocator<P::N>,
+{
+    let (nd, _) = x0.shape_generic();
+    let zero = OVector::<f64, P::N>::zeros_generic(nd, U1);
     let mut x = x0.clone();
     let mut rel = f64::INFINITY;
     let mut prev_rel = f64::INFINITY;
     let mut res = f64::INFINITY;
     let mut err_x = f64::INFINITY;
     for k in 0..=s.newton_max_iter {
-        let lin = linearize(problem, &x, p);
-        if !lin.is_finite() {
+        let lin = solver.linearize(problem, &x, p);
+        if !B::is_finite(&lin) {
             return Err(ContinuationError::NonFinite { context: "residual or Jacobian during the correction at fixed p" });
         }
-        res = max_abs(&lin.f);
+        res = max_abs(B::f(&lin));
         let stalled = k >= 2 && rel > 0.5 * prev_rel;
-        if k >= 1 && residual_ok(&lin, &x, p, s) && (rel <= s.newton_tol || stalled || k == s.newton_max_iter) {
+        if k >= 1 && residual_ok_with(&*solver, &lin, &x, p, s) && (rel <= s.newton_tol || stalled || k == s.newton_max_iter) {
             let converged = rel <= s.newton_tol;
             return Ok(Corrected { x, p, lin, iterations: k, converged, err_x, err_p: 0.0 });
         }
         if k == s.newton_max_iter {
             break;
         }
-        let lu = Lu::new(lin.fx.clone(), "f_x at fixed p")?;
-        let dx = lu.solve(&(-&lin.f));
+        solver.factor(&lin, B::fp(&lin), &zero, 1.0, (&zero, 1.0), "f_x at fixed p")?;
+        let (dx, _) = solver.solve(&(-B::f(&lin)), 0.0)?;
         x += &dx;
         prev_rel = rel;
         rel = relative_update(w, &dx, 0.0, &x, p);
@@ -149,6 +168,22 @@ where
         }
     }
     Err(ContinuationError::NewtonFailed { iterations: s.newton_max_iter, residual: res })
+}
+
+/// Factor the pseudo-arclength matrix `[[f_x, f_p], [(w/n)∘t_x, θ² t_p]]`.
+fn factor_arclength<N: StateDim, B: BorderedSolver<N>>(
+    solver: &mut B,
+    lin: &B::Lin,
+    tx: &OVector<f64, N>,
+    tp: f64,
+    w: &Weights<N>,
+    context: &'static str,
+) -> Result<()>
+where
+    DefaultAllocator: DimAllocator<N>,
+{
+    let cx = tx.component_mul(&w.wx);
+    solver.factor(lin, B::fp(lin), &cx, w.wp * tp, (tx, tp), context)
 }
 
 /// Corrector on the bordered pseudo-arclength system
@@ -175,10 +210,28 @@ pub(crate) fn correct_arclength<P: Problem>(
 where
     DefaultAllocator: DimAllocator<P::N>,
 {
-    if let Some(c) = correct_chord(problem, x_pred, p_pred, tx, tp, s, w) {
+    correct_arclength_with(&mut DenseSolver::new(), problem, x_pred, p_pred, tx, tp, s, w)
+}
+
+/// [`correct_arclength`] with any [`BorderedSolver`].
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn correct_arclength_with<P: Problem, B: BorderedSolver<P::N>>(
+    solver: &mut B,
+    problem: &P,
+    x_pred: &OVector<f64, P::N>,
+    p_pred: f64,
+    tx: &OVector<f64, P::N>,
+    tp: f64,
+    s: &ContinuationSettings,
+    w: &Weights<P::N>,
+) -> Result<Corrected<P::N, B::Lin>>
+where
+    DefaultAllocator: DimAllocator<P::N>,
+{
+    if let Some(c) = correct_chord(solver, problem, x_pred, p_pred, tx, tp, s, w) {
         return Ok(c);
     }
-    correct_arclength_from(problem, x_pred, p_pred, x_pred, p_pred, tx, tp, s, w)
+    correct_arclength_from_with(solver, problem, x_pred, p_pred, x_pred, p_pred, tx, tp, s, w)
 }
 
 /// Largest accepted contraction `‖Δz_k‖ / ‖Δz_{k−1}‖` of the chord iteration
@@ -204,7 +257,8 @@ const CHORD_MAX_UPDATES: usize = 30;
 /// Newton needs about `1 + log₂ m`), so that the step control reacts as it
 /// does to Newton.
 #[allow(clippy::too_many_arguments)]
-pub(crate) fn correct_chord<P: Problem>(
+pub(crate) fn correct_chord<P: Problem, B: BorderedSolver<P::N>>(
+    solver: &mut B,
     problem: &P,
     x_pred: &OVector<f64, P::N>,
     p_pred: f64,
@@ -212,31 +266,29 @@ pub(crate) fn correct_chord<P: Problem>(
     tp: f64,
     s: &ContinuationSettings,
     w: &Weights<P::N>,
-) -> Option<Corrected<P::N>>
+) -> Option<Corrected<P::N, B::Lin>>
 where
     DefaultAllocator: DimAllocator<P::N>,
 {
-    let nd = problem.dim();
-    let cx = tx.component_mul(&w.wx);
-    let cp = w.wp * tp;
-    let lin0 = linearize(problem, x_pred, p_pred);
-    if !lin0.is_finite() {
+    const CONTEXT: &str = "bordered Jacobian in the chord corrector";
+    let lin0 = solver.linearize(problem, x_pred, p_pred);
+    if !B::is_finite(&lin0) {
         return None;
     }
-    let mut scale = residual_scale(&lin0, x_pred, p_pred);
-    let mut lu = Lu::new(bordered(&lin0, &cx, cp), "bordered Jacobian in the chord corrector").ok()?;
+    let mut scale = residual_scale_with(&*solver, &lin0, x_pred, p_pred);
+    factor_arclength(solver, &lin0, tx, tp, w, CONTEXT).ok()?;
     let mut jacobians = 1usize;
     let mut x = x_pred.clone();
     let mut p = p_pred;
-    let mut f = lin0.f;
+    let mut f = B::f(&lin0).clone();
+    drop(lin0);
     let mut g = 0.0;
     let mut prev_rel = f64::INFINITY;
     let mut updates = 0usize;
     while updates < CHORD_MAX_UPDATES {
-        let mut rhs = extend(&f, g);
-        rhs.neg_mut();
-        let dz = lu.solve(&rhs);
-        let (dx, dp) = split_ext(&dz, nd);
+        f.neg_mut();
+        let (dx, dp) = solver.solve(&f, -g).ok()?;
+        f.neg_mut();
         let xn = &x + &dx;
         let pn = p + dp;
         let rel = relative_update(w, &dx, dp, &xn, pn);
@@ -248,12 +300,12 @@ where
             if jacobians >= s.newton_max_iter {
                 return None;
             }
-            let lin = linearize(problem, &x, p);
-            if !lin.is_finite() {
+            let lin = solver.linearize(problem, &x, p);
+            if !B::is_finite(&lin) {
                 return None;
             }
-            scale = residual_scale(&lin, &x, p);
-            lu = Lu::new(bordered(&lin, &cx, cp), "bordered Jacobian in the chord corrector").ok()?;
+            scale = residual_scale_with(&*solver, &lin, &x, p);
+            factor_arclength(solver, &lin, tx, tp, w, CONTEXT).ok()?;
             jacobians += 1;
             prev_rel = f64::INFINITY;
             continue;
@@ -268,8 +320,8 @@ where
         }
         if rel <= s.newton_tol {
             if max_abs(&f) <= s.residual_tol * scale {
-                let lin = linearize(problem, &x, p);
-                if !lin.is_finite() || !residual_ok(&lin, &x, p, s) {
+                let lin = solver.linearize(problem, &x, p);
+                if !B::is_finite(&lin) || !residual_ok_with(&*solver, &lin, &x, p, s) {
                     return None;
                 }
                 let iterations = jacobians + (usize::BITS - (updates - 1).leading_zeros()) as usize;
@@ -293,9 +345,9 @@ where
 /// either the update test holds, or the update has stalled at round-off (it
 /// did not shrink by half from the previous one, which happens next to a
 /// singular bordered Jacobian where `‖Δz‖ ≈ cond · ε`), or the iteration
-/// budget is exhausted (the iterate of smallest residual passing the
-/// residual test is accepted); the last two are flagged
-/// `converged = false`. Otherwise [`ContinuationError::NewtonFailed`].
+/// budget is exhausted; in the last two cases the iterate of smallest
+/// residual passing the residual test (the start included) is accepted,
+/// flagged `converged = false`. Otherwise [`ContinuationError::NewtonFailed`].
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn correct_arclength_from<P: Problem>(
     problem: &P,
@@ -311,54 +363,73 @@ pub(crate) fn correct_arclength_from<P: Problem>(
 where
     DefaultAllocator: DimAllocator<P::N>,
 {
-    let nd = problem.dim();
-    let cx = tx.component_mul(&w.wx);
-    let cp = w.wp * tp;
+    correct_arclength_from_with(&mut DenseSolver::new(), problem, x_start, p_start, x_pred, p_pred, tx, tp, s, w)
+}
+
+/// [`correct_arclength_from`] with any [`BorderedSolver`].
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn correct_arclength_from_with<P: Problem, B: BorderedSolver<P::N>>(
+    solver: &mut B,
+    problem: &P,
+    x_start: &OVector<f64, P::N>,
+    p_start: f64,
+    x_pred: &OVector<f64, P::N>,
+    p_pred: f64,
+    tx: &OVector<f64, P::N>,
+    tp: f64,
+    s: &ContinuationSettings,
+    w: &Weights<P::N>,
+) -> Result<Corrected<P::N, B::Lin>>
+where
+    DefaultAllocator: DimAllocator<P::N>,
+{
     let mut x = x_start.clone();
     let mut p = p_start;
     let mut rel = f64::INFINITY;
     let mut prev_rel = f64::INFINITY;
     let (mut err_x, mut err_p) = (f64::INFINITY, f64::INFINITY);
     let mut res = f64::INFINITY;
-    let mut best: Option<Corrected<P::N>> = None;
+    let mut best: Option<Corrected<P::N, B::Lin>> = None;
     let mut best_res = f64::INFINITY;
     for k in 0..=s.newton_max_iter {
-        let lin = linearize(problem, &x, p);
-        if !lin.is_finite() {
+        let lin = solver.linearize(problem, &x, p);
+        if !B::is_finite(&lin) {
             return Err(ContinuationError::NonFinite { context: "residual or Jacobian during correction" });
         }
-        res = max_abs(&lin.f);
-        let f_ok = residual_ok(&lin, &x, p, s);
+        res = max_abs(B::f(&lin));
+        let f_ok = residual_ok_with(&*solver, &lin, &x, p, s);
         let stalled = k >= 2 && rel > 0.5 * prev_rel;
         if k >= 1 && f_ok && (rel <= s.newton_tol || stalled || k == s.newton_max_iter) {
             let converged = rel <= s.newton_tol;
+            // a stall next to a singular bordered matrix: the iterate of
+            // smallest residual (the solution set is ill-determined there)
+            if !converged && best_res < res {
+                if let Some(b) = best {
+                    return Ok(b);
+                }
+            }
             return Ok(Corrected { x, p, lin, iterations: k, converged, err_x, err_p });
         }
         if k == s.newton_max_iter {
             break;
         }
         let g = w.dot(tx, tp, &(&x - x_pred), p - p_pred);
-        let m = bordered(&lin, &cx, cp);
-        let lu = match Lu::new(m, "bordered Jacobian in the corrector") {
-            Ok(lu) => lu,
+        if let Err(e) = factor_arclength(solver, &lin, tx, tp, w, "bordered Jacobian in the corrector") {
             // Numerically singular at an iterate that passes the residual
             // test on the hyperplane: a branch point to working precision
             // (no update can be computed; its error is that of the residual).
-            Err(e) => {
-                if f_ok && g.abs() <= s.newton_tol * (1.0 + w.norm(&x, p)) {
-                    let (err_x, err_p) = if k == 0 { (0.0, 0.0) } else { (err_x, err_p) };
-                    return Ok(Corrected { x, p, lin, iterations: k, converged: true, err_x, err_p });
-                }
-                return Err(e);
+            if f_ok && g.abs() <= s.newton_tol * (1.0 + w.norm(&x, p)) {
+                let (err_x, err_p) = if k == 0 { (0.0, 0.0) } else { (err_x, err_p) };
+                return Ok(Corrected { x, p, lin, iterations: k, converged: true, err_x, err_p });
             }
-        };
-        let mut rhs = extend(&lin.f, g);
-        rhs.neg_mut();
-        let dz = lu.solve(&rhs);
-        let (dx, dp) = split_ext(&dz, nd);
-        if k >= 1 && f_ok && res < best_res {
+            return Err(e);
+        }
+        let (dx, dp) = solver.solve(&(-B::f(&lin)), -g)?;
+        if f_ok && res < best_res {
+            // the start's error estimate is its first update
+            let (ex, ep) = if k == 0 { (max_abs(&dx), dp.abs()) } else { (err_x, err_p) };
             best_res = res;
-            best = Some(Corrected { x: x.clone(), p, lin, iterations: k, converged: false, err_x, err_p });
+            best = Some(Corrected { x: x.clone(), p, lin, iterations: k, converged: false, err_x: ex, err_p: ep });
         }
         x += &dx;
         p += dp;
@@ -376,6 +447,29 @@ where
     }
 }
 
+/// Unit tangent `τ` from `[[f_x, f_p], [cᵀ]] τ = (0, 1)` with `c` the weighted
+/// previous tangent, normalised to `‖τ‖_w = 1` (orientation `⟨t_prev, τ⟩_w > 0`),
+/// with any [`BorderedSolver`]; the factorisation stays in `solver`.
+pub(crate) fn unit_tangent_with<N: StateDim, B: BorderedSolver<N>>(
+    solver: &mut B,
+    lin: &B::Lin,
+    tx_prev: &OVector<f64, N>,
+    tp_prev: f64,
+    w: &Weights<N>,
+) -> Result<(OVector<f64, N>, f64)>
+where
+    DefaultAllocator: DimAllocator<N>,
+{
+    factor_arclength(solver, lin, tx_prev, tp_prev, w, "bordered Jacobian for the tangent")?;
+    let (nd, _) = tx_prev.shape_generic();
+    let (tx, tp) = solver.solve(&OVector::<f64, N>::zeros_generic(nd, U1), 1.0)?;
+    let nrm = w.norm(&tx, tp);
+    if !nrm.is_finite() || nrm == 0.0 {
+        return Err(ContinuationError::NonFinite { context: "tangent" });
+    }
+    Ok((tx / nrm, tp / nrm))
+}
+
 /// Unit tangent at a corrected point.
 #[derive(Clone)]
 pub(crate) struct TangentInfo<N: StateDim>
@@ -391,7 +485,8 @@ where
 }
 
 /// Tangent `τ` from `[[f_x, f_p], [c ᵀ]] τ = (0, 1)` with `c` the weighted previous
-/// tangent, normalised to `‖τ‖_w = 1`; orientation `⟨t_prev, τ⟩_w > 0`.
+/// tangent, normalised to `‖τ‖_w = 1`; orientation `⟨t_prev, τ⟩_w > 0`
+/// ([`unit_tangent_with`], dense, with the determinant's sign).
 pub(crate) fn tangent<N: StateDim>(
     lin: &Linearization<N>,
     tx_prev: &OVector<f64, N>,
@@ -401,17 +496,8 @@ pub(crate) fn tangent<N: StateDim>(
 where
     DefaultAllocator: DimAllocator<N>,
 {
-    let (nd, _) = lin.fx.shape_generic();
-    let cx = tx_prev.component_mul(&w.wx);
-    let m = bordered(lin, &cx, w.wp * tp_prev);
-    let lu = Lu::new(m, "bordered Jacobian for the tangent")?;
-    let mut rhs = OVector::<f64, N::Ext>::zeros_generic(nd.extended(), nalgebra::U1);
-    rhs[nd.value()] = 1.0;
-    let t = lu.solve(&rhs);
-    let (tx, tp) = split_ext(&t, nd);
-    let nrm = w.norm(&tx, tp);
-    if !nrm.is_finite() || nrm == 0.0 {
-        return Err(ContinuationError::NonFinite { context: "tangent" });
-    }
-    Ok(TangentInfo { tx: tx / nrm, tp: tp / nrm, det_sign: lu.det_sign(), log_abs_det: lu.log_abs_det() })
+    let mut solver = DenseSolver::new();
+    let (tx, tp) = unit_tangent_with(&mut solver, lin, tx_prev, tp_prev, w)?;
+    let lu = solver.lu.as_ref().ok_or(ContinuationError::SingularJacobian { context: "bordered Jacobian for the tangent" })?;
+    Ok(TangentInfo { tx, tp, det_sign: lu.det_sign(), log_abs_det: lu.log_abs_det() })
 }

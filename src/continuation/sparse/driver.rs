@@ -2,33 +2,25 @@
 //! and step control on sparse data structures.
 
 use super::eigen::{rightmost, EigenRequest, Spectrum};
-use super::lu::{BorderedLu, ShiftedLu};
-use super::pattern::{linearize_coloured, Colouring, SparseLinearization, SparsityPattern};
+use super::lu::ShiftedLu;
+use super::pattern::{SparseLinearization, SparsityPattern};
+use super::solver::SparseSolver;
 use super::{SparseProblem, SparseSettings};
 use crate::continuation::detection::illinois;
 use crate::continuation::error::{ContinuationError, Result};
+use crate::continuation::fold::refine_fold_with;
 use crate::continuation::linalg::Weights;
+use crate::continuation::newton::{correct_arclength_from_with, correct_arclength_with, correct_fixed_p_with, max_abs, residual_ok_with, unit_tangent_with, Corrected};
 use crate::continuation::point::{Accuracy, Bifurcation, BifurcationKind, Branch, HopfInfo, Point, StopReason};
 use crate::continuation::settings::ContinuationSettings;
 use crate::continuation::stability::Stability;
+use crate::continuation::solver::BorderedSolver;
 use crate::continuation::StartPoint;
 use nalgebra::{Complex, DVector, Dyn};
 use std::cell::RefCell;
 
-/// Largest accepted contraction of the chord iteration before a refresh
-/// (as in the dense engine).
-const CHORD_MAX_RATE: f64 = 0.25;
-/// Cap on chord updates before full Newton.
-const CHORD_MAX_UPDATES: usize = 30;
-
-/// A corrected point with its linearisation.
-#[derive(Clone)]
-struct Corr {
-    x: DVector<f64>,
-    p: f64,
-    lin: SparseLinearization,
-    iterations: usize,
-}
+/// A corrected point with its sparse linearisation.
+type Corr = Corrected<Dyn, SparseLinearization>;
 
 /// Everything evaluated at a corrected point.
 #[derive(Clone)]
@@ -41,9 +33,7 @@ struct Sample {
 
 /// The sparse linear algebra of a run (factorisations reused along it).
 struct Work {
-    pattern: SparsityPattern,
-    colouring: Colouring,
-    bordered: BorderedLu,
+    solver: SparseSolver,
     shifted: ShiftedLu,
 }
 
@@ -57,16 +47,20 @@ struct Work {
 /// * Every linear solve uses faer's sparse LU of the bordered matrix
 ///   `[[f_x, f_p], [c_xᵀ, c_p]]` (size `n + 1`, the pattern of `f_x` with a full
 ///   last row and column); its symbolic factorisation is computed once and
-///   reused for every point. The corrector is the chord iteration with the
-///   Jacobian of the predictor (refreshed when the updates shrink by less
-///   than 4x), falling back to full Newton, accepted by Newton's criterion.
+///   reused for every point. The corrector is the dense engine's own
+///   (chord iteration, then Newton, with its scale-invariant update and
+///   residual tests) run on this sparse solver, so `s·f` gives the same
+///   points as `f` for any `s > 0`.
 /// * Stability: the [`SparseSettings::nev`] eigenvalues of `f_x` nearest the
 ///   shift `σ`, by shift-invert Krylov–Schur on the sparse LU of `f_x − σ I`
 ///   ([`Spectrum`]); `Point::stability` holds these tracked eigenvalues (not
 ///   all `n`). Whenever the unstable count changes between two points, both
 ///   are recomputed with twice as many eigenvalues and another start
 ///   vector, and the larger computation is kept.
-/// * Test functions: fold = sign change of `τ_p`; Hopf = the count of
+/// * Test functions: fold = sign change of `τ_p`, then Newton on the
+///   minimally augmented fold system (the engine's fold solver on the sparse
+///   solver, second derivatives from one hyper-dual sweep per colour):
+///   `located` means that system converged; Hopf = the count of
 ///   unstable non-real tracked eigenvalues changes by ±2 together with the
 ///   unstable count (located on the real part of the critical pair); branch
 ///   point = a real tracked eigenvalue crosses zero without a fold (located
@@ -90,10 +84,6 @@ pub struct SparseContinuation<'a, P: SparseProblem> {
     bp_sign: f64,
     stop: Option<StopReason>,
     done: bool,
-}
-
-fn max_abs(v: &DVector<f64>) -> f64 {
-    v.iter().fold(0.0f64, |m, a| if a.is_nan() { f64::NAN } else { m.max(a.abs()) })
 }
 
 impl<'a, P: SparseProblem> SparseContinuation<'a, P> {
@@ -156,11 +146,11 @@ impl<'a, P: SparseProblem> SparseContinuation<'a, P> {
             return Err(ContinuationError::NonFinite { context: "residual or Jacobian at the start" });
         }
         let res = max_abs(&lin.f);
-        if res > me.settings.residual_tol {
+        if !residual_ok_with(&me.work.borrow().solver, &lin, &start.x, start.p, &me.settings) {
             return Err(ContinuationError::StartOffBranch { p: start.p, residual: res });
         }
         let (tx, tp) = me.tangent(&lin, &start.tangent_x, start.tangent_p)?;
-        me.start_with(Corr { x: start.x.clone(), p: start.p, lin, iterations: 0 }, tx, tp)?;
+        me.start_with(Corr::at(start.x.clone(), start.p, lin), tx, tp)?;
         Ok(me)
     }
 
@@ -174,10 +164,8 @@ impl<'a, P: SparseProblem> SparseContinuation<'a, P> {
             }
             None => SparsityPattern::detect(problem, x, p)?,
         };
-        let colouring = pattern.colouring();
-        let bordered = BorderedLu::new(&pattern)?;
         let shifted = ShiftedLu::new(&pattern)?;
-        Ok(Work { pattern, colouring, bordered, shifted })
+        Ok(Work { solver: SparseSolver::new(pattern)?, shifted })
     }
 
     fn empty(problem: &'a P, settings: ContinuationSettings, sparse: SparseSettings, weights: Weights<Dyn>, work: Work) -> Self {
@@ -208,12 +196,12 @@ impl<'a, P: SparseProblem> SparseContinuation<'a, P> {
 
     /// The sparsity pattern of `f_x` in use.
     pub fn pattern(&self) -> SparsityPattern {
-        self.work.borrow().pattern.clone()
+        self.work.borrow().solver.pattern.clone()
     }
 
     /// Number of colours of the column colouring (dual sweeps per Jacobian, plus one for `f_p`).
     pub fn n_colours(&self) -> usize {
-        self.work.borrow().colouring.n_colours()
+        self.work.borrow().solver.colouring.n_colours()
     }
 
     /// The tracked spectra of the points yielded so far (index = step),
@@ -242,204 +230,33 @@ impl<'a, P: SparseProblem> SparseContinuation<'a, P> {
     }
 
     fn linearize(&self, x: &DVector<f64>, p: f64) -> SparseLinearization {
-        let w = self.work.borrow();
-        linearize_coloured(self.problem, &w.pattern, &w.colouring, x, p)
+        self.work.borrow().solver.linearize(self.problem, x, p)
     }
 
-    /// Factor `[[f_x, f_p], [W t]]` (`t = (t_x, t_p)`, `W` the norm weights).
-    fn factor_bordered(&self, lin: &SparseLinearization, tx: &DVector<f64>, tp: f64) -> Result<()> {
-        let cx = tx.component_mul(&self.weights.wx);
-        let cp = self.weights.wp * tp;
-        let mut k = tx.nrows();
-        let mut big = tp.abs();
-        for (j, v) in tx.iter().enumerate() {
-            if v.abs() > big {
-                big = v.abs();
-                k = j;
-            }
-        }
-        let mut w = self.work.borrow_mut();
-        let Work { pattern, bordered, .. } = &mut *w;
-        bordered.factor(pattern, &lin.fx, lin.fp.as_slice(), cx.as_slice(), cp, k)
-    }
-
-    fn solve_bordered(&self, rhs: &mut [f64]) -> Result<()> {
-        self.work.borrow().bordered.solve_in_place(rhs)
-    }
-
-    /// Newton at fixed `p` with the sparse LU of `f_x`.
+    /// Newton at fixed `p` (the engine's corrector on the sparse solver).
     fn correct_fixed_p(&self, x0: &DVector<f64>, p: f64) -> Result<Corr> {
-        let s = &self.settings;
-        let mut x = x0.clone();
-        let (mut last_step, mut prev_step, mut res) = (f64::INFINITY, f64::INFINITY, f64::INFINITY);
-        for k in 0..=s.newton_max_iter {
-            let lin = self.linearize(&x, p);
-            if !lin.is_finite() {
-                return Err(ContinuationError::NonFinite { context: "residual or Jacobian at the start" });
-            }
-            res = max_abs(&lin.f);
-            let stalled = k >= 2 && last_step > 0.5 * prev_step;
-            if res <= s.residual_tol && (last_step <= s.newton_tol || res == 0.0 || stalled || k == s.newton_max_iter) {
-                return Ok(Corr { x, p, lin, iterations: k });
-            }
-            if k == s.newton_max_iter {
-                break;
-            }
-            let mut dx: Vec<f64> = lin.f.iter().map(|v| -v).collect();
-            {
-                let mut w = self.work.borrow_mut();
-                w.shifted.factor(&lin.fx, 0.0).map_err(|_| ContinuationError::SingularJacobian { context: "f_x at the start point" })?;
-                let lu = w.shifted.lu().ok_or(ContinuationError::SingularJacobian { context: "f_x at the start point" })?;
-                faer::prelude::Solve::solve_in_place(lu, faer::MatMut::from_column_major_slice_mut(&mut dx, x.nrows(), 1));
-            }
-            let dx = DVector::from_vec(dx);
-            prev_step = last_step;
-            last_step = self.weights.norm(&dx, 0.0);
-            if !last_step.is_finite() {
-                break;
-            }
-            x += dx;
+        let mut w = self.work.borrow_mut();
+        match correct_fixed_p_with(&mut w.solver, self.problem, x0, p, &self.settings, &self.weights) {
+            Err(ContinuationError::NewtonFailed { residual, .. }) => Err(ContinuationError::StartOffBranch { p, residual }),
+            r => r,
         }
-        Err(ContinuationError::StartOffBranch { p, residual: res })
     }
 
     /// Unit tangent from `[[f_x, f_p], [W t_prev]] τ = (0, 1)`.
     fn tangent(&self, lin: &SparseLinearization, tx_prev: &DVector<f64>, tp_prev: f64) -> Result<(DVector<f64>, f64)> {
-        let n = lin.f.nrows();
-        self.factor_bordered(lin, tx_prev, tp_prev)?;
-        let mut rhs = vec![0.0; n + 1];
-        rhs[n] = 1.0;
-        self.solve_bordered(&mut rhs)?;
-        let tp = rhs[n];
-        rhs.truncate(n);
-        let tx = DVector::from_vec(rhs);
-        let nrm = self.weights.norm(&tx, tp);
-        if !nrm.is_finite() || nrm == 0.0 {
-            return Err(ContinuationError::NonFinite { context: "tangent" });
-        }
-        Ok((tx / nrm, tp / nrm))
+        unit_tangent_with(&mut self.work.borrow_mut().solver, lin, tx_prev, tp_prev, &self.weights)
     }
 
-    /// One bordered solve `(Δx, Δp)` for the right-hand side `−(f, g)`.
-    fn bordered_step(&self, f: &DVector<f64>, g: f64) -> Result<(DVector<f64>, f64)> {
-        let n = f.nrows();
-        let mut rhs: Vec<f64> = f.iter().map(|v| -v).collect();
-        rhs.push(-g);
-        self.solve_bordered(&mut rhs)?;
-        let dp = rhs[n];
-        rhs.truncate(n);
-        Ok((DVector::from_vec(rhs), dp))
+    /// The engine's corrector (chord, then Newton) on the sparse solver.
+    fn correct(&self, x_pred: &DVector<f64>, p_pred: f64, tx: &DVector<f64>, tp: f64) -> Result<Corr> {
+        correct_arclength_with(&mut self.work.borrow_mut().solver, self.problem, x_pred, p_pred, tx, tp, &self.settings, &self.weights)
     }
 
-    /// Chord corrector from the predictor (as the dense engine's), `None` on any difficulty.
-    fn correct_chord(&self, x_pred: &DVector<f64>, p_pred: f64, tx: &DVector<f64>, tp: f64) -> Option<Corr> {
-        let s = &self.settings;
-        let w = &self.weights;
-        let lin0 = self.linearize(x_pred, p_pred);
-        if !lin0.is_finite() {
-            return None;
-        }
-        if max_abs(&lin0.f) <= s.residual_tol {
-            return Some(Corr { x: x_pred.clone(), p: p_pred, lin: lin0, iterations: 0 });
-        }
-        self.factor_bordered(&lin0, tx, tp).ok()?;
-        let mut jacobians = 1usize;
-        let mut x = x_pred.clone();
-        let mut p = p_pred;
-        let mut f = lin0.f;
-        let mut g = 0.0;
-        let mut prev_step = f64::INFINITY;
-        let mut updates = 0usize;
-        while updates < CHORD_MAX_UPDATES {
-            let (dx, dp) = self.bordered_step(&f, g).ok()?;
-            let step = w.norm(&dx, dp);
-            if !step.is_finite() {
-                return None;
-            }
-            if step > s.newton_tol && step > CHORD_MAX_RATE * prev_step {
-                if jacobians >= s.newton_max_iter {
-                    return None;
-                }
-                let lin = self.linearize(&x, p);
-                if !lin.is_finite() {
-                    return None;
-                }
-                self.factor_bordered(&lin, tx, tp).ok()?;
-                jacobians += 1;
-                prev_step = f64::INFINITY;
-                continue;
-            }
-            updates += 1;
-            x += dx;
-            p += dp;
-            prev_step = step;
-            f = self.problem.residual(&x, p);
-            if f.iter().any(|v| !v.is_finite()) {
-                return None;
-            }
-            if step <= s.newton_tol {
-                if max_abs(&f) <= s.residual_tol {
-                    let lin = self.linearize(&x, p);
-                    if !lin.is_finite() || max_abs(&lin.f) > s.residual_tol {
-                        return None;
-                    }
-                    let iterations = jacobians + (usize::BITS - (updates - 1).leading_zeros()) as usize;
-                    return Some(Corr { x, p, lin, iterations });
-                }
-                return None;
-            }
-            g = w.dot(tx, tp, &(&x - x_pred), p - p_pred);
-        }
-        None
-    }
-
-    /// Full Newton on the bordered system with the hyperplane through the
-    /// predictor, started at `(x_start, p_start)` (as the dense engine's).
+    /// Newton on the hyperplane through the predictor, from `(x_start, p_start)`.
     #[allow(clippy::too_many_arguments)]
     fn correct_newton(&self, x_start: &DVector<f64>, p_start: f64, x_pred: &DVector<f64>, p_pred: f64, tx: &DVector<f64>, tp: f64) -> Result<Corr> {
-        let s = &self.settings;
-        let w = &self.weights;
-        let mut x = x_start.clone();
-        let mut p = p_start;
-        let g0 = w.dot(tx, tp, &(&x - x_pred), p - p_pred);
-        let mut last_step = if g0 == 0.0 { 0.0 } else { f64::INFINITY };
-        let (mut prev_step, mut res) = (f64::INFINITY, f64::INFINITY);
-        let mut best: Option<Corr> = None;
-        let mut best_res = f64::INFINITY;
-        for k in 0..=s.newton_max_iter {
-            let lin = self.linearize(&x, p);
-            if !lin.is_finite() {
-                return Err(ContinuationError::NonFinite { context: "residual or Jacobian during correction" });
-            }
-            res = max_abs(&lin.f);
-            let stalled = k >= 2 && last_step > 0.5 * prev_step;
-            if res <= s.residual_tol && (last_step <= s.newton_tol || stalled || k == s.newton_max_iter) {
-                return Ok(Corr { x, p, lin, iterations: k });
-            }
-            if k == s.newton_max_iter {
-                break;
-            }
-            let g = w.dot(tx, tp, &(&x - x_pred), p - p_pred);
-            if let Err(e) = self.factor_bordered(&lin, tx, tp) {
-                if res <= s.residual_tol && g.abs() <= s.newton_tol {
-                    return Ok(Corr { x, p, lin, iterations: k });
-                }
-                return Err(e);
-            }
-            let (dx, dp) = self.bordered_step(&lin.f, g)?;
-            prev_step = last_step;
-            last_step = w.norm(&dx, dp);
-            if res <= s.residual_tol && res < best_res {
-                best_res = res;
-                best = Some(Corr { x: x.clone(), p, lin, iterations: k });
-            }
-            if !last_step.is_finite() {
-                break;
-            }
-            x += dx;
-            p += dp;
-        }
-        best.ok_or(ContinuationError::NewtonFailed { iterations: s.newton_max_iter, residual: res })
+        let mut w = self.work.borrow_mut();
+        correct_arclength_from_with(&mut w.solver, self.problem, x_start, p_start, x_pred, p_pred, tx, tp, &self.settings, &self.weights)
     }
 
     fn spectrum(&self, lin: &SparseLinearization, nev: usize, seed: u64) -> Result<Spectrum> {
@@ -453,8 +270,8 @@ impl<'a, P: SparseProblem> SparseContinuation<'a, P> {
             seed,
         };
         let mut w = self.work.borrow_mut();
-        let Work { pattern, shifted, .. } = &mut *w;
-        rightmost(pattern, lin, shifted, &req)
+        let Work { solver, shifted } = &mut *w;
+        rightmost(&solver.pattern, lin, shifted, &req)
     }
 
     fn stability_of(spec: &Spectrum) -> Stability<Dyn> {
@@ -488,11 +305,9 @@ impl<'a, P: SparseProblem> SparseContinuation<'a, P> {
         loop {
             let x_pred = &prev.x + &prev.tangent_x * ds;
             let p_pred = prev.p + prev.tangent_p * ds;
-            let attempt = match self.correct_chord(&x_pred, p_pred, &prev.tangent_x, prev.tangent_p) {
-                Some(c) => Ok(c),
-                None => self.correct_newton(&x_pred, p_pred, &x_pred, p_pred, &prev.tangent_x, prev.tangent_p),
-            }
-            .and_then(|c| self.tangent(&c.lin, &prev.tangent_x, prev.tangent_p).map(|t| (c, t)));
+            let attempt = self
+                .correct(&x_pred, p_pred, &prev.tangent_x, prev.tangent_p)
+                .and_then(|c| self.tangent(&c.lin, &prev.tangent_x, prev.tangent_p).map(|t| (c, t)));
             match attempt {
                 Ok((c, (tx, tp))) => {
                     let cosang = self.weights.dot(&tx, tp, &prev.tangent_x, prev.tangent_p);
@@ -623,10 +438,16 @@ impl<'a, P: SparseProblem> SparseContinuation<'a, P> {
             let g = |sg: f64, a: (f64, &Sample), b: (f64, &Sample)| self.sample_at(prev, sg, a, b, false).map(|sm| (sm.tp, sm));
             let loc = illinois(g, 0.0, e0.tp, e0.clone(), ds, e1.tp, e1.clone(), tol);
             let mut smp = loc.data;
+            let lin = smp.c.lin.clone();
+            smp.spec = None;
+            let mut b = finish(BifurcationKind::Fold, loc.sigma, loc.value, loc.located, loc.width, smp, None);
+            // the defining system: Newton on the minimally augmented fold system
+            let refined = refine_fold_with(&mut self.work.borrow_mut().solver, self.problem, &mut b, ds, s, &self.weights);
             if s.detect.stability {
-                smp.spec = Some(self.spectrum(&smp.c.lin, self.sparse.nev, 1)?);
+                let spec = self.spectrum(refined.as_ref().unwrap_or(&lin), self.sparse.nev, 1)?;
+                b.eigenvalues = Some(DVector::from_vec(spec.eigenvalues));
             }
-            out.push(finish(BifurcationKind::Fold, loc.sigma, loc.value, loc.located, loc.width, smp, None));
+            out.push(b);
         }
         if bp {
             // the real eigenvalue that crosses: the (r + 1)-th largest real

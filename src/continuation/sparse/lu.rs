@@ -55,23 +55,35 @@ impl SparseFactor {
         Ok(())
     }
 
+    /// Solve `Aᵀ y = b` in place.
+    pub(crate) fn solve_transpose_in_place(&self, b: &mut [f64]) -> Result<()> {
+        let lu = self.numeric.as_ref().ok_or(ContinuationError::SingularJacobian { context: self.context })?;
+        lu.solve_transpose_in_place(MatMut::from_column_major_slice_mut(b, self.n, 1));
+        if b.iter().any(|v| !v.is_finite()) {
+            return Err(ContinuationError::SingularJacobian { context: self.context });
+        }
+        Ok(())
+    }
+
     /// The last numeric factorisation (for the shift-invert operator).
     pub(crate) fn numeric(&self) -> Option<&Lu<usize, f64>> {
         self.numeric.as_ref()
     }
 }
 
-/// The bordered matrix `M = [[f_x, f_p], [c_xᵀ, c_p]]` of size `n + 1`.
+/// A bordered matrix `M = [[f_x, b], [c_xᵀ, c_p]]` of size `n + 1`
+/// (`b = f_p` on the pseudo-arclength system).
 ///
 /// A dense last row would make the symbolic LU dense (the structure of the
 /// LU factors with partial pivoting is bounded by that of `MᵀM`), so `M` is
 /// factored as a rank-one update of the sparse matrix
 /// `M₀ = [[f_x, f_p], [c_k e_kᵀ]]` whose last row keeps only the entry `k`
-/// where the tangent `τ` is largest (Keller's local parametrisation, regular
-/// wherever the branch is): with `M = M₀ + e_{n+1} uᵀ`,
-/// `M⁻¹ r = y − w (uᵀ y) / (1 + uᵀ w)`, `y = M₀⁻¹ r`, `w = M₀⁻¹ e_{n+1}`
-/// (Sherman–Morrison). One symbolic factorisation per index `k` in use is
-/// kept.
+/// where the tangent `τ` (a null vector of `[f_x, b]`) is largest (Keller's
+/// local parametrisation, regular wherever the branch is): with
+/// `M = M₀ + e_{n+1} uᵀ`, `M⁻¹ r = y − w (uᵀ y) / (1 + uᵀ w)`, `y = M₀⁻¹ r`,
+/// `w = M₀⁻¹ e_{n+1}`, and `M⁻ᵀ r = y' − w' y'_{n+1} / (1 + uᵀ w)`,
+/// `y' = M₀⁻ᵀ r`, `w' = M₀⁻ᵀ u` (Sherman–Morrison). One symbolic
+/// factorisation per index `k` in use is kept.
 #[derive(Clone, Debug)]
 pub(crate) struct BorderedLu {
     n: usize,
@@ -80,13 +92,14 @@ pub(crate) struct BorderedLu {
     values: Vec<f64>,
     u: Vec<f64>,
     w: Vec<f64>,
+    wt: Vec<f64>,
     denom: f64,
 }
 
 impl BorderedLu {
     pub(crate) fn new(pattern: &SparsityPattern) -> Result<Self> {
         let n = pattern.n();
-        let mut me = BorderedLu { n, cache: Vec::new(), current: 0, values: Vec::new(), u: vec![0.0; n + 1], w: vec![0.0; n + 1], denom: 1.0 };
+        let mut me = BorderedLu { n, cache: Vec::new(), current: 0, values: Vec::new(), u: vec![0.0; n + 1], w: vec![0.0; n + 1], wt: vec![0.0; n + 1], denom: 1.0 };
         me.select(pattern, n)?;
         Ok(me)
     }
@@ -116,10 +129,10 @@ impl BorderedLu {
         Ok(())
     }
 
-    /// Factor `[[f_x, f_p], [c_xᵀ, c_p]]`, with `k` the index of the largest
+    /// Factor `[[f_x, b], [c_xᵀ, c_p]]`, with `k` the index of the largest
     /// tangent component (`n` for the parameter).
     #[allow(clippy::too_many_arguments)]
-    pub(crate) fn factor(&mut self, pattern: &SparsityPattern, fx: &[f64], fp: &[f64], cx: &[f64], cp: f64, k: usize) -> Result<()> {
+    pub(crate) fn factor(&mut self, pattern: &SparsityPattern, fx: &[f64], b: &[f64], cx: &[f64], cp: f64, k: usize) -> Result<()> {
         let n = self.n;
         self.select(pattern, k)?;
         let nnz = pattern.nnz() + n + 1 + usize::from(k < n);
@@ -132,7 +145,7 @@ impl BorderedLu {
                 self.values.push(cx[j]);
             }
         }
-        self.values.extend_from_slice(fp);
+        self.values.extend_from_slice(b);
         self.values.push(if k == n { cp } else { 0.0 });
         let factor = &mut self.cache[self.current].1;
         factor.factor(&self.values)?;
@@ -143,6 +156,8 @@ impl BorderedLu {
         self.w.iter_mut().for_each(|v| *v = 0.0);
         self.w[n] = 1.0;
         factor.solve_in_place(&mut self.w)?;
+        self.wt.copy_from_slice(&self.u);
+        factor.solve_transpose_in_place(&mut self.wt)?;
         let uw: f64 = self.u.iter().zip(&self.w).map(|(a, b)| a * b).sum();
         self.denom = 1.0 + uw;
         if !(self.denom.abs() > 64.0 * f64::EPSILON * (1.0 + uw.abs())) {
@@ -156,6 +171,15 @@ impl BorderedLu {
         let uy: f64 = self.u.iter().zip(b.iter()).map(|(a, c)| a * c).sum();
         let t = uy / self.denom;
         for (bi, wi) in b.iter_mut().zip(&self.w) {
+            *bi -= wi * t;
+        }
+        Ok(())
+    }
+
+    pub(crate) fn solve_transpose_in_place(&self, b: &mut [f64]) -> Result<()> {
+        self.cache[self.current].1.solve_transpose_in_place(b)?;
+        let t = b[self.n] / self.denom;
+        for (bi, wi) in b.iter_mut().zip(&self.wt) {
             *bi -= wi * t;
         }
         Ok(())

@@ -74,6 +74,7 @@ mod driver;
 mod eigen;
 mod lu;
 mod pattern;
+mod solver;
 
 pub use driver::SparseContinuation;
 pub use eigen::Spectrum;

@@ -1,0 +1,132 @@
+//! The sparse [`BorderedSolver`]: coloured Jacobians and the sparse LU of the
+//! bordered matrix, for the engine's one corrector and fold solver.
+
+use super::lu::BorderedLu;
+use super::pattern::{linearize_coloured, Colouring, SparseLinearization, SparsityPattern};
+use crate::continuation::error::Result;
+use crate::continuation::problem::Problem;
+use crate::continuation::solver::BorderedSolver;
+use nalgebra::{DVector, Dyn};
+use num_dual::HyperDual64;
+
+/// `f_x` on a [`SparsityPattern`] from coloured dual sweeps, and faer's sparse
+/// LU of `[[f_x, b], [cᵀ, d]]` with cached symbolic factorisations.
+pub(crate) struct SparseSolver {
+    pub(crate) pattern: SparsityPattern,
+    pub(crate) colouring: Colouring,
+    bordered: BorderedLu,
+    rhs: Vec<f64>,
+}
+
+impl SparseSolver {
+    pub(crate) fn new(pattern: SparsityPattern) -> Result<Self> {
+        let colouring = pattern.colouring();
+        let bordered = BorderedLu::new(&pattern)?;
+        let rhs = vec![0.0; pattern.n() + 1];
+        Ok(SparseSolver { pattern, colouring, bordered, rhs })
+    }
+
+    fn split(&self, z: &[f64]) -> (DVector<f64>, f64) {
+        let n = self.pattern.n();
+        (DVector::from_column_slice(&z[..n]), z[n])
+    }
+}
+
+/// Index of the largest `|component|` of `(x, p)` (`n` for `p`).
+fn largest(x: &DVector<f64>, p: f64) -> usize {
+    let (mut k, mut big) = (x.nrows(), p.abs());
+    for (j, v) in x.iter().enumerate() {
+        if v.abs() > big {
+            big = v.abs();
+            k = j;
+        }
+    }
+    k
+}
+
+impl BorderedSolver<Dyn> for SparseSolver {
+    type Lin = SparseLinearization;
+
+    fn linearize<P: Problem<N = Dyn>>(&self, problem: &P, x: &DVector<f64>, p: f64) -> SparseLinearization {
+        linearize_coloured(problem, &self.pattern, &self.colouring, x, p)
+    }
+
+    fn f(lin: &SparseLinearization) -> &DVector<f64> {
+        &lin.f
+    }
+
+    fn fp(lin: &SparseLinearization) -> &DVector<f64> {
+        &lin.fp
+    }
+
+    fn is_finite(lin: &SparseLinearization) -> bool {
+        lin.is_finite()
+    }
+
+    fn fx_norm_inf(&self, lin: &SparseLinearization) -> f64 {
+        let mut rows = vec![0.0; self.pattern.n()];
+        for (&i, v) in self.pattern.row_idx().iter().zip(&lin.fx) {
+            rows[i] += v.abs();
+        }
+        rows.into_iter().fold(0.0f64, f64::max)
+    }
+
+    fn factor(
+        &mut self,
+        lin: &SparseLinearization,
+        b: &DVector<f64>,
+        c: &DVector<f64>,
+        d: f64,
+        null: (&DVector<f64>, f64),
+        _context: &'static str,
+    ) -> Result<()> {
+        let k = largest(null.0, null.1);
+        self.bordered.factor(&self.pattern, &lin.fx, b.as_slice(), c.as_slice(), d, k)
+    }
+
+    fn solve(&self, rx: &DVector<f64>, rp: f64) -> Result<(DVector<f64>, f64)> {
+        let mut z = self.rhs.clone();
+        z[..rx.nrows()].copy_from_slice(rx.as_slice());
+        z[rx.nrows()] = rp;
+        self.bordered.solve_in_place(&mut z)?;
+        Ok(self.split(&z))
+    }
+
+    fn solve_transpose(&self, rx: &DVector<f64>, rp: f64) -> Result<(DVector<f64>, f64)> {
+        let mut z = self.rhs.clone();
+        z[..rx.nrows()].copy_from_slice(rx.as_slice());
+        z[rx.nrows()] = rp;
+        self.bordered.solve_transpose_in_place(&mut z)?;
+        Ok(self.split(&z))
+    }
+
+    /// One `HyperDual64` sweep per colour (`ε₁` along `v`, `ε₂` on the
+    /// colour's columns) plus one for `p`: the matrix `H = ∂(f_x v)/∂x` has
+    /// the pattern of `f_x`, so the colouring separates its columns too.
+    fn contracted_hessian<P: Problem<N = Dyn>>(
+        &self,
+        problem: &P,
+        x: &DVector<f64>,
+        p: f64,
+        w: &DVector<f64>,
+        v: &DVector<f64>,
+    ) -> (DVector<f64>, f64) {
+        let n = self.pattern.n();
+        let mut xd: DVector<HyperDual64> = x.zip_map(v, |xi, vi| HyperDual64::new(xi, vi, 0.0, 0.0));
+        let pd = HyperDual64::from_re(p);
+        let mut gx = DVector::zeros(n);
+        for c in 0..self.colouring.n_colours() {
+            for &j in self.colouring.members(c) {
+                xd[j].eps2 = 1.0;
+            }
+            let r = problem.residual(&xd, pd);
+            for &j in self.colouring.members(c) {
+                xd[j].eps2 = 0.0;
+                gx[j] = self.pattern.col(j).iter().map(|&i| w[i] * r[i].eps1eps2).sum();
+            }
+        }
+        let r = problem.residual(&xd, HyperDual64::new(p, 0.0, 1.0, 0.0));
+        let gp = r.iter().zip(w.iter()).map(|(ri, wi)| wi * ri.eps1eps2).sum();
+        (gx, gp)
+    }
+}
