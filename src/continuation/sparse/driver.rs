@@ -35,6 +35,8 @@ struct Sample {
 struct Work {
     solver: SparseSolver,
     shifted: ShiftedLu,
+    /// Start vector of the next eigen solve: the last eigenvectors' sum.
+    warm: Vec<f64>,
 }
 
 /// Pseudo-arclength continuation of a large sparse problem, one [`Point`]
@@ -52,7 +54,7 @@ struct Work {
 ///   residual tests) run on this sparse solver, so `s·f` gives the same
 ///   points as `f` for any `s > 0`.
 /// * Stability: the [`SparseSettings::nev`] eigenvalues of `f_x` nearest the
-///   shift `σ`, by shift-invert Krylov–Schur on the sparse LU of `f_x − σ I`
+///   shift `σ`, by shift-invert Arnoldi on the sparse LU of `f_x − σ I`
 ///   ([`Spectrum`]); `Point::stability` holds these tracked eigenvalues (not
 ///   all `n`). Whenever the unstable count changes between two points, both
 ///   are recomputed with twice as many eigenvalues and another start
@@ -165,7 +167,7 @@ impl<'a, P: SparseProblem> SparseContinuation<'a, P> {
             None => SparsityPattern::detect(problem, x, p)?,
         };
         let shifted = ShiftedLu::new(&pattern)?;
-        Ok(Work { solver: SparseSolver::new(pattern)?, shifted })
+        Ok(Work { solver: SparseSolver::new(pattern)?, shifted, warm: Vec::new() })
     }
 
     fn empty(problem: &'a P, settings: ContinuationSettings, sparse: SparseSettings, weights: Weights<Dyn>, work: Work) -> Self {
@@ -270,8 +272,8 @@ impl<'a, P: SparseProblem> SparseContinuation<'a, P> {
             seed,
         };
         let mut w = self.work.borrow_mut();
-        let Work { solver, shifted } = &mut *w;
-        rightmost(&solver.pattern, lin, shifted, &req)
+        let Work { solver, shifted, warm } = &mut *w;
+        rightmost(&solver.pattern, lin, shifted, &req, warm)
     }
 
     fn stability_of(spec: &Spectrum) -> Stability<Dyn> {

@@ -1,17 +1,13 @@
 //! The few eigenvalues of `f_x` next to the imaginary axis, by shift-invert
-//! Krylov–Schur (faer's restarted Arnoldi, [`faer::matrix_free::eigen::partial_eigen`])
+//! Arnoldi (restarted, warm-started from the previous point's eigenvectors)
 //! on `(f_x − σ I)⁻¹` applied through the sparse LU, and a certificate that the
 //! count of unstable eigenvalues is complete.
 
 use super::lu::ShiftedLu;
 use super::pattern::{SparseLinearization, SparsityPattern};
 use crate::continuation::error::{ContinuationError, Result};
-use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
-use faer::matrix_free::eigen::{partial_eigen, partial_eigen_scratch, PartialEigenParams};
-use faer::matrix_free::LinOp;
-use faer::prelude::Solve;
-use faer::sparse::linalg::solvers::Lu;
-use faer::{c64, Col, Mat, MatMut, MatRef, Par};
+use faer::linalg::solvers::Eigen;
+use faer::Mat;
 use nalgebra::Complex;
 
 /// The tracked eigenvalues of `f_x` at one point.
@@ -38,30 +34,110 @@ pub struct Spectrum {
     pub certified: bool,
 }
 
-/// `(f_x − σ I)⁻¹` as a faer linear operator.
-#[derive(Debug)]
-struct ShiftInvert<'a> {
-    lu: &'a Lu<usize, f64>,
-    n: usize,
+/// The `nev` eigenpairs `(μ, y)` of largest `|μ|` of `(f_x − σ I)⁻¹`
+/// (applied through its sparse LU) by Arnoldi with classical Gram–Schmidt
+/// and one reorthogonalisation, from the start vector `v0`, Krylov
+/// dimension `m` (at most `n`); while some of the `nev` Ritz pairs have a
+/// residual `|h_{m+1,m}| |e_mᵀ s| > tol |μ|`, restarted from the sum of the
+/// wanted Ritz vectors with a Krylov dimension growing by half (at most
+/// `max_restarts` restarts). Returns the Ritz values, unit Ritz vectors and
+/// the number of Krylov dimensions used in all.
+fn arnoldi(lu: &ShiftedLu, n: usize, nev: usize, v0: &[f64], m: usize, tol: f64, max_restarts: usize) -> Option<(Vec<Complex<f64>>, Vec<Vec<Complex<f64>>>)> {
+    let nev = nev.min(n);
+    let mut m = m.clamp(nev.min(n), n);
+    let mut start: Vec<f64> = v0.to_vec();
+    for restart in 0..=max_restarts {
+        let nrm = start.iter().map(|v| v * v).sum::<f64>().sqrt();
+        if !(nrm.is_finite() && nrm > 0.0) {
+            return None;
+        }
+        let mut v: Vec<Vec<f64>> = Vec::with_capacity(m + 1);
+        v.push(start.iter().map(|x| x / nrm).collect());
+        let mut h = Mat::<f64>::zeros(m + 1, m);
+        let mut size = m;
+        let mut beta = 0.0;
+        let mut hcol = vec![0.0; m + 1];
+        for j in 0..m {
+            let mut w = v[j].clone();
+            lu.solve_in_place(&mut w).ok()?;
+            let wn0 = w.iter().map(|x| x * x).sum::<f64>().sqrt();
+            hcol[..=j].iter_mut().for_each(|x| *x = 0.0);
+            for _ in 0..2 {
+                for (i, vi) in v.iter().enumerate() {
+                    let c: f64 = vi.iter().zip(&w).map(|(a, b)| a * b).sum();
+                    hcol[i] += c;
+                    w.iter_mut().zip(vi).for_each(|(a, b)| *a -= c * b);
+                }
+            }
+            for i in 0..=j {
+                h[(i, j)] = hcol[i];
+            }
+            beta = w.iter().map(|x| x * x).sum::<f64>().sqrt();
+            h[(j + 1, j)] = beta;
+            if beta <= 1e-14 * wn0 {
+                // an invariant subspace: its Ritz pairs are exact
+                size = j + 1;
+                beta = 0.0;
+                break;
+            }
+            if j + 1 < m {
+                w.iter_mut().for_each(|x| *x /= beta);
+                v.push(w);
+            }
+        }
+        let hm = h.as_ref().submatrix(0, 0, size, size).to_owned();
+        let evd = Eigen::new_from_real(hm.as_ref()).ok()?;
+        let (s, u) = (evd.S(), evd.U());
+        let mut order: Vec<usize> = (0..size).collect();
+        order.sort_by(|&a, &b| s[b].norm().total_cmp(&s[a].norm()));
+        let k = nev.min(size);
+        let mut vals = Vec::with_capacity(k);
+        let mut ok = true;
+        let mut cols = Vec::with_capacity(k);
+        for &i in order.iter().take(k) {
+            let col: Vec<Complex<f64>> = (0..size).map(|r| Complex::new(u[(r, i)].re, u[(r, i)].im)).collect();
+            let yn = col.iter().map(|c| c.norm_sqr()).sum::<f64>().sqrt();
+            let mu = Complex::new(s[i].re, s[i].im);
+            if beta * col[size - 1].norm() / yn > tol * mu.norm() {
+                ok = false;
+            }
+            vals.push(mu);
+            cols.push((col, yn));
+        }
+        let vecs: Vec<Vec<Complex<f64>>> = cols
+            .iter()
+            .map(|(col, yn)| {
+                let mut x = vec![Complex::new(0.0, 0.0); n];
+                for (r, c) in col.iter().enumerate() {
+                    let c = c / yn;
+                    x.iter_mut().zip(&v[r]).for_each(|(xi, vr)| *xi += c * vr);
+                }
+                x
+            })
+            .collect();
+        if ok || restart == max_restarts || size < m {
+            return Some((vals, vecs));
+        }
+        start = warm_start(&vecs, n);
+        m = (m + m / 2).min(n);
+    }
+    None
 }
 
-impl LinOp<f64> for ShiftInvert<'_> {
-    fn apply_scratch(&self, _rhs_ncols: usize, _par: Par) -> StackReq {
-        StackReq::EMPTY
+/// A real start vector spanning the given (complex) vectors: the sum of
+/// their normalised real and imaginary parts.
+fn warm_start(vecs: &[Vec<Complex<f64>>], n: usize) -> Vec<f64> {
+    let mut out = vec![0.0; n];
+    for x in vecs {
+        for part in [0, 1] {
+            let comp = |c: &Complex<f64>| if part == 0 { c.re } else { c.im };
+            let nr = x.iter().map(|c| comp(c).powi(2)).sum::<f64>().sqrt();
+            if nr > 0.0 {
+                out.iter_mut().zip(x).for_each(|(o, c)| *o += comp(c) / nr);
+            }
+        }
     }
-    fn nrows(&self) -> usize {
-        self.n
-    }
-    fn ncols(&self) -> usize {
-        self.n
-    }
-    fn apply(&self, mut out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, _par: Par, _stack: &mut MemStack) {
-        out.copy_from(rhs);
-        self.lu.solve_in_place(out);
-    }
-    fn conj_apply(&self, out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, par: Par, stack: &mut MemStack) {
-        self.apply(out, rhs, par, stack);
-    }
+    out
 }
 
 /// `true` if `λ` is counted as non-real (same rule as the dense engine).
@@ -80,6 +156,11 @@ pub(crate) struct EigenRequest {
     pub seed: u64,
 }
 
+/// Default Krylov dimension for `nev` wanted eigenvalues.
+fn default_krylov(nev: usize) -> usize {
+    2 * nev + 12
+}
+
 /// Tracked eigenvalues of `f_x` (values `lin.fx` on `pattern`).
 ///
 /// An eigenvalue very close to the shift makes the others converge slowly
@@ -91,9 +172,10 @@ pub(crate) fn rightmost(
     lin: &SparseLinearization,
     shifted: &mut ShiftedLu,
     req: &EigenRequest,
+    warm: &mut Vec<f64>,
 ) -> Result<Spectrum> {
     let want = req.nev.min(pattern.n()).saturating_sub(1).max(1);
-    let mut best = attempt(pattern, lin, shifted, req, req.shift);
+    let mut best = attempt(pattern, lin, shifted, req, req.shift, warm);
     for _ in 0..2 {
         let (sigma, spec) = match &best {
             Ok((sg, sp)) if sp.eigenvalues.len() < want => (*sg, sp),
@@ -102,7 +184,7 @@ pub(crate) fn rightmost(
         let mut d: Vec<f64> = spec.eigenvalues.iter().map(|l| (l - sigma).norm()).collect();
         d.sort_by(f64::total_cmp);
         let step = 0.5 * d.get(1).copied().unwrap_or(d[0].max(1e-3));
-        let again = attempt(pattern, lin, shifted, req, sigma + step);
+        let again = attempt(pattern, lin, shifted, req, sigma + step, warm);
         if let Ok((_, sp2)) = &again {
             if sp2.eigenvalues.len() > spec.eigenvalues.len() {
                 best = again;
@@ -118,6 +200,7 @@ fn attempt(
     shifted: &mut ShiftedLu,
     req: &EigenRequest,
     shift: f64,
+    warm: &mut Vec<f64>,
 ) -> Result<(f64, Spectrum)> {
     let n = pattern.n();
     let norm1 = (0..n)
@@ -140,39 +223,37 @@ fn attempt(
             Err(e) => return Err(e),
         }
     }
-    let lu = shifted.lu().ok_or(ContinuationError::SingularJacobian { context: "shifted Jacobian f_x - sigma I" })?;
-    let op = ShiftInvert { lu, n };
+    let lu = &*shifted;
     let nev = req.nev.min(n);
-    let params = PartialEigenParams { max_dim: req.krylov_dim, max_restarts: req.max_restarts, ..Default::default() };
-    let mut seed = req.seed;
-    let mut v0 = Col::<f64>::from_fn(n, |_| {
-        seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-        ((seed >> 11) as f64 / (1u64 << 53) as f64) - 0.5
-    });
-    let nrm = v0.norm_l2();
-    v0 /= nrm;
-    let mut vecs = Mat::<c64>::zeros(n, nev);
-    let mut vals = vec![c64::new(0.0, 0.0); nev];
-    let par = Par::Seq;
-    let mut mem = MemBuffer::new(partial_eigen_scratch(&op, nev, par, params));
-    let info = partial_eigen(vecs.as_mut(), &mut vals, &op, v0.as_ref(), req.tol, par, MemStack::new(&mut mem), params);
-    let m = info.n_converged_eigen;
-    if m == 0 {
-        return Err(ContinuationError::EigenFailed { reason: "shift-invert Krylov-Schur converged no eigenvalue".into() });
-    }
+    // warm start from the previous point's eigenvectors (seed 1), else a
+    // pseudo-random vector (an independent check of a changed count)
+    let v0: Vec<f64> = if req.seed == 1 && warm.len() == n {
+        warm.clone()
+    } else {
+        let mut seed = req.seed;
+        (0..n)
+            .map(|_| {
+                seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                ((seed >> 11) as f64 / (1u64 << 53) as f64) - 0.5
+            })
+            .collect()
+    };
+    let m = if req.krylov_dim == 0 { default_krylov(nev) } else { req.krylov_dim };
+    let (vals, vecs) = arnoldi(lu, n, nev, &v0, m, req.tol, req.max_restarts)
+        .ok_or_else(|| ContinuationError::EigenFailed { reason: "shift-invert Arnoldi broke down".into() })?;
+    let m = vals.len();
     // λ = σ + 1/μ, verified by the residual of the eigenpair
     let mut found: Vec<(Complex<f64>, usize)> = Vec::with_capacity(m);
-    for (k, mu) in vals.iter().take(m).enumerate() {
-        let mu = Complex::new(mu.re, mu.im);
+    for (k, &mu) in vals.iter().take(m).enumerate() {
         if mu.norm() == 0.0 || !mu.re.is_finite() || !mu.im.is_finite() {
             continue;
         }
         let lam = Complex::new(sigma, 0.0) + Complex::new(1.0, 0.0) / mu;
-        let v = vecs.col(k);
+        let v = &vecs[k];
         let mut res = vec![Complex::new(0.0, 0.0); n];
         let mut vn = 0.0;
         for j in 0..n {
-            let vj = Complex::new(v[j].re, v[j].im);
+            let vj = v[j];
             vn += vj.norm_sqr();
             for kk in pattern.col_ptr()[j]..pattern.col_ptr()[j + 1] {
                 res[pattern.row_idx()[kk]] += vj * lin.fx[kk];
@@ -186,6 +267,10 @@ fn attempt(
     }
     if found.is_empty() {
         return Err(ContinuationError::EigenFailed { reason: "no eigenpair passed the residual check".into() });
+    }
+    if req.seed == 1 {
+        let good: Vec<Vec<Complex<f64>>> = found.iter().map(|f| vecs[f.1].clone()).collect();
+        *warm = warm_start(&good, n);
     }
     // nearest first; a complex eigenvalue whose conjugate is missing is dropped
     found.sort_by(|a, b| (a.0 - sigma).norm().total_cmp(&(b.0 - sigma).norm()));

@@ -5,69 +5,87 @@
 
 use super::pattern::SparsityPattern;
 use crate::continuation::error::{ContinuationError, Result};
-use faer::prelude::Solve;
-use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
+use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
+use faer::sparse::linalg::lu::{factorize_symbolic_lu, LuRef, LuSymbolicParams, NumericLu, SymbolicLu};
+use faer::sparse::linalg::SupernodalThreshold;
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
-use faer::MatMut;
+use faer::{Conj, MatMut, Par};
+use std::cell::RefCell;
 
-/// A fixed sparsity structure with a reusable symbolic LU and the last
-/// numeric factorisation.
-#[derive(Clone, Debug)]
+/// A fixed sparsity structure with a reusable symbolic LU (COLAMD ordering;
+/// supernodal when its flop estimate says so, as faer decides, at a lower
+/// threshold than faer's default because the factorisation is repeated
+/// along the branch), the last numeric factorisation and the workspace of
+/// both (no allocation per factorisation or solve once sized).
 pub(crate) struct SparseFactor {
     n: usize,
     col_ptr: Vec<usize>,
     row_idx: Vec<usize>,
     symbolic: SymbolicLu<usize>,
-    numeric: Option<Lu<usize, f64>>,
+    numeric: NumericLu<usize, f64>,
+    factored: bool,
+    mem: RefCell<MemBuffer>,
     context: &'static str,
 }
 
 impl SparseFactor {
     fn new(n: usize, col_ptr: Vec<usize>, row_idx: Vec<usize>, context: &'static str) -> Result<Self> {
         let sym = SymbolicSparseColMatRef::new_checked(n, n, &col_ptr, None, &row_idx);
-        let symbolic = SymbolicLu::try_new(sym)
-            .map_err(|_| ContinuationError::SingularJacobian { context })?;
-        Ok(SparseFactor { n, col_ptr, row_idx, symbolic, numeric: None, context })
+        let params = LuSymbolicParams { supernodal_flop_ratio_threshold: SupernodalThreshold(0.25), ..Default::default() };
+        let symbolic = factorize_symbolic_lu(sym, params).map_err(|_| ContinuationError::SingularJacobian { context })?;
+        let par = Par::Seq;
+        let req = StackReq::any_of(&[
+            symbolic.factorize_numeric_lu_scratch::<f64>(par, Default::default()),
+            symbolic.solve_in_place_scratch::<f64>(1, par),
+            symbolic.solve_transpose_in_place_scratch::<f64>(1, par),
+        ]);
+        let mem = RefCell::new(MemBuffer::new(req));
+        Ok(SparseFactor { n, col_ptr, row_idx, symbolic, numeric: NumericLu::new(), factored: false, mem, context })
     }
 
     /// Numeric factorisation of the matrix with this structure and `values`.
     fn factor(&mut self, values: &[f64]) -> Result<()> {
-        self.numeric = None;
+        self.factored = false;
         if values.iter().any(|v| !v.is_finite()) {
             return Err(ContinuationError::NonFinite { context: self.context });
         }
         let sym = SymbolicSparseColMatRef::new_checked(self.n, self.n, &self.col_ptr, None, &self.row_idx);
         let a = SparseColMatRef::new(sym, values);
-        let lu = Lu::try_new_with_symbolic(self.symbolic.clone(), a)
+        let mut mem = self.mem.borrow_mut();
+        self.symbolic
+            .factorize_numeric_lu(&mut self.numeric, a, Par::Seq, MemStack::new(&mut mem), Default::default())
             .map_err(|_| ContinuationError::SingularJacobian { context: self.context })?;
-        self.numeric = Some(lu);
+        self.factored = true;
+        Ok(())
+    }
+
+    fn solve_with(&self, b: &mut [f64], transpose: bool) -> Result<()> {
+        if !self.factored {
+            return Err(ContinuationError::SingularJacobian { context: self.context });
+        }
+        let lu = LuRef::new_unchecked(&self.symbolic, &self.numeric);
+        let mut mem = self.mem.borrow_mut();
+        let rhs = MatMut::from_column_major_slice_mut(b, self.n, 1);
+        if transpose {
+            lu.solve_transpose_in_place_with_conj(Conj::No, rhs, Par::Seq, MemStack::new(&mut mem));
+        } else {
+            lu.solve_in_place_with_conj(Conj::No, rhs, Par::Seq, MemStack::new(&mut mem));
+        }
+        if b.iter().any(|v| !v.is_finite()) {
+            return Err(ContinuationError::SingularJacobian { context: self.context });
+        }
         Ok(())
     }
 
     /// Solve `A y = b` in place; a non-finite solution (zero pivot) is
     /// [`ContinuationError::SingularJacobian`].
     pub(crate) fn solve_in_place(&self, b: &mut [f64]) -> Result<()> {
-        let lu = self.numeric.as_ref().ok_or(ContinuationError::SingularJacobian { context: self.context })?;
-        lu.solve_in_place(MatMut::from_column_major_slice_mut(b, self.n, 1));
-        if b.iter().any(|v| !v.is_finite()) {
-            return Err(ContinuationError::SingularJacobian { context: self.context });
-        }
-        Ok(())
+        self.solve_with(b, false)
     }
 
     /// Solve `Aᵀ y = b` in place.
     pub(crate) fn solve_transpose_in_place(&self, b: &mut [f64]) -> Result<()> {
-        let lu = self.numeric.as_ref().ok_or(ContinuationError::SingularJacobian { context: self.context })?;
-        lu.solve_transpose_in_place(MatMut::from_column_major_slice_mut(b, self.n, 1));
-        if b.iter().any(|v| !v.is_finite()) {
-            return Err(ContinuationError::SingularJacobian { context: self.context });
-        }
-        Ok(())
-    }
-
-    /// The last numeric factorisation (for the shift-invert operator).
-    pub(crate) fn numeric(&self) -> Option<&Lu<usize, f64>> {
-        self.numeric.as_ref()
+        self.solve_with(b, true)
     }
 }
 
@@ -84,7 +102,6 @@ impl SparseFactor {
 /// `w = M₀⁻¹ e_{n+1}`, and `M⁻ᵀ r = y' − w' y'_{n+1} / (1 + uᵀ w)`,
 /// `y' = M₀⁻ᵀ r`, `w' = M₀⁻ᵀ u` (Sherman–Morrison). One symbolic
 /// factorisation per index `k` in use is kept.
-#[derive(Clone, Debug)]
 pub(crate) struct BorderedLu {
     n: usize,
     cache: Vec<(usize, SparseFactor)>,
@@ -187,7 +204,6 @@ impl BorderedLu {
 }
 
 /// `f_x − σ I` on the pattern of `f_x` plus the diagonal.
-#[derive(Clone, Debug)]
 pub(crate) struct ShiftedLu {
     /// For each entry of the shifted structure: the index into the `f_x`
     /// values, or `usize::MAX` for an added diagonal.
@@ -248,7 +264,8 @@ impl ShiftedLu {
         self.factor.factor(&self.values)
     }
 
-    pub(crate) fn lu(&self) -> Option<&Lu<usize, f64>> {
-        self.factor.numeric()
+    /// Solve `(f_x − σ I) y = b` in place with the last factorisation.
+    pub(crate) fn solve_in_place(&self, b: &mut [f64]) -> Result<()> {
+        self.factor.solve_in_place(b)
     }
 }

@@ -16,9 +16,10 @@
 //!   `[[f_x, f_p], [c_xᵀ, c_p]]` (robust at folds, where `f_x` is singular), its
 //!   symbolic factorisation (COLAMD ordering, elimination tree, supernodes)
 //!   computed once per run and reused at every point.
-//! * **Eigensolver**: shift-invert Krylov–Schur (faer's restarted Arnoldi,
-//!   [`faer::matrix_free::eigen::partial_eigen`]) on `(f_x − σ I)⁻¹` through a
-//!   second sparse LU, giving the [`SparseSettings::nev`] eigenvalues nearest
+//! * **Eigensolver**: shift-invert Arnoldi on `(f_x − σ I)⁻¹` through a
+//!   second sparse LU (Krylov dimension `2 nev + 12`, warm-started from the
+//!   previous point's eigenvectors, restarted with a larger space while a
+//!   wanted Ritz pair has not converged), giving the [`SparseSettings::nev`] eigenvalues nearest
 //!   `σ`; each eigenpair is checked by its residual, and Gershgorin's theorem
 //!   certifies the unstable count when it confines the right half plane's
 //!   eigenvalues to the tracked disc ([`Spectrum::certified`]). When the count
@@ -114,18 +115,19 @@ pub struct SparseSettings {
     /// eigenvalues nearest the origin, where folds, branch points and
     /// low-frequency Hopf points cross). Finite.
     pub shift: f64,
-    /// Convergence tolerance of the Krylov–Schur iteration (relative, on the
+    /// Convergence tolerance of the Arnoldi iteration (relative, on the
     /// transformed operator), `> 0` (default 1e-12).
     pub eig_tol: f64,
-    /// Maximum Krylov–Schur restarts, `≥ 1` (default 300).
+    /// Maximum Arnoldi restarts (each with a Krylov space 1.5 times larger,
+    /// at most `n`), `≥ 1` (default 10).
     pub max_restarts: usize,
-    /// Largest Krylov subspace dimension (0: faer's default `max(64, 2 nev)`).
+    /// Krylov subspace dimension of the first Arnoldi pass (0: `2 nev + 12`).
     pub krylov_dim: usize,
 }
 
 impl Default for SparseSettings {
     fn default() -> Self {
-        SparseSettings { dense_below: 200, nev: 8, nev_max: 64, shift: 0.0, eig_tol: 1e-12, max_restarts: 300, krylov_dim: 0 }
+        SparseSettings { dense_below: 200, nev: 8, nev_max: 64, shift: 0.0, eig_tol: 1e-12, max_restarts: 10, krylov_dim: 0 }
     }
 }
 
