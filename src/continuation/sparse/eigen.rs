@@ -7,7 +7,7 @@ use super::lu::ShiftedLu;
 use super::pattern::{SparseLinearization, SparsityPattern};
 use crate::continuation::error::{ContinuationError, Result};
 use faer::linalg::solvers::Eigen;
-use faer::Mat;
+use faer::{ColRef, Mat};
 use nalgebra::Complex;
 
 /// The tracked eigenvalues of `f_x` at one point.
@@ -40,8 +40,7 @@ pub struct Spectrum {
 /// dimension `m` (at most `n`); while some of the `nev` Ritz pairs have a
 /// residual `|h_{m+1,m}| |e_mᵀ s| > tol |μ|`, restarted from the sum of the
 /// wanted Ritz vectors with a Krylov dimension growing by half (at most
-/// `max_restarts` restarts). Returns the Ritz values, unit Ritz vectors and
-/// the number of Krylov dimensions used in all.
+/// `max_restarts` restarts). Returns the Ritz values and unit Ritz vectors.
 fn arnoldi(lu: &ShiftedLu, n: usize, nev: usize, v0: &[f64], m: usize, tol: f64, max_restarts: usize) -> Option<(Vec<Complex<f64>>, Vec<Vec<Complex<f64>>>)> {
     let nev = nev.min(n);
     let mut m = m.clamp(nev.min(n), n);
@@ -51,28 +50,30 @@ fn arnoldi(lu: &ShiftedLu, n: usize, nev: usize, v0: &[f64], m: usize, tol: f64,
         if !(nrm.is_finite() && nrm > 0.0) {
             return None;
         }
-        let mut v: Vec<Vec<f64>> = Vec::with_capacity(m + 1);
-        v.push(start.iter().map(|x| x / nrm).collect());
+        // Krylov basis (columns) and Hessenberg matrix
+        let mut v = Mat::<f64>::zeros(n, m + 1);
+        for (i, x) in start.iter().enumerate() {
+            v[(i, 0)] = x / nrm;
+        }
         let mut h = Mat::<f64>::zeros(m + 1, m);
         let mut size = m;
         let mut beta = 0.0;
-        let mut hcol = vec![0.0; m + 1];
+        let mut w = vec![0.0; n];
         for j in 0..m {
-            let mut w = v[j].clone();
+            w.copy_from_slice(v.col(j).try_as_col_major().unwrap().as_slice());
             lu.solve_in_place(&mut w).ok()?;
-            let wn0 = w.iter().map(|x| x * x).sum::<f64>().sqrt();
-            hcol[..=j].iter_mut().for_each(|x| *x = 0.0);
+            let mut wc = ColRef::from_slice(&w).to_owned();
+            let wn0 = wc.norm_l2();
+            let basis = v.as_ref().subcols(0, j + 1);
+            // classical Gram–Schmidt, twice
             for _ in 0..2 {
-                for (i, vi) in v.iter().enumerate() {
-                    let c: f64 = vi.iter().zip(&w).map(|(a, b)| a * b).sum();
-                    hcol[i] += c;
-                    w.iter_mut().zip(vi).for_each(|(a, b)| *a -= c * b);
+                let c = basis.transpose() * &wc;
+                wc -= basis * &c;
+                for i in 0..=j {
+                    h[(i, j)] += c[i];
                 }
             }
-            for i in 0..=j {
-                h[(i, j)] = hcol[i];
-            }
-            beta = w.iter().map(|x| x * x).sum::<f64>().sqrt();
+            beta = wc.norm_l2();
             h[(j + 1, j)] = beta;
             if beta <= 1e-14 * wn0 {
                 // an invariant subspace: its Ritz pairs are exact
@@ -80,10 +81,8 @@ fn arnoldi(lu: &ShiftedLu, n: usize, nev: usize, v0: &[f64], m: usize, tol: f64,
                 beta = 0.0;
                 break;
             }
-            if j + 1 < m {
-                w.iter_mut().for_each(|x| *x /= beta);
-                v.push(w);
-            }
+            wc /= beta;
+            v.col_mut(j + 1).copy_from(&wc);
         }
         let hm = h.as_ref().submatrix(0, 0, size, size).to_owned();
         let evd = Eigen::new_from_real(hm.as_ref()).ok()?;
@@ -93,28 +92,23 @@ fn arnoldi(lu: &ShiftedLu, n: usize, nev: usize, v0: &[f64], m: usize, tol: f64,
         let k = nev.min(size);
         let mut vals = Vec::with_capacity(k);
         let mut ok = true;
-        let mut cols = Vec::with_capacity(k);
-        for &i in order.iter().take(k) {
-            let col: Vec<Complex<f64>> = (0..size).map(|r| Complex::new(u[(r, i)].re, u[(r, i)].im)).collect();
-            let yn = col.iter().map(|c| c.norm_sqr()).sum::<f64>().sqrt();
+        let mut y_re = Mat::<f64>::zeros(size, k);
+        let mut y_im = Mat::<f64>::zeros(size, k);
+        for (c, &i) in order.iter().take(k).enumerate() {
+            let yn = (0..size).map(|r| u[(r, i)].re.powi(2) + u[(r, i)].im.powi(2)).sum::<f64>().sqrt();
             let mu = Complex::new(s[i].re, s[i].im);
-            if beta * col[size - 1].norm() / yn > tol * mu.norm() {
+            if beta * Complex::new(u[(size - 1, i)].re, u[(size - 1, i)].im).norm() / yn > tol * mu.norm() {
                 ok = false;
             }
+            for r in 0..size {
+                y_re[(r, c)] = u[(r, i)].re / yn;
+                y_im[(r, c)] = u[(r, i)].im / yn;
+            }
             vals.push(mu);
-            cols.push((col, yn));
         }
-        let vecs: Vec<Vec<Complex<f64>>> = cols
-            .iter()
-            .map(|(col, yn)| {
-                let mut x = vec![Complex::new(0.0, 0.0); n];
-                for (r, c) in col.iter().enumerate() {
-                    let c = c / yn;
-                    x.iter_mut().zip(&v[r]).for_each(|(xi, vr)| *xi += c * vr);
-                }
-                x
-            })
-            .collect();
+        let basis = v.as_ref().subcols(0, size);
+        let (x_re, x_im) = (basis * &y_re, basis * &y_im);
+        let vecs: Vec<Vec<Complex<f64>>> = (0..k).map(|c| (0..n).map(|i| Complex::new(x_re[(i, c)], x_im[(i, c)])).collect()).collect();
         if ok || restart == max_restarts || size < m {
             return Some((vals, vecs));
         }
@@ -158,7 +152,7 @@ pub(crate) struct EigenRequest {
 
 /// Default Krylov dimension for `nev` wanted eigenvalues.
 fn default_krylov(nev: usize) -> usize {
-    2 * nev + 12
+    4 * nev + 12
 }
 
 /// Tracked eigenvalues of `f_x` (values `lin.fx` on `pattern`).

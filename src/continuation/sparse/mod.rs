@@ -17,7 +17,7 @@
 //!   symbolic factorisation (COLAMD ordering, elimination tree, supernodes)
 //!   computed once per run and reused at every point.
 //! * **Eigensolver**: shift-invert Arnoldi on `(f_x − σ I)⁻¹` through a
-//!   second sparse LU (Krylov dimension `2 nev + 12`, warm-started from the
+//!   second sparse LU (Krylov dimension `4 nev + 12`, warm-started from the
 //!   previous point's eigenvectors, restarted with a larger space while a
 //!   wanted Ritz pair has not converged), giving the [`SparseSettings::nev`] eigenvalues nearest
 //!   `σ`; each eigenpair is checked by its residual, and Gershgorin's theorem
@@ -121,7 +121,7 @@ pub struct SparseSettings {
     /// Maximum Arnoldi restarts (each with a Krylov space 1.5 times larger,
     /// at most `n`), `≥ 1` (default 10).
     pub max_restarts: usize,
-    /// Krylov subspace dimension of the first Arnoldi pass (0: `2 nev + 12`).
+    /// Krylov subspace dimension of the first Arnoldi pass (0: `4 nev + 12`).
     pub krylov_dim: usize,
 }
 
