@@ -26,9 +26,18 @@ impl SparseSolver {
         Ok(SparseSolver { pattern, colouring, bordered, rhs })
     }
 
-    fn split(&self, z: &[f64]) -> (DVector<f64>, f64) {
+    /// `M⁻¹ (r_x, r_p)` or `M⁻ᵀ (r_x, r_p)`.
+    fn solve_with(&self, rx: &DVector<f64>, rp: f64, transpose: bool) -> Result<(DVector<f64>, f64)> {
         let n = self.pattern.n();
-        (DVector::from_column_slice(&z[..n]), z[n])
+        let mut z = self.rhs.clone();
+        z[..n].copy_from_slice(rx.as_slice());
+        z[n] = rp;
+        if transpose {
+            self.bordered.solve_transpose_in_place(&mut z)?;
+        } else {
+            self.bordered.solve_in_place(&mut z)?;
+        }
+        Ok((DVector::from_column_slice(&z[..n]), z[n]))
     }
 }
 
@@ -85,19 +94,11 @@ impl BorderedSolver<Dyn> for SparseSolver {
     }
 
     fn solve(&self, rx: &DVector<f64>, rp: f64) -> Result<(DVector<f64>, f64)> {
-        let mut z = self.rhs.clone();
-        z[..rx.nrows()].copy_from_slice(rx.as_slice());
-        z[rx.nrows()] = rp;
-        self.bordered.solve_in_place(&mut z)?;
-        Ok(self.split(&z))
+        self.solve_with(rx, rp, false)
     }
 
     fn solve_transpose(&self, rx: &DVector<f64>, rp: f64) -> Result<(DVector<f64>, f64)> {
-        let mut z = self.rhs.clone();
-        z[..rx.nrows()].copy_from_slice(rx.as_slice());
-        z[rx.nrows()] = rp;
-        self.bordered.solve_transpose_in_place(&mut z)?;
-        Ok(self.split(&z))
+        self.solve_with(rx, rp, true)
     }
 
     /// One `HyperDual64` sweep per colour (`ε₁` along `v`, `ε₂` on the
