@@ -12,22 +12,107 @@ use crate::continuation::codim2::{
 };
 use crate::continuation::{BifurcationKind, ContinuationError, ContinuationSettings, Direction, DualScalar};
 use crate::model::chart::{rot_x, rot_z};
-use crate::model::{ExpChart, Params, Swimmer};
+use crate::model::resistance::LinkDragOf;
+use crate::model::{DragCoefficients, ExpChart, Params, PhysicalParams, ReducedResistance, Swimmer};
 use nalgebra::{allocator::Allocator, Const, DefaultAllocator, OVector, Vector3, Vector4};
 
-/// The swimmer's field as a two-parameter problem in `(ln omega, ln alpha)`:
-/// `x' = f(x, omega, alpha)` with `x = (u_1, u_2, u_3, delta)` in an
-/// exponential chart ([`super::SwimmerProblem`]), `p1 = ln omega`,
-/// `p2 = ln alpha` (both positive and spanning decades).
+/// The second parameter of a swimmer curve (the first is always the field
+/// frequency `omega`), and the coordinate `p2` it is continued in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum CurveParam {
+    /// Joint stiffness `alpha = k / (b m) > 0`, continued in `p2 = ln alpha`.
+    Alpha,
+    /// Tail-to-head length ratio `eta = l_2 / l_1 > 0` with slender links
+    /// ([`crate::model::Params::slender`]: tail `c_t = eta`, `c_n = 2 eta`,
+    /// `d_t = 0`, `d_n = eta^3 / 6`), continued in `p2 = ln eta`.
+    Eta,
+    /// Axial field component `h` (finite), continued in `p2 = h`.
+    H,
+}
+
+impl CurveParam {
+    /// `"alpha"`, `"eta"` or `"h"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            CurveParam::Alpha => "alpha",
+            CurveParam::Eta => "eta",
+            CurveParam::H => "h",
+        }
+    }
+
+    /// The continuation coordinate `p2` of a parameter value (`ln v` or `v`).
+    pub fn to_p2(self, v: f64) -> f64 {
+        match self {
+            CurveParam::Alpha | CurveParam::Eta => v.ln(),
+            CurveParam::H => v,
+        }
+    }
+
+    /// The parameter value of a continuation coordinate `p2`.
+    pub fn from_p2(self, p2: f64) -> f64 {
+        match self {
+            CurveParam::Alpha | CurveParam::Eta => p2.exp(),
+            CurveParam::H => p2,
+        }
+    }
+
+    /// `v` lies in the parameter's domain (`> 0` and finite for `alpha`, `eta`; finite for `h`).
+    pub fn admits(self, v: f64) -> bool {
+        match self {
+            CurveParam::Alpha | CurveParam::Eta => v.is_finite() && v > 0.0,
+            CurveParam::H => v.is_finite(),
+        }
+    }
+
+    /// The model `sw` with this parameter set to `v` (its variant kept).
+    ///
+    /// Errors: `v` outside the domain, and for [`CurveParam::Eta`] a model
+    /// whose drag is not the slender drag of its own `eta` (a tail of another
+    /// shape has no rule for how its drag scales with its length).
+    pub fn swimmer_at(self, sw: &Swimmer, v: f64) -> Result<Swimmer, AnalysisError> {
+        if !self.admits(v) {
+            return Err(AnalysisError::InvalidSettings { field: "value", reason: "the parameter value is outside its domain" });
+        }
+        let mut p: Params = *sw.params();
+        match self {
+            CurveParam::Alpha => p.alpha = v,
+            CurveParam::H => p.h = v,
+            CurveParam::Eta => {
+                check_slender(sw)?;
+                p = Params::slender(p.alpha, p.omega, v, p.h)?;
+            }
+        }
+        Ok(Swimmer::new(p, sw.variant())?)
+    }
+}
+
+fn check_slender(sw: &Swimmer) -> Result<(), AnalysisError> {
+    if sw.params().drag != DragCoefficients::slender(sw.params().eta) {
+        return Err(AnalysisError::InvalidSettings { field: "eta", reason: "curves in eta need the slender drag of Params::slender (the tail's drag scales with its length)" });
+    }
+    Ok(())
+}
+
+/// The swimmer's field as a two-parameter problem in `(ln omega, p2)`:
+/// `x' = f(x, omega, q)` with `x = (u_1, u_2, u_3, delta)` in an
+/// exponential chart ([`super::SwimmerProblem`]), `p1 = ln omega`, and `p2`
+/// the coordinate of the [`CurveParam`] `q` (`ln alpha`, `ln eta` or `h`).
 ///
-/// The joint stiffness enters the body balance only through the elastic
-/// torque `-alpha delta`, and the field is linear in that right-hand side, so
-/// `f(x, omega, alpha) = f_0(x, omega) + alpha (f_1(x, omega) - f_0(x, omega))`
-/// exactly, with `f_0`, `f_1` the model at `alpha = 0` and `alpha = 1`: the
-/// derivatives in `alpha` come from the same dual numbers as those in `x` and
-/// `omega`.
+/// * `alpha` and `h` enter the body balance only through its right-hand
+///   side (the elastic torque `-alpha delta`, the field `(1, 0, h)`), and the
+///   rates are linear in that right-hand side, so
+///   `f(x, omega, q) = f_0(x, omega) + q (f_1(x, omega) - f_0(x, omega))`
+///   exactly, with `f_0`, `f_1` the model at `q = 0` and `q = 1`.
+/// * `eta` enters the resistance (the tail's length and its slender drag):
+///   the reduced resistance is built with `eta` as the dual scalar
+///   ([`crate::model::ReducedResistance::new_of`]).
+///
+/// Either way the derivatives in `q` come from the same dual numbers as
+/// those in `x` and `omega`: no finite differences.
 #[derive(Debug, Clone, Copy)]
-pub struct AlphaProblem {
+pub struct SwimmerProblem2 {
+    param: CurveParam,
+    base: Swimmer,
     zero: Swimmer,
     one: Swimmer,
     /// The orientation chart.
@@ -39,62 +124,109 @@ pub struct AlphaProblem {
     pub per_omega: bool,
 }
 
-impl AlphaProblem {
-    /// The model of `sw` (its own `alpha` and `omega` are replaced by the parameters) in `chart`.
+/// The problem in `(ln omega, ln alpha)` ([`SwimmerProblem2`] with [`CurveParam::Alpha`]).
+pub type AlphaProblem = SwimmerProblem2;
+
+impl SwimmerProblem2 {
+    /// The model of `sw` in `(ln omega, ln alpha)` (its own `alpha` and
+    /// `omega` are replaced by the parameters) in `chart`.
     pub fn new(sw: &Swimmer, chart: ExpChart) -> Result<Self, AnalysisError> {
-        let mut p0: Params = *sw.params();
-        p0.alpha = 0.0;
-        let mut p1 = p0;
-        p1.alpha = 1.0;
-        Ok(AlphaProblem { zero: Swimmer::new(p0, sw.variant())?, one: Swimmer::new(p1, sw.variant())?, chart, per_omega: false })
+        Self::with_param(sw, CurveParam::Alpha, chart)
+    }
+
+    /// The model of `sw` in `(ln omega, p2)` of `param` (its own `omega` and
+    /// value of `param` are replaced by the parameters) in `chart`.
+    pub fn with_param(sw: &Swimmer, param: CurveParam, chart: ExpChart) -> Result<Self, AnalysisError> {
+        let (zero, one) = match param {
+            CurveParam::Alpha | CurveParam::H => (param.swimmer_at_unchecked(sw, 0.0)?, param.swimmer_at_unchecked(sw, 1.0)?),
+            CurveParam::Eta => {
+                check_slender(sw)?;
+                (*sw, *sw)
+            }
+        };
+        Ok(SwimmerProblem2 { param, base: *sw, zero, one, chart, per_omega: false })
     }
 
     /// The same problem in another chart.
     pub fn in_chart(&self, chart: ExpChart) -> Self {
-        AlphaProblem { chart, ..*self }
+        SwimmerProblem2 { chart, ..*self }
+    }
+
+    /// The curve parameter.
+    pub fn param(&self) -> CurveParam {
+        self.param
     }
 }
 
-impl Problem2 for AlphaProblem {
+impl CurveParam {
+    /// [`CurveParam::swimmer_at`] for `alpha` and `h` at `0` or `1` (the affine ends).
+    fn swimmer_at_unchecked(self, sw: &Swimmer, v: f64) -> Result<Swimmer, AnalysisError> {
+        let mut p: Params = *sw.params();
+        match self {
+            CurveParam::Alpha => p.alpha = v,
+            CurveParam::H => p.h = v,
+            CurveParam::Eta => p.eta = v,
+        }
+        Ok(Swimmer::new(p, sw.variant())?)
+    }
+}
+
+impl Problem2 for SwimmerProblem2 {
     type N = Const<4>;
     fn dim(&self) -> Const<4> {
         Const::<4>
     }
-    fn residual2<D: DualScalar>(&self, x: &OVector<D, Const<4>>, ln_omega: D, ln_alpha: D) -> OVector<D, Const<4>>
+    fn residual2<D: DualScalar>(&self, x: &OVector<D, Const<4>>, ln_omega: D, p2: D) -> OVector<D, Const<4>>
     where
         DefaultAllocator: Allocator<Const<4>>,
     {
         let omega = ln_omega.exp();
         let nan = || Vector4::repeat(D::from(f64::NAN));
-        let Ok(f0) = self.zero.regular_field_at(&self.chart, x, omega) else { return nan() };
-        let Ok(f1) = self.one.regular_field_at(&self.chart, x, omega) else { return nan() };
-        let a = ln_alpha.exp();
-        let f = f0 + (f1 - f0) * a;
+        let f = match self.param {
+            CurveParam::Alpha | CurveParam::H => {
+                let Ok(f0) = self.zero.regular_field_at(&self.chart, x, omega) else { return nan() };
+                let Ok(f1) = self.one.regular_field_at(&self.chart, x, omega) else { return nan() };
+                let q = if self.param == CurveParam::Alpha { p2.exp() } else { p2 };
+                f0 + (f1 - f0) * q
+            }
+            CurveParam::Eta => {
+                let eta = p2.exp();
+                let head = LinkDragOf::constant(&self.base.params().drag.head);
+                let tail = LinkDragOf::slender(eta, eta);
+                let Some(rr) = ReducedResistance::new_of(&head, &tail, eta, x[3]) else { return nan() };
+                let Ok(f) = self.base.regular_field_with(&self.chart, x, omega, &rr) else { return nan() };
+                f
+            }
+        };
         if self.per_omega {
             f / omega
         } else {
             f
         }
     }
-    fn validate2(&self, x: &OVector<f64, Const<4>>, ln_omega: f64, ln_alpha: f64) -> Result<(), String>
+    fn validate2(&self, x: &OVector<f64, Const<4>>, ln_omega: f64, p2: f64) -> Result<(), String>
     where
         DefaultAllocator: Allocator<Const<4>>,
     {
-        if !ln_alpha.is_finite() {
-            return Err("alpha is not finite".into());
+        if !self.param.admits(self.param.from_p2(p2)) {
+            return Err(format!("{} left its domain", self.param.name()));
         }
         // the one-parameter problem's domain: chart ball, |delta| < pi
-        SwimmerProblem::new(self.zero, self.chart).validate(x, ln_omega.exp())
+        SwimmerProblem::new(self.base, self.chart).validate(x, ln_omega.exp())
     }
     fn name(&self) -> &str {
-        "two-link swimmer in (ln omega, ln alpha)"
+        match self.param {
+            CurveParam::Alpha => "two-link swimmer in (ln omega, ln alpha)",
+            CurveParam::Eta => "two-link swimmer in (ln omega, ln eta)",
+            CurveParam::H => "two-link swimmer in (ln omega, h)",
+        }
     }
 }
 
 /// One point of a swimmer curve, in the swimmer's variables.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SwimmerCurvePoint {
-    /// The curve parameter (`alpha`).
+    /// The curve parameter's value (`alpha`, `eta` or `h`).
     pub value: f64,
     /// Field frequency `omega = Omega t_m` of the bifurcation.
     pub omega: f64,
@@ -121,12 +253,14 @@ pub struct SwimmerSpecialPoint {
     pub delta: f64,
 }
 
-/// A continued swimmer curve over `alpha`.
+/// A continued swimmer curve over one parameter ([`CurveParam`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct SwimmerCurve {
     /// `"omega0"` or `"step-out"`.
     pub kind: &'static str,
-    /// Points along the curve, in increasing `alpha` where the curve is a graph.
+    /// The parameter along the curve.
+    pub param: CurveParam,
+    /// Points along the curve, in increasing parameter where the curve is a graph.
     pub points: Vec<SwimmerCurvePoint>,
     /// One point exactly at each requested value reached.
     pub at: Vec<SwimmerCurvePoint>,
@@ -139,27 +273,47 @@ pub struct SwimmerCurve {
 /// Settings of the swimmer curves.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SwimmerCurveSettings {
-    /// `alpha` range `[from, to]`, `0 < from < to`.
+    /// The parameter along the curve.
+    pub param: CurveParam,
+    /// Parameter range `[from, to]`, `from < to`, both in the parameter's
+    /// domain ([`CurveParam::admits`]).
     pub from: f64,
     /// See `from`.
     pub to: f64,
-    /// Values of `alpha` at which a point is placed exactly.
+    /// Values of the parameter at which a point is placed exactly.
     pub at: Vec<f64>,
-    /// Arclength settings (in `(x, ln omega, ln alpha)`).
+    /// Arclength settings (in `(x, ln omega, p2)`; the bounds on `p2` are set from `from`, `to`).
     pub continuation: ContinuationSettings,
 }
 
 impl SwimmerCurveSettings {
-    /// Range `[from, to]` with the default step control.
+    /// `alpha` range `[from, to]` with the default step control.
     pub fn new(from: f64, to: f64) -> Self {
-        let bounds = ContinuationSettings::within(from.ln() - 1e-9, to.ln() + 1e-9);
+        Self::for_param(CurveParam::Alpha, from, to)
+    }
+
+    /// Range `[from, to]` of `param` with the default step control.
+    pub fn for_param(param: CurveParam, from: f64, to: f64) -> Self {
+        let (lo, hi) = (param.to_p2(from), param.to_p2(to));
+        let bounds = if lo.is_finite() && hi.is_finite() && lo < hi { ContinuationSettings::within(lo, hi) } else { ContinuationSettings::within(0.0, 1.0) };
         let continuation = ContinuationSettings { ds: 0.02, ds_max: 0.3, ds_min: 1e-9, max_steps: 2000, ..bounds };
-        SwimmerCurveSettings { from, to, at: Vec::new(), continuation }
+        SwimmerCurveSettings { param, from, to, at: Vec::new(), continuation }
+    }
+
+    fn p2_bounds(&self) -> (f64, f64) {
+        let pad = 1e-9 * (1.0 + self.param.to_p2(self.to).abs().max(self.param.to_p2(self.from).abs()));
+        (self.param.to_p2(self.from) - pad, self.param.to_p2(self.to) + pad)
     }
 
     fn validate(&self) -> Result<(), AnalysisError> {
-        if !(self.from.is_finite() && self.to.is_finite() && self.from > 0.0) {
-            return Err(AnalysisError::InvalidSettings { field: "from/to", reason: "alpha bounds must be finite and > 0" });
+        if !(self.param.admits(self.from) && self.param.admits(self.to)) {
+            return Err(AnalysisError::InvalidSettings {
+                field: "from/to",
+                reason: match self.param {
+                    CurveParam::H => "h bounds must be finite",
+                    _ => "alpha and eta bounds must be finite and > 0",
+                },
+            });
         }
         if self.from >= self.to {
             return Err(AnalysisError::InvalidSettings { field: "from/to", reason: "from must be < to" });
@@ -174,15 +328,14 @@ impl SwimmerCurveSettings {
         let mut cs = CurveSettings::default();
         cs.continuation = ContinuationSettings { detect: cs.continuation.detect, ..self.continuation.clone() };
         // stop just past the bounds (the requested values are placed exactly)
-        cs.continuation.p_min = self.from.ln() - 1e-9;
-        cs.continuation.p_max = self.to.ln() + 1e-9;
-        cs.at_p2 = self.at.iter().map(|v| v.ln()).collect();
+        (cs.continuation.p_min, cs.continuation.p_max) = self.p2_bounds();
+        cs.at_p2 = self.at.iter().map(|&v| self.param.to_p2(v)).collect();
         cs
     }
 }
 
-fn convert(p: &CurvePoint<Const<4>>, kind: &'static str) -> SwimmerCurvePoint {
-    SwimmerCurvePoint { value: p.p2.exp(), omega: p.p1.exp(), delta: p.x[3], kind, imag: p.omega, l1: p.l1 }
+fn convert(p: &CurvePoint<Const<4>>, param: CurveParam, kind: &'static str) -> SwimmerCurvePoint {
+    SwimmerCurvePoint { value: param.from_p2(p.p2), omega: p.p1.exp(), delta: p.x[3], kind, imag: p.omega, l1: p.l1 }
 }
 
 fn stop_reason(stop: &CurveStop) -> Option<String> {
@@ -202,7 +355,7 @@ enum SystemKind {
     Symmetric,
 }
 
-fn make_system(problem: &AlphaProblem, kind: SystemKind) -> Result<CurveSystem<'_, AlphaProblem>, AnalysisError> {
+fn make_system(problem: &SwimmerProblem2, kind: SystemKind) -> Result<CurveSystem<'_, SwimmerProblem2>, AnalysisError> {
     Ok(match kind {
         SystemKind::Full(k) => CurveSystem::new(problem, k)?,
         SystemKind::Symmetric => CurveSystem::symmetric(problem, vec![2, 3], vec![0, 1])?,
@@ -216,7 +369,7 @@ type Half = (Vec<CurvePoint<Const<4>>>, Vec<CurvePoint<Const<4>>>, Vec<Codim2Poi
 
 /// One sense of the curve from `start`, re-centring the orientation chart at
 /// the last point (and continuing from there) whenever the curve leaves it.
-fn one_way(problem: &AlphaProblem, kind: SystemKind, start: &CurveStart<Const<4>>, cs: &CurveSettings, dir: Direction) -> Result<Half, AnalysisError> {
+fn one_way(problem: &SwimmerProblem2, kind: SystemKind, start: &CurveStart<Const<4>>, cs: &CurveSettings, dir: Direction) -> Result<Half, AnalysisError> {
     let mut problem = *problem;
     let mut start = start.clone();
     let mut dir = dir;
@@ -248,51 +401,54 @@ fn one_way(problem: &AlphaProblem, kind: SystemKind, start: &CurveStart<Const<4>
 }
 
 /// Continue from the start both ways (down to `from`, up to `to`) and merge.
-fn both_ways(problem: &AlphaProblem, kind: SystemKind, start: &CurveStart<Const<4>>, s: &SwimmerCurveSettings, name: &'static str, point_kind: &'static str) -> Result<SwimmerCurve, AnalysisError> {
+fn both_ways(problem: &SwimmerProblem2, kind: SystemKind, start: &CurveStart<Const<4>>, s: &SwimmerCurveSettings, name: &'static str, point_kind: &'static str) -> Result<SwimmerCurve, AnalysisError> {
     let cs = s.curve_settings();
     let (fp, fa, fs, fstop) = one_way(problem, kind, start, &cs, Direction::Forward)?;
     let (bp, ba, bs, bstop) = one_way(problem, kind, start, &cs, Direction::Backward)?;
     let mut pts: Vec<CurvePoint<Const<4>>> = bp.into_iter().skip(1).rev().collect();
     pts.extend(fp);
-    let mut points: Vec<SwimmerCurvePoint> = pts.iter().map(|p| convert(p, point_kind)).collect();
-    let lo = s.from * (1.0 - 1e-12);
-    let hi = s.to * (1.0 + 1e-12);
-    points.retain(|p| p.value >= lo && p.value <= hi);
-    let mut at: Vec<SwimmerCurvePoint> = ba.iter().rev().chain(fa.iter()).map(|p| convert(p, point_kind)).collect();
-    at.dedup_by(|a, b| (a.value - b.value).abs() <= 1e-12 * a.value.abs());
+    let param = s.param;
+    let mut points: Vec<SwimmerCurvePoint> = pts.iter().map(|p| convert(p, param, point_kind)).collect();
+    let tol = 1e-12 * s.from.abs().max(s.to.abs());
+    points.retain(|p| p.value >= s.from - tol && p.value <= s.to + tol);
+    let mut at: Vec<SwimmerCurvePoint> = ba.iter().rev().chain(fa.iter()).map(|p| convert(p, param, point_kind)).collect();
+    at.dedup_by(|a, b| (a.value - b.value).abs() <= tol && (a.omega - b.omega).abs() <= 1e-9 * a.omega);
     let special = bs
         .iter()
         .rev()
         .chain(fs.iter())
         .filter(|c| c.located)
-        .map(|c| SwimmerSpecialPoint { kind: c.kind.name(), value: c.point.p2.exp(), omega: c.point.p1.exp(), delta: c.point.x[3] })
+        .map(|c| SwimmerSpecialPoint { kind: c.kind.name(), value: param.from_p2(c.point.p2), omega: c.point.p1.exp(), delta: c.point.x[3] })
         .collect();
     let search_limit = match (stop_reason(&fstop), stop_reason(&bstop)) {
         (Some(r), _) => points.last().map(|p| (p.value, r)),
         (None, Some(r)) => points.first().map(|p| (p.value, r)),
         (None, None) => None,
     };
-    Ok(SwimmerCurve { kind: name, points, at, special, search_limit })
+    Ok(SwimmerCurve { kind: name, param, points, at, special, search_limit })
 }
 
-/// `omega_0(alpha)`: the curve of symmetry-breaking pitchforks where planar
-/// tumbling (`theta = pi`, `h = 0`) loses stability to the helical branches,
-/// over `alpha ∈ [from, to]`.
+/// `omega_0(alpha)` or `omega_0(eta)` (`settings.param`): the curve of
+/// symmetry-breaking pitchforks where planar tumbling (`theta = pi`, `h = 0`)
+/// loses stability to the helical branches, over `[from, to]`.
 ///
 /// Continued in the invariant subspace of the reflection `z -> -z` (in the
 /// chart centred at `R_x(pi)`: `u_1 = u_2 = 0`, the in-plane phase `u_3` and
 /// `delta` free) with the bordered test function of the tilt block
 /// `(u_1, u_2)` of `f_x`; started at the closed-form junction
-/// ([`crate::branches::omega_0`]) at `alpha = from`.
+/// ([`crate::branches::omega_0`]) at the parameter value `from`.
+///
+/// `h` as the parameter is an error: for `h != 0` there is no planar
+/// tumbling; what replaces `omega_0` there are the folds of the conic
+/// families ([`conic_fold_curves`]).
 pub fn omega0_curve(sw: &Swimmer, settings: &SwimmerCurveSettings) -> Result<SwimmerCurve, AnalysisError> {
     settings.validate()?;
-    if sw.params().h != 0.0 {
+    if sw.params().h != 0.0 || settings.param == CurveParam::H {
         return Err(AnalysisError::NoTumbling { reason: "an axial field h != 0 lifts the swimmer out of the plane" });
     }
-    let alpha0 = settings.from;
-    let mut p = *sw.params();
-    p.alpha = alpha0;
-    let sw0 = Swimmer::new(p, sw.variant())?;
+    let param = settings.param;
+    let v0 = settings.from;
+    let sw0 = param.swimmer_at(sw, v0)?;
     let j = omega_0(&sw0)?;
     // the tumbling state whose tilt block is singular there, in a chart
     // centred at it (`R_x(pi) R_z(beta - psi)` maps z to -z, so the chart
@@ -301,9 +457,9 @@ pub fn omega0_curve(sw: &Swimmer, settings: &SwimmerCurveSettings) -> Result<Swi
     for st in TumblingState::BOTH {
         let phase = tumbling_phase(&sw0, j.delta, j.omega, st)?; // beta - psi
         let chart = ExpChart::new(rot_x(std::f64::consts::PI) * rot_z(-phase));
-        let problem = AlphaProblem { per_omega: true, ..AlphaProblem::new(sw, chart)? };
+        let problem = SwimmerProblem2 { per_omega: true, ..SwimmerProblem2::with_param(sw, param, chart)? };
         let x = Vector4::new(0.0, 0.0, 0.0, j.delta);
-        let lin = crate::continuation::linearize(&Freeze::first(&problem, alpha0.ln()), &x, j.omega.ln());
+        let lin = crate::continuation::linearize(&Freeze::first(&problem, param.to_p2(v0)), &x, j.omega.ln());
         let det = lin.fx[(0, 0)] * lin.fx[(1, 1)] - lin.fx[(0, 1)] * lin.fx[(1, 0)];
         let scale = lin.fx.fixed_view::<2, 2>(0, 0).norm_squared().max(f64::MIN_POSITIVE);
         let r = (det / scale).abs();
@@ -313,41 +469,46 @@ pub fn omega0_curve(sw: &Swimmer, settings: &SwimmerCurveSettings) -> Result<Swi
     }
     let (_, problem) = best.ok_or(AnalysisError::NoTumbling { reason: "no tumbling state at omega_0" })?;
     let x = Vector4::new(0.0, 0.0, 0.0, j.delta);
-    let start = CurveStart { x, p1: j.omega.ln(), p2: alpha0.ln(), omega: 0.0 };
+    let start = CurveStart { x, p1: j.omega.ln(), p2: param.to_p2(v0), omega: 0.0 };
     both_ways(&problem, SystemKind::Symmetric, &start, settings, "omega0", "pitchfork")
 }
 
-/// The step-out curve `omega_s(alpha)` of the stable helical branch born at
-/// `omega_0`: a Hopf curve (with `l1` at every point and the generalised
-/// Hopf points located) or a fold curve, whichever the one-parameter diagram
-/// finds at `alpha = start_alpha`; continued over `[from, to]`.
-pub fn step_out_curve(sw: &Swimmer, start_alpha: f64, settings: &SwimmerCurveSettings) -> Result<SwimmerCurve, AnalysisError> {
+/// The step-out curve `omega_s(q)` (`q = settings.param`) of the stable
+/// helical branch born at `omega_0`: a Hopf curve (with `l1` at every point
+/// and the generalised Hopf points located) or a fold curve, whichever the
+/// one-parameter diagram finds at `q = start`; continued over `[from, to]`.
+pub fn step_out_curve(sw: &Swimmer, start: f64, settings: &SwimmerCurveSettings) -> Result<SwimmerCurve, AnalysisError> {
     settings.validate()?;
-    if !(start_alpha >= settings.from && start_alpha <= settings.to) {
-        return Err(AnalysisError::InvalidSettings { field: "start_alpha", reason: "must lie in [from, to]" });
+    if !(start >= settings.from && start <= settings.to) {
+        return Err(AnalysisError::InvalidSettings { field: "start", reason: "must lie in [from, to]" });
     }
-    let mut p = *sw.params();
-    p.alpha = start_alpha;
-    let sw0 = Swimmer::new(p, sw.variant())?;
-    let diagram = bifurcation_diagram(&sw0, &DiagramSettings::default())?;
-    let (kind, omega_s) = match diagram.step_out {
+    let param = settings.param;
+    let sw0 = param.swimmer_at(sw, start)?;
+    let not_found = AnalysisError::InvalidSettings { field: "start", reason: "no step-out at the start value (the stable branch stays stable)" };
+    // h != 0: no planar tumbling, the stable conic family's step-out
+    let (step_out, branch) = if sw0.params().h != 0.0 {
+        let conic = super::conic_diagram(&sw0, &super::ConicSettings::default())?;
+        let fam = conic.stable_families().find(|f| matches!(f.step_out, Some(StepOut::Hopf { .. } | StepOut::Fold { .. }))).ok_or(not_found.clone())?;
+        (fam.step_out.clone().ok_or(not_found.clone())?, fam.branch.clone())
+    } else {
+        let diagram = bifurcation_diagram(&sw0, &DiagramSettings::default())?;
+        let helical = diagram.stable_helical().ok_or(AnalysisError::InvalidSettings { field: "start", reason: "no stable helical branch" })?;
+        (diagram.step_out.clone(), helical.branch.clone())
+    };
+    let (kind, omega_s) = match step_out {
         StepOut::Hopf { omega, .. } => (BifurcationKind::Hopf, omega),
         StepOut::Fold { omega, .. } => (BifurcationKind::Fold, omega),
-        StepOut::NotFound { .. } => {
-            return Err(AnalysisError::InvalidSettings { field: "alpha", reason: "no step-out at the start value of alpha (the stable branch stays stable)" })
-        }
+        StepOut::NotFound { .. } => return Err(not_found),
     };
-    let helical = diagram.stable_helical().ok_or(AnalysisError::InvalidSettings { field: "alpha", reason: "no stable helical branch" })?;
-    let bif = helical
-        .branch
+    let bif = branch
         .bifurcations
         .iter()
         .filter(|b| b.kind == kind)
         .min_by(|a, b| (a.point.omega - omega_s).abs().total_cmp(&(b.point.omega - omega_s).abs()))
-        .ok_or(AnalysisError::InvalidSettings { field: "alpha", reason: "step-out point not on the helical branch" })?;
-    let problem = AlphaProblem::new(sw, bif.chart)?;
+        .ok_or(AnalysisError::InvalidSettings { field: "start", reason: "step-out point not on the helical branch" })?;
+    let problem = SwimmerProblem2::with_param(sw, param, bif.chart)?;
     let imag = bif.hopf.map(|h| h.omega).unwrap_or(0.0);
-    let start = CurveStart { x: bif.raw.x, p1: bif.raw.p.ln(), p2: start_alpha.ln(), omega: imag };
+    let start = CurveStart { x: bif.raw.x, p1: bif.raw.p.ln(), p2: param.to_p2(start), omega: imag };
     let (ck, name) = if kind == BifurcationKind::Hopf { (CurveKind::Hopf, "hopf") } else { (CurveKind::Fold, "fold") };
     both_ways(&problem, SystemKind::Full(ck), &start, settings, "step-out", name)
 }
@@ -355,4 +516,168 @@ pub fn step_out_curve(sw: &Swimmer, start_alpha: f64, settings: &SwimmerCurveSet
 /// The generalised Hopf points of a step-out curve (`l1 = 0`).
 pub fn generalized_hopf_points(curve: &SwimmerCurve) -> Vec<&SwimmerSpecialPoint> {
     curve.special.iter().filter(|s| s.kind == Codim2Kind::GeneralizedHopf.name()).collect()
+}
+
+/// What replaces `omega_0` for an axial field `h > 0`: with no planar
+/// tumbling the pitchfork unfolds, and the helical families end in folds
+/// in `omega`. Each fold of the conic families at `h = settings.from`
+/// ([`super::conic_diagram`] with `conic` at that `h`) is continued as a
+/// fold curve in `(ln omega, h)` over `[from, to]` (cusps located on it);
+/// two folds on one curve give one curve. `settings.param` must be
+/// [`CurveParam::H`] and `from > 0`.
+pub fn conic_fold_curves(sw: &Swimmer, conic: &super::ConicSettings, settings: &SwimmerCurveSettings) -> Result<Vec<SwimmerCurve>, AnalysisError> {
+    settings.validate()?;
+    if settings.param != CurveParam::H || settings.from <= 0.0 {
+        return Err(AnalysisError::InvalidSettings { field: "param", reason: "the conic folds are curves in h over h > 0" });
+    }
+    let sw0 = CurveParam::H.swimmer_at(sw, settings.from)?;
+    let diagram = super::conic_diagram(&sw0, conic)?;
+    let mut s = settings.clone();
+    if !s.at.iter().any(|&v| v == settings.from) {
+        s.at.push(settings.from);
+    }
+    let mut curves: Vec<SwimmerCurve> = Vec::new();
+    let mut seen: Vec<f64> = Vec::new(); // omega at h = from of the folds already on a curve
+    for fam in &diagram.families {
+        for b in fam.branch.bifurcations.iter().filter(|b| b.kind == BifurcationKind::Fold) {
+            let w = b.raw.p;
+            if seen.iter().any(|&o| (o - w).abs() <= 1e-6 * w) {
+                continue;
+            }
+            let problem = SwimmerProblem2::with_param(sw, CurveParam::H, b.chart)?;
+            let start = CurveStart { x: b.raw.x, p1: w.ln(), p2: settings.from, omega: 0.0 };
+            let mut c = both_ways(&problem, SystemKind::Full(CurveKind::Fold), &start, &s, "omega0", "fold")?;
+            let tol = 1e-9 * settings.from.abs().max(1.0);
+            seen.extend(c.at.iter().filter(|p| (p.value - settings.from).abs() <= tol).map(|p| p.omega));
+            seen.push(w);
+            if !settings.at.iter().any(|&v| v == settings.from) {
+                c.at.retain(|p| (p.value - settings.from).abs() > tol);
+            }
+            curves.push(c);
+        }
+    }
+    if curves.is_empty() {
+        return Err(AnalysisError::InvalidSettings { field: "from", reason: "no fold of the conic families at h = from in the conic frequency range" });
+    }
+    Ok(curves)
+}
+
+/// A physical parameter of [`PhysicalParams`] whose step-out curve is
+/// continued: each maps onto `alpha = k / (b m)` at fixed dimensionless
+/// drag, so the curve is the `alpha` curve in physical units.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum PhysicalParam {
+    /// Joint stiffness `k` (N m): `alpha = k / (b m)`, `t_m` unchanged.
+    K,
+    /// Field amplitude `b` (T): `alpha = k / (b m)`, `t_m = c_t l_1^2 / (b m)`.
+    B,
+}
+
+impl PhysicalParam {
+    /// `"k"` or `"b"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            PhysicalParam::K => "k",
+            PhysicalParam::B => "b",
+        }
+    }
+
+    /// `alpha` at the value `v` of the parameter (the others from `pp`).
+    pub fn alpha(self, pp: &PhysicalParams, v: f64) -> f64 {
+        match self {
+            PhysicalParam::K => v / (pp.b * pp.moment()),
+            PhysicalParam::B => pp.k / (v * pp.moment()),
+        }
+    }
+
+    /// The parameter's value at `alpha`.
+    pub fn value(self, pp: &PhysicalParams, alpha: f64) -> f64 {
+        match self {
+            PhysicalParam::K => alpha * pp.b * pp.moment(),
+            PhysicalParam::B => pp.k / (alpha * pp.moment()),
+        }
+    }
+
+    /// `pp` with the parameter set to `v`.
+    pub fn set(self, pp: &PhysicalParams, v: f64) -> PhysicalParams {
+        let mut q = *pp;
+        match self {
+            PhysicalParam::K => q.k = v,
+            PhysicalParam::B => q.b = v,
+        }
+        q
+    }
+}
+
+/// A step-out curve of the physical swimmer: the frequency in Hz against a
+/// physical parameter.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PhysicalCurve {
+    /// The parameter.
+    pub param: PhysicalParam,
+    /// The dimensionless curve; each point's `value` is the physical
+    /// parameter's value (SI units), its `omega` dimensionless.
+    pub curve: SwimmerCurve,
+    /// Field frequency in Hz of each point of `curve.points`.
+    pub f_hz: Vec<f64>,
+    /// Field frequency in Hz of each point of `curve.at`.
+    pub at_f_hz: Vec<f64>,
+    /// Field frequency in Hz of each point of `curve.special`.
+    pub special_f_hz: Vec<f64>,
+}
+
+/// The step-out of the physical swimmer `pp` (spheroid drag, the model of
+/// `variant`) as a curve `f_s(v)` in Hz over the physical parameter `v` in
+/// `[from, to]` (SI units), with a point exactly at each of `at`: the
+/// dimensionless [`step_out_curve`] in `alpha` started at the nominal `alpha`
+/// of `pp` (whose value of `param` must lie in `[from, to]`), mapped by
+/// `alpha = k / (b m)` and `f = omega / (2 pi t_m)` (`t_m` at each point's `b`).
+pub fn physical_step_out_curve(pp: &PhysicalParams, variant: crate::model::ModelVariant, param: PhysicalParam, from: f64, to: f64, at: &[f64]) -> Result<PhysicalCurve, AnalysisError> {
+    if !(from.is_finite() && to.is_finite() && from > 0.0 && from < to) {
+        return Err(AnalysisError::InvalidSettings { field: "from/to", reason: "physical bounds must be finite with 0 < from < to" });
+    }
+    let nominal = match param {
+        PhysicalParam::K => pp.k,
+        PhysicalParam::B => pp.b,
+    };
+    if !(nominal >= from && nominal <= to) {
+        return Err(AnalysisError::InvalidSettings { field: "from/to", reason: "the nominal value of the parameter must lie in [from, to]" });
+    }
+    if at.iter().any(|v| !(v.is_finite() && *v >= from && *v <= to)) {
+        return Err(AnalysisError::InvalidSettings { field: "at", reason: "requested values must lie in [from, to]" });
+    }
+    let sw = Swimmer::new(pp.to_params(1.0)?, variant)?;
+    let (a1, a2) = (param.alpha(pp, from), param.alpha(pp, to));
+    let mut s = SwimmerCurveSettings::new(a1.min(a2), a1.max(a2));
+    s.at = at.iter().map(|&v| param.alpha(pp, v).clamp(s.from, s.to)).collect();
+    let mut curve = step_out_curve(&sw, pp.alpha().clamp(s.from, s.to), &s)?;
+    let hz = |alpha: f64, omega: f64| -> Result<f64, AnalysisError> { Ok(param.set(pp, param.value(pp, alpha)).units()?.hz(omega)) };
+    let f_hz = curve.points.iter().map(|p| hz(p.value, p.omega)).collect::<Result<Vec<_>, _>>()?;
+    let at_f_hz = curve.at.iter().map(|p| hz(p.value, p.omega)).collect::<Result<Vec<_>, _>>()?;
+    let special_f_hz = curve.special.iter().map(|p| hz(p.value, p.omega)).collect::<Result<Vec<_>, _>>()?;
+    for p in curve.points.iter_mut().chain(curve.at.iter_mut()) {
+        p.value = param.value(pp, p.value);
+    }
+    for p in curve.special.iter_mut() {
+        p.value = param.value(pp, p.value);
+    }
+    if let Some((v, _)) = curve.search_limit.as_mut() {
+        *v = param.value(pp, *v);
+    }
+    // b runs opposite to alpha: keep the points in increasing parameter
+    if param == PhysicalParam::B {
+        let mut pts: Vec<(SwimmerCurvePoint, f64)> = curve.points.into_iter().zip(f_hz).rev().collect();
+        let mut ats: Vec<(SwimmerCurvePoint, f64)> = curve.at.into_iter().zip(at_f_hz).rev().collect();
+        pts.sort_by(|a, b| a.0.value.total_cmp(&b.0.value));
+        ats.sort_by(|a, b| a.0.value.total_cmp(&b.0.value));
+        let (p, f): (Vec<_>, Vec<_>) = pts.into_iter().unzip();
+        let (a, af): (Vec<_>, Vec<_>) = ats.into_iter().unzip();
+        curve.points = p;
+        curve.at = a;
+        curve.special.reverse();
+        let mut sf = special_f_hz;
+        sf.reverse();
+        return Ok(PhysicalCurve { param, curve, f_hz: f, at_f_hz: af, special_f_hz: sf });
+    }
+    Ok(PhysicalCurve { param, curve, f_hz, at_f_hz, special_f_hz })
 }

@@ -19,7 +19,7 @@ pub mod orbit;
 pub mod problem;
 
 pub use branch::{continue_branch, start_from_guess, SwimmerBifurcation, SwimmerBranch, SwimmerPoint};
-pub use curves::{generalized_hopf_points, omega0_curve, step_out_curve, AlphaProblem, SwimmerCurve, SwimmerCurvePoint, SwimmerCurveSettings, SwimmerSpecialPoint};
+pub use curves::{conic_fold_curves, generalized_hopf_points, omega0_curve, physical_step_out_curve, step_out_curve, AlphaProblem, CurveParam, PhysicalCurve, PhysicalParam, SwimmerProblem2, SwimmerCurve, SwimmerCurvePoint, SwimmerCurveSettings, SwimmerSpecialPoint};
 pub use conic::{conic_closed_form_at, conic_diagram, point_twin, ConicDiagram, ConicFamily, ConicRoot, ConicSettings, StabilityChange};
 pub use diagram::{bifurcation_diagram, first_loss_of_stability, step_out_search, Diagram, DiagramSettings, HelicalBranch, SearchReason, StepOut};
 pub use error::AnalysisError;

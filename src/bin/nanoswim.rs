@@ -114,10 +114,12 @@ struct CurveArgs {
     /// omega0 or step-out.
     #[arg(value_enum)]
     what: CurveWhat,
-    /// The parameter along the curve (alpha: joint stiffness over magnetic torque).
+    /// The parameter along the curve: alpha (joint stiffness over magnetic torque), eta (tail-to-head
+    /// length ratio, slender links), h (axial field; omega0 gives the folds of the conic families),
+    /// k (joint stiffness in N m) or b (field amplitude in T) of the nominal physical swimmer (step-out, in Hz).
     #[arg(long, default_value = "alpha")]
     param: String,
-    /// Lower end of the parameter range (> 0).
+    /// Lower end of the parameter range (> 0; h: >= 0, omega0 > 0).
     #[arg(long, allow_negative_numbers = true)]
     from: f64,
     /// Upper end of the parameter range (> from).
@@ -129,13 +131,18 @@ struct CurveArgs {
     /// Model variant.
     #[arg(long, default_value = "first-principles", value_parser = model_parser())]
     model: ModelVariant,
-    /// Value of alpha where the step-out curve is started (default: the first --at value, else the geometric mean of the range).
+    /// --param alpha: the value where the step-out curve is started (default: the first --at value, else
+    /// the geometric mean of the range); --param eta or h: the fixed alpha (default 1).
     #[arg(long, allow_negative_numbers = true)]
     alpha: Option<f64>,
-    /// Tail-to-head length ratio (> 0).
+    /// --param eta or h: the value where the step-out curve is started (default: the first --at value,
+    /// else the middle of the range).
+    #[arg(long, allow_negative_numbers = true)]
+    start: Option<f64>,
+    /// Tail-to-head length ratio (> 0; replaced by the parameter for --param eta).
     #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
     eta: f64,
-    /// Axial field component (0: planar field).
+    /// Axial field component (0: planar field; replaced by the parameter for --param h).
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     h: f64,
     /// Print one JSON object.
@@ -146,7 +153,7 @@ struct CurveArgs {
     csv: Option<PathBuf>,
 }
 
-fn curve_point_json(p: &nanoswim::analysis::SwimmerCurvePoint) -> serde_json::Value {
+fn curve_point_json(p: &nanoswim::analysis::SwimmerCurvePoint, f_hz: Option<f64>) -> serde_json::Value {
     let mut o = serde_json::json!({ "value": p.value, "omega": p.omega, "delta": p.delta, "type": p.kind });
     if let Some(l1) = p.l1 {
         o["l1"] = serde_json::json!(l1);
@@ -154,57 +161,123 @@ fn curve_point_json(p: &nanoswim::analysis::SwimmerCurvePoint) -> serde_json::Va
     if let Some(im) = p.imag {
         o["imag"] = serde_json::json!(im);
     }
+    if let Some(f) = f_hz {
+        o["f_hz"] = serde_json::json!(f);
+    }
     o
 }
 
-fn run_curve(a: CurveArgs) -> Result<(), Failure> {
-    use nanoswim::analysis::{omega0_curve, step_out_curve, SwimmerCurveSettings};
-    if a.param != "alpha" {
-        return Err(format!("--param {}: curves are continued in alpha only (eta, h and k are not supported)", a.param).into());
-    }
-    if !(a.from.is_finite() && a.to.is_finite() && a.from > 0.0) {
-        return Err(format!("--from {} --to {}: alpha must be finite and > 0", a.from, a.to).into());
+/// One continued curve with the Hz of its points where the parameter is physical.
+struct CurveOut {
+    curve: nanoswim::analysis::SwimmerCurve,
+    f_hz: Option<(Vec<f64>, Vec<f64>, Vec<f64>)>,
+}
+
+fn curve_check_range(a: &CurveArgs) -> Result<(), Failure> {
+    let positive = a.param != "h" || a.what == CurveWhat::Omega0;
+    if !(a.from.is_finite() && a.to.is_finite()) || (positive && a.from <= 0.0) || (a.param == "h" && a.from < 0.0) {
+        let dom = if positive { "> 0" } else { ">= 0" };
+        return Err(format!("--from {} --to {}: {} must be finite and {dom}", a.from, a.to, a.param).into());
     }
     if a.from >= a.to {
         return Err(format!("--from {} must be < --to {}", a.from, a.to).into());
     }
-    if let Some(v) = a.at.iter().find(|v| !(**v >= a.from && **v <= a.to)) {
-        return Err(format!("--at {v} lies outside [{}, {}]", a.from, a.to).into());
+    if let Some(v) = a.at.iter().chain(a.start.iter()).find(|v| !(**v >= a.from && **v <= a.to)) {
+        return Err(format!("--at/--start {v} lies outside [{}, {}]", a.from, a.to).into());
     }
+    Ok(())
+}
+
+fn curve_compute(a: &CurveArgs) -> Result<Vec<CurveOut>, Failure> {
+    use nanoswim::analysis::{conic_fold_curves, omega0_curve, physical_step_out_curve, step_out_curve, ConicSettings, CurveParam, PhysicalParam, SwimmerCurveSettings};
+    let err = |e: nanoswim::analysis::AnalysisError| Failure::from(e.to_string());
+    let physical = match a.param.as_str() {
+        "k" => Some(PhysicalParam::K),
+        "b" => Some(PhysicalParam::B),
+        _ => None,
+    };
+    if let Some(pp) = physical {
+        if a.what == CurveWhat::Omega0 {
+            return Err(format!("--param {}: physical curves are step-out curves (use --param alpha or eta for omega0)", a.param).into());
+        }
+        let nominal = nanoswim::model::PhysicalParams::paper_nominal();
+        let c = physical_step_out_curve(&nominal, a.model, pp, a.from, a.to, &a.at).map_err(err)?;
+        return Ok(vec![CurveOut { curve: c.curve, f_hz: Some((c.f_hz, c.at_f_hz, c.special_f_hz)) }]);
+    }
+    let param = match a.param.as_str() {
+        "alpha" => CurveParam::Alpha,
+        "eta" => CurveParam::Eta,
+        "h" => CurveParam::H,
+        other => return Err(format!("--param {other}: expected alpha, eta, h, k or b").into()),
+    };
+    let fixed_alpha = if param == CurveParam::Alpha { a.from } else { a.alpha.unwrap_or(1.0) };
+    let p = Params::slender(fixed_alpha, 1.0, a.eta, a.h).map_err(|e| format!("invalid parameters: {e}"))?;
+    let sw = Swimmer::new(p, a.model).map_err(|e| format!("invalid parameters: {e}"))?;
+    let mut s = SwimmerCurveSettings::for_param(param, a.from, a.to);
+    s.at = a.at.clone();
+    let plain = |c| vec![CurveOut { curve: c, f_hz: None }];
+    Ok(match (a.what, param) {
+        (CurveWhat::Omega0, CurveParam::H) => conic_fold_curves(&sw, &ConicSettings::default(), &s).map_err(err)?.into_iter().map(|c| CurveOut { curve: c, f_hz: None }).collect(),
+        (CurveWhat::Omega0, _) => plain(omega0_curve(&sw, &s).map_err(err)?),
+        (CurveWhat::StepOut, _) => {
+            let middle = if param == CurveParam::H { 0.5 * (a.from + a.to) } else { (a.from * a.to).sqrt() };
+            let given = if param == CurveParam::Alpha { a.alpha.or(a.start) } else { a.start };
+            let start = given.or_else(|| a.at.first().copied()).unwrap_or(middle);
+            plain(step_out_curve(&sw, start, &s).map_err(err)?)
+        }
+    })
+}
+
+fn run_curve(a: CurveArgs) -> Result<(), Failure> {
+    curve_check_range(&a)?;
     if !(a.json || a.csv.is_some()) {
         return Err(Failure::from(String::from("give --json or --csv FILE")));
     }
-    let p = Params::slender(a.from, 1.0, a.eta, a.h).map_err(|e| format!("invalid parameters: {e}"))?;
-    let sw = Swimmer::new(p, a.model).map_err(|e| format!("invalid parameters: {e}"))?;
-    let mut s = SwimmerCurveSettings::new(a.from, a.to);
-    s.at = a.at.clone();
-    let curve = match a.what {
-        CurveWhat::Omega0 => omega0_curve(&sw, &s),
-        CurveWhat::StepOut => {
-            let start = a.alpha.or_else(|| a.at.first().copied()).unwrap_or((a.from * a.to).sqrt());
-            step_out_curve(&sw, start, &s)
-        }
-    }
-    .map_err(|e| Failure::from(e.to_string()))?;
+    let curves = curve_compute(&a)?;
+    let hz = |c: &CurveOut, which: usize, i: usize| c.f_hz.as_ref().map(|f| [&f.0, &f.1, &f.2][which][i]);
     if let Some(path) = &a.csv {
-        let mut t = String::from("value,omega,delta,type,l1\n");
-        for p in &curve.points {
-            t.push_str(&format!("{},{},{},{},{}\n", p.value, p.omega, p.delta, p.kind, p.l1.map(|v| v.to_string()).unwrap_or_default()));
+        let mut t = String::from("value,omega,delta,type,l1,f_hz,curve\n");
+        for (k, c) in curves.iter().enumerate() {
+            for (i, p) in c.curve.points.iter().enumerate() {
+                let f = hz(c, 0, i).map(|v| v.to_string()).unwrap_or_default();
+                t.push_str(&format!("{},{},{},{},{},{f},{k}\n", p.value, p.omega, p.delta, p.kind, p.l1.map(|v| v.to_string()).unwrap_or_default()));
+            }
         }
         write_out(path, &t)?;
     }
     if a.json {
+        let tag = |mut v: serde_json::Value, k: usize| {
+            if curves.len() > 1 {
+                v["curve"] = serde_json::json!(k);
+            }
+            v
+        };
+        let mut points = Vec::new();
+        let mut at = Vec::new();
+        let mut special = Vec::new();
+        for (k, c) in curves.iter().enumerate() {
+            points.extend(c.curve.points.iter().enumerate().map(|(i, p)| tag(curve_point_json(p, hz(c, 0, i)), k)));
+            at.extend(c.curve.at.iter().enumerate().map(|(i, p)| tag(curve_point_json(p, hz(c, 1, i)), k)));
+            special.extend(c.curve.special.iter().enumerate().map(|(i, p)| {
+                let mut o = serde_json::json!({ "type": p.kind, "value": p.value, "omega": p.omega, "delta": p.delta });
+                if let Some(f) = hz(c, 2, i) {
+                    o["f_hz"] = serde_json::json!(f);
+                }
+                tag(o, k)
+            }));
+        }
         let mut o = serde_json::json!({
-            "kind": curve.kind,
+            "kind": curves[0].curve.kind,
             "param": a.param,
             "model": a.model.name(),
             "eta": a.eta,
             "h": a.h,
-            "points": curve.points.iter().map(curve_point_json).collect::<Vec<_>>(),
-            "at": curve.at.iter().map(curve_point_json).collect::<Vec<_>>(),
-            "special": curve.special.iter().map(|c| serde_json::json!({ "type": c.kind, "value": c.value, "omega": c.omega, "delta": c.delta })).collect::<Vec<_>>(),
+            "curves": curves.len(),
+            "points": points,
+            "at": at,
+            "special": special,
         });
-        if let Some((v, r)) = &curve.search_limit {
+        if let Some((v, r)) = curves.iter().find_map(|c| c.curve.search_limit.clone()) {
             o["search_limit"] = serde_json::json!(v);
             o["reason"] = serde_json::json!(r);
         }

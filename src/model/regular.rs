@@ -9,6 +9,7 @@
 
 use super::chart::{so3_exp_and_right_jacobian_inv, so3_exp_and_right_jacobian_inv_derivatives, EulerAngles, ExpChart};
 use super::error::ModelError;
+use super::resistance::ReducedResistance;
 use super::scalar::{c, DualScalar};
 use super::swimmer::{check_finite, solve_rotational, Swimmer};
 use nalgebra::{Matrix3, Matrix4, Vector3, Vector4};
@@ -23,11 +24,19 @@ impl Swimmer {
     /// [`Swimmer::regular_field`] at a frequency `omega` given as a (dual)
     /// scalar: the continuation parameter.
     pub fn regular_field_at<D: DualScalar>(&self, chart: &ExpChart, x: &Vector4<D>, omega: D) -> Result<Vector4<D>, ModelError> {
+        check_finite("delta", x[3].re())?;
+        let rr = self.resistance(x[3])?;
+        self.regular_field_with(chart, x, omega, &rr)
+    }
+
+    /// [`Swimmer::regular_field_at`] with a given reduced resistance `rr` at
+    /// the state's `delta = x[3]` ([`Swimmer::body_rates_with`]).
+    pub fn regular_field_with<D: DualScalar>(&self, chart: &ExpChart, x: &Vector4<D>, omega: D, rr: &ReducedResistance<D>) -> Result<Vector4<D>, ModelError> {
         let u = Vector3::new(x[0], x[1], x[2]);
         // Q = Q_0 exp([u]) and J_r^{-1}(u) share their coefficients.
         let (e, jinv) = so3_exp_and_right_jacobian_inv(&u);
         let q = chart.base.map(c::<D>) * e;
-        let r = self.body_rates_at(&q, x[3], omega)?;
+        let r = self.body_rates_with(rr, &q, x[3], omega)?;
         let ud = jinv * r.w_rel;
         Ok(Vector4::new(ud[0], ud[1], ud[2], r.delta_dot))
     }

@@ -19,16 +19,44 @@
 //! (3), and the tail's moment about the joint axis (1).
 
 use super::linalg;
-use super::params::DragCoefficients;
+use super::params::{DragCoefficients, LinkDrag};
 use super::scalar::{c, DualScalar};
 use nalgebra::{SMatrix, Vector3};
 
-fn link_matrix<D: DualScalar>(t: &Vector3<D>, along: f64, normal: f64) -> SMatrix<D, 3, 3> {
-    let mut m = t * t.transpose() * c::<D>(along - normal);
+fn link_matrix<D: DualScalar>(t: &Vector3<D>, along: D, normal: D) -> SMatrix<D, 3, 3> {
+    let mut m = t * t.transpose() * (along - normal);
     for i in 0..3 {
-        m[(i, i)] += c::<D>(normal);
+        m[(i, i)] += normal;
     }
     m
+}
+
+/// The resistance coefficients of one link ([`LinkDrag`]) in a (dual)
+/// scalar, so that derivatives with respect to a link's length or drag come
+/// out exactly from dual numbers.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LinkDragOf<D: DualScalar> {
+    /// Translational drag along the axis.
+    pub c_t: D,
+    /// Translational drag normal to the axis.
+    pub c_n: D,
+    /// Rotational drag about the axis.
+    pub d_t: D,
+    /// Rotational drag about a normal.
+    pub d_n: D,
+}
+
+impl<D: DualScalar> LinkDragOf<D> {
+    /// The coefficients of `d` as constants.
+    pub fn constant(d: &LinkDrag) -> Self {
+        LinkDragOf { c_t: c::<D>(d.c_t), c_n: c::<D>(d.c_n), d_t: c::<D>(d.d_t), d_n: c::<D>(d.d_n) }
+    }
+
+    /// [`LinkDrag::slender`] in the scalar `D`: `c_n = 2 c_t`, `d_t = 0`, `d_n = c_n l^2 / 12`.
+    pub fn slender(c_t: D, l: D) -> Self {
+        let c_n = c_t * c::<D>(2.0);
+        LinkDragOf { c_t, c_n, d_t: D::zero(), d_n: c_n * l * l / c::<D>(12.0) }
+    }
 }
 
 fn cross_matrix<D: DualScalar>(r: &Vector3<D>) -> SMatrix<D, 3, 3> {
@@ -59,26 +87,34 @@ pub fn articulated_resistance<D: DualScalar>(
     eta: f64,
     delta: D,
 ) -> SMatrix<D, 7, 7> {
+    articulated_resistance_of(&LinkDragOf::constant(&drag.head), &LinkDragOf::constant(&drag.tail), c::<D>(eta), delta)
+}
+
+/// [`articulated_resistance`] with the link coefficients and the tail length
+/// `eta` in the scalar `D` (the same arithmetic), so that `eta` and the drag
+/// can be dual-number parameters.
+pub fn articulated_resistance_of<D: DualScalar>(head: &LinkDragOf<D>, tail: &LinkDragOf<D>, eta: D, delta: D) -> SMatrix<D, 7, 7> {
     let (s, co) = delta.sin_cos();
     let zero = D::zero();
     let one = D::one();
     let t1 = Vector3::new(one, zero, zero);
     let t2 = Vector3::new(co, s, zero);
     let half = c::<D>(0.5);
-    let r2 = t1 * half + t2 * c::<D>(eta * 0.5);
+    let half_eta = eta * half;
+    let r2 = t1 * half + t2 * half_eta;
     let mut r = SMatrix::<D, 7, 7>::zeros();
 
     // head: J_1 = [I_6 | 0]
-    let c1 = link_matrix(&t1, drag.head.c_t, drag.head.c_n);
-    let d1 = link_matrix(&t1, drag.head.d_t, drag.head.d_n);
+    let c1 = link_matrix(&t1, head.c_t, head.c_n);
+    let d1 = link_matrix(&t1, head.d_t, head.d_n);
     add_block(&mut r, 0, 0, &c1);
     add_block(&mut r, 3, 3, &d1);
 
     // tail: v_2 = v + A w + d_v delta', w_2 = w + z' delta'
-    let c2 = link_matrix(&t2, drag.tail.c_t, drag.tail.c_n);
-    let d2 = link_matrix(&t2, drag.tail.d_t, drag.tail.d_n);
+    let c2 = link_matrix(&t2, tail.c_t, tail.c_n);
+    let d2 = link_matrix(&t2, tail.d_t, tail.d_n);
     let a = -cross_matrix(&r2);
-    let dv = Vector3::new(-s, co, zero) * c::<D>(eta * 0.5); // z' x (eta/2) t_2
+    let dv = Vector3::new(-s, co, zero) * half_eta; // z' x (eta/2) t_2
     let c2a = c2 * a;
     let c2dv = c2 * dv;
     let at = a.transpose();
@@ -121,7 +157,19 @@ impl<D: DualScalar> ReducedResistance<D> {
     /// blocks of `T` and `R'` are formed. Same result as
     /// [`ReducedResistance::from_full`] up to rounding.
     pub fn new(drag: &DragCoefficients, eta: f64, delta: D) -> Option<Self> {
-        let r = articulated_resistance(drag, eta, delta);
+        Self::reduce(&articulated_resistance(drag, eta, delta))
+    }
+
+    /// [`ReducedResistance::new`] with the link coefficients and `eta` in the
+    /// scalar `D` ([`articulated_resistance_of`]).
+    pub fn new_of(head: &LinkDragOf<D>, tail: &LinkDragOf<D>, eta: D, delta: D) -> Option<Self> {
+        Self::reduce(&articulated_resistance_of(head, tail, eta, delta))
+    }
+
+    /// The reduction of a planar-body resistance `r` (parity-split Schur
+    /// complement, [`ReducedResistance::from_full`] where a block is singular).
+    fn reduce(r: &SMatrix<D, 7, 7>) -> Option<Self> {
+        let r = *r;
         // in-plane block: v = (v_x, v_y) [rows 0, 1], a = (w_z, delta') [cols 5, 6]
         let (a11, a12, a21, a22) = (r[(0, 0)], r[(0, 1)], r[(1, 0)], r[(1, 1)]);
         let det = a11 * a22 - a12 * a21;

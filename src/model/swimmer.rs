@@ -119,14 +119,22 @@ impl Swimmer {
 
     /// [`Swimmer::body_rates`] at a frequency `omega` given as a (dual) scalar.
     pub fn body_rates_at<D: DualScalar>(&self, q: &Matrix3<D>, delta: D, omega: D) -> Result<BodyRates<D>, ModelError> {
+        check_finite("delta", delta.re())?;
+        let rr = self.resistance(delta)?;
+        self.body_rates_with(&rr, q, delta, omega)
+    }
+
+    /// [`Swimmer::body_rates_at`] with a given reduced resistance `rr` at
+    /// `delta` (e.g. [`ReducedResistance::new_of`] with the tail length as a
+    /// dual number), in place of the model's own.
+    pub fn body_rates_with<D: DualScalar>(&self, rr: &ReducedResistance<D>, q: &Matrix3<D>, delta: D, omega: D) -> Result<BodyRates<D>, ModelError> {
         check_finite("omega", omega.re())?;
         for v in q.iter() {
             check_finite("orientation", v.re())?;
         }
         check_finite("delta", delta.re())?;
         super::error::check_rotation(&q.map(|v| v.re()))?;
-        let rr = self.resistance(delta)?;
-        let rhs = self.body_rhs_at(&rr, q, delta, omega);
+        let rhs = self.body_rhs_at(rr, q, delta, omega);
         let x: SVector<D, 4> = solve_rotational(&rr.rotational, &rhs)
             .ok_or(ModelError::Singular { reason: "rotational resistance R' (aligned links with d_t = 0?)" })?;
         let w_rel = Vector3::new(x[0], x[1], x[2]);

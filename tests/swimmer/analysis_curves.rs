@@ -115,3 +115,130 @@ fn cli_curve_bad_ranges_and_json() {
     let w = at["omega"].as_f64().unwrap();
     assert!((w - j.omega_tumbling).abs() <= 1e-9 * j.omega_tumbling, "{w} vs {}", j.omega_tumbling);
 }
+
+fn slender(alpha: f64, eta: f64, h: f64, variant: ModelVariant) -> Swimmer {
+    Swimmer::new(Params::slender(alpha, 1.0, eta, h).unwrap(), variant).unwrap()
+}
+
+#[test]
+fn omega0_eta_matches_the_closed_form() {
+    use nanoswim::analysis::CurveParam;
+    let sw = slender(1.0, 1.0, 0.0, ModelVariant::FirstPrinciples);
+    let mut s = SwimmerCurveSettings::for_param(CurveParam::Eta, 0.05, 20.0);
+    s.at = vec![0.05, 0.3, 1.0, 2.5, 20.0];
+    let curve = omega0_curve(&sw, &s).unwrap();
+    assert!(curve.search_limit.is_none(), "{:?}", curve.search_limit);
+    assert_eq!(curve.at.len(), s.at.len(), "{:?}", curve.at);
+    let mut compared = 0;
+    for p in curve.at.iter().chain(curve.points.iter().step_by(5)) {
+        let se = slender(1.0, p.value, 0.0, ModelVariant::FirstPrinciples);
+        let wt = tumbling_omega(&se, p.delta).unwrap();
+        assert!((p.omega - wt).abs() <= 1e-9 * wt, "eta {}: {} vs tumbling closed form {wt}", p.value, p.omega);
+        if let Ok(j) = omega_0(&se) {
+            compared += 1;
+            assert!((p.delta - j.delta).abs() <= 1e-9 * j.delta, "eta {}: delta {} vs {}", p.value, p.delta, j.delta);
+            assert!((p.omega - j.omega_tumbling).abs() <= 1e-9 * j.omega_tumbling, "eta {}: {} vs closed form {}", p.value, p.omega, j.omega_tumbling);
+        }
+    }
+    assert!(compared >= 8, "only {compared} points compared with the junction");
+}
+
+#[test]
+fn printed_model_step_out_over_eta_matches_the_one_parameter_engine() {
+    use nanoswim::analysis::CurveParam;
+    let sw = slender(0.4, 1.0, 0.0, ModelVariant::PaperPrinted);
+    let mut s = SwimmerCurveSettings::for_param(CurveParam::Eta, 0.5, 2.0);
+    s.at = vec![0.5, 0.8, 1.0, 1.6, 2.0];
+    let curve = step_out_curve(&sw, 1.0, &s).unwrap();
+    eprintln!("eta step-out: {} points, at {:?}, special {:?}, limit {:?}", curve.points.len(), curve.at.iter().map(|p| (p.value, p.omega, p.l1)).collect::<Vec<_>>(), curve.special, curve.search_limit);
+    assert!(curve.points.iter().all(|p| p.kind == "hopf"));
+    assert_eq!(curve.at.len(), s.at.len());
+    for p in &curve.at {
+        let d = bifurcation_diagram(&slender(0.4, p.value, 0.0, ModelVariant::PaperPrinted), &DiagramSettings::default()).unwrap();
+        match d.step_out {
+            StepOut::Hopf { omega, .. } => assert!((p.omega - omega).abs() <= 1e-7 * omega, "eta {}: {} vs one-parameter {}", p.value, p.omega, omega),
+            other => panic!("eta {}: step-out {other:?}", p.value),
+        }
+    }
+}
+
+/// The folds of the `+` conic family (what replaces omega_0 for h > 0) as
+/// one curve in (h, omega): each requested point against the folds the
+/// one-parameter conic diagram locates at that h, and the cusp where the two
+/// folds meet against the diagrams just below (two folds) and above (none).
+#[test]
+fn conic_folds_over_h_match_the_one_parameter_conic_diagram() {
+    use nanoswim::analysis::{conic_diagram, conic_fold_curves, ConicSettings, CurveParam};
+    use nanoswim::continuation::BifurcationKind;
+    let alpha = 0.3991;
+    let conic = ConicSettings::default();
+    let folds_at = |h: f64| -> Vec<f64> {
+        let d = conic_diagram(&slender(alpha, 1.0, h, ModelVariant::FirstPrinciples), &conic).unwrap();
+        d.families.iter().flat_map(|f| f.branch.bifurcations.iter()).filter(|b| b.kind == BifurcationKind::Fold).map(|b| b.point.omega).collect()
+    };
+    let mut s = SwimmerCurveSettings::for_param(CurveParam::H, 0.01, 0.3);
+    s.at = vec![0.05, 0.1];
+    let curves = conic_fold_curves(&slender(alpha, 1.0, 0.01, ModelVariant::FirstPrinciples), &conic, &s).unwrap();
+    // both folds at h = 0.01 lie on one curve
+    assert_eq!(curves.len(), 1, "{curves:?}");
+    let c = &curves[0];
+    assert!(c.points.iter().all(|p| p.kind == "fold"));
+    for h in [0.05, 0.1] {
+        let folds = folds_at(h);
+        let ours: Vec<f64> = c.at.iter().filter(|p| (p.value - h).abs() <= 1e-12).map(|p| p.omega).collect();
+        assert_eq!(ours.len(), 2, "h {h}: {ours:?}");
+        assert_eq!(folds.len(), 2, "h {h}: {folds:?}");
+        for w in ours {
+            let near = folds.iter().copied().min_by(|a, b| (a - w).abs().total_cmp(&(b - w).abs())).unwrap();
+            assert!((w - near).abs() <= 1e-7 * near, "h {h}: fold curve {w} vs one-parameter {near}");
+        }
+    }
+    let cusps: Vec<_> = c.special.iter().filter(|p| p.kind == "cusp").collect();
+    assert_eq!(cusps.len(), 1, "{:?}", c.special);
+    let hc = cusps[0].value;
+    assert_eq!(folds_at(hc * 0.97).len(), 2);
+    assert_eq!(folds_at(hc * 1.03).len(), 0);
+    // the two folds close in on the cusp frequency from both sides
+    let f = folds_at(hc * 0.995);
+    assert!(f.iter().all(|w| (w - cusps[0].omega).abs() <= 0.02 * cusps[0].omega), "{f:?} vs cusp {}", cusps[0].omega);
+}
+
+#[test]
+fn physical_step_out_over_k_in_hz_matches_one_parameter_runs() {
+    use nanoswim::analysis::{physical_step_out_curve, PhysicalParam};
+    use nanoswim::model::PhysicalParams;
+    let pp = PhysicalParams::paper_nominal();
+    let ks = [2e-17, 3.25e-17, 6e-17];
+    let c = physical_step_out_curve(&pp, ModelVariant::FirstPrinciples, PhysicalParam::K, 1.5e-17, 8e-17, &ks).unwrap();
+    eprintln!("k curve: {} points, at {:?}, limit {:?}", c.curve.points.len(), c.curve.at.iter().zip(&c.at_f_hz).map(|(p, f)| (p.value, p.omega, *f, p.kind)).collect::<Vec<_>>(), c.curve.search_limit);
+    assert_eq!(c.curve.at.len(), ks.len());
+    for ((p, f), k) in c.curve.at.iter().zip(&c.at_f_hz).zip(ks) {
+        assert!((p.value - k).abs() <= 1e-9 * k);
+        let q = PhysicalParam::K.set(&pp, k);
+        let sw = Swimmer::first_principles(q.to_params(1.0).unwrap()).unwrap();
+        let d = bifurcation_diagram(&sw, &DiagramSettings::default()).unwrap();
+        let (kind, w) = match d.step_out {
+            StepOut::Fold { omega, .. } => ("fold", omega),
+            StepOut::Hopf { omega, .. } => ("hopf", omega),
+            other => panic!("k {k}: {other:?}"),
+        };
+        assert_eq!(p.kind, kind);
+        let fz = q.units().unwrap().hz(w);
+        assert!((f - fz).abs() <= 1e-7 * fz, "k {k}: {f} Hz vs one-parameter {fz} Hz");
+    }
+}
+
+#[test]
+fn cli_curve_eta_json() {
+    let (code, out, err) = cli::run(&["curve", "omega0", "--param", "eta", "--from", "0.5", "--to", "2", "--at", "1.5", "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["param"], "eta");
+    let at = &v["at"][0];
+    let j = omega_0(&slender(1.0, 1.5, 0.0, ModelVariant::FirstPrinciples)).unwrap();
+    let w = at["omega"].as_f64().unwrap();
+    assert!((w - j.omega_tumbling).abs() <= 1e-9 * j.omega_tumbling, "{w} vs {}", j.omega_tumbling);
+    let (code, _, err) = cli::run(&["curve", "omega0", "--param", "eta", "--from", "0", "--to", "2", "--json"]);
+    assert_ne!(code, 0);
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+}
