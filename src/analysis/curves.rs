@@ -13,12 +13,12 @@ use crate::continuation::codim2::{
 use crate::continuation::{BifurcationKind, ContinuationError, ContinuationSettings, Direction, DualScalar};
 use crate::model::chart::{rot_x, rot_z};
 use crate::model::resistance::LinkDragOf;
-use crate::model::{DragCoefficients, ExpChart, Params, PhysicalParams, ReducedResistance, Swimmer};
+use crate::model::{DragCoefficients, ExpChart, LinkDrag, Params, PhysicalParams, ReducedResistance, Swimmer};
 use nalgebra::{allocator::Allocator, Const, DefaultAllocator, OVector, Vector3, Vector4};
 
 /// The second parameter of a swimmer curve (the first is always the field
 /// frequency `omega`), and the coordinate `p2` it is continued in.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum CurveParam {
     /// Joint stiffness `alpha = k / (b m) > 0`, continued in `p2 = ln alpha`.
     Alpha,
@@ -28,6 +28,11 @@ pub enum CurveParam {
     Eta,
     /// Axial field component `h` (finite), continued in `p2 = h`.
     H,
+    /// A homotopy of the drag coefficients: `s ∈ [0, 1]` blends the model's
+    /// own drag (`s = 0`) into the given one (`s = 1`),
+    /// `drag(s) = (1 - s) drag_0 + s drag_1` coefficient by coefficient
+    /// (head and tail), continued in `p2 = s`.
+    Drag(DragCoefficients),
 }
 
 impl CurveParam {
@@ -37,6 +42,7 @@ impl CurveParam {
             CurveParam::Alpha => "alpha",
             CurveParam::Eta => "eta",
             CurveParam::H => "h",
+            CurveParam::Drag(_) => "drag",
         }
     }
 
@@ -44,7 +50,7 @@ impl CurveParam {
     pub fn to_p2(self, v: f64) -> f64 {
         match self {
             CurveParam::Alpha | CurveParam::Eta => v.ln(),
-            CurveParam::H => v,
+            CurveParam::H | CurveParam::Drag(_) => v,
         }
     }
 
@@ -52,15 +58,17 @@ impl CurveParam {
     pub fn from_p2(self, p2: f64) -> f64 {
         match self {
             CurveParam::Alpha | CurveParam::Eta => p2.exp(),
-            CurveParam::H => p2,
+            CurveParam::H | CurveParam::Drag(_) => p2,
         }
     }
 
-    /// `v` lies in the parameter's domain (`> 0` and finite for `alpha`, `eta`; finite for `h`).
+    /// `v` lies in the parameter's domain (`> 0` and finite for `alpha`,
+    /// `eta`; finite for `h`; `[0, 1]` for the drag homotopy).
     pub fn admits(self, v: f64) -> bool {
         match self {
             CurveParam::Alpha | CurveParam::Eta => v.is_finite() && v > 0.0,
             CurveParam::H => v.is_finite(),
+            CurveParam::Drag(_) => (0.0..=1.0).contains(&v),
         }
     }
 
@@ -81,9 +89,25 @@ impl CurveParam {
                 check_slender(sw)?;
                 p = Params::slender(p.alpha, p.omega, v, p.h)?;
             }
+            CurveParam::Drag(target) => p.drag = blend_drag(&p.drag, &target, v),
         }
         Ok(Swimmer::new(p, sw.variant())?)
     }
+}
+
+fn blend_link(a: &LinkDrag, b: &LinkDrag, s: f64) -> LinkDrag {
+    let l = |x: f64, y: f64| x + s * (y - x);
+    LinkDrag { c_t: l(a.c_t, b.c_t), c_n: l(a.c_n, b.c_n), d_t: l(a.d_t, b.d_t), d_n: l(a.d_n, b.d_n) }
+}
+
+/// `(1 - s) a + s b`, coefficient by coefficient.
+fn blend_drag(a: &DragCoefficients, b: &DragCoefficients, s: f64) -> DragCoefficients {
+    DragCoefficients { head: blend_link(&a.head, &b.head, s), tail: blend_link(&a.tail, &b.tail, s) }
+}
+
+fn blend_link_of<D: DualScalar>(a: &LinkDrag, b: &LinkDrag, s: D) -> LinkDragOf<D> {
+    let l = |x: f64, y: f64| D::from(x) + s * (y - x);
+    LinkDragOf { c_t: l(a.c_t, b.c_t), c_n: l(a.c_n, b.c_n), d_t: l(a.d_t, b.d_t), d_n: l(a.d_n, b.d_n) }
 }
 
 fn check_slender(sw: &Swimmer) -> Result<(), AnalysisError> {
@@ -143,6 +167,11 @@ impl SwimmerProblem2 {
                 check_slender(sw)?;
                 (*sw, *sw)
             }
+            CurveParam::Drag(target) => {
+                let mut p = *sw.params();
+                p.drag = target;
+                (*sw, Swimmer::new(p, sw.variant())?)
+            }
         };
         Ok(SwimmerProblem2 { param, base: *sw, zero, one, chart, per_omega: false })
     }
@@ -166,6 +195,7 @@ impl CurveParam {
             CurveParam::Alpha => p.alpha = v,
             CurveParam::H => p.h = v,
             CurveParam::Eta => p.eta = v,
+            CurveParam::Drag(target) => p.drag = blend_drag(&p.drag, &target, v),
         }
         Ok(Swimmer::new(p, sw.variant())?)
     }
@@ -197,6 +227,15 @@ impl Problem2 for SwimmerProblem2 {
                 let Ok(f) = self.base.regular_field_with(&self.chart, x, omega, &rr) else { return nan() };
                 f
             }
+            CurveParam::Drag(_) => {
+                let (d0, d1) = (&self.zero.params().drag, &self.one.params().drag);
+                let head = blend_link_of(&d0.head, &d1.head, p2);
+                let tail = blend_link_of(&d0.tail, &d1.tail, p2);
+                let eta = D::from(self.base.params().eta);
+                let Some(rr) = ReducedResistance::new_of(&head, &tail, eta, x[3]) else { return nan() };
+                let Ok(f) = self.base.regular_field_with(&self.chart, x, omega, &rr) else { return nan() };
+                f
+            }
         };
         if self.per_omega {
             f / omega
@@ -208,7 +247,12 @@ impl Problem2 for SwimmerProblem2 {
     where
         DefaultAllocator: Allocator<Const<4>>,
     {
-        if !self.param.admits(self.param.from_p2(p2)) {
+        // (the homotopy may step just past s = 0 or 1 before the bound stops it)
+        let inside = match self.param {
+            CurveParam::Drag(_) => p2.is_finite(),
+            q => q.admits(q.from_p2(p2)),
+        };
+        if !inside {
             return Err(format!("{} left its domain", self.param.name()));
         }
         // the one-parameter problem's domain: chart ball, |delta| < pi
@@ -219,6 +263,7 @@ impl Problem2 for SwimmerProblem2 {
             CurveParam::Alpha => "two-link swimmer in (ln omega, ln alpha)",
             CurveParam::Eta => "two-link swimmer in (ln omega, ln eta)",
             CurveParam::H => "two-link swimmer in (ln omega, h)",
+            CurveParam::Drag(_) => "two-link swimmer in (ln omega, drag homotopy s)",
         }
     }
 }
@@ -284,6 +329,8 @@ pub struct SwimmerCurveSettings {
     pub at: Vec<f64>,
     /// Arclength settings (in `(x, ln omega, p2)`; the bounds on `p2` are set from `from`, `to`).
     pub continuation: ContinuationSettings,
+    /// The curve ends after its first point above this frequency (default: no bound).
+    pub omega_max: f64,
 }
 
 impl SwimmerCurveSettings {
@@ -297,7 +344,7 @@ impl SwimmerCurveSettings {
         let (lo, hi) = (param.to_p2(from), param.to_p2(to));
         let bounds = if lo.is_finite() && hi.is_finite() && lo < hi { ContinuationSettings::within(lo, hi) } else { ContinuationSettings::within(0.0, 1.0) };
         let continuation = ContinuationSettings { ds: 0.02, ds_max: 0.3, ds_min: 1e-9, max_steps: 2000, ..bounds };
-        SwimmerCurveSettings { param, from, to, at: Vec::new(), continuation }
+        SwimmerCurveSettings { param, from, to, at: Vec::new(), continuation, omega_max: f64::INFINITY }
     }
 
     fn p2_bounds(&self) -> (f64, f64) {
@@ -311,12 +358,16 @@ impl SwimmerCurveSettings {
                 field: "from/to",
                 reason: match self.param {
                     CurveParam::H => "h bounds must be finite",
+                    CurveParam::Drag(_) => "the homotopy parameter s lies in [0, 1]",
                     _ => "alpha and eta bounds must be finite and > 0",
                 },
             });
         }
         if self.from >= self.to {
             return Err(AnalysisError::InvalidSettings { field: "from/to", reason: "from must be < to" });
+        }
+        if !(self.omega_max > 0.0) {
+            return Err(AnalysisError::InvalidSettings { field: "omega_max", reason: "must be > 0" });
         }
         if self.at.iter().any(|v| !(v.is_finite() && *v >= self.from && *v <= self.to)) {
             return Err(AnalysisError::InvalidSettings { field: "at", reason: "requested values must lie in [from, to]" });
@@ -330,6 +381,7 @@ impl SwimmerCurveSettings {
         // stop just past the bounds (the requested values are placed exactly)
         (cs.continuation.p_min, cs.continuation.p_max) = self.p2_bounds();
         cs.at_p2 = self.at.iter().map(|&v| self.param.to_p2(v)).collect();
+        cs.p1_max = self.omega_max.ln();
         cs
     }
 }

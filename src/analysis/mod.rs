@@ -15,6 +15,7 @@ pub mod curves;
 pub mod diagram;
 pub mod error;
 pub mod helical;
+pub mod homotopy;
 pub mod orbit;
 pub mod problem;
 
@@ -23,5 +24,6 @@ pub use curves::{conic_fold_curves, generalized_hopf_points, omega0_curve, physi
 pub use conic::{conic_closed_form_at, conic_diagram, point_twin, ConicDiagram, ConicFamily, ConicRoot, ConicSettings, StabilityChange};
 pub use diagram::{bifurcation_diagram, first_loss_of_stability, step_out_search, Diagram, DiagramSettings, HelicalBranch, SearchReason, StepOut};
 pub use error::AnalysisError;
+pub use homotopy::{drag_homotopy, DragHomotopy, HopfTurn};
 pub use helical::{locate_hopf, ClosedFormHopf, HelicalLinearization};
 pub use problem::SwimmerProblem;

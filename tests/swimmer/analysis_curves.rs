@@ -242,3 +242,64 @@ fn cli_curve_eta_json() {
     assert_ne!(code, 0);
     assert_eq!(err.trim().lines().count(), 1, "{err}");
 }
+
+/// The drag homotopy between the simplified and the spheroid drag with the
+/// printed a_3: the Hopf step-out of s = 0 turns back in s (two Hopf points
+/// meet), the fold of s = 1 comes in from high frequency; each checked
+/// against one-parameter diagrams at fixed s.
+#[test]
+fn drag_homotopy_hopf_turns_back_and_the_fold_takes_over() {
+    use nanoswim::analysis::{drag_homotopy, CurveParam};
+    use nanoswim::continuation::BifurcationKind;
+    use nanoswim::model::PhysicalParams;
+    let pp = PhysicalParams::paper_nominal();
+    let spheroid = pp.to_params(1.0).unwrap().drag;
+    let sw = Swimmer::new(Params::slender(pp.alpha(), 1.0, 1.0, 0.0).unwrap(), ModelVariant::PaperPrinted).unwrap();
+    let at = [0.0, 0.02, 0.5, 1.0];
+    let h = drag_homotopy(&sw, &spheroid, &at, 500.0).unwrap();
+    eprintln!("turn {:?}; hopf limit {:?}; fold limit {:?}; specials {:?} {:?}", h.hopf_turn, h.hopf.search_limit, h.fold.search_limit, h.hopf.special, h.fold.special);
+    let param = CurveParam::Drag(spheroid);
+    let diagram = |s: f64| bifurcation_diagram(&param.swimmer_at(&sw, s).unwrap(), &DiagramSettings::default()).unwrap();
+    // requested points against the one-parameter step-out at that s
+    for p in h.hopf.at.iter().filter(|p| p.value == 0.0 || p.omega < 45.0) {
+        match diagram(p.value).step_out {
+            StepOut::Hopf { omega, .. } => assert!((p.omega - omega).abs() <= 1e-7 * omega, "s {}: {} vs {omega}", p.value, p.omega),
+            other => panic!("s {}: {other:?}", p.value),
+        }
+    }
+    for p in h.fold.at.iter().filter(|p| p.value >= 0.5) {
+        match diagram(p.value).step_out {
+            StepOut::Fold { omega, .. } => assert!((p.omega - omega).abs() <= 1e-7 * omega, "s {}: {} vs {omega}", p.value, p.omega),
+            other => panic!("s {}: {other:?}", p.value),
+        }
+    }
+    // s = 1 is the nominal spheroid swimmer: its fold at 14.71 Hz
+    let f1 = h.fold.at.iter().find(|p| p.value == 1.0).unwrap();
+    let hz = pp.units().unwrap().hz(f1.omega);
+    assert!((hz - 14.71).abs() <= 5e-3, "{hz}");
+    // the Hopf curve turns back in s; just below the turn the stable branch
+    // has two Hopf points and steps out by a Hopf, just above none and a fold
+    let turn = h.hopf_turn.expect("the Hopf curve turns back in s");
+    assert!(turn.s > 0.0 && turn.s < 1.0);
+    let below = diagram(turn.s * 0.98);
+    let above = diagram(turn.s * 1.02);
+    // Hopf points that bound the stable part of the branch (no unstable eigenvalue on one side)
+    let bounding = |d: &nanoswim::analysis::Diagram| -> Vec<f64> {
+        let b = &d.stable_helical().unwrap().branch.bifurcations;
+        b.iter().filter(|b| b.kind == BifurcationKind::Hopf && (b.unstable_before == Some(0) || b.unstable_after == Some(0))).map(|b| b.point.omega).collect()
+    };
+    let hopfs = |d: &nanoswim::analysis::Diagram| bounding(d).len();
+    assert!(matches!(below.step_out, StepOut::Hopf { .. }), "{:?}", below.step_out);
+    assert!(matches!(above.step_out, StepOut::Fold { .. }), "{:?}", above.step_out);
+    assert!(hopfs(&below) >= 2, "{}", hopfs(&below));
+    assert_eq!(hopfs(&above), 0);
+    // the two Hopf points of the branch just below the turn close in on the turn's frequency
+    let w = bounding(&below);
+    assert!(w.iter().take(2).all(|x| (x - turn.omega).abs() <= 0.15 * turn.omega), "{w:?} vs {}", turn.omega);
+    // both curves continue to high frequency as s -> 0: neither ends at a codimension-two point in the range
+    assert!(h.hopf.special.iter().all(|p| p.kind != "bogdanov-takens" && p.kind != "fold-hopf"), "{:?}", h.hopf.special);
+    assert!(h.fold.special.is_empty(), "{:?}", h.fold.special);
+    assert!(h.fold.points.iter().all(|p| p.kind == "fold"));
+    let top = h.fold.points.iter().max_by(|a, b| a.omega.total_cmp(&b.omega)).unwrap();
+    assert!(top.omega >= 500.0 && top.value < 0.01, "{top:?}");
+}
