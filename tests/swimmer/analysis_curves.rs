@@ -303,3 +303,32 @@ fn drag_homotopy_hopf_turns_back_and_the_fold_takes_over() {
     let top = h.fold.points.iter().max_by(|a, b| a.omega.total_cmp(&b.omega)).unwrap();
     assert!(top.omega >= 500.0 && top.value < 0.01, "{top:?}");
 }
+
+/// Which coefficient removes the Hopf: blending only the axial rotational
+/// drag d_t (0 -> spheroid) turns the Hopf curve back at the same s as the
+/// whole homotopy and gives the fold at s = 1 within 0.1 % of the spheroid
+/// swimmer's; blending only c_n (2 -> 1.51) keeps the Hopf curve to s = 1.
+#[test]
+fn drag_homotopy_the_axial_rotational_drag_removes_the_hopf() {
+    use nanoswim::analysis::drag_homotopy;
+    use nanoswim::model::{DragCoefficients, PhysicalParams};
+    let pp = PhysicalParams::paper_nominal();
+    let sph = pp.to_params(1.0).unwrap().drag;
+    let sw = Swimmer::new(Params::slender(pp.alpha(), 1.0, 1.0, 0.0).unwrap(), ModelVariant::PaperPrinted).unwrap();
+    let base = DragCoefficients::slender(1.0);
+    let mut only_dt = base;
+    only_dt.head.d_t = sph.head.d_t;
+    only_dt.tail.d_t = sph.tail.d_t;
+    let mut only_cn = base;
+    only_cn.head.c_n = sph.head.c_n;
+    only_cn.tail.c_n = sph.tail.c_n;
+    let full = drag_homotopy(&sw, &sph, &[1.0], 500.0).unwrap();
+    let dt = drag_homotopy(&sw, &only_dt, &[1.0], 500.0).unwrap();
+    let cn = drag_homotopy(&sw, &only_cn, &[1.0], 500.0).unwrap();
+    let (tf, td) = (full.hopf_turn.unwrap(), dt.hopf_turn.unwrap());
+    assert!((tf.s - td.s).abs() <= 1e-3 * tf.s, "{tf:?} vs {td:?}");
+    let (w1, wd) = (full.fold.at[0].omega, dt.fold.at[0].omega);
+    assert!((w1 - wd).abs() <= 1e-3 * w1, "{w1} vs {wd}");
+    assert!(cn.hopf_turn.is_none(), "{:?}", cn.hopf_turn);
+    assert!(cn.hopf.search_limit.is_none() && cn.hopf.at.iter().any(|p| (p.value - 1.0).abs() <= 1e-12), "the Hopf curve reaches s = 1 with c_n alone: {:?}", cn.hopf.search_limit);
+}
