@@ -332,3 +332,57 @@ fn drag_homotopy_the_axial_rotational_drag_removes_the_hopf() {
     assert!(cn.hopf_turn.is_none(), "{:?}", cn.hopf_turn);
     assert!(cn.hopf.search_limit.is_none() && cn.hopf.at.iter().any(|p| (p.value - 1.0).abs() <= 1e-12), "the Hopf curve reaches s = 1 with c_n alone: {:?}", cn.hopf.search_limit);
 }
+
+/// Every line of `expected` must appear in docs/codim2.md (the numbers it
+/// quotes are recomputed here: a change that moves one fails this test and
+/// prints the block to paste).
+fn quotes_codim2(expected: &str) {
+    let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/codim2.md");
+    let text = std::fs::read_to_string(&p).unwrap();
+    let missing: Vec<&str> = expected.lines().filter(|l| !l.trim().is_empty() && !text.contains(l.trim())).collect();
+    assert!(missing.is_empty(), "docs/codim2.md does not quote what the code computes now.\nmissing:\n{}\n\nexpected block:\n{expected}", missing.join("\n"));
+}
+
+#[test]
+fn docs_codim2_numbers() {
+    use nanoswim::analysis::{conic_fold_curves, drag_homotopy, physical_step_out_curve, ConicSettings, CurveParam, PhysicalParam};
+    use nanoswim::model::PhysicalParams;
+    let mut lines = String::new();
+    // eta: the printed model's step-out at alpha = 0.4
+    let mut s = SwimmerCurveSettings::for_param(CurveParam::Eta, 0.5, 2.0);
+    s.at = vec![1.0];
+    let c = step_out_curve(&slender(0.4, 1.0, 0.0, ModelVariant::PaperPrinted), 1.0, &s).unwrap();
+    for g in generalized_hopf_points(&c) {
+        lines.push_str(&format!("* generalised Hopf point at eta = {:.4}, omega = {:.2}\n", g.value, g.omega));
+    }
+    // h: the folds of the conic family
+    let mut s = SwimmerCurveSettings::for_param(CurveParam::H, 0.01, 0.3);
+    s.at = vec![0.05];
+    let cs = conic_fold_curves(&slender(0.3991, 1.0, 0.01, ModelVariant::FirstPrinciples), &ConicSettings::default(), &s).unwrap();
+    for p in cs[0].at.iter() {
+        lines.push_str(&format!("* h = {:.2}: fold at omega = {:.4}\n", p.value, p.omega));
+    }
+    for p in &cs[0].special {
+        lines.push_str(&format!("* {} at h = {:.4}, omega = {:.4}\n", p.kind, p.value, p.omega));
+    }
+    // physical: the step-out over k in Hz
+    let pp = PhysicalParams::paper_nominal();
+    let ks = [2e-17, 3.25e-17, 6e-17];
+    let c = physical_step_out_curve(&pp, ModelVariant::FirstPrinciples, PhysicalParam::K, 1.5e-17, 8e-17, &ks).unwrap();
+    for (p, f) in c.curve.at.iter().zip(&c.at_f_hz) {
+        lines.push_str(&format!("| {:.3e} | {:.4} | {:.3} | {} |\n", p.value, p.omega, f, p.kind));
+    }
+    // the drag homotopy
+    let sph = pp.to_params(1.0).unwrap().drag;
+    let sw = Swimmer::new(Params::slender(pp.alpha(), 1.0, 1.0, 0.0).unwrap(), ModelVariant::PaperPrinted).unwrap();
+    let h = drag_homotopy(&sw, &sph, &[0.0, 1.0], 500.0).unwrap();
+    let u = pp.units().unwrap();
+    let t = h.hopf_turn.unwrap();
+    let h0 = h.hopf.at.iter().find(|p| p.value == 0.0).unwrap();
+    let f1 = h.fold.at.iter().find(|p| p.value == 1.0).unwrap();
+    lines.push_str(&format!("* s = 0: Hopf at omega = {:.3} ({:.2} Hz)\n", h0.omega, u.hz(h0.omega)));
+    lines.push_str(&format!("* s = 1: fold at omega = {:.3} ({:.2} Hz)\n", f1.omega, u.hz(f1.omega)));
+    lines.push_str(&format!("* the Hopf curve turns back at s = {:.4}, omega = {:.2} ({:.2} Hz), where d_t = {:.2e}\n", t.s, t.omega, u.hz(t.omega), t.s * sph.tail.d_t));
+    eprintln!("{lines}");
+    quotes_codim2(&lines);
+}
