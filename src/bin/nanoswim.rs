@@ -116,7 +116,9 @@ struct CurveArgs {
     what: CurveWhat,
     /// The parameter along the curve: alpha (joint stiffness over magnetic torque), eta (tail-to-head
     /// length ratio, slender links), h (axial field; omega0 gives the folds of the conic families),
-    /// k (joint stiffness in N m) or b (field amplitude in T) of the nominal physical swimmer (step-out, in Hz).
+    /// k (joint stiffness in N m) or b (field amplitude in T) of the nominal physical swimmer (step-out, in Hz),
+    /// or drag (step-out: s in [0, 1] blends the slender drag into the nominal spheroid drag at fixed alpha,
+    /// default the nominal alpha; both the Hopf curve from s = 0 and the fold curve from s = 1).
     #[arg(long, default_value = "alpha")]
     param: String,
     /// Lower end of the parameter range (> 0; h: >= 0, omega0 > 0).
@@ -151,6 +153,9 @@ struct CurveArgs {
     /// Write the points as CSV ("-": standard output).
     #[arg(long)]
     csv: Option<PathBuf>,
+    /// Also draw the curves (omega, or f in Hz, against the parameter) as curve_<what>_<param>.svg/.png in DIR.
+    #[arg(long)]
+    out: Option<PathBuf>,
 }
 
 fn curve_point_json(p: &nanoswim::analysis::SwimmerCurvePoint, f_hz: Option<f64>) -> serde_json::Value {
@@ -174,8 +179,8 @@ struct CurveOut {
 }
 
 fn curve_check_range(a: &CurveArgs) -> Result<(), Failure> {
-    let positive = a.param != "h" || a.what == CurveWhat::Omega0;
-    if !(a.from.is_finite() && a.to.is_finite()) || (positive && a.from <= 0.0) || (a.param == "h" && a.from < 0.0) {
+    let positive = (a.param != "h" || a.what == CurveWhat::Omega0) && a.param != "drag";
+    if !(a.from.is_finite() && a.to.is_finite()) || (positive && a.from <= 0.0) || a.from < 0.0 {
         let dom = if positive { "> 0" } else { ">= 0" };
         return Err(format!("--from {} --to {}: {} must be finite and {dom}", a.from, a.to, a.param).into());
     }
@@ -204,11 +209,22 @@ fn curve_compute(a: &CurveArgs) -> Result<Vec<CurveOut>, Failure> {
         let c = physical_step_out_curve(&nominal, a.model, pp, a.from, a.to, &a.at).map_err(err)?;
         return Ok(vec![CurveOut { curve: c.curve, f_hz: Some((c.f_hz, c.at_f_hz, c.special_f_hz)) }]);
     }
+    if a.param == "drag" {
+        if a.what == CurveWhat::Omega0 || a.from != 0.0 || a.to != 1.0 {
+            return Err("--param drag: a step-out homotopy over --from 0 --to 1".to_string().into());
+        }
+        let nominal = nanoswim::model::PhysicalParams::paper_nominal();
+        let target = nominal.to_params(1.0).map_err(|e| format!("invalid parameters: {e}"))?.drag;
+        let p = Params::slender(a.alpha.unwrap_or(nominal.alpha()), 1.0, a.eta, a.h).map_err(|e| format!("invalid parameters: {e}"))?;
+        let sw = Swimmer::new(p, a.model).map_err(|e| format!("invalid parameters: {e}"))?;
+        let h = nanoswim::analysis::drag_homotopy(&sw, &target, &a.at, 500.0).map_err(err)?;
+        return Ok(vec![CurveOut { curve: h.hopf, f_hz: None }, CurveOut { curve: h.fold, f_hz: None }]);
+    }
     let param = match a.param.as_str() {
         "alpha" => CurveParam::Alpha,
         "eta" => CurveParam::Eta,
         "h" => CurveParam::H,
-        other => return Err(format!("--param {other}: expected alpha, eta, h, k or b").into()),
+        other => return Err(format!("--param {other}: expected alpha, eta, h, k, b or drag").into()),
     };
     let fixed_alpha = if param == CurveParam::Alpha { a.from } else { a.alpha.unwrap_or(1.0) };
     let p = Params::slender(fixed_alpha, 1.0, a.eta, a.h).map_err(|e| format!("invalid parameters: {e}"))?;
@@ -228,12 +244,43 @@ fn curve_compute(a: &CurveArgs) -> Result<Vec<CurveOut>, Failure> {
     })
 }
 
+/// The curves as one chart: omega (or f in Hz) against the parameter, the
+/// codimension-two points marked.
+fn curve_plot(a: &CurveArgs, curves: &[CurveOut], dir: &std::path::Path) -> Result<(), Failure> {
+    use nanoswim::plot::{Chart, Marker, MarkerShape, Series};
+    let hz = curves.iter().all(|c| c.f_hz.is_some());
+    let what = if a.what == CurveWhat::Omega0 { "omega0" } else { "step-out" };
+    let y_label = if hz { "f (Hz)" } else { "ω = Ω t_m" };
+    let mut chart = Chart::new(format!("{what} curve over {} ({})", a.param, a.model.name()), a.param.clone(), y_label)
+        .log_x(matches!(a.param.as_str(), "alpha" | "eta" | "k" | "b" | "drag"));
+    for (k, c) in curves.iter().enumerate() {
+        let ys: Vec<f64> = match &c.f_hz {
+            Some(f) => f.0.clone(),
+            None => c.curve.points.iter().map(|p| p.omega).collect(),
+        };
+        let kind = c.curve.points.first().map(|p| p.kind).unwrap_or("curve");
+        let pts: Vec<(f64, f64)> = c.curve.points.iter().zip(ys).map(|(p, y)| (p.value, y)).collect();
+        let series = Series::new(format!("{kind} curve {}", k + 1), pts);
+        chart = chart.with_series(if kind == "fold" { series.dashed() } else { series });
+        for (i, sp) in c.curve.special.iter().enumerate() {
+            let y = c.f_hz.as_ref().map_or(sp.omega, |f| f.2[i]);
+            chart = chart.with_marker(Marker::new(sp.value, y).shape(MarkerShape::Square).label(sp.kind));
+        }
+    }
+    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    chart.save(dir, &format!("curve_{what}_{}", a.param)).map_err(|e| format!("plot: {e}"))?;
+    Ok(())
+}
+
 fn run_curve(a: CurveArgs) -> Result<(), Failure> {
     curve_check_range(&a)?;
     if !(a.json || a.csv.is_some()) {
         return Err(Failure::from(String::from("give --json or --csv FILE")));
     }
     let curves = curve_compute(&a)?;
+    if let Some(dir) = &a.out {
+        curve_plot(&a, &curves, dir)?;
+    }
     let hz = |c: &CurveOut, which: usize, i: usize| c.f_hz.as_ref().map(|f| [&f.0, &f.1, &f.2][which][i]);
     if let Some(path) = &a.csv {
         let mut t = String::from("value,omega,delta,type,l1,f_hz,curve\n");

@@ -386,3 +386,29 @@ fn docs_codim2_numbers() {
     eprintln!("{lines}");
     quotes_codim2(&lines);
 }
+
+#[test]
+fn cli_curve_physical_and_drag_json() {
+    use nanoswim::model::PhysicalParams;
+    let (code, out, err) = cli::run(&["curve", "step-out", "--param", "k", "--from", "1.5e-17", "--to", "8e-17", "--at", "3.25e-17", "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let at = &v["at"][0];
+    assert_eq!(at["type"], "fold");
+    let (w, f) = (at["omega"].as_f64().unwrap(), at["f_hz"].as_f64().unwrap());
+    let u = PhysicalParams::paper_nominal().units().unwrap();
+    assert!((f - u.hz(w)).abs() <= 1e-12 * f);
+    // the nominal swimmer's fold (docs/paper-comparison.md: 14.71 Hz)
+    assert!((f - 14.71).abs() <= 5e-3, "{f}");
+    let (code, out, err) = cli::run(&["curve", "step-out", "--param", "drag", "--from", "0", "--to", "1", "--at", "0,1", "--model", "paper-printed", "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["curves"], 2);
+    let kinds: Vec<&str> = v["at"].as_array().unwrap().iter().map(|p| p["type"].as_str().unwrap()).collect();
+    assert_eq!(kinds, ["hopf", "fold"]);
+    for args in [["curve", "step-out", "--param", "drag", "--from", "0", "--to", "2", "--json"], ["curve", "omega0", "--param", "k", "--from", "1e-17", "--to", "2e-17", "--json"]] {
+        let (code, _, err) = cli::run(&args);
+        assert_ne!(code, 0);
+        assert_eq!(err.trim().lines().count(), 1, "{err}");
+    }
+}
