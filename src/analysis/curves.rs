@@ -366,7 +366,7 @@ impl SwimmerCurveSettings {
         if self.from >= self.to {
             return Err(AnalysisError::InvalidSettings { field: "from/to", reason: "from must be < to" });
         }
-        if !(self.omega_max > 0.0) {
+        if self.omega_max.is_nan() || self.omega_max <= 0.0 {
             return Err(AnalysisError::InvalidSettings { field: "omega_max", reason: "must be > 0" });
         }
         if self.at.iter().any(|v| !(v.is_finite() && *v >= self.from && *v <= self.to)) {
@@ -585,7 +585,7 @@ pub fn conic_fold_curves(sw: &Swimmer, conic: &super::ConicSettings, settings: &
     let sw0 = CurveParam::H.swimmer_at(sw, settings.from)?;
     let diagram = super::conic_diagram(&sw0, conic)?;
     let mut s = settings.clone();
-    if !s.at.iter().any(|&v| v == settings.from) {
+    if !s.at.contains(&settings.from) {
         s.at.push(settings.from);
     }
     let mut curves: Vec<SwimmerCurve> = Vec::new();
@@ -602,7 +602,7 @@ pub fn conic_fold_curves(sw: &Swimmer, conic: &super::ConicSettings, settings: &
             let tol = 1e-9 * settings.from.abs().max(1.0);
             seen.extend(c.at.iter().filter(|p| (p.value - settings.from).abs() <= tol).map(|p| p.omega));
             seen.push(w);
-            if !settings.at.iter().any(|&v| v == settings.from) {
+            if !settings.at.contains(&settings.from) {
                 c.at.retain(|p| (p.value - settings.from).abs() > tol);
             }
             curves.push(c);

@@ -63,7 +63,7 @@ fn turn(c: &SwimmerCurve) -> Option<HopfTurn> {
     let d01 = (y1 - y0) / (x1 - x0);
     let d12 = (y2 - y1) / (x2 - x1);
     let c2 = (d12 - d01) / (x2 - x0);
-    if !(c2 < 0.0) {
+    if c2.is_nan() || c2 >= 0.0 {
         return Some(HopfTurn { s: y1, omega: b.omega });
     }
     let xv = 0.5 * (x0 + x1) - d01 / (2.0 * c2);
