@@ -283,10 +283,14 @@ struct CurveArgs {
     /// omega0 or step-out.
     #[arg(value_enum)]
     what: CurveWhat,
-    /// The parameter along the curve (alpha: joint stiffness over magnetic torque).
+    /// The parameter along the curve: alpha (joint stiffness over magnetic torque), eta (tail-to-head
+    /// length ratio, slender links), h (axial field; omega0 gives the folds of the conic families),
+    /// k (joint stiffness in N m) or b (field amplitude in T) of the nominal physical swimmer (step-out, in Hz),
+    /// or drag (step-out: s in [0, 1] blends the slender drag into the nominal spheroid drag at fixed alpha,
+    /// default the nominal alpha; both the Hopf curve from s = 0 and the fold curve from s = 1).
     #[arg(long, default_value = "alpha")]
     param: String,
-    /// Lower end of the parameter range (> 0).
+    /// Lower end of the parameter range (> 0; h: >= 0, omega0 > 0).
     #[arg(long, allow_negative_numbers = true)]
     from: f64,
     /// Upper end of the parameter range (> from).
@@ -298,13 +302,18 @@ struct CurveArgs {
     /// Model variant.
     #[arg(long, default_value = "first-principles", value_parser = model_parser())]
     model: ModelVariant,
-    /// Value of alpha where the step-out curve is started (default: the first --at value, else the geometric mean of the range).
+    /// --param alpha: the value where the step-out curve is started (default: the first --at value, else
+    /// the geometric mean of the range); --param eta or h: the fixed alpha (default 1).
     #[arg(long, allow_negative_numbers = true)]
     alpha: Option<f64>,
-    /// Tail-to-head length ratio (> 0).
+    /// --param eta or h: the value where the step-out curve is started (default: the first --at value,
+    /// else the middle of the range).
+    #[arg(long, allow_negative_numbers = true)]
+    start: Option<f64>,
+    /// Tail-to-head length ratio (> 0; replaced by the parameter for --param eta).
     #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
     eta: f64,
-    /// Axial field component (0: planar field).
+    /// Axial field component (0: planar field; replaced by the parameter for --param h).
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     h: f64,
     /// Print one JSON object.
@@ -313,9 +322,12 @@ struct CurveArgs {
     /// Write the points as CSV ("-": standard output).
     #[arg(long)]
     csv: Option<PathBuf>,
+    /// Also draw the curves (omega, or f in Hz, against the parameter) as curve_<what>_<param>.svg/.png in DIR.
+    #[arg(long)]
+    out: Option<PathBuf>,
 }
 
-fn curve_point_json(p: &nanoswim::analysis::SwimmerCurvePoint) -> serde_json::Value {
+fn curve_point_json(p: &nanoswim::analysis::SwimmerCurvePoint, f_hz: Option<f64>) -> serde_json::Value {
     let mut o = serde_json::json!({ "value": p.value, "omega": p.omega, "delta": p.delta, "type": p.kind });
     if let Some(l1) = p.l1 {
         o["l1"] = serde_json::json!(l1);
@@ -323,57 +335,165 @@ fn curve_point_json(p: &nanoswim::analysis::SwimmerCurvePoint) -> serde_json::Va
     if let Some(im) = p.imag {
         o["imag"] = serde_json::json!(im);
     }
+    if let Some(f) = f_hz {
+        o["f_hz"] = serde_json::json!(f);
+    }
     o
 }
 
-fn run_curve(a: CurveArgs) -> Result<(), Failure> {
-    use nanoswim::analysis::{omega0_curve, step_out_curve, SwimmerCurveSettings};
-    if a.param != "alpha" {
-        return Err(format!("--param {}: curves are continued in alpha only (eta, h and k are not supported)", a.param).into());
-    }
-    if !(a.from.is_finite() && a.to.is_finite() && a.from > 0.0) {
-        return Err(format!("--from {} --to {}: alpha must be finite and > 0", a.from, a.to).into());
+/// One continued curve with the Hz of its points where the parameter is physical.
+struct CurveOut {
+    curve: nanoswim::analysis::SwimmerCurve,
+    f_hz: Option<(Vec<f64>, Vec<f64>, Vec<f64>)>,
+}
+
+fn curve_check_range(a: &CurveArgs) -> Result<(), Failure> {
+    let positive = (a.param != "h" || a.what == CurveWhat::Omega0) && a.param != "drag";
+    if !(a.from.is_finite() && a.to.is_finite()) || (positive && a.from <= 0.0) || a.from < 0.0 {
+        let dom = if positive { "> 0" } else { ">= 0" };
+        return Err(format!("--from {} --to {}: {} must be finite and {dom}", a.from, a.to, a.param).into());
     }
     if a.from >= a.to {
         return Err(format!("--from {} must be < --to {}", a.from, a.to).into());
     }
-    if let Some(v) = a.at.iter().find(|v| !(**v >= a.from && **v <= a.to)) {
-        return Err(format!("--at {v} lies outside [{}, {}]", a.from, a.to).into());
+    if let Some(v) = a.at.iter().chain(a.start.iter()).find(|v| !(**v >= a.from && **v <= a.to)) {
+        return Err(format!("--at/--start {v} lies outside [{}, {}]", a.from, a.to).into());
     }
+    Ok(())
+}
+
+fn curve_compute(a: &CurveArgs) -> Result<Vec<CurveOut>, Failure> {
+    use nanoswim::analysis::{conic_fold_curves, omega0_curve, physical_step_out_curve, step_out_curve, ConicSettings, CurveParam, PhysicalParam, SwimmerCurveSettings};
+    let err = |e: nanoswim::analysis::AnalysisError| Failure::from(e.to_string());
+    let physical = match a.param.as_str() {
+        "k" => Some(PhysicalParam::K),
+        "b" => Some(PhysicalParam::B),
+        _ => None,
+    };
+    if let Some(pp) = physical {
+        if a.what == CurveWhat::Omega0 {
+            return Err(format!("--param {}: physical curves are step-out curves (use --param alpha or eta for omega0)", a.param).into());
+        }
+        let nominal = nanoswim::model::PhysicalParams::paper_nominal();
+        let c = physical_step_out_curve(&nominal, a.model, pp, a.from, a.to, &a.at).map_err(err)?;
+        return Ok(vec![CurveOut { curve: c.curve, f_hz: Some((c.f_hz, c.at_f_hz, c.special_f_hz)) }]);
+    }
+    if a.param == "drag" {
+        if a.what == CurveWhat::Omega0 || a.from != 0.0 || a.to != 1.0 {
+            return Err("--param drag: a step-out homotopy over --from 0 --to 1".to_string().into());
+        }
+        let nominal = nanoswim::model::PhysicalParams::paper_nominal();
+        let target = nominal.to_params(1.0).map_err(|e| format!("invalid parameters: {e}"))?.drag;
+        let p = Params::slender(a.alpha.unwrap_or(nominal.alpha()), 1.0, a.eta, a.h).map_err(|e| format!("invalid parameters: {e}"))?;
+        let sw = Swimmer::new(p, a.model).map_err(|e| format!("invalid parameters: {e}"))?;
+        let h = nanoswim::analysis::drag_homotopy(&sw, &target, &a.at, 500.0).map_err(err)?;
+        return Ok(vec![CurveOut { curve: h.hopf, f_hz: None }, CurveOut { curve: h.fold, f_hz: None }]);
+    }
+    let param = match a.param.as_str() {
+        "alpha" => CurveParam::Alpha,
+        "eta" => CurveParam::Eta,
+        "h" => CurveParam::H,
+        other => return Err(format!("--param {other}: expected alpha, eta, h, k, b or drag").into()),
+    };
+    let fixed_alpha = if param == CurveParam::Alpha { a.from } else { a.alpha.unwrap_or(1.0) };
+    let p = Params::slender(fixed_alpha, 1.0, a.eta, a.h).map_err(|e| format!("invalid parameters: {e}"))?;
+    let sw = Swimmer::new(p, a.model).map_err(|e| format!("invalid parameters: {e}"))?;
+    let mut s = SwimmerCurveSettings::for_param(param, a.from, a.to);
+    s.at = a.at.clone();
+    let plain = |c| vec![CurveOut { curve: c, f_hz: None }];
+    Ok(match (a.what, param) {
+        (CurveWhat::Omega0, CurveParam::H) => conic_fold_curves(&sw, &ConicSettings::default(), &s).map_err(err)?.into_iter().map(|c| CurveOut { curve: c, f_hz: None }).collect(),
+        (CurveWhat::Omega0, _) => plain(omega0_curve(&sw, &s).map_err(err)?),
+        (CurveWhat::StepOut, _) => {
+            let middle = if param == CurveParam::H { 0.5 * (a.from + a.to) } else { (a.from * a.to).sqrt() };
+            let given = if param == CurveParam::Alpha { a.alpha.or(a.start) } else { a.start };
+            let start = given.or_else(|| a.at.first().copied()).unwrap_or(middle);
+            plain(step_out_curve(&sw, start, &s).map_err(err)?)
+        }
+    })
+}
+
+/// The curves as one chart: omega (or f in Hz) against the parameter, the
+/// codimension-two points marked.
+fn curve_plot(a: &CurveArgs, curves: &[CurveOut], dir: &std::path::Path) -> Result<(), Failure> {
+    use nanoswim::plot::{Chart, Marker, MarkerShape, Series};
+    let hz = curves.iter().all(|c| c.f_hz.is_some());
+    let what = if a.what == CurveWhat::Omega0 { "omega0" } else { "step-out" };
+    let y_label = if hz { "f (Hz)" } else { "ω = Ω t_m" };
+    let mut chart = Chart::new(format!("{what} curve over {} ({})", a.param, a.model.name()), a.param.clone(), y_label)
+        .log_x(matches!(a.param.as_str(), "alpha" | "eta" | "k" | "b" | "drag"));
+    for (k, c) in curves.iter().enumerate() {
+        let ys: Vec<f64> = match &c.f_hz {
+            Some(f) => f.0.clone(),
+            None => c.curve.points.iter().map(|p| p.omega).collect(),
+        };
+        let kind = c.curve.points.first().map(|p| p.kind).unwrap_or("curve");
+        let pts: Vec<(f64, f64)> = c.curve.points.iter().zip(ys).map(|(p, y)| (p.value, y)).collect();
+        let series = Series::new(format!("{kind} curve {}", k + 1), pts);
+        chart = chart.with_series(if kind == "fold" { series.dashed() } else { series });
+        for (i, sp) in c.curve.special.iter().enumerate() {
+            let y = c.f_hz.as_ref().map_or(sp.omega, |f| f.2[i]);
+            chart = chart.with_marker(Marker::new(sp.value, y).shape(MarkerShape::Square).label(sp.kind));
+        }
+    }
+    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    chart.save(dir, &format!("curve_{what}_{}", a.param)).map_err(|e| format!("plot: {e}"))?;
+    Ok(())
+}
+
+fn run_curve(a: CurveArgs) -> Result<(), Failure> {
+    curve_check_range(&a)?;
     if !(a.json || a.csv.is_some()) {
         return Err(Failure::from(String::from("give --json or --csv FILE")));
     }
-    let p = Params::slender(a.from, 1.0, a.eta, a.h).map_err(|e| format!("invalid parameters: {e}"))?;
-    let sw = Swimmer::new(p, a.model).map_err(|e| format!("invalid parameters: {e}"))?;
-    let mut s = SwimmerCurveSettings::new(a.from, a.to);
-    s.at = a.at.clone();
-    let curve = match a.what {
-        CurveWhat::Omega0 => omega0_curve(&sw, &s),
-        CurveWhat::StepOut => {
-            let start = a.alpha.or_else(|| a.at.first().copied()).unwrap_or((a.from * a.to).sqrt());
-            step_out_curve(&sw, start, &s)
-        }
+    let curves = curve_compute(&a)?;
+    if let Some(dir) = &a.out {
+        curve_plot(&a, &curves, dir)?;
     }
-    .map_err(|e| Failure::from(e.to_string()))?;
+    let hz = |c: &CurveOut, which: usize, i: usize| c.f_hz.as_ref().map(|f| [&f.0, &f.1, &f.2][which][i]);
     if let Some(path) = &a.csv {
-        let mut t = String::from("value,omega,delta,type,l1\n");
-        for p in &curve.points {
-            t.push_str(&format!("{},{},{},{},{}\n", p.value, p.omega, p.delta, p.kind, p.l1.map(|v| v.to_string()).unwrap_or_default()));
+        let mut t = String::from("value,omega,delta,type,l1,f_hz,curve\n");
+        for (k, c) in curves.iter().enumerate() {
+            for (i, p) in c.curve.points.iter().enumerate() {
+                let f = hz(c, 0, i).map(|v| v.to_string()).unwrap_or_default();
+                t.push_str(&format!("{},{},{},{},{},{f},{k}\n", p.value, p.omega, p.delta, p.kind, p.l1.map(|v| v.to_string()).unwrap_or_default()));
+            }
         }
         write_out(path, &t)?;
     }
     if a.json {
+        let tag = |mut v: serde_json::Value, k: usize| {
+            if curves.len() > 1 {
+                v["curve"] = serde_json::json!(k);
+            }
+            v
+        };
+        let mut points = Vec::new();
+        let mut at = Vec::new();
+        let mut special = Vec::new();
+        for (k, c) in curves.iter().enumerate() {
+            points.extend(c.curve.points.iter().enumerate().map(|(i, p)| tag(curve_point_json(p, hz(c, 0, i)), k)));
+            at.extend(c.curve.at.iter().enumerate().map(|(i, p)| tag(curve_point_json(p, hz(c, 1, i)), k)));
+            special.extend(c.curve.special.iter().enumerate().map(|(i, p)| {
+                let mut o = serde_json::json!({ "type": p.kind, "value": p.value, "omega": p.omega, "delta": p.delta });
+                if let Some(f) = hz(c, 2, i) {
+                    o["f_hz"] = serde_json::json!(f);
+                }
+                tag(o, k)
+            }));
+        }
         let mut o = serde_json::json!({
-            "kind": curve.kind,
+            "kind": curves[0].curve.kind,
             "param": a.param,
             "model": a.model.name(),
             "eta": a.eta,
             "h": a.h,
-            "points": curve.points.iter().map(curve_point_json).collect::<Vec<_>>(),
-            "at": curve.at.iter().map(curve_point_json).collect::<Vec<_>>(),
-            "special": curve.special.iter().map(|c| serde_json::json!({ "type": c.kind, "value": c.value, "omega": c.omega, "delta": c.delta })).collect::<Vec<_>>(),
+            "curves": curves.len(),
+            "points": points,
+            "at": at,
+            "special": special,
         });
-        if let Some((v, r)) = &curve.search_limit {
+        if let Some((v, r)) = curves.iter().find_map(|c| c.curve.search_limit.clone()) {
             o["search_limit"] = serde_json::json!(v);
             o["reason"] = serde_json::json!(r);
         }

@@ -115,3 +115,300 @@ fn cli_curve_bad_ranges_and_json() {
     let w = at["omega"].as_f64().unwrap();
     assert!((w - j.omega_tumbling).abs() <= 1e-9 * j.omega_tumbling, "{w} vs {}", j.omega_tumbling);
 }
+
+fn slender(alpha: f64, eta: f64, h: f64, variant: ModelVariant) -> Swimmer {
+    Swimmer::new(Params::slender(alpha, 1.0, eta, h).unwrap(), variant).unwrap()
+}
+
+#[test]
+fn omega0_eta_matches_the_closed_form() {
+    use nanoswim::analysis::CurveParam;
+    let sw = slender(1.0, 1.0, 0.0, ModelVariant::FirstPrinciples);
+    let mut s = SwimmerCurveSettings::for_param(CurveParam::Eta, 0.05, 20.0);
+    s.at = vec![0.05, 0.3, 1.0, 2.5, 20.0];
+    let curve = omega0_curve(&sw, &s).unwrap();
+    assert!(curve.search_limit.is_none(), "{:?}", curve.search_limit);
+    assert_eq!(curve.at.len(), s.at.len(), "{:?}", curve.at);
+    let mut compared = 0;
+    for p in curve.at.iter().chain(curve.points.iter().step_by(5)) {
+        let se = slender(1.0, p.value, 0.0, ModelVariant::FirstPrinciples);
+        let wt = tumbling_omega(&se, p.delta).unwrap();
+        assert!((p.omega - wt).abs() <= 1e-9 * wt, "eta {}: {} vs tumbling closed form {wt}", p.value, p.omega);
+        if let Ok(j) = omega_0(&se) {
+            compared += 1;
+            assert!((p.delta - j.delta).abs() <= 1e-9 * j.delta, "eta {}: delta {} vs {}", p.value, p.delta, j.delta);
+            assert!((p.omega - j.omega_tumbling).abs() <= 1e-9 * j.omega_tumbling, "eta {}: {} vs closed form {}", p.value, p.omega, j.omega_tumbling);
+        }
+    }
+    assert!(compared >= 8, "only {compared} points compared with the junction");
+}
+
+#[test]
+fn printed_model_step_out_over_eta_matches_the_one_parameter_engine() {
+    use nanoswim::analysis::CurveParam;
+    let sw = slender(0.4, 1.0, 0.0, ModelVariant::PaperPrinted);
+    let mut s = SwimmerCurveSettings::for_param(CurveParam::Eta, 0.5, 2.0);
+    s.at = vec![0.5, 0.8, 1.0, 1.6, 2.0];
+    let curve = step_out_curve(&sw, 1.0, &s).unwrap();
+    eprintln!("eta step-out: {} points, at {:?}, special {:?}, limit {:?}", curve.points.len(), curve.at.iter().map(|p| (p.value, p.omega, p.l1)).collect::<Vec<_>>(), curve.special, curve.search_limit);
+    assert!(curve.points.iter().all(|p| p.kind == "hopf"));
+    assert_eq!(curve.at.len(), s.at.len());
+    for p in &curve.at {
+        let d = bifurcation_diagram(&slender(0.4, p.value, 0.0, ModelVariant::PaperPrinted), &DiagramSettings::default()).unwrap();
+        match d.step_out {
+            StepOut::Hopf { omega, .. } => assert!((p.omega - omega).abs() <= 1e-7 * omega, "eta {}: {} vs one-parameter {}", p.value, p.omega, omega),
+            other => panic!("eta {}: step-out {other:?}", p.value),
+        }
+    }
+}
+
+/// The folds of the `+` conic family (what replaces omega_0 for h > 0) as
+/// one curve in (h, omega): each requested point against the folds the
+/// one-parameter conic diagram locates at that h, and the cusp where the two
+/// folds meet against the diagrams just below (two folds) and above (none).
+#[test]
+fn conic_folds_over_h_match_the_one_parameter_conic_diagram() {
+    use nanoswim::analysis::{conic_diagram, conic_fold_curves, ConicSettings, CurveParam};
+    use nanoswim::continuation::BifurcationKind;
+    let alpha = 0.3991;
+    let conic = ConicSettings::default();
+    let folds_at = |h: f64| -> Vec<f64> {
+        let d = conic_diagram(&slender(alpha, 1.0, h, ModelVariant::FirstPrinciples), &conic).unwrap();
+        d.families.iter().flat_map(|f| f.branch.bifurcations.iter()).filter(|b| b.kind == BifurcationKind::Fold).map(|b| b.point.omega).collect()
+    };
+    let mut s = SwimmerCurveSettings::for_param(CurveParam::H, 0.01, 0.3);
+    s.at = vec![0.05, 0.1];
+    let curves = conic_fold_curves(&slender(alpha, 1.0, 0.01, ModelVariant::FirstPrinciples), &conic, &s).unwrap();
+    // both folds at h = 0.01 lie on one curve
+    assert_eq!(curves.len(), 1, "{curves:?}");
+    let c = &curves[0];
+    assert!(c.points.iter().all(|p| p.kind == "fold"));
+    for h in [0.05, 0.1] {
+        let folds = folds_at(h);
+        let ours: Vec<f64> = c.at.iter().filter(|p| (p.value - h).abs() <= 1e-12).map(|p| p.omega).collect();
+        assert_eq!(ours.len(), 2, "h {h}: {ours:?}");
+        assert_eq!(folds.len(), 2, "h {h}: {folds:?}");
+        for w in ours {
+            let near = folds.iter().copied().min_by(|a, b| (a - w).abs().total_cmp(&(b - w).abs())).unwrap();
+            assert!((w - near).abs() <= 1e-7 * near, "h {h}: fold curve {w} vs one-parameter {near}");
+        }
+    }
+    let cusps: Vec<_> = c.special.iter().filter(|p| p.kind == "cusp").collect();
+    assert_eq!(cusps.len(), 1, "{:?}", c.special);
+    let hc = cusps[0].value;
+    assert_eq!(folds_at(hc * 0.97).len(), 2);
+    assert_eq!(folds_at(hc * 1.03).len(), 0);
+    // the two folds close in on the cusp frequency from both sides
+    let f = folds_at(hc * 0.995);
+    assert!(f.iter().all(|w| (w - cusps[0].omega).abs() <= 0.02 * cusps[0].omega), "{f:?} vs cusp {}", cusps[0].omega);
+}
+
+#[test]
+fn physical_step_out_over_k_in_hz_matches_one_parameter_runs() {
+    use nanoswim::analysis::{physical_step_out_curve, PhysicalParam};
+    use nanoswim::model::PhysicalParams;
+    let pp = PhysicalParams::paper_nominal();
+    let ks = [2e-17, 3.25e-17, 6e-17];
+    let c = physical_step_out_curve(&pp, ModelVariant::FirstPrinciples, PhysicalParam::K, 1.5e-17, 8e-17, &ks).unwrap();
+    eprintln!("k curve: {} points, at {:?}, limit {:?}", c.curve.points.len(), c.curve.at.iter().zip(&c.at_f_hz).map(|(p, f)| (p.value, p.omega, *f, p.kind)).collect::<Vec<_>>(), c.curve.search_limit);
+    assert_eq!(c.curve.at.len(), ks.len());
+    for ((p, f), k) in c.curve.at.iter().zip(&c.at_f_hz).zip(ks) {
+        assert!((p.value - k).abs() <= 1e-9 * k);
+        let q = PhysicalParam::K.set(&pp, k);
+        let sw = Swimmer::first_principles(q.to_params(1.0).unwrap()).unwrap();
+        let d = bifurcation_diagram(&sw, &DiagramSettings::default()).unwrap();
+        let (kind, w) = match d.step_out {
+            StepOut::Fold { omega, .. } => ("fold", omega),
+            StepOut::Hopf { omega, .. } => ("hopf", omega),
+            other => panic!("k {k}: {other:?}"),
+        };
+        assert_eq!(p.kind, kind);
+        let fz = q.units().unwrap().hz(w);
+        assert!((f - fz).abs() <= 1e-7 * fz, "k {k}: {f} Hz vs one-parameter {fz} Hz");
+    }
+}
+
+#[test]
+fn cli_curve_eta_json() {
+    let (code, out, err) = cli::run(&["curve", "omega0", "--param", "eta", "--from", "0.5", "--to", "2", "--at", "1.5", "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["param"], "eta");
+    let at = &v["at"][0];
+    let j = omega_0(&slender(1.0, 1.5, 0.0, ModelVariant::FirstPrinciples)).unwrap();
+    let w = at["omega"].as_f64().unwrap();
+    assert!((w - j.omega_tumbling).abs() <= 1e-9 * j.omega_tumbling, "{w} vs {}", j.omega_tumbling);
+    let (code, _, err) = cli::run(&["curve", "omega0", "--param", "eta", "--from", "0", "--to", "2", "--json"]);
+    assert_ne!(code, 0);
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+}
+
+/// The drag homotopy between the simplified and the spheroid drag with the
+/// printed a_3: the Hopf step-out of s = 0 turns back in s (two Hopf points
+/// meet), the fold of s = 1 comes in from high frequency; each checked
+/// against one-parameter diagrams at fixed s.
+#[test]
+fn drag_homotopy_hopf_turns_back_and_the_fold_takes_over() {
+    use nanoswim::analysis::{drag_homotopy, CurveParam};
+    use nanoswim::continuation::BifurcationKind;
+    use nanoswim::model::PhysicalParams;
+    let pp = PhysicalParams::paper_nominal();
+    let spheroid = pp.to_params(1.0).unwrap().drag;
+    let sw = Swimmer::new(Params::slender(pp.alpha(), 1.0, 1.0, 0.0).unwrap(), ModelVariant::PaperPrinted).unwrap();
+    let at = [0.0, 0.02, 0.5, 1.0];
+    let h = drag_homotopy(&sw, &spheroid, &at, 500.0).unwrap();
+    eprintln!("turn {:?}; hopf limit {:?}; fold limit {:?}; specials {:?} {:?}", h.hopf_turn, h.hopf.search_limit, h.fold.search_limit, h.hopf.special, h.fold.special);
+    let param = CurveParam::Drag(spheroid);
+    let diagram = |s: f64| bifurcation_diagram(&param.swimmer_at(&sw, s).unwrap(), &DiagramSettings::default()).unwrap();
+    // requested points against the one-parameter step-out at that s
+    for p in h.hopf.at.iter().filter(|p| p.value == 0.0 || p.omega < 45.0) {
+        match diagram(p.value).step_out {
+            StepOut::Hopf { omega, .. } => assert!((p.omega - omega).abs() <= 1e-7 * omega, "s {}: {} vs {omega}", p.value, p.omega),
+            other => panic!("s {}: {other:?}", p.value),
+        }
+    }
+    for p in h.fold.at.iter().filter(|p| p.value >= 0.5) {
+        match diagram(p.value).step_out {
+            StepOut::Fold { omega, .. } => assert!((p.omega - omega).abs() <= 1e-7 * omega, "s {}: {} vs {omega}", p.value, p.omega),
+            other => panic!("s {}: {other:?}", p.value),
+        }
+    }
+    // s = 1 is the nominal spheroid swimmer: its fold at 14.71 Hz
+    let f1 = h.fold.at.iter().find(|p| p.value == 1.0).unwrap();
+    let hz = pp.units().unwrap().hz(f1.omega);
+    assert!((hz - 14.71).abs() <= 5e-3, "{hz}");
+    // the Hopf curve turns back in s; just below the turn the stable branch
+    // has two Hopf points and steps out by a Hopf, just above none and a fold
+    let turn = h.hopf_turn.expect("the Hopf curve turns back in s");
+    assert!(turn.s > 0.0 && turn.s < 1.0);
+    let below = diagram(turn.s * 0.98);
+    let above = diagram(turn.s * 1.02);
+    // Hopf points that bound the stable part of the branch (no unstable eigenvalue on one side)
+    let bounding = |d: &nanoswim::analysis::Diagram| -> Vec<f64> {
+        let b = &d.stable_helical().unwrap().branch.bifurcations;
+        b.iter().filter(|b| b.kind == BifurcationKind::Hopf && (b.unstable_before == Some(0) || b.unstable_after == Some(0))).map(|b| b.point.omega).collect()
+    };
+    let hopfs = |d: &nanoswim::analysis::Diagram| bounding(d).len();
+    assert!(matches!(below.step_out, StepOut::Hopf { .. }), "{:?}", below.step_out);
+    assert!(matches!(above.step_out, StepOut::Fold { .. }), "{:?}", above.step_out);
+    assert!(hopfs(&below) >= 2, "{}", hopfs(&below));
+    assert_eq!(hopfs(&above), 0);
+    // the two Hopf points of the branch just below the turn close in on the turn's frequency
+    let w = bounding(&below);
+    assert!(w.iter().take(2).all(|x| (x - turn.omega).abs() <= 0.15 * turn.omega), "{w:?} vs {}", turn.omega);
+    // both curves continue to high frequency as s -> 0: neither ends at a codimension-two point in the range
+    assert!(h.hopf.special.iter().all(|p| p.kind != "bogdanov-takens" && p.kind != "fold-hopf"), "{:?}", h.hopf.special);
+    assert!(h.fold.special.is_empty(), "{:?}", h.fold.special);
+    assert!(h.fold.points.iter().all(|p| p.kind == "fold"));
+    let top = h.fold.points.iter().max_by(|a, b| a.omega.total_cmp(&b.omega)).unwrap();
+    assert!(top.omega >= 500.0 && top.value < 0.01, "{top:?}");
+}
+
+/// Which coefficient removes the Hopf: blending only the axial rotational
+/// drag d_t (0 -> spheroid) turns the Hopf curve back at the same s as the
+/// whole homotopy and gives the fold at s = 1 within 0.1 % of the spheroid
+/// swimmer's; blending only c_n (2 -> 1.51) keeps the Hopf curve to s = 1.
+#[test]
+fn drag_homotopy_the_axial_rotational_drag_removes_the_hopf() {
+    use nanoswim::analysis::drag_homotopy;
+    use nanoswim::model::{DragCoefficients, PhysicalParams};
+    let pp = PhysicalParams::paper_nominal();
+    let sph = pp.to_params(1.0).unwrap().drag;
+    let sw = Swimmer::new(Params::slender(pp.alpha(), 1.0, 1.0, 0.0).unwrap(), ModelVariant::PaperPrinted).unwrap();
+    let base = DragCoefficients::slender(1.0);
+    let mut only_dt = base;
+    only_dt.head.d_t = sph.head.d_t;
+    only_dt.tail.d_t = sph.tail.d_t;
+    let mut only_cn = base;
+    only_cn.head.c_n = sph.head.c_n;
+    only_cn.tail.c_n = sph.tail.c_n;
+    let full = drag_homotopy(&sw, &sph, &[1.0], 500.0).unwrap();
+    let dt = drag_homotopy(&sw, &only_dt, &[1.0], 500.0).unwrap();
+    let cn = drag_homotopy(&sw, &only_cn, &[1.0], 500.0).unwrap();
+    let (tf, td) = (full.hopf_turn.unwrap(), dt.hopf_turn.unwrap());
+    assert!((tf.s - td.s).abs() <= 1e-3 * tf.s, "{tf:?} vs {td:?}");
+    let (w1, wd) = (full.fold.at[0].omega, dt.fold.at[0].omega);
+    assert!((w1 - wd).abs() <= 1e-3 * w1, "{w1} vs {wd}");
+    assert!(cn.hopf_turn.is_none(), "{:?}", cn.hopf_turn);
+    assert!(cn.hopf.search_limit.is_none() && cn.hopf.at.iter().any(|p| (p.value - 1.0).abs() <= 1e-12), "the Hopf curve reaches s = 1 with c_n alone: {:?}", cn.hopf.search_limit);
+}
+
+/// Every line of `expected` must appear in docs/codim2.md (the numbers it
+/// quotes are recomputed here: a change that moves one fails this test and
+/// prints the block to paste).
+fn quotes_codim2(expected: &str) {
+    let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/codim2.md");
+    let text = std::fs::read_to_string(&p).unwrap();
+    let missing: Vec<&str> = expected.lines().filter(|l| !l.trim().is_empty() && !text.contains(l.trim())).collect();
+    assert!(missing.is_empty(), "docs/codim2.md does not quote what the code computes now.\nmissing:\n{}\n\nexpected block:\n{expected}", missing.join("\n"));
+}
+
+#[test]
+fn docs_codim2_numbers() {
+    use nanoswim::analysis::{conic_fold_curves, drag_homotopy, physical_step_out_curve, ConicSettings, CurveParam, PhysicalParam};
+    use nanoswim::model::PhysicalParams;
+    let mut lines = String::new();
+    // eta: the printed model's step-out at alpha = 0.4
+    let mut s = SwimmerCurveSettings::for_param(CurveParam::Eta, 0.5, 2.0);
+    s.at = vec![1.0];
+    let c = step_out_curve(&slender(0.4, 1.0, 0.0, ModelVariant::PaperPrinted), 1.0, &s).unwrap();
+    for g in generalized_hopf_points(&c) {
+        lines.push_str(&format!("* generalised Hopf point at eta = {:.4}, omega = {:.2}\n", g.value, g.omega));
+    }
+    // h: the folds of the conic family
+    let mut s = SwimmerCurveSettings::for_param(CurveParam::H, 0.01, 0.3);
+    s.at = vec![0.05];
+    let cs = conic_fold_curves(&slender(0.3991, 1.0, 0.01, ModelVariant::FirstPrinciples), &ConicSettings::default(), &s).unwrap();
+    for p in cs[0].at.iter() {
+        lines.push_str(&format!("* h = {:.2}: fold at omega = {:.4}\n", p.value, p.omega));
+    }
+    for p in &cs[0].special {
+        lines.push_str(&format!("* {} at h = {:.4}, omega = {:.4}\n", p.kind, p.value, p.omega));
+    }
+    // physical: the step-out over k in Hz
+    let pp = PhysicalParams::paper_nominal();
+    let ks = [2e-17, 3.25e-17, 6e-17];
+    let c = physical_step_out_curve(&pp, ModelVariant::FirstPrinciples, PhysicalParam::K, 1.5e-17, 8e-17, &ks).unwrap();
+    for (p, f) in c.curve.at.iter().zip(&c.at_f_hz) {
+        lines.push_str(&format!("| {:.3e} | {:.4} | {:.3} | {} |\n", p.value, p.omega, f, p.kind));
+    }
+    // the drag homotopy
+    let sph = pp.to_params(1.0).unwrap().drag;
+    let sw = Swimmer::new(Params::slender(pp.alpha(), 1.0, 1.0, 0.0).unwrap(), ModelVariant::PaperPrinted).unwrap();
+    let h = drag_homotopy(&sw, &sph, &[0.0, 1.0], 500.0).unwrap();
+    let u = pp.units().unwrap();
+    let t = h.hopf_turn.unwrap();
+    let h0 = h.hopf.at.iter().find(|p| p.value == 0.0).unwrap();
+    let f1 = h.fold.at.iter().find(|p| p.value == 1.0).unwrap();
+    lines.push_str(&format!("* s = 0: Hopf at omega = {:.3} ({:.2} Hz)\n", h0.omega, u.hz(h0.omega)));
+    lines.push_str(&format!("* s = 1: fold at omega = {:.3} ({:.2} Hz)\n", f1.omega, u.hz(f1.omega)));
+    lines.push_str(&format!("* the Hopf curve turns back at s = {:.4}, omega = {:.2} ({:.2} Hz), where d_t = {:.2e}\n", t.s, t.omega, u.hz(t.omega), t.s * sph.tail.d_t));
+    eprintln!("{lines}");
+    quotes_codim2(&lines);
+}
+
+#[test]
+fn cli_curve_physical_and_drag_json() {
+    use nanoswim::model::PhysicalParams;
+    let (code, out, err) = cli::run(&["curve", "step-out", "--param", "k", "--from", "1.5e-17", "--to", "8e-17", "--at", "3.25e-17", "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let at = &v["at"][0];
+    assert_eq!(at["type"], "fold");
+    let (w, f) = (at["omega"].as_f64().unwrap(), at["f_hz"].as_f64().unwrap());
+    let u = PhysicalParams::paper_nominal().units().unwrap();
+    assert!((f - u.hz(w)).abs() <= 1e-12 * f);
+    // the nominal swimmer's fold (docs/paper-comparison.md: 14.71 Hz)
+    assert!((f - 14.71).abs() <= 5e-3, "{f}");
+    let (code, out, err) = cli::run(&["curve", "step-out", "--param", "drag", "--from", "0", "--to", "1", "--at", "0,1", "--model", "paper-printed", "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["curves"], 2);
+    let kinds: Vec<&str> = v["at"].as_array().unwrap().iter().map(|p| p["type"].as_str().unwrap()).collect();
+    assert_eq!(kinds, ["hopf", "fold"]);
+    for args in [["curve", "step-out", "--param", "drag", "--from", "0", "--to", "2", "--json"], ["curve", "omega0", "--param", "k", "--from", "1e-17", "--to", "2e-17", "--json"]] {
+        let (code, _, err) = cli::run(&args);
+        assert_ne!(code, 0);
+        assert_eq!(err.trim().lines().count(), 1, "{err}");
+    }
+}
