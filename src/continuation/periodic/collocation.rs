@@ -9,8 +9,6 @@
 
 use super::super::error::{ContinuationError, Result};
 use super::super::problem::{DimAllocator, Problem};
-use faer::linalg::solvers::Solve;
-use faer::sparse::{SparseColMat, SymbolicSparseColMat, Triplet};
 use nalgebra::{DefaultAllocator, OVector, U1};
 
 /// Gauss–Legendre nodes on `[0, 1]` and weights (summing to 1) of order `m`,
@@ -303,172 +301,29 @@ pub(crate) enum LastRow<'a> {
     FixedP(f64),
 }
 
-/// Assembled Newton system `J ΔX = −F` and per-point Jacobians.
-pub(crate) struct System {
-    pub f: Vec<f64>,
-    pub triplets: Vec<Triplet<usize, usize, f64>>,
-    /// `T f_x` at every collocation point (row-major `n × n` blocks), for Floquet.
-    pub tfx: Vec<f64>,
-}
-
-/// Column index of node `(j, i)`.
-#[inline]
-fn col(o: &Orbit, j: usize, i: usize) -> usize {
-    let idx = j * o.ncol + i;
-    if idx >= o.nodes() {
-        (idx - o.nodes()) * o.n
-    } else {
-        idx * o.n
-    }
-}
-
-/// Residual and Jacobian of the collocation system at `o`.
-pub(crate) fn assemble<P: Problem>(
-    problem: &P,
-    o: &Orbit,
-    s: &Scheme,
-    phase: &PhaseRef,
-    last: &LastRow<'_>,
-    with_jacobian: bool,
-) -> Result<System>
+/// `T f_x` at every collocation point (row-major `n × n` blocks, point
+/// `(j, k)` at `(j NCOL + k) n²`): the discrete variational equation.
+pub(crate) fn tfx_at<P: Problem>(problem: &P, o: &Orbit, s: &Scheme) -> Result<Vec<f64>>
 where
     DefaultAllocator: DimAllocator<P::N>,
 {
     let n = o.n;
-    let m = s.m;
-    let nu = o.u.len();
-    let dim = nu + 2;
     let nd = problem.dim();
-    let mut f = vec![0.0; dim];
-    let cap = if with_jacobian { o.ntst * m * n * (n * (m + 1) + 2) + 2 * dim } else { 0 };
-    let mut tr = Vec::with_capacity(cap);
-    let mut tfx = if with_jacobian { vec![0.0; o.ntst * m * n * n] } else { Vec::new() };
-    let mut phase_row = vec![0.0; dim];
-    let mut phase_val = 0.0;
-    let t = o.period;
-    let mut xk = vec![0.0; n];
-    let mut dxk = vec![0.0; n];
-    let nodes: Vec<Vec<f64>> = Vec::new();
-    let _ = nodes;
-    for j in 0..o.ntst {
-        let h = o.mesh[j + 1] - o.mesh[j];
-        let vals: Vec<Vec<f64>> = (0..=m).map(|i| o.node(j, i)).collect();
-        let cols: Vec<usize> = (0..=m).map(|i| col(o, j, i)).collect();
-        for k in 0..m {
-            xk.iter_mut().for_each(|v| *v = 0.0);
-            dxk.iter_mut().for_each(|v| *v = 0.0);
-            for i in 0..=m {
-                for a in 0..n {
-                    xk[a] += s.lag[k][i] * vals[i][a];
-                    dxk[a] += s.dlag[k][i] / h * vals[i][a];
-                }
-            }
-            let row = (j * m + k) * n;
-            let xo = OVector::<f64, P::N>::from_iterator_generic(nd, U1, xk.iter().copied());
-            let w = h * s.gw[k];
-            for a in 0..n {
-                phase_val += w * (xk[a] - phase.x[row + a]) * phase.dx[row + a];
-            }
-            if with_jacobian {
-                let lin = problem.linearize(&xo, o.p);
-                if !lin.is_finite() {
-                    return Err(ContinuationError::NonFinite { context: "vector field on the orbit" });
-                }
-                for a in 0..n {
-                    f[row + a] = dxk[a] - t * lin.f[a];
-                }
-                for i in 0..=m {
-                    let c0 = cols[i];
-                    let d = s.dlag[k][i] / h;
-                    let l = s.lag[k][i];
-                    for a in 0..n {
-                        for b in 0..n {
-                            let mut v = -t * l * lin.fx[(a, b)];
-                            if a == b {
-                                v += d;
-                            }
-                            tr.push(Triplet::new(row + a, c0 + b, v));
-                        }
-                        phase_row[c0 + a] += w * l * phase.dx[row + a];
-                    }
-                }
-                for a in 0..n {
-                    tr.push(Triplet::new(row + a, nu, -lin.f[a]));
-                    tr.push(Triplet::new(row + a, nu + 1, -t * lin.fp[a]));
-                    for b in 0..n {
-                        tfx[(row + a) * n + b] = t * lin.fx[(a, b)];
-                    }
-                }
-            } else {
-                let fv = problem.residual(&xo, o.p);
-                for a in 0..n {
-                    f[row + a] = dxk[a] - t * fv[a];
-                }
-                if fv.iter().any(|v| !v.is_finite()) {
-                    return Err(ContinuationError::NonFinite { context: "vector field on the orbit" });
-                }
+    let (x, _) = at_collocation(o, s);
+    let mut tfx = vec![0.0; x.len() * n];
+    for (p, xp) in x.chunks_exact(n).enumerate() {
+        let xo = OVector::<f64, P::N>::from_iterator_generic(nd, U1, xp.iter().copied());
+        let lin = problem.linearize(&xo, o.p);
+        if !lin.is_finite() {
+            return Err(ContinuationError::NonFinite { context: "vector field on the orbit" });
+        }
+        for a in 0..n {
+            for b in 0..n {
+                tfx[(p * n + a) * n + b] = o.period * lin.fx[(a, b)];
             }
         }
     }
-    f[nu] = phase_val;
-    let x = pack(o);
-    match last {
-        LastRow::Arclength { pred, tangent, weights } => {
-            let mut v = 0.0;
-            for i in 0..dim {
-                v += weights[i] * (x[i] - pred[i]) * tangent[i];
-            }
-            f[nu + 1] = v;
-            if with_jacobian {
-                for i in 0..dim {
-                    tr.push(Triplet::new(nu + 1, i, weights[i] * tangent[i]));
-                }
-            }
-        }
-        LastRow::FixedP(p) => {
-            f[nu + 1] = o.p - p;
-            if with_jacobian {
-                tr.push(Triplet::new(nu + 1, nu + 1, 1.0));
-            }
-        }
-    }
-    if with_jacobian {
-        for (i, v) in phase_row.iter().enumerate() {
-            if *v != 0.0 {
-                tr.push(Triplet::new(nu, i, *v));
-            }
-        }
-    }
-    Ok(System { f, triplets: tr, tfx })
-}
-
-/// Sparse LU of an assembled Jacobian (faer, partial pivoting, COLAMD
-/// ordering): the bandwidth of the collocation matrix is fixed, so the cost
-/// is linear in `NTST`.
-pub(crate) struct SparseLu {
-    lu: faer::sparse::linalg::solvers::Lu<usize, f64>,
-    dim: usize,
-}
-
-impl SparseLu {
-    pub fn new(dim: usize, triplets: &[Triplet<usize, usize, f64>]) -> Result<Self> {
-        let a = SparseColMat::<usize, f64>::try_new_from_triplets(dim, dim, triplets)
-            .map_err(|_| ContinuationError::SingularJacobian { context: "collocation Jacobian (assembly)" })?;
-        let lu = a.sp_lu().map_err(|_| ContinuationError::SingularJacobian { context: "collocation Jacobian" })?;
-        let _ = std::marker::PhantomData::<SymbolicSparseColMat<usize>>;
-        Ok(SparseLu { lu, dim })
-    }
-
-    /// Solve `J x = b`; an error if the solution is not finite (singular `J`).
-    pub fn solve(&self, b: &[f64]) -> Result<Vec<f64>> {
-        let mut rhs = faer::Mat::<f64>::from_fn(self.dim, 1, |i, _| b[i]);
-        self.lu.solve_in_place(rhs.as_mut());
-        let x: Vec<f64> = (0..self.dim).map(|i| rhs[(i, 0)]).collect();
-        if x.iter().any(|v| !v.is_finite()) {
-            return Err(ContinuationError::SingularJacobian { context: "collocation Jacobian" });
-        }
-        Ok(x)
-    }
+    Ok(tfx)
 }
 
 /// Uniform mesh of `ntst` intervals.

@@ -24,15 +24,19 @@
 //! phase, and the pseudo-arclength condition `⟨X − X_pred, X₀'⟩_W = 0` in the
 //! norm of [`OrbitSettings`]. Every derivative is exact: the Jacobian blocks
 //! `f_x`, `f_p` come from [`Problem::linearize`] (dual-number sweeps), no
-//! finite differences. The Newton systems are solved by faer's sparse LU
-//! (the matrix is block-banded with two dense border rows and columns, so
-//! one Newton step costs `O(NTST)`).
+//! finite differences. The Newton systems are solved with their block
+//! structure (AUTO's condensation of parameters: the interior unknowns of
+//! each mesh interval eliminated locally, then the mesh-point unknowns by a
+//! pivoted block elimination), so one Newton step costs `O(NTST)`; the
+//! corrector is a chord iteration with the previous point's factorised
+//! Jacobian, refactorised at the iterate when it converges slowly.
 //!
 //! ## Floquet multipliers and bifurcations
 //!
-//! The linearised collocation equations of one interval map the variation at
-//! its first node to its last (one dense LU of size `n·NCOL`); the product
-//! over the intervals is the monodromy matrix, whose eigenvalues are the
+//! The condensed collocation blocks at the orbit give the discrete
+//! variational equation `v_{j+1} = −C_j⁻¹ A_j v_j` from mesh point to mesh
+//! point; the product over the intervals is the monodromy matrix, whose
+//! eigenvalues are the
 //! Floquet multipliers ([`Multipliers`]). The multiplier closest to `1` is
 //! the trivial one; `|μ_triv − 1|` is reported at every point
 //! ([`OrbitPoint::trivial_multiplier_error`]) as the accuracy check. Test
@@ -73,6 +77,7 @@
 //! ```
 
 mod collocation;
+mod condensed;
 mod floquet;
 mod settings;
 
@@ -86,7 +91,9 @@ use super::hopf::null_vector;
 use super::linalg::Lu;
 use super::point::{Bifurcation, BifurcationKind};
 use super::problem::{DimAllocator, Problem};
-use collocation::{assemble, pack, unpack, uniform_mesh, LastRow, PhaseRef, Scheme, SparseLu};
+use collocation::{pack, tfx_at, unpack, uniform_mesh, LastRow, PhaseRef, Scheme};
+use condensed::{border_rows, Condensed, Solver};
+use std::sync::Arc;
 use nalgebra::{Complex, DMatrix, DVector, DefaultAllocator, Dim, OVector, U1};
 
 /// Kind of a bifurcation of cycles.
@@ -132,7 +139,7 @@ pub struct OrbitPoint {
     pub step: usize,
     /// Step that produced it (`0` for the start).
     pub ds: f64,
-    /// Newton iterations of its correction.
+    /// Iterations (linear solves, chord or Newton) of its correction.
     pub newton_iterations: usize,
     /// Floquet multipliers (if `detect.floquet`).
     pub multipliers: Option<Multipliers>,
@@ -203,7 +210,14 @@ fn max_abs(v: &[f64]) -> f64 {
     v.iter().fold(0.0, |m, x| m.max(x.abs()))
 }
 
-/// Newton on the collocation system from `x0`.
+/// Newton on the collocation system from `x0` (chord iterations).
+///
+/// The matrix is the condensed Jacobian `jac` (the previous point's, when
+/// the caller has it) or the Jacobian at `x0`; it is recomputed at the
+/// current iterate whenever an update contracts by less than a factor
+/// `CHORD_RATE` (or the residual grows), so the iteration turns into
+/// Newton's where the chord is slow.
+#[allow(clippy::too_many_arguments)]
 fn newton<P: Problem>(
     problem: &P,
     s: &Scheme,
@@ -213,67 +227,127 @@ fn newton<P: Problem>(
     phase: &PhaseRef,
     last: &LastRow<'_>,
     w: &[f64],
-) -> Result<(Vec<f64>, usize)>
+    jac: Option<&Arc<Condensed>>,
+) -> Result<(Vec<f64>, usize, bool)>
 where
     DefaultAllocator: DimAllocator<P::N>,
 {
+    const CHORD_RATE: f64 = 0.25;
+    let border = border_rows(template, s, phase, last);
     let mut x = x0.to_vec();
-    let mut res = f64::INFINITY;
+    let mut o = unpack(template, &x);
+    let factor = |o: &Orbit| -> Result<Solver> { Solver::new(Arc::new(Condensed::at(problem, o, s)?), &border) };
+    let (mut solver, mut fresh) = match jac.filter(|c| c.fits(template)) {
+        Some(c) => (Solver::new(c.clone(), &border)?, false),
+        None => (factor(&o)?, true),
+    };
+    let mut f = condensed::residual(problem, &o, s, phase, last)?;
+    let f0 = if fresh { Vec::new() } else { f.clone() };
+    let res0 = max_abs(&f);
+    // The predictor step `‖x0 − X(template)‖_W`.
+    let ds_w = {
+        let d: Vec<f64> = x0.iter().zip(pack(template)).map(|(a, b)| a - b).collect();
+        wdot(w, &d, &d).sqrt()
+    };
+    let mut res = res0;
+    let mut prev_step = f64::INFINITY;
+    let mut refreshed = false;
     for it in 1..=set.newton_max_iter {
-        let o = unpack(template, &x);
-        let sys = assemble(problem, &o, s, phase, last, true)?;
-        let lu = SparseLu::new(x.len(), &sys.triplets)?;
-        let rhs: Vec<f64> = sys.f.iter().map(|v| -v).collect();
-        let dx = lu.solve(&rhs)?;
+        let rhs: Vec<f64> = f.iter().map(|v| -v).collect();
+        let dx = match solver.solve(&rhs) {
+            Ok(dx) => dx,
+            Err(_) if !fresh => {
+                solver = factor(&o)?;
+                refreshed = true;
+                solver.solve(&rhs)?
+            }
+            Err(e) => return Err(e),
+        };
         for (xi, d) in x.iter_mut().zip(&dx) {
             *xi += d;
         }
-        let o = unpack(template, &x);
-        if !o.is_finite() || o.period <= 0.0 {
-            break;
-        }
-        let f = match assemble(problem, &o, s, phase, last, false) {
-            Ok(sys) => sys.f,
-            Err(_) => break,
-        };
-        res = max_abs(&f);
+        o = unpack(template, &x);
+        let res_prev = res;
+        let new_f = if o.is_finite() && o.period > 0.0 { condensed::residual(problem, &o, s, phase, last).ok() } else { None };
+        res = new_f.as_ref().map_or(f64::INFINITY, |f| max_abs(f));
         let step = wdot(w, &dx, &dx).sqrt();
+        if it == 1 && !fresh && !(res <= CHORD_RATE * res0 && step <= CHORD_RATE * ds_w) {
+            // The previous point's matrix is poor here (e.g. a small orbit
+            // near a Hopf point, whose T column scales with the amplitude):
+            // the update is not small against the predictor step. Discard
+            // it and factorise at the predictor.
+            x.copy_from_slice(x0);
+            o = unpack(template, &x);
+            solver = factor(&o)?;
+            f = f0.clone();
+            res = res0;
+            fresh = true;
+            refreshed = true;
+            continue;
+        }
+        let Some(nf) = new_f else { break };
+        f = nf;
         let scale = 1.0 + wdot(w, &x, &x).sqrt();
         if step <= set.newton_tol * scale && res <= set.residual_tol * (1.0 + o.period) {
-            return Ok((x, it));
+            return Ok((x, it, refreshed));
         }
         if !res.is_finite() || step > 1e6 * scale {
             break;
         }
+        let slow = step > CHORD_RATE * prev_step && step > 10.0 * set.newton_tol * scale;
+        if slow || (res > res_prev && res > set.residual_tol * (1.0 + o.period)) {
+            match factor(&o) {
+                Ok(sv) => {
+                    solver = sv;
+                    fresh = true;
+                    refreshed = true;
+                }
+                Err(_) => break,
+            }
+        } else {
+            fresh = false;
+        }
+        prev_step = step;
     }
     Err(ContinuationError::NewtonFailed { iterations: set.newton_max_iter, residual: res })
 }
 
-/// Unit tangent at a corrected orbit, oriented along `t_prev`, and `T f_x`
-/// at the collocation points.
+/// Unit tangent at a corrected orbit (the null direction of the collocation
+/// rows and the phase row, fixed by `⟨t, t_prev⟩_W = 1` before
+/// normalisation), and the condensed Jacobian at the orbit.
 fn tangent_at<P: Problem>(
     problem: &P,
     s: &Scheme,
     o: &Orbit,
     phase: &PhaseRef,
-    t_prev: &[f64],
+    last: &LastRow<'_>,
     w: &[f64],
-) -> Result<(Vec<f64>, Vec<f64>)>
+) -> Result<(Vec<f64>, Arc<Condensed>)>
 where
     DefaultAllocator: DimAllocator<P::N>,
 {
-    let x = pack(o);
-    let sys = assemble(problem, o, s, phase, &LastRow::Arclength { pred: &x, tangent: t_prev, weights: w }, true)?;
-    let lu = SparseLu::new(x.len(), &sys.triplets)?;
-    let mut rhs = vec![0.0; x.len()];
-    rhs[x.len() - 1] = 1.0;
-    let mut t = lu.solve(&rhs)?;
+    let cond = Arc::new(Condensed::at(problem, o, s)?);
+    let solver = Solver::new(cond.clone(), &border_rows(o, s, phase, last))?;
+    let dim = o.u.len() + 2;
+    let mut rhs = vec![0.0; dim];
+    rhs[dim - 1] = 1.0;
+    let mut t = solver.solve(&rhs)?;
     let nrm = wdot(w, &t, &t).sqrt();
     if !(nrm > 0.0) || !nrm.is_finite() {
         return Err(ContinuationError::SingularJacobian { context: "orbit tangent" });
     }
     t.iter_mut().for_each(|v| *v /= nrm);
-    Ok((t, sys.tfx))
+    Ok((t, cond))
+}
+
+/// Multipliers from the condensed Jacobian at the orbit.
+fn multipliers_condensed(cond: &Condensed) -> Result<Multipliers> {
+    let mono = cond.monodromy()?;
+    let ev = floquet::eigenvalues(&mono)?;
+    if ev.iter().any(|c| !c.re.is_finite() || !c.im.is_finite()) {
+        return Err(ContinuationError::EigenFailed { reason: "non-finite Floquet multiplier".into() });
+    }
+    Ok(floquet::split_multipliers(ev))
 }
 
 fn multipliers_of(o: &Orbit, s: &Scheme, tfx: &[f64]) -> Result<(Multipliers, DMatrix<f64>, Vec<DMatrix<f64>>)> {
@@ -294,9 +368,7 @@ where
 {
     check_orbit(problem, orbit)?;
     let s = Scheme::new(orbit.ncol);
-    let phase = PhaseRef::new(orbit, &s);
-    let sys = assemble(problem, orbit, &s, &phase, &LastRow::FixedP(orbit.p), true)?;
-    Ok(multipliers_of(orbit, &s, &sys.tfx)?.0)
+    multipliers_condensed(&Condensed::at(problem, orbit, &s)?)
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -333,6 +405,9 @@ struct State {
     phase: PhaseRef,
     weights: Vec<f64>,
     tests: Tests,
+    /// The condensed Jacobian at `point.orbit` (the chord matrix of the next
+    /// correction; `None` after a change of mesh).
+    jac: Option<Arc<Condensed>>,
 }
 
 /// Pseudo-arclength continuation of periodic orbits, one [`OrbitPoint`] per
@@ -394,11 +469,11 @@ impl<'a, P: Problem> OrbitContinuation<'a, P>
 where
     DefaultAllocator: DimAllocator<P::N>,
 {
-    fn build(problem: &'a P, settings: OrbitSettings, orbit: Orbit, tangent: Vec<f64>, iters: usize, tfx: Vec<f64>) -> Result<Self> {
+    fn build(problem: &'a P, settings: OrbitSettings, orbit: Orbit, tangent: Vec<f64>, iters: usize, jac: Arc<Condensed>) -> Result<Self> {
         let scheme = Scheme::new(orbit.ncol);
         let phase = PhaseRef::new(&orbit, &scheme);
         let weights = norm_weights(&orbit, &settings);
-        let multipliers = if settings.detect.floquet { Some(multipliers_of(&orbit, &scheme, &tfx)?.0) } else { None };
+        let multipliers = if settings.detect.floquet { Some(multipliers_condensed(&jac)?) } else { None };
         let stable = multipliers.as_ref().map(|m| m.unstable(settings.stability_tol) == 0);
         let tests = tests_of(&tangent, multipliers.as_ref());
         let point = OrbitPoint {
@@ -416,7 +491,7 @@ where
         Ok(OrbitContinuation {
             problem,
             scheme,
-            last: Some(State { point: point.clone(), phase, weights, tests }),
+            last: Some(State { point: point.clone(), phase, weights, tests, jac: Some(jac) }),
             pending: Some(point),
             ds,
             steps: 0,
@@ -458,20 +533,16 @@ where
         let scheme = Scheme::new(o.ncol);
         let phase = PhaseRef::new(&o, &scheme);
         let w = norm_weights(&o, &settings);
-        let (x, iters) = newton(problem, &scheme, &settings, &o, &pack(&o), &phase, &LastRow::FixedP(o.p), &w).map_err(|e| match e {
+        let (x, iters, _) = newton(problem, &scheme, &settings, &o, &pack(&o), &phase, &LastRow::FixedP(o.p), &w, None).map_err(|e| match e {
             ContinuationError::NewtonFailed { residual, .. } => ContinuationError::StartOffBranch { p: o.p, residual },
             e => e,
         })?;
         let o = unpack(&o, &x);
         let phase = PhaseRef::new(&o, &scheme);
-        let sys = assemble(problem, &o, &scheme, &phase, &LastRow::FixedP(o.p), true)?;
-        let lu = SparseLu::new(x.len(), &sys.triplets)?;
-        let mut rhs = vec![0.0; x.len()];
-        rhs[x.len() - 1] = 1.0;
-        let mut t = lu.solve(&rhs)?;
-        let nrm = wdot(&w, &t, &t).sqrt() * settings.direction.sign();
-        t.iter_mut().for_each(|v| *v /= nrm);
-        Self::build(problem, settings, o, t, iters, sys.tfx)
+        let (mut t, jac) = tangent_at(problem, &scheme, &o, &phase, &LastRow::FixedP(o.p), &w)?;
+        let sign = settings.direction.sign();
+        t.iter_mut().for_each(|v| *v *= sign);
+        Self::build(problem, settings, o, t, iters, jac)
     }
 
     /// Start from one period of a time series `(tᵢ, xᵢ)`, `t` increasing,
@@ -630,13 +701,15 @@ where
         let guess = unpack(&base, &pred);
         let phase = PhaseRef::new(&guess, &scheme);
         let last = LastRow::Arclength { pred: &pred, tangent: &tm, weights: &w };
-        let (x, iters) = newton(problem, &scheme, &settings, &base, &pred, &phase, &last, &w).map_err(|e| match e {
+        let (x, iters, _) = newton(problem, &scheme, &settings, &base, &pred, &phase, &last, &w, None).map_err(|e| match e {
             ContinuationError::NewtonFailed { residual, .. } => ContinuationError::StartOffBranch { p: base.p, residual },
             e => e,
         })?;
         let o = unpack(&base, &x);
-        let (t, tfx) = tangent_at(problem, &scheme, &o, &phase, &tm, &w)?;
-        Self::build(problem, settings, o, t, iters, tfx)
+        let xo = pack(&o);
+        let phase = PhaseRef::new(&o, &scheme);
+        let (t, jac) = tangent_at(problem, &scheme, &o, &phase, &LastRow::Arclength { pred: &xo, tangent: &tm, weights: &w }, &w)?;
+        Self::build(problem, settings, o, t, iters, jac)
     }
 
     /// The settings in use.
@@ -650,23 +723,28 @@ where
     }
 
     /// Correct at arclength `s` from the state `st`.
-    fn correct_at(&self, st: &State, s: f64) -> Result<(OrbitPoint, PhaseRef, Tests, Vec<DMatrix<f64>>)> {
+    fn correct_at(&self, st: &State, s: f64) -> Result<(OrbitPoint, PhaseRef, Tests, Arc<Condensed>, bool)> {
         let o0 = &st.point.orbit;
         let x0 = pack(o0);
         let pred: Vec<f64> = x0.iter().zip(&st.point.tangent).map(|(x, t)| x + s * t).collect();
         let last = LastRow::Arclength { pred: &pred, tangent: &st.point.tangent, weights: &st.weights };
-        let (x, iters) = newton(self.problem, &self.scheme, &self.settings, o0, &pred, &st.phase, &last, &st.weights)?;
+        let (x, iters, refreshed) = newton(self.problem, &self.scheme, &self.settings, o0, &pred, &st.phase, &last, &st.weights, st.jac.as_ref())?;
+        // An easy correction (the step may grow): ≤ 3 iterations, or a
+        // chord that kept the previous point's matrix and converged at a
+        // rate ≤ CHORD_RATE throughout, or an orbit within 0.1 Δs of the
+        // predictor (the predictor was good; the iterations only polish).
+        let corr: Vec<f64> = x.iter().zip(&pred).map(|(a, b)| a - b).collect();
+        let near = wdot(&st.weights, &corr, &corr).sqrt() <= 0.1 * s.abs();
+        let easy = iters <= 3 || near || (st.jac.is_some() && !refreshed && iters <= 5);
         let o = unpack(o0, &x);
-        let (t, tfx) = tangent_at(self.problem, &self.scheme, &o, &st.phase, &st.point.tangent, &st.weights)?;
-        let (multipliers, blocks) = if self.settings.detect.floquet {
-            let (m, _, b) = multipliers_of(&o, &self.scheme, &tfx)?;
-            (Some(m), b)
-        } else {
-            (None, Vec::new())
-        };
+        // The tangent's phase row is the next correction's (against this
+        // orbit): the predictor then carries no spurious time shift.
+        let phase = PhaseRef::new(&o, &self.scheme);
+        let last = LastRow::Arclength { pred: &x, tangent: &st.point.tangent, weights: &st.weights };
+        let (t, jac) = tangent_at(self.problem, &self.scheme, &o, &phase, &last, &st.weights)?;
+        let multipliers = if self.settings.detect.floquet { Some(multipliers_condensed(&jac)?) } else { None };
         let stable = multipliers.as_ref().map(|m| m.unstable(self.settings.stability_tol) == 0);
         let tests = tests_of(&t, multipliers.as_ref());
-        let phase = PhaseRef::new(&o, &self.scheme);
         let point = OrbitPoint {
             orbit: o,
             tangent: t,
@@ -678,7 +756,7 @@ where
             stable,
             bifurcations: Vec::new(),
         };
-        Ok((point, phase, tests, blocks))
+        Ok((point, phase, tests, jac, easy))
     }
 
     /// Locate a zero of test `which` between `st` (s = 0) and `s1`.
@@ -697,7 +775,7 @@ where
             if !s.is_finite() || s <= a.min(b) || s >= a.max(b) {
                 s = 0.5 * (a + b);
             }
-            let (pt, _, tests, _) = match self.correct_at(st, s) {
+            let (pt, _, tests, _, _) = match self.correct_at(st, s) {
                 Ok(v) => v,
                 Err(_) => break,
             };
@@ -747,7 +825,7 @@ where
                 return Err(ContinuationError::StepCollapsed { p: st.point.orbit.p, ds: self.ds });
             }
             let ds = self.ds;
-            let (mut pt, phase, tests, _) = match self.correct_at(&st, ds) {
+            let (mut pt, phase, tests, jac, easy) = match self.correct_at(&st, ds) {
                 Ok(v) => v,
                 Err(_) => {
                     self.ds *= 0.5;
@@ -776,7 +854,7 @@ where
                 }
             }
             pt.bifurcations.sort_by(|x, y| x.arclength.total_cmp(&y.arclength));
-            if pt.newton_iterations <= 3 {
+            if easy {
                 self.ds = (self.ds * self.settings.step_growth).min(self.settings.ds_max);
             } else if pt.newton_iterations * 10 >= self.settings.newton_max_iter * 7 {
                 self.ds *= 0.5;
@@ -786,6 +864,7 @@ where
             let mut base = pt.clone();
             let mut weights = st.weights.clone();
             let mut phase = phase;
+            let mut jac = Some(jac);
             if self.settings.adapt_every > 0 && (pt.step % self.settings.adapt_every) == 0 {
                 if let Ok((o, t)) = adapt_mesh(&pt.orbit, &pt.tangent) {
                     base.orbit = o;
@@ -794,9 +873,10 @@ where
                     let nrm = wdot(&weights, &base.tangent, &base.tangent).sqrt();
                     base.tangent.iter_mut().for_each(|v| *v /= nrm);
                     phase = PhaseRef::new(&base.orbit, &self.scheme);
+                    jac = None;
                 }
             }
-            self.last = Some(State { point: base, phase, weights, tests });
+            self.last = Some(State { point: base, phase, weights, tests, jac });
             return Ok(pt);
         }
     }
@@ -961,9 +1041,7 @@ where
     let o = &pd.orbit;
     check_orbit(problem, o)?;
     let s = Scheme::new(o.ncol);
-    let phase = PhaseRef::new(o, &s);
-    let sys = assemble(problem, o, &s, &phase, &LastRow::FixedP(o.p), true)?;
-    let (m, mono, blocks) = multipliers_of(o, &s, &sys.tfx)?;
+    let (m, mono, blocks) = multipliers_of(o, &s, &tfx_at(problem, o, &s)?)?;
     let mu = m
         .nontrivial
         .iter()
