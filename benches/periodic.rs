@@ -4,33 +4,22 @@
 //!
 //! * the printed model's orbit family from its Hopf point at alpha = 0.4,
 //!   NCOL = 4, at NTST = 20, 50 and 100 (the cost is linear in NTST);
-//! * a textbook problem: the Lorenz system's unstable family from the
-//!   subcritical Hopf point at rho = 470/19, NTST = 50, NCOL = 4.
+//! * a textbook problem: the Brusselator (A = 1) family from its Hopf
+//!   point at B = 2, NTST = 50, NCOL = 4.
 
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
-use nalgebra::{allocator::Allocator, Const, DefaultAllocator, OVector, Vector3};
+use nalgebra::{DefaultAllocator, Vector2};
 use nanoswim::analysis::orbit::hopf_orbit_family;
 use nanoswim::analysis::SwimmerProblem;
 use nanoswim::continuation::periodic::{OrbitContinuation, OrbitSettings};
-use nanoswim::continuation::{first_lyapunov_coefficient, DualScalar, Problem};
+use nanoswim::continuation::{first_lyapunov_coefficient, Problem};
 use nanoswim::model::{ModelVariant, Params, Swimmer};
 use std::hint::black_box;
 
-/// Lorenz system, sigma = 10, b = 8/3, parameter rho.
-struct Lorenz;
-impl Problem for Lorenz {
-    type N = Const<3>;
-    fn dim(&self) -> Const<3> {
-        Const::<3>
-    }
-    fn residual<D: DualScalar>(&self, x: &OVector<D, Const<3>>, rho: D) -> OVector<D, Const<3>>
-    where
-        DefaultAllocator: Allocator<Const<3>>,
-    {
-        let b = D::from(8.0 / 3.0);
-        OVector::<D, Const<3>>::new((x[1] - x[0]) * 10.0, x[0] * (rho - x[2]) - x[1], x[0] * x[1] - b * x[2])
-    }
-}
+#[path = "../tests/common/problems.rs"]
+#[allow(dead_code)]
+mod problems;
+use problems::Brusselator;
 
 /// Time one step after `start` (the start point itself is returned first, untimed work).
 fn step<P: Problem>(b: &mut criterion::Bencher<'_>, pb: &P, start: &nanoswim::continuation::periodic::Orbit, settings: &OrbitSettings)
@@ -61,15 +50,13 @@ fn bench(c: &mut Criterion) {
             step(b, &pb, &start.orbit, &settings)
         });
     }
-    let rho_h: f64 = 470.0 / 19.0;
-    let cc = (8.0 / 3.0 * (rho_h - 1.0)).sqrt();
-    let x0 = Vector3::new(cc, cc, rho_h - 1.0);
-    let omega = (1760.0f64 / 19.0).sqrt();
-    let l1 = first_lyapunov_coefficient(&Lorenz, &x0, rho_h, omega).unwrap();
-    let settings = OrbitSettings { ntst: 50, ncol: 4, max_steps: 3, ds: 0.05, ds_max: 0.05, ..Default::default() };
-    let fam = OrbitContinuation::from_hopf(&Lorenz, &x0, rho_h, omega, Some(l1), 1e-2, settings.clone()).unwrap().run();
+    // Brusselator (A = 1): Hopf point at B = 2, equilibrium (1, 2), omega = 1.
+    let pb = Brusselator { a: 1.0 };
+    let l1 = first_lyapunov_coefficient(&pb, &Vector2::new(1.0, 2.0), 2.0, 1.0).unwrap();
+    let settings = OrbitSettings { ntst: 50, ncol: 4, max_steps: 3, ds: 0.01, ds_max: 0.01, ..Default::default() };
+    let fam = OrbitContinuation::from_hopf(&pb, &Vector2::new(1.0, 2.0), 2.0, 1.0, Some(l1), 1e-2, settings.clone()).unwrap().run();
     let start = fam.points.last().unwrap().orbit.clone();
-    group.bench_function("orbit step (Lorenz, NTST 50, NCOL 4, with multipliers)", |b| step(b, &Lorenz, &start, &settings));
+    group.bench_function("orbit step (Brusselator, NTST 50, NCOL 4, with multipliers)", |b| step(b, &pb, &start, &settings));
     group.finish();
 }
 
