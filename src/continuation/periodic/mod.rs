@@ -413,11 +413,14 @@ struct State {
 /// Pseudo-arclength continuation of periodic orbits, one [`OrbitPoint`] per
 /// [`Iterator::next`] (the first is the corrected start).
 ///
-/// Each step: predictor `X_pred = X₀ + Δs X₀'`; Newton on the collocation
-/// system with the pseudo-arclength row; new tangent from the same matrix
-/// with right-hand side `(0, …, 0, 1)`, normalised; step halved on a
+/// Each step: predictor `X_pred = X₀ + Δs X₀'`; chord/Newton corrector on
+/// the condensed collocation system with the pseudo-arclength row (module
+/// docs); new tangent from the Jacobian at the corrected orbit with
+/// right-hand side `(0, …, 0, 1)`, normalised; step halved on a
 /// Newton failure or a turn above `max_angle` (`StepCollapsed` below
-/// `ds_min`), grown by `step_growth` after ≤ 3 iterations; multipliers and
+/// `ds_min`), grown by `step_growth` after an easy correction (≤ 3
+/// iterations, a chord that never refactorised in ≤ 5, or an orbit within
+/// `0.1 Δs` of the predictor); multipliers and
 /// test functions at the new point, sign changes located. The run stops at
 /// `max_steps`, outside `[p_min, p_max]`, above `period_max`, or on an error.
 pub struct OrbitContinuation<'a, P: Problem>
