@@ -1,33 +1,62 @@
-//! Timing of one periodic-orbit continuation step (predictor, Newton on the
-//! collocation system by sparse LU, tangent, Floquet multipliers, test
-//! functions) on the printed model's orbit family from its Hopf point at
-//! alpha = 0.4, NTST = 50, NCOL = 4.
+//! Timing of one periodic-orbit continuation step (predictor, chord/Newton
+//! corrector on the condensed collocation system, tangent, Floquet
+//! multipliers, test functions):
+//!
+//! * the printed model's orbit family from its Hopf point at alpha = 0.4,
+//!   NCOL = 4, at NTST = 20, 50 and 100 (the cost is linear in NTST);
+//! * a textbook problem: the Brusselator (A = 1) family from its Hopf
+//!   point at B = 2, NTST = 50, NCOL = 4.
 
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
+use nalgebra::{DefaultAllocator, Vector2};
 use nanoswim::analysis::orbit::hopf_orbit_family;
 use nanoswim::analysis::SwimmerProblem;
 use nanoswim::continuation::periodic::{OrbitContinuation, OrbitSettings};
+use nanoswim::continuation::{first_lyapunov_coefficient, Problem};
 use nanoswim::model::{ModelVariant, Params, Swimmer};
 use std::hint::black_box;
 
+#[path = "../tests/common/problems.rs"]
+#[allow(dead_code)]
+mod problems;
+use problems::Brusselator;
+
+/// Time one step after `start` (the start point itself is returned first, untimed work).
+fn step<P: Problem>(b: &mut criterion::Bencher<'_>, pb: &P, start: &nanoswim::continuation::periodic::Orbit, settings: &OrbitSettings)
+where
+    DefaultAllocator: nanoswim::continuation::DimAllocator<P::N>,
+{
+    b.iter_batched(
+        || {
+            let mut cont = OrbitContinuation::from_orbit(pb, start, settings.clone()).unwrap();
+            let _ = cont.next();
+            cont
+        },
+        |mut cont| black_box(cont.next().unwrap().unwrap().orbit.period),
+        BatchSize::SmallInput,
+    )
+}
+
 fn bench(c: &mut Criterion) {
     let sw = Swimmer::new(Params::paper_simplified(0.4, 1.0).unwrap(), ModelVariant::PaperPrinted).unwrap();
-    let settings = OrbitSettings { ntst: 50, ncol: 4, max_steps: 3, ds: 0.01, ds_max: 0.01, ..Default::default() };
-    let fam = hopf_orbit_family(&sw, 100.0, 1e-3, settings.clone()).unwrap();
-    let start = fam.orbits.last().unwrap();
-    let pb = SwimmerProblem::new(sw, start.chart);
     let mut group = c.benchmark_group("periodic");
-    group.sample_size(20);
-    group.bench_function("orbit step (swimmer, NTST 50, NCOL 4, with multipliers)", |b| {
-        b.iter_batched(
-            || OrbitContinuation::from_orbit(&pb, &start.orbit, settings.clone()).unwrap(),
-            |mut cont| {
-                let _ = cont.next();
-                black_box(cont.next().unwrap().unwrap().orbit.period)
-            },
-            BatchSize::SmallInput,
-        )
-    });
+    group.sample_size(30);
+    for ntst in [20usize, 50, 100] {
+        let settings = OrbitSettings { ntst, ncol: 4, max_steps: 3, ds: 0.01, ds_max: 0.01, ..Default::default() };
+        let fam = hopf_orbit_family(&sw, 100.0, 1e-3, settings.clone()).unwrap();
+        let start = fam.orbits.last().unwrap();
+        let pb = SwimmerProblem::new(sw, start.chart);
+        group.bench_function(format!("orbit step (swimmer, NTST {ntst}, NCOL 4, with multipliers)"), |b| {
+            step(b, &pb, &start.orbit, &settings)
+        });
+    }
+    // Brusselator (A = 1): Hopf point at B = 2, equilibrium (1, 2), omega = 1.
+    let pb = Brusselator { a: 1.0 };
+    let l1 = first_lyapunov_coefficient(&pb, &Vector2::new(1.0, 2.0), 2.0, 1.0).unwrap();
+    let settings = OrbitSettings { ntst: 50, ncol: 4, max_steps: 3, ds: 0.01, ds_max: 0.01, ..Default::default() };
+    let fam = OrbitContinuation::from_hopf(&pb, &Vector2::new(1.0, 2.0), 2.0, 1.0, Some(l1), 1e-2, settings.clone()).unwrap().run();
+    let start = fam.points.last().unwrap().orbit.clone();
+    group.bench_function("orbit step (Brusselator, NTST 50, NCOL 4, with multipliers)", |b| step(b, &pb, &start, &settings));
     group.finish();
 }
 
