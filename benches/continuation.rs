@@ -1,10 +1,57 @@
 //! Timing of one continuation step (predictor, corrector, tangent, stability,
-//! test functions) and of one stability evaluation on a 4-D fixed-size field.
+//! test functions) and of one stability evaluation on a 4-D fixed-size field,
+//! and of one step on the dense `Dyn` path: 1-D Bratu at n = 10, 100, 400.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use nalgebra::{allocator::Allocator, Const, DefaultAllocator, OVector, Vector4};
+use nalgebra::{allocator::Allocator, Const, DVector, DefaultAllocator, Dyn, OVector, Vector4};
 use nanoswim::continuation::*;
 use std::hint::black_box;
+use std::time::Duration;
+
+/// 1-D Bratu `u'' + λ e^u = 0` on (0, 1), `u(0) = u(1) = 0`, `n` interior
+/// points (the dense `Dyn` path: LU and eigenvalues of an `n × n` matrix).
+struct Bratu {
+    n: usize,
+}
+impl Problem for Bratu {
+    type N = Dyn;
+    fn dim(&self) -> Dyn {
+        Dyn(self.n)
+    }
+    fn residual<D: DualScalar>(&self, u: &OVector<D, Dyn>, lambda: D) -> OVector<D, Dyn>
+    where
+        DefaultAllocator: Allocator<Dyn>,
+    {
+        let n = self.n;
+        let h2 = ((n + 1) as f64).powi(2);
+        OVector::<D, Dyn>::from_fn(n, |i, _| {
+            let left = if i == 0 { D::from(0.0) } else { u[i - 1] };
+            let right = if i + 1 == n { D::from(0.0) } else { u[i + 1] };
+            (left + right - u[i] * 2.0) * h2 + lambda * u[i].exp()
+        })
+    }
+}
+
+/// Steps along the lower Bratu branch from λ = 0 (restarted after its fold),
+/// stability and all test functions on.
+fn bratu_steps(c: &mut Criterion, n: usize) {
+    let pr = Bratu { n };
+    let s = || ContinuationSettings { ds: 0.1, ds_max: 0.4, max_steps: usize::MAX, ..ContinuationSettings::within(-0.1, 4.0) };
+    let start = || Continuation::new(&pr, &DVector::zeros(n), 0.0, s()).unwrap();
+    let mut cont = start();
+    let mut g = c.benchmark_group("dense Dyn");
+    g.sample_size(10).measurement_time(Duration::from_secs(3)).warm_up_time(Duration::from_secs(1));
+    g.bench_function(format!("continuation step 1-D Bratu n={n} (with stability)"), |b| {
+        b.iter(|| match cont.next_point() {
+            Some(Ok(pt)) if pt.tangent_p > 0.0 => black_box(pt.p),
+            _ => {
+                cont = start();
+                0.0
+            }
+        })
+    });
+    g.finish();
+}
 
 /// A damped pendulum coupled to a linear oscillator, forced by a constant torque p.
 struct Field4;
@@ -49,6 +96,9 @@ fn bench(c: &mut Criterion) {
     c.bench_function("linearize (n=4, 5 Dual64 sweeps)", |b| {
         b.iter(|| black_box(linearize(&pr, black_box(&Vector4::new(0.3, 0.0, 0.05, 0.0)), 0.29).fx[(1, 0)]))
     });
+    for n in [10, 100, 400] {
+        bratu_steps(c, n);
+    }
 }
 
 criterion_group!(benches, bench);

@@ -1,7 +1,8 @@
 //! The engine on the swimmer (`SwimmerProblem`, alpha = 1, simplified
 //! parameters, first-principles variant): one continuation step with
 //! stability, one stability evaluation, the pieces of a step, and a whole
-//! helical branch from omega_0 to omega = 100.
+//! helical branch from omega_0 to omega = 100, 1000 and 1e4 (default
+//! settings: continuation in ln omega, stability and detection on).
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::{Const, Vector4};
@@ -70,12 +71,16 @@ fn bench(c: &mut Criterion) {
 
     let mut g = c.benchmark_group("swimmer branch");
     g.sample_size(10).measurement_time(Duration::from_secs(5)).warm_up_time(Duration::from_secs(1));
-    g.bench_function("helical branch omega_0 -> 100 (alpha = 1)", |b| {
-        b.iter(|| {
-            let br = continue_branch(&sw, bp.chart, start.clone(), &cs).unwrap();
-            black_box(br.points.len())
-        })
-    });
+    for omega_max in [100.0, 1000.0, 1e4] {
+        let cs = ContinuationSettings { p_max: omega_max, ..cs.clone() };
+        let n = continue_branch(&sw, bp.chart, start.clone(), &cs).unwrap().points.len();
+        g.bench_function(format!("helical branch omega_0 -> {omega_max} (alpha = 1, {n} points)"), |b| {
+            b.iter(|| {
+                let br = continue_branch(&sw, bp.chart, start.clone(), &cs).unwrap();
+                black_box(br.points.len())
+            })
+        });
+    }
     g.finish();
 }
 

@@ -26,6 +26,11 @@ pub struct DiagramSettings {
     /// or up to this bound.
     pub search_max: f64,
     /// Engine settings (`p_min`, `p_max` are set from the two fields above).
+    /// Default: continuation in `omega`, `ds = 0.01`, `ds_max = 0.25`,
+    /// `max_steps = 5000`. With
+    /// [`crate::continuation::ParameterMap::Log`] (continuation in
+    /// `ln omega`) a helical branch from `omega_0` to `omega = 1e5` takes
+    /// about 70 steps.
     pub continuation: ContinuationSettings,
 }
 

@@ -9,9 +9,90 @@ use super::newton::{correct_arclength, correct_fixed_p, residual_ok, tangent, Co
 use super::fold::locate_fold;
 use super::point::{Accuracy, Bifurcation, BifurcationKind, Branch, Point, StopReason};
 use super::problem::{DimAllocator, Problem, StateDim};
-use super::settings::ContinuationSettings;
+use super::settings::{ContinuationSettings, ParameterMap, StepControl};
 use super::stability::stability;
-use nalgebra::{DefaultAllocator, OVector};
+use super::derivatives::Linearization;
+use nalgebra::{allocator::Allocator, DefaultAllocator, OVector};
+
+/// The problem as the engine sees it under the settings' [`ParameterMap`]:
+/// `g(x, q) = f(x, p(q))` with `p(q) = q` or `p(q) = e^q`.
+pub(crate) struct Mapped<'a, P> {
+    inner: &'a P,
+    map: ParameterMap,
+}
+
+impl<P: Problem> Mapped<'_, P> {
+    /// `p(q)`.
+    #[inline]
+    fn to_p(&self, q: f64) -> f64 {
+        match self.map {
+            ParameterMap::Linear => q,
+            ParameterMap::Log => q.exp(),
+        }
+    }
+    /// `q(p)`.
+    #[inline]
+    fn to_q(&self, p: f64) -> f64 {
+        match self.map {
+            ParameterMap::Linear => p,
+            ParameterMap::Log => p.ln(),
+        }
+    }
+    /// `dp/dq` at `q`.
+    #[inline]
+    fn dp_dq(&self, q: f64) -> f64 {
+        match self.map {
+            ParameterMap::Linear => 1.0,
+            ParameterMap::Log => q.exp(),
+        }
+    }
+}
+
+impl<P: Problem> Problem for Mapped<'_, P> {
+    type N = P::N;
+    fn dim(&self) -> P::N {
+        self.inner.dim()
+    }
+    fn residual<D: super::problem::DualScalar>(&self, x: &OVector<D, P::N>, q: D) -> OVector<D, P::N>
+    where
+        DefaultAllocator: Allocator<P::N>,
+    {
+        match self.map {
+            ParameterMap::Linear => self.inner.residual(x, q),
+            ParameterMap::Log => self.inner.residual(x, q.exp()),
+        }
+    }
+    #[inline]
+    fn linearize(&self, x: &OVector<f64, P::N>, q: f64) -> Linearization<P::N>
+    where
+        DefaultAllocator: DimAllocator<P::N>,
+    {
+        match self.map {
+            ParameterMap::Linear => self.inner.linearize(x, q),
+            ParameterMap::Log => {
+                let p = q.exp();
+                let mut lin = self.inner.linearize(x, p);
+                lin.fp *= p;
+                lin
+            }
+        }
+    }
+    fn validate(&self, x: &OVector<f64, P::N>, q: f64) -> std::result::Result<(), String>
+    where
+        DefaultAllocator: Allocator<P::N>,
+    {
+        self.inner.validate(x, self.to_p(q))
+    }
+    fn state_weights(&self) -> Option<OVector<f64, P::N>>
+    where
+        DefaultAllocator: Allocator<P::N>,
+    {
+        self.inner.state_weights()
+    }
+    fn name(&self) -> &str {
+        self.inner.name()
+    }
+}
 
 /// A point on a branch together with a tangent, from which a continuation can
 /// start without correction at fixed `p` (e.g. the output of
@@ -70,9 +151,17 @@ where
 ///    exceeds `max_angle`, or if the secant `z − z₀` makes an angle larger
 ///    than `max_angle` with `τ₀` or with `τ` (the corrector jumped to another
 ///    branch: parallel tangents, oblique secant), `Δs` is halved and the step retried
-///    ([`ContinuationError::StepCollapsed`] below `ds_min`); after an easy
-///    correction (≤ 3 iterations) `Δs ← min(step_growth Δs, ds_max)`, after a
-///    hard one (≥ 70 % of `newton_max_iter`) `Δs ← Δs / 2`;
+///    ([`ContinuationError::StepCollapsed`] below `ds_min`). An accepted
+///    step sets the next one by [`crate::continuation::StepControl`]: with
+///    `Iterations` (default) after an easy correction (≤ 3 iterations)
+///    `Δs ← min(step_growth Δs, ds_max)`, after a hard one (≥ 70 % of
+///    `newton_max_iter`) `Δs ← Δs / 2`; with `Contraction` from the
+///    corrector's contraction `θ` (its second update over its first,
+///    `∝ Δs²` at the predictor) and the branch's curvature (the tangent
+///    angle `α`, `∝ Δs`), as Deuflhard's and AUTO's controls do:
+///    `Δs ← Δs · r`, `r = min(step_growth, sqrt(contraction_target / θ),
+///    (max_angle / 2) / α)`, at least `1/2`; `r = 1/2` after a hard
+///    correction; clamped to `[ds_min, ds_max]`;
 /// 5. stability (eigenvalues of `f_x`) and the test functions
 ///    (see [`crate::continuation::detection`]) are evaluated, and every sign
 ///    change between `z₀` and `z` is located to `location_tol` in arclength.
@@ -82,6 +171,10 @@ where
 ///    width; the run goes on. A Newton failure in a regular step only halves
 ///    the step; the run ends only when `Δs < ds_min`.
 ///
+/// With [`ParameterMap::Log`] all of this runs in `(x, q = ln p)` (the
+/// arclength, `Δs` and the tangents are those of `(x, q)`); every yielded
+/// point and bifurcation is in `p`, with the unit tangent in `(x, p)`.
+///
 /// The first item is the corrected start point. The iterator ends after
 /// `max_steps` steps, after the first point outside `[p_min, p_max]`, or after
 /// yielding an error.
@@ -89,7 +182,7 @@ pub struct Continuation<'a, P: Problem>
 where
     DefaultAllocator: DimAllocator<P::N>,
 {
-    problem: &'a P,
+    problem: Mapped<'a, P>,
     settings: ContinuationSettings,
     weights: Weights<P::N>,
     last: Option<Point<P::N>>,
@@ -98,6 +191,8 @@ where
     steps: usize,
     stop: Option<StopReason>,
     done: bool,
+    /// Bifurcations and warnings of a [`StartPoint`], attached to the first item.
+    start_extras: Option<(Vec<Bifurcation<P::N>>, Vec<super::detection::BranchWarning>)>,
 }
 
 fn check_dims<N: StateDim>(n: N, v: &OVector<f64, N>) -> Result<()>
@@ -136,18 +231,21 @@ where
                 reason: format!("start parameter {p0} lies outside [p_min, p_max]"),
             });
         }
+        check_log_start(&settings, p0)?;
+        let problem = Mapped { inner: problem, map: settings.parameter_map };
+        let p0 = problem.to_q(p0);
         let weights = Weights::new(problem.state_weights(), nd, settings.theta)?;
-        let c = match correct_fixed_p(problem, x0, p0, &settings, &weights) {
+        let c = match correct_fixed_p(&problem, x0, p0, &settings, &weights) {
             Ok(c) => c,
             Err(ContinuationError::NewtonFailed { residual, .. }) => {
-                return Err(ContinuationError::StartOffBranch { p: p0, residual })
+                return Err(ContinuationError::StartOffBranch { p: problem.to_p(p0), residual })
             }
             Err(e) => return Err(e),
         };
         let moved = weights.norm(&(&c.x - x0), 0.0);
         if moved > settings.max_start_correction {
-            let residual = linearize(problem, x0, p0).f.amax();
-            return Err(ContinuationError::StartOffBranch { p: p0, residual });
+            let residual = linearize(&problem, x0, p0).f.amax();
+            return Err(ContinuationError::StartOffBranch { p: problem.to_p(p0), residual });
         }
         let zero = OVector::<f64, P::N>::zeros_generic(nd, nalgebra::U1);
         let sign = settings.direction.sign();
@@ -173,26 +271,26 @@ where
         {
             return Err(ContinuationError::NonFinite { context: "start point" });
         }
+        check_log_start(&settings, start.p)?;
+        let problem = Mapped { inner: problem, map: settings.parameter_map };
+        let q = problem.to_q(start.p);
         let weights = Weights::new(problem.state_weights(), nd, settings.theta)?;
-        let lin = linearize(problem, &start.x, start.p);
+        let lin = linearize(&problem, &start.x, q);
         if !lin.is_finite() {
             return Err(ContinuationError::NonFinite { context: "residual or Jacobian at the start" });
         }
-        if !residual_ok(&lin, &start.x, start.p, &settings) {
+        if !residual_ok(&lin, &start.x, q, &settings) {
             return Err(ContinuationError::StartOffBranch { p: start.p, residual: lin.f.amax() });
         }
-        let t = tangent(&lin, &start.tangent_x, start.tangent_p, &weights)?;
-        let c = Corrected::at(start.x.clone(), start.p, lin);
+        let t = tangent(&lin, &start.tangent_x, start.tangent_p / problem.dp_dq(q), &weights)?;
+        let c = Corrected::at(start.x.clone(), q, lin);
         let mut me = Self::started(problem, settings, weights, c, t)?;
-        if let Some(pt) = me.pending.as_mut() {
-            pt.bifurcations = start.bifurcations.clone();
-            pt.warnings = start.warnings.clone();
-        }
+        me.start_extras = Some((start.bifurcations.clone(), start.warnings.clone()));
         Ok(me)
     }
 
     /// The run whose first item is the start point `c` with tangent `t`.
-    fn started(problem: &'a P, settings: ContinuationSettings, weights: Weights<P::N>, c: Corrected<P::N>, t: TangentInfo<P::N>) -> Result<Self> {
+    fn started(problem: Mapped<'a, P>, settings: ContinuationSettings, weights: Weights<P::N>, c: Corrected<P::N>, t: TangentInfo<P::N>) -> Result<Self> {
         let mut me = Continuation {
             problem,
             ds: settings.ds,
@@ -203,6 +301,7 @@ where
             steps: 0,
             stop: None,
             done: false,
+            start_extras: None,
         };
         let pt = me.make_point(c, t.tx, t.tp, t.det_sign, 0.0, 0, 0.0)?;
         me.pending = Some(pt);
@@ -251,7 +350,7 @@ where
     /// distance.
     fn refine_fold(&self, b: &mut Bifurcation<P::N>, ds: f64) {
         let (s, w) = (&self.settings, &self.weights);
-        let Ok(fp) = locate_fold(self.problem, &b.x, b.p, &b.tangent_x, s, w) else {
+        let Ok(fp) = locate_fold(&self.problem, &b.x, b.p, &b.tangent_x, s, w) else {
             b.located = false;
             return;
         };
@@ -287,6 +386,80 @@ where
         }
     }
 
+    /// The point at the first requested value ([`ContinuationSettings::user_values`])
+    /// in `(p(prev), p(c)]`, by Newton at fixed `p` from the interpolation
+    /// between `prev` and `c`, with its tangent and its arclength from
+    /// `prev`; `None` if there is none or its correction fails or lands
+    /// farther than the step from the interpolation.
+    fn user_point(&self, prev: &Point<P::N>, c: &Corrected<P::N>, ds: f64) -> Option<(Corrected<P::N>, TangentInfo<P::N>, f64)> {
+        let (s, w) = (&self.settings, &self.weights);
+        // in p, with a point already at a requested value read as exactly that value
+        let (p0, p1) = (self.external_p(prev.p), self.external_p(c.p));
+        let crossed = |v: f64| if p1 > p0 { v > p0 && v <= p1 } else { v < p0 && v >= p1 };
+        let v = s.user_values.iter().copied().filter(|&v| crossed(v)).min_by(|a, b| (a - p0).abs().total_cmp(&(b - p0).abs()))?;
+        let q = self.problem.to_q(v);
+        let frac = (q - prev.p) / (c.p - prev.p);
+        if !frac.is_finite() {
+            return None;
+        }
+        let guess = &prev.x + (&c.x - &prev.x) * frac;
+        let cu = correct_fixed_p(&self.problem, &guess, q, s, w).ok()?;
+        if w.norm(&(&cu.x - &guess), 0.0) > ds {
+            return None;
+        }
+        let tu = tangent(&cu.lin, &prev.tangent_x, prev.tangent_p, w).ok()?;
+        let dsu = w.norm(&(&cu.x - &prev.x), q - prev.p);
+        Some((cu, tu, dsu))
+    }
+
+    /// `p(q)`, exactly a requested value where `q = q(v)`.
+    fn external_p(&self, q: f64) -> f64 {
+        let p = self.problem.to_p(q);
+        if self.problem.map != ParameterMap::Linear {
+            if let Some(&v) = self.settings.user_values.iter().find(|&&v| self.problem.to_q(v) == q) {
+                return v;
+            }
+        }
+        p
+    }
+
+    /// A unit tangent `(t_x, t_q)` in the continued variable as the unit
+    /// tangent in `(x, p)` (the same for [`ParameterMap::Linear`]).
+    fn external_tangent(&self, q: f64, tx: OVector<f64, P::N>, tq: f64) -> (OVector<f64, P::N>, f64) {
+        if self.problem.map == ParameterMap::Linear {
+            return (tx, tq);
+        }
+        let tp = tq * self.problem.dp_dq(q);
+        let nrm = self.weights.norm(&tx, tp);
+        if nrm > 0.0 && nrm.is_finite() {
+            (tx / nrm, tp / nrm)
+        } else {
+            (tx, tp)
+        }
+    }
+
+    /// A point of the run in `p` (the engine works in `q = q(p)`).
+    fn external(&self, mut pt: Point<P::N>) -> Point<P::N> {
+        if self.problem.map == ParameterMap::Linear {
+            return pt;
+        }
+        let q = pt.p;
+        let (tx, tp) = self.external_tangent(q, pt.tangent_x, pt.tangent_p);
+        pt.p = self.external_p(q);
+        pt.tangent_x = tx;
+        pt.tangent_p = tp;
+        for b in pt.bifurcations.iter_mut() {
+            let q = b.p;
+            let (tx, tp) = self.external_tangent(q, std::mem::replace(&mut b.tangent_x, pt.tangent_x.clone()), b.tangent_p);
+            let dpdq = self.problem.dp_dq(q);
+            b.p = self.problem.to_p(q);
+            b.tangent_x = tx;
+            b.tangent_p = tp;
+            b.accuracy.p *= dpdq;
+        }
+        pt
+    }
+
     /// The settings in use.
     pub fn settings(&self) -> &ContinuationSettings {
         &self.settings
@@ -320,7 +493,7 @@ where
         loop {
             let x_pred = &prev.x + &prev.tangent_x * ds;
             let p_pred = prev.p + prev.tangent_p * ds;
-            let attempt = correct_arclength(self.problem, &x_pred, p_pred, &prev.tangent_x, prev.tangent_p, s, w)
+            let attempt = correct_arclength(&self.problem, &x_pred, p_pred, &prev.tangent_x, prev.tangent_p, s, w)
                 .and_then(|c| tangent(&c.lin, &prev.tangent_x, prev.tangent_p, w).map(|t| (c, t)));
             match attempt {
                 Ok((c, t)) => {
@@ -338,23 +511,25 @@ where
                         ds *= 0.5;
                         continue;
                     }
-                    let iters = c.iterations;
+                    let (iters, contraction) = (c.iterations, c.contraction);
+                    let next = next_step(s, ds, iters, contraction, cosang);
+                    let (c, t, ds) = match self.user_point(prev, &c, ds) {
+                        Some((cu, tu, dsu)) => (cu, tu, dsu),
+                        None => (c, t, ds),
+                    };
                     let step = prev.step + 1;
                     let arclength = prev.arclength + ds;
                     let mut pt = self.make_point(c, t.tx, t.tp, t.det_sign, arclength, step, ds)?;
-                    let (mut found, warnings) = detect_between(self.problem, s, w, prev, &pt)?;
+                    let (mut found, warnings) = detect_between(&self.problem, s, w, prev, &pt)?;
                     for b in found.iter_mut().filter(|b| b.kind == BifurcationKind::Fold) {
                         self.refine_fold(b, ds);
                     }
-                    found.retain(|b| b.p >= s.p_min && b.p <= s.p_max);
+                    found.retain(|b| {
+                        let p = self.problem.to_p(b.p);
+                        p >= s.p_min && p <= s.p_max
+                    });
                     pt.bifurcations = found;
                     pt.warnings = warnings;
-                    let mut next = ds;
-                    if iters <= 3 {
-                        next = (ds * s.step_growth).min(s.ds_max);
-                    } else if iters as f64 >= 0.7 * s.newton_max_iter as f64 {
-                        next = (0.5 * ds).max(s.ds_min);
-                    }
                     self.ds = next;
                     return Ok(pt);
                 }
@@ -365,7 +540,7 @@ where
                 ) => {
                     ds *= 0.5;
                     if ds < s.ds_min {
-                        return Err(ContinuationError::StepCollapsed { p: prev.p, ds });
+                        return Err(ContinuationError::StepCollapsed { p: self.problem.to_p(prev.p), ds });
                     }
                 }
                 Err(e) => return Err(e),
@@ -380,7 +555,12 @@ where
         }
         if let Some(pt) = self.pending.take() {
             self.last = Some(pt.clone());
-            return Some(Ok(pt));
+            let mut out = self.external(pt);
+            if let Some((b, w)) = self.start_extras.take() {
+                out.bifurcations = b;
+                out.warnings = w;
+            }
+            return Some(Ok(out));
         }
         if self.stop.is_some() {
             self.done = true;
@@ -389,13 +569,14 @@ where
         match self.advance() {
             Ok(pt) => {
                 self.steps += 1;
-                if pt.p < self.settings.p_min || pt.p > self.settings.p_max {
+                let p = self.problem.to_p(pt.p);
+                if p < self.settings.p_min || p > self.settings.p_max {
                     self.stop = Some(StopReason::ParameterBound);
                 } else if self.steps >= self.settings.max_steps {
                     self.stop = Some(StopReason::MaxSteps);
                 }
                 self.last = Some(pt.clone());
-                Some(Ok(pt))
+                Some(Ok(self.external(pt)))
             }
             Err(e) => {
                 self.stop = Some(StopReason::Error(e.clone()));
@@ -433,6 +614,49 @@ where
     fn next(&mut self) -> Option<Self::Item> {
         self.next_point()
     }
+}
+
+/// The next step after an accepted step `ds` (see [`Continuation`], step 4).
+/// [`StepControl::Iterations`]: the iteration-count rule;
+/// [`StepControl::Contraction`]: `ds · r` with `r = min(step_growth, sqrt(contraction_target / θ), (max_angle / 2) / α)`,
+/// `θ` the corrector's contraction and `α` the angle between the two
+/// tangents, then `r ≥ 1/2`; `r = 1/2` after a hard correction
+/// (`≥ 70 %` of `newton_max_iter`); clamped to `[ds_min, ds_max]`.
+fn next_step(s: &ContinuationSettings, ds: f64, iterations: usize, contraction: f64, cos_angle: f64) -> f64 {
+    let hard = iterations as f64 >= 0.7 * s.newton_max_iter as f64;
+    if s.step_control == StepControl::Iterations {
+        return if iterations <= 3 {
+            (ds * s.step_growth).min(s.ds_max)
+        } else if hard {
+            (0.5 * ds).max(s.ds_min)
+        } else {
+            ds
+        };
+    }
+    let mut r = s.step_growth;
+    if contraction > 0.0 {
+        r = r.min((s.contraction_target / contraction).sqrt());
+    }
+    let angle = cos_angle.clamp(-1.0, 1.0).acos();
+    if angle > 0.0 {
+        r = r.min(0.5 * s.max_angle / angle);
+    }
+    r = r.max(0.5);
+    if hard {
+        r = 0.5;
+    }
+    (ds * r).clamp(s.ds_min, s.ds_max)
+}
+
+/// With [`ParameterMap::Log`] the start parameter must be `> 0`.
+fn check_log_start(settings: &ContinuationSettings, p0: f64) -> Result<()> {
+    if settings.parameter_map == ParameterMap::Log && !(p0 > 0.0) {
+        return Err(ContinuationError::InvalidSettings {
+            field: "parameter_map",
+            reason: format!("ParameterMap::Log continues in ln p: the start parameter {p0} must be > 0"),
+        });
+    }
+    Ok(())
 }
 
 /// Convenience: `Continuation::new(problem, x0, p0, settings)?.run()`.

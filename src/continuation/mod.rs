@@ -90,6 +90,6 @@ pub use hopf::{first_lyapunov_coefficient, locate_hopf, HopfPoint, HopfSettings,
 pub use linalg::Weights;
 pub use point::{Accuracy, Bifurcation, BifurcationKind, Branch, Criticality, HopfInfo, Point, StopReason};
 pub use problem::{DimAllocator, DualScalar, Problem, StateDim};
-pub use settings::{ContinuationSettings, Detection, Direction};
+pub use settings::{ContinuationSettings, Detection, Direction, ParameterMap, StepControl};
 pub use stability::{stability, Stability};
 pub use switching::{crossing_tangent, switch_branch, switch_branch_where, Side};

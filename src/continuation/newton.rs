@@ -45,6 +45,23 @@ where
     pub err_x: f64,
     /// Error estimate in `p` (`|Δp|` of the last update).
     pub err_p: f64,
+    /// Contraction rate of the corrector: the relative size of its second
+    /// update over its first (`0` when the first update already met the
+    /// update test or was at round-off). For the chord iteration started at
+    /// the predictor this is `∝ ‖z − z_pred‖ ∝ Δs²` (the step control's input).
+    pub contraction: f64,
+}
+
+/// Updates smaller than this (relative) are round-off: no contraction is read from them.
+const CONTRACTION_FLOOR: f64 = 1e-13;
+
+/// The contraction `r₂ / r₁` from the first two relative updates.
+fn contraction_of(r1: f64, r2: f64) -> f64 {
+    if r1.is_finite() && r2.is_finite() && r1 > CONTRACTION_FLOOR {
+        r2 / r1
+    } else {
+        0.0
+    }
 }
 
 impl<N: StateDim> Corrected<N>
@@ -53,7 +70,7 @@ where
 {
     /// A point taken as it is (no correction), e.g. an accepted branch point.
     pub(crate) fn at(x: OVector<f64, N>, p: f64, lin: Linearization<N>) -> Self {
-        Corrected { x, p, lin, iterations: 0, converged: true, err_x: 0.0, err_p: 0.0 }
+        Corrected { x, p, lin, iterations: 0, converged: true, err_x: 0.0, err_p: 0.0, contraction: 0.0 }
     }
 }
 
@@ -133,7 +150,7 @@ where
         let stalled = k >= 2 && rel > 0.5 * prev_rel;
         if k >= 1 && residual_ok(&lin, &x, p, s) && (rel <= s.newton_tol || stalled || k == s.newton_max_iter) {
             let converged = rel <= s.newton_tol;
-            return Ok(Corrected { x, p, lin, iterations: k, converged, err_x, err_p: 0.0 });
+            return Ok(Corrected { x, p, lin, iterations: k, converged, err_x, err_p: 0.0, contraction: 0.0 });
         }
         if k == s.newton_max_iter {
             break;
@@ -232,6 +249,8 @@ where
     let mut g = 0.0;
     let mut prev_rel = f64::INFINITY;
     let mut updates = 0usize;
+    // the first two relative updates (the contraction at the predictor)
+    let (mut r1, mut r2) = (f64::NAN, f64::NAN);
     while updates < CHORD_MAX_UPDATES {
         let mut rhs = extend(&f, g);
         rhs.neg_mut();
@@ -242,6 +261,11 @@ where
         let rel = relative_update(w, &dx, dp, &xn, pn);
         if !rel.is_finite() {
             return None;
+        }
+        if r1.is_nan() {
+            r1 = rel;
+        } else if r2.is_nan() {
+            r2 = rel;
         }
         if rel > s.newton_tol && rel > CHORD_MAX_RATE * prev_rel {
             // slow contraction: refresh the Jacobian here (the update is discarded)
@@ -274,7 +298,8 @@ where
                 }
                 let iterations = jacobians + (usize::BITS - (updates - 1).leading_zeros()) as usize;
                 let (err_x, err_p) = (max_abs(&dx), dp.abs());
-                return Some(Corrected { x, p, lin, iterations, converged: true, err_x, err_p });
+                let contraction = if r2.is_nan() { 0.0 } else { contraction_of(r1, r2) };
+                return Some(Corrected { x, p, lin, iterations, converged: true, err_x, err_p, contraction });
             }
             // converged in z but not in f (round-off next to a singular
             // bordered matrix): leave it to Newton's stall test
@@ -322,6 +347,7 @@ where
     let mut res = f64::INFINITY;
     let mut best: Option<Corrected<P::N>> = None;
     let mut best_res = f64::INFINITY;
+    let (mut r1, mut r2) = (f64::NAN, f64::NAN);
     for k in 0..=s.newton_max_iter {
         let lin = linearize(problem, &x, p);
         if !lin.is_finite() {
@@ -330,9 +356,10 @@ where
         res = max_abs(&lin.f);
         let f_ok = residual_ok(&lin, &x, p, s);
         let stalled = k >= 2 && rel > 0.5 * prev_rel;
+        let contraction = if r2.is_nan() { 0.0 } else { contraction_of(r1, r2) };
         if k >= 1 && f_ok && (rel <= s.newton_tol || stalled || k == s.newton_max_iter) {
             let converged = rel <= s.newton_tol;
-            return Ok(Corrected { x, p, lin, iterations: k, converged, err_x, err_p });
+            return Ok(Corrected { x, p, lin, iterations: k, converged, err_x, err_p, contraction });
         }
         if k == s.newton_max_iter {
             break;
@@ -347,7 +374,7 @@ where
             Err(e) => {
                 if f_ok && g.abs() <= s.newton_tol * (1.0 + w.norm(&x, p)) {
                     let (err_x, err_p) = if k == 0 { (0.0, 0.0) } else { (err_x, err_p) };
-                    return Ok(Corrected { x, p, lin, iterations: k, converged: true, err_x, err_p });
+                    return Ok(Corrected { x, p, lin, iterations: k, converged: true, err_x, err_p, contraction });
                 }
                 return Err(e);
             }
@@ -358,12 +385,17 @@ where
         let (dx, dp) = split_ext(&dz, nd);
         if k >= 1 && f_ok && res < best_res {
             best_res = res;
-            best = Some(Corrected { x: x.clone(), p, lin, iterations: k, converged: false, err_x, err_p });
+            best = Some(Corrected { x: x.clone(), p, lin, iterations: k, converged: false, err_x, err_p, contraction });
         }
         x += &dx;
         p += dp;
         prev_rel = rel;
         rel = relative_update(w, &dx, dp, &x, p);
+        if r1.is_nan() {
+            r1 = rel;
+        } else if r2.is_nan() {
+            r2 = rel;
+        }
         err_x = max_abs(&dx);
         err_p = dp.abs();
         if !rel.is_finite() {

@@ -22,6 +22,43 @@ impl Direction {
     }
 }
 
+/// The variable the engine continues in, as a function of the parameter `p`
+/// (a parameter map): the corrector, the tangent, the arclength `s`, the step
+/// sizes `ds`, `ds_min`, `ds_max` and the norm weight `θ` all refer to it.
+/// Every reported value ([`crate::continuation::Point::p`], the tangent, the
+/// bifurcations, [`crate::continuation::Accuracy::p`]) is in `p` itself.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum ParameterMap {
+    /// Continue in `p` (the default).
+    #[default]
+    Linear,
+    /// Continue in `q = ln p` (`p > 0`): the field seen by the engine is
+    /// `g(x, q) = f(x, e^q)` with `g_q = p f_p`. A branch over decades of `p`
+    /// then takes a number of steps proportional to the number of decades.
+    /// Requires `p_min ≥ 0` and a start with `p > 0`.
+    Log,
+}
+
+/// How an accepted step sets the size of the next one
+/// (see [`crate::continuation::Continuation`], step 4).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum StepControl {
+    /// From the corrector's iteration count only: grow by `step_growth`
+    /// after an easy correction (≤ 3 Newton-equivalent iterations), halve
+    /// after a hard one (≥ 70 % of `newton_max_iter`), else keep (the default).
+    #[default]
+    Iterations,
+    /// From the corrector's contraction rate and the branch's curvature (as
+    /// Deuflhard's Newton-contraction control and AUTO's / BifurcationKit's
+    /// angle control): `Δs ← Δs · r`, `r = min(step_growth,
+    /// sqrt(contraction_target / θ), (max_angle / 2) / α)`, at least `1/2`,
+    /// `θ` the corrector's second update over its first (`∝ Δs²`), `α` the
+    /// angle between the two tangents (`∝ Δs`); halved after a hard
+    /// correction. Straight stretches grow to `ds_max` at once, curved ones
+    /// keep about `max_angle / 2` per step.
+    Contraction,
+}
+
 /// Which test functions are monitored along the branch.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Detection {
@@ -81,10 +118,29 @@ pub struct ContinuationSettings {
     /// Maximum Newton iterations per correction.
     pub newton_max_iter: usize,
     /// Maximum angle (radians) between successive unit tangents; larger turns are
-    /// rejected and the step is halved.
+    /// rejected and the step is halved. [`StepControl::Contraction`] aims at
+    /// half of it.
     pub max_angle: f64,
-    /// Step growth factor after an easy correction (≤ 3 Newton iterations), `> 1`.
+    /// Step growth factor from one step to the next, `≥ 1` (after an easy
+    /// correction with [`StepControl::Iterations`], the cap of the proposal
+    /// with [`StepControl::Contraction`]).
     pub step_growth: f64,
+    /// Target contraction rate of the corrector, in `(0, 1)`, for
+    /// [`StepControl::Contraction`]: the step control
+    /// scales the next step by `sqrt(contraction_target / θ)`, `θ` the ratio of the
+    /// corrector's second to its first update (Deuflhard's Newton-contraction
+    /// step control: `θ ∝ Δs²`).
+    pub contraction_target: f64,
+    /// Which variable is continued: `p` or `ln p` ([`ParameterMap`]).
+    pub parameter_map: ParameterMap,
+    /// The step-size rule ([`StepControl`]).
+    pub step_control: StepControl,
+    /// Requested parameter values (AUTO's `UZR`): when a step crosses one,
+    /// the run yields a point with `p` equal to it bit for bit (Newton at
+    /// fixed `p` from the interpolation between the two points), and the next
+    /// step starts from there. A value whose fixed-`p` correction fails (at a
+    /// fold exactly) is skipped. Must be finite. Default: none.
+    pub user_values: Vec<f64>,
     /// Parameter weight `θ > 0` in the norm.
     pub theta: f64,
     /// Which test functions to monitor.
@@ -114,6 +170,10 @@ impl Default for ContinuationSettings {
             newton_max_iter: 10,
             max_angle: 0.3,
             step_growth: 1.5,
+            contraction_target: 0.05,
+            parameter_map: ParameterMap::Linear,
+            step_control: StepControl::Iterations,
+            user_values: Vec::new(),
             theta: 1.0,
             detect: Detection::default(),
             location_tol: 1e-11,
@@ -151,8 +211,10 @@ impl ContinuationSettings {
     /// Requirements: `0 < ds_min ≤ ds ≤ ds_max` (all finite), `max_steps ≥ 1`,
     /// `p_min < p_max` (not NaN, at most one of them infinite), tolerances finite and `> 0`,
     /// `newton_max_iter ≥ 1`, `0 < max_angle ≤ π`, `step_growth ≥ 1`, `theta > 0`,
+    /// `0 < contraction_target < 1`,
     /// `stability_tol ≥ 0`, `max_start_correction > 0` (may be infinite),
-    /// and `detect.hopf ⇒ detect.stability`.
+    /// `detect.hopf ⇒ detect.stability`, and with [`ParameterMap::Log`]
+    /// `p_min ≥ 0`.
     pub fn validate(&self) -> Result<()> {
         positive_finite("ds", self.ds)?;
         positive_finite("ds_min", self.ds_min)?;
@@ -192,6 +254,15 @@ impl ContinuationSettings {
         }
         if !self.step_growth.is_finite() || self.step_growth < 1.0 {
             return Err(bad("step_growth", "must be finite and >= 1"));
+        }
+        if self.user_values.iter().any(|v| !v.is_finite()) {
+            return Err(bad("user_values", "must be finite"));
+        }
+        if !(self.contraction_target > 0.0 && self.contraction_target < 1.0) {
+            return Err(bad("contraction_target", "must lie in (0, 1)"));
+        }
+        if self.parameter_map == ParameterMap::Log && !(self.p_min >= 0.0) {
+            return Err(bad("p_min", "must be >= 0 with ParameterMap::Log (p = e^q > 0)"));
         }
         positive_finite("theta", self.theta)?;
         positive_finite("location_tol", self.location_tol)?;

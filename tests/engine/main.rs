@@ -10,5 +10,6 @@ mod continuation_detection;
 mod continuation_engine;
 mod continuation_errors;
 mod continuation_robustness;
+mod continuation_steps;
 mod continuation_textbook;
 mod periodic_textbook;

@@ -49,3 +49,53 @@ fn tumbling_branch_point_and_helical_twins() {
         }
     }
 }
+
+/// Continued in `ln omega` ([`ParameterMap::Log`]), the helical twins of
+/// the first-principles model (alpha = 1) reach omega = 1e5 (a requested
+/// value, hit exactly) within the engine's default step budget of 1000, and
+/// every point lies on the closed-form branch `omega(delta)`
+/// ([`nanoswim::branches::HelicalClosedForm`], explicit in `delta`).
+///
+/// Tolerance: 1e-9 relative plus the closed form's own rounding error. Its
+/// coefficients `r_xx`, `r_xy` are `O(delta)` entries of the rotational
+/// resistance assembled from `O(1)` terms (relative error `eps / delta`),
+/// and `omega^2 = (1 - K^2) / P^2` with `1 - K^2 = O(delta^2)` amplifies that
+/// to about `eps / delta^2` (1e-7 at omega = 1e5, where `delta = 6e-5`; its
+/// second differences on a 1e-6 relative grid show that noise). Up to
+/// omega = 1e3 the bound is 1.03e-9.
+#[test]
+fn helical_branch_in_log_omega_reaches_1e5_on_the_closed_form() {
+    use nanoswim::branches::{HelicalClosedForm, Twin};
+    use nanoswim::continuation::{ContinuationSettings, ParameterMap, StepControl};
+    let sw = Swimmer::new(Params::paper_simplified(1.0, 0.1).unwrap(), ModelVariant::FirstPrinciples).unwrap();
+    for step_control in [StepControl::Iterations, StepControl::Contraction] {
+        let base = DiagramSettings::default();
+        let continuation = ContinuationSettings {
+            parameter_map: ParameterMap::Log,
+            step_control,
+            max_steps: ContinuationSettings::default().max_steps,
+            user_values: vec![1e3, 1e4, 1e5],
+            ..base.continuation.clone()
+        };
+        let s = DiagramSettings { omega_max: 1e5, search_max: 1e5, continuation, ..base };
+        let d = bifurcation_diagram(&sw, &s).unwrap();
+        assert_eq!(d.helical.len(), 2, "{step_control:?}");
+        for h in &d.helical {
+            let b = &h.branch;
+            assert_eq!(b.stop, StopReason::ParameterBound, "{step_control:?}");
+            assert!(b.points.len() < 1000, "{step_control:?}: {} points", b.points.len());
+            for w in [1e3, 1e4, 1e5] {
+                assert_eq!(b.points.iter().filter(|p| p.omega == w).count(), 1, "{step_control:?}: omega = {w}");
+            }
+            assert_eq!(b.points.last().unwrap().omega, 1e5);
+            for p in &b.points {
+                let om = [Twin::Plus, Twin::Minus]
+                    .iter()
+                    .filter_map(|&t| HelicalClosedForm::<f64>::new(&sw, p.delta, t).ok().filter(|c| c.exists()).map(|c| c.omega()))
+                    .fold(f64::NAN, |a: f64, w| if a.is_nan() || (w - p.omega).abs() < (a - p.omega).abs() { w } else { a });
+                let tol = 1e-9 + 4.0 * f64::EPSILON / (p.delta * p.delta);
+                assert!((om - p.omega).abs() <= tol * p.omega, "{step_control:?}: omega {} delta {}: closed form {om}, rel {:e} > {tol:e}", p.omega, p.delta, (om - p.omega).abs() / p.omega);
+            }
+        }
+    }
+}
