@@ -1,8 +1,9 @@
 //! The engine on the swimmer (`SwimmerProblem`, alpha = 1, simplified
 //! parameters, first-principles variant): one continuation step with
 //! stability, one stability evaluation, the pieces of a step, and a whole
-//! helical branch from omega_0 to omega = 100, 1000 and 1e4 (default
-//! settings: continuation in ln omega, stability and detection on).
+//! helical branch from omega_0 to omega = 100 (default settings) and, continued
+//! in ln omega (`ParameterMap::Log`), to 100, 1000 and 1e4, stability and
+//! detection on.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::{Const, Vector4};
@@ -71,10 +72,11 @@ fn bench(c: &mut Criterion) {
 
     let mut g = c.benchmark_group("swimmer branch");
     g.sample_size(10).measurement_time(Duration::from_secs(5)).warm_up_time(Duration::from_secs(1));
-    for omega_max in [100.0, 1000.0, 1e4] {
-        let cs = ContinuationSettings { p_max: omega_max, ..cs.clone() };
+    let log = ContinuationSettings { parameter_map: ParameterMap::Log, ..cs.clone() };
+    for (name, base, omega_max) in [("omega", &cs, 100.0), ("ln omega", &log, 100.0), ("ln omega", &log, 1000.0), ("ln omega", &log, 1e4)] {
+        let cs = ContinuationSettings { p_max: omega_max, ..base.clone() };
         let n = continue_branch(&sw, bp.chart, start.clone(), &cs).unwrap().points.len();
-        g.bench_function(format!("helical branch omega_0 -> {omega_max} (alpha = 1, {n} points)"), |b| {
+        g.bench_function(format!("helical branch omega_0 -> {omega_max} in {name} (alpha = 1, {n} points)"), |b| {
             b.iter(|| {
                 let br = continue_branch(&sw, bp.chart, start.clone(), &cs).unwrap();
                 black_box(br.points.len())

@@ -14,9 +14,8 @@ fn settings(omega_start: f64, omega_min: f64, omega_max: f64) -> ConicSettings {
     ConicSettings { omega_start, omega_min, omega_max, continuation: small_steps() }
 }
 
-/// Temporary workaround (engine issue being fixed in main): near the pitchfork
-/// the default `ds_max = 0.25` stops runs with `NewtonFailed` (residual ~1e-15,
-/// the update-norm test fails at the nearly singular Jacobian); smaller steps pass.
+/// Steps of at most 0.05 in arclength: the families' ranges are compared
+/// with `omega_0` to within one step.
 fn small_steps() -> nanoswim::continuation::ContinuationSettings {
     nanoswim::continuation::ContinuationSettings { ds: 0.01, ds_max: 0.05, max_steps: 8000, newton_tol: 1e-9, newton_max_iter: 20, ..Default::default() }
 }
@@ -115,32 +114,24 @@ fn eta_not_one_matches_the_pitchfork_diagram() {
         let d = bifurcation_diagram(&sw, &DiagramSettings { omega_max: 10.0, ..DiagramSettings::default() }).unwrap();
         let c = conic_diagram(&sw, &settings(2.0 * w0, 0.05, 10.0)).unwrap();
         print(&format!("eta = {eta}, h = 0 (closed-form omega_0 = {w0:.8})"), &c);
-        // the conic families reach tumbling at the closed-form omega_0: measured to 1e-8
-        // where the run passes the pitchfork (eta = 0.5); for eta = 2 the run stops with
-        // NewtonFailed just above it (engine issue), the low end is then within 1e-2
+        // the conic families reach tumbling at the closed-form omega_0: each
+        // family's junction with tumbling is located there, and its range starts there
         for f in &c.families {
-            assert!((f.omega_range().0 - w0).abs() < 1e-2);
-            if let Some(j) = f.junction {
-                println!("junction {j} vs omega_0 {w0}: {:e}", (j - w0) / w0);
-                assert!((j - w0).abs() < 1e-8 * w0, "junction {j} vs omega_0 {w0}");
-            }
+            let j = f.junction.unwrap_or_else(|| panic!("eta {eta}: family {:+} has no junction, range {:?}", f.sense, f.omega_range()));
+            println!("junction {j} vs omega_0 {w0}: {:e}", (j - w0) / w0);
+            assert!((j - w0).abs() < 1e-8 * w0, "junction {j} vs omega_0 {w0}");
+            // the family's last computed point lies within one step (ds_max) of the junction
+            let lo = f.omega_range().0;
+            assert!(lo >= w0 * (1.0 - 1e-12) && lo - w0 <= small_steps().ds_max, "eta {eta}: range {:?} vs omega_0 {w0}", f.omega_range());
         }
-        let Some(bpt) = d.omega_0.as_ref() else {
-            // measured: the default-step tumbling run can stop with NewtonFailed before omega_0 (engine issue)
-            println!("  eta {eta}: bifurcation_diagram found no omega_0 (tumbling stop {:?})", d.tumbling.stop);
-            continue;
-        };
+        let bpt = d.omega_0.as_ref().unwrap_or_else(|| panic!("eta {eta}: no omega_0 (tumbling stop {:?})", d.tumbling.stop));
         let bp = bpt.point.omega;
         assert!((bp - w0).abs() < 1e-8 * w0);
         let born: Vec<_> = d.helical.iter().filter(|h| (h.from_omega - bp).abs() < 1e-12).collect();
         assert_eq!(born.len(), 2);
         for h in born {
-            // the conic family with the same sense of swimming. Measured: its
-            // downward run stops with NewtonFailed just above omega_0 (engine issue
-            // near branch points, being fixed in main), so the junction itself is
-            // not located; the family's low end is within 1e-2 of omega_0.
+            // the conic family with the same sense of swimming
             let f = c.families.iter().find(|f| f.sense == h.twin).expect("family with the same sense");
-            assert!((f.omega_range().0 - w0).abs() < 1e-2, "family starts near omega_0: {:?}", f.omega_range());
             for wc in [1.3 * w0, 3.0 * w0] {
                 let q = nearest(&h.branch.points, wc);
                 let p = nearest(&f.branch.points, q.omega);
