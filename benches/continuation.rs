@@ -3,34 +3,17 @@
 //! and of one step on the dense `Dyn` path: 1-D Bratu at n = 10, 100, 400.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use nalgebra::{allocator::Allocator, Const, DVector, DefaultAllocator, Dyn, OVector, Vector4};
+use nalgebra::{allocator::Allocator, Const, DVector, DefaultAllocator, OVector, Vector4};
 use nanoswim::continuation::*;
 use std::hint::black_box;
 use std::time::Duration;
 
+#[allow(dead_code)]
+#[path = "../tests/common/problems.rs"]
+mod problems;
 /// 1-D Bratu `u'' + λ e^u = 0` on (0, 1), `u(0) = u(1) = 0`, `n` interior
 /// points (the dense `Dyn` path: LU and eigenvalues of an `n × n` matrix).
-struct Bratu {
-    n: usize,
-}
-impl Problem for Bratu {
-    type N = Dyn;
-    fn dim(&self) -> Dyn {
-        Dyn(self.n)
-    }
-    fn residual<D: DualScalar>(&self, u: &OVector<D, Dyn>, lambda: D) -> OVector<D, Dyn>
-    where
-        DefaultAllocator: Allocator<Dyn>,
-    {
-        let n = self.n;
-        let h2 = ((n + 1) as f64).powi(2);
-        OVector::<D, Dyn>::from_fn(n, |i, _| {
-            let left = if i == 0 { D::from(0.0) } else { u[i - 1] };
-            let right = if i + 1 == n { D::from(0.0) } else { u[i + 1] };
-            (left + right - u[i] * 2.0) * h2 + lambda * u[i].exp()
-        })
-    }
-}
+use problems::Bratu;
 
 /// Steps along the lower Bratu branch from λ = 0 (restarted after its fold),
 /// stability and all test functions on.
