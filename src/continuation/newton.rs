@@ -47,6 +47,23 @@ where
     pub err_x: f64,
     /// Error estimate in `p` (`|Δp|` of the last update).
     pub err_p: f64,
+    /// Contraction rate of the corrector: the relative size of its second
+    /// update over its first (`0` when the first update already met the
+    /// update test or was at round-off). For the chord iteration started at
+    /// the predictor this is `∝ ‖z − z_pred‖ ∝ Δs²` (the step control's input).
+    pub contraction: f64,
+}
+
+/// Updates smaller than this (relative) are round-off: no contraction is read from them.
+const CONTRACTION_FLOOR: f64 = 1e-13;
+
+/// The contraction `r₂ / r₁` from the first two relative updates.
+fn contraction_of(r1: f64, r2: f64) -> f64 {
+    if r1.is_finite() && r2.is_finite() && r1 > CONTRACTION_FLOOR {
+        r2 / r1
+    } else {
+        0.0
+    }
 }
 
 impl<N: StateDim, L> Corrected<N, L>
@@ -55,7 +72,7 @@ where
 {
     /// A point taken as it is (no correction), e.g. an accepted branch point.
     pub(crate) fn at(x: OVector<f64, N>, p: f64, lin: L) -> Self {
-        Corrected { x, p, lin, iterations: 0, converged: true, err_x: 0.0, err_p: 0.0 }
+        Corrected { x, p, lin, iterations: 0, converged: true, err_x: 0.0, err_p: 0.0, contraction: 0.0 }
     }
 }
 
@@ -152,7 +169,7 @@ where
         let stalled = k >= 2 && rel > 0.5 * prev_rel;
         if k >= 1 && residual_ok_with(&*solver, &lin, &x, p, s) && (rel <= s.newton_tol || stalled || k == s.newton_max_iter) {
             let converged = rel <= s.newton_tol;
-            return Ok(Corrected { x, p, lin, iterations: k, converged, err_x, err_p: 0.0 });
+            return Ok(Corrected { x, p, lin, iterations: k, converged, err_x, err_p: 0.0, contraction: 0.0 });
         }
         if k == s.newton_max_iter {
             break;
@@ -285,6 +302,8 @@ where
     let mut g = 0.0;
     let mut prev_rel = f64::INFINITY;
     let mut updates = 0usize;
+    // the first two relative updates (the contraction at the predictor)
+    let (mut r1, mut r2) = (f64::NAN, f64::NAN);
     while updates < CHORD_MAX_UPDATES {
         f.neg_mut();
         let (dx, dp) = solver.solve(&f, -g).ok()?;
@@ -294,6 +313,11 @@ where
         let rel = relative_update(w, &dx, dp, &xn, pn);
         if !rel.is_finite() {
             return None;
+        }
+        if r1.is_nan() {
+            r1 = rel;
+        } else if r2.is_nan() {
+            r2 = rel;
         }
         if rel > s.newton_tol && rel > CHORD_MAX_RATE * prev_rel {
             // slow contraction: refresh the Jacobian here (the update is discarded)
@@ -326,7 +350,8 @@ where
                 }
                 let iterations = jacobians + (usize::BITS - (updates - 1).leading_zeros()) as usize;
                 let (err_x, err_p) = (max_abs(&dx), dp.abs());
-                return Some(Corrected { x, p, lin, iterations, converged: true, err_x, err_p });
+                let contraction = if r2.is_nan() { 0.0 } else { contraction_of(r1, r2) };
+                return Some(Corrected { x, p, lin, iterations, converged: true, err_x, err_p, contraction });
             }
             // converged in z but not in f (round-off next to a singular
             // bordered matrix): leave it to Newton's stall test
@@ -391,6 +416,7 @@ where
     let mut res = f64::INFINITY;
     let mut best: Option<Corrected<P::N, B::Lin>> = None;
     let mut best_res = f64::INFINITY;
+    let (mut r1, mut r2) = (f64::NAN, f64::NAN);
     for k in 0..=s.newton_max_iter {
         let lin = solver.linearize(problem, &x, p);
         if !B::is_finite(&lin) {
@@ -399,6 +425,7 @@ where
         res = max_abs(B::f(&lin));
         let f_ok = residual_ok_with(&*solver, &lin, &x, p, s);
         let stalled = k >= 2 && rel > 0.5 * prev_rel;
+        let contraction = if r2.is_nan() { 0.0 } else { contraction_of(r1, r2) };
         if k >= 1 && f_ok && (rel <= s.newton_tol || stalled || k == s.newton_max_iter) {
             let converged = rel <= s.newton_tol;
             // a stall next to a singular bordered matrix: the iterate of
@@ -408,7 +435,7 @@ where
                     return Ok(b);
                 }
             }
-            return Ok(Corrected { x, p, lin, iterations: k, converged, err_x, err_p });
+            return Ok(Corrected { x, p, lin, iterations: k, converged, err_x, err_p, contraction });
         }
         if k == s.newton_max_iter {
             break;
@@ -420,7 +447,7 @@ where
             // (no update can be computed; its error is that of the residual).
             if f_ok && g.abs() <= s.newton_tol * (1.0 + w.norm(&x, p)) {
                 let (err_x, err_p) = if k == 0 { (0.0, 0.0) } else { (err_x, err_p) };
-                return Ok(Corrected { x, p, lin, iterations: k, converged: true, err_x, err_p });
+                return Ok(Corrected { x, p, lin, iterations: k, converged: true, err_x, err_p, contraction });
             }
             return Err(e);
         }
@@ -429,12 +456,17 @@ where
             // the start's error estimate is its first update
             let (ex, ep) = if k == 0 { (max_abs(&dx), dp.abs()) } else { (err_x, err_p) };
             best_res = res;
-            best = Some(Corrected { x: x.clone(), p, lin, iterations: k, converged: false, err_x: ex, err_p: ep });
+            best = Some(Corrected { x: x.clone(), p, lin, iterations: k, converged: false, err_x: ex, err_p: ep, contraction });
         }
         x += &dx;
         p += dp;
         prev_rel = rel;
         rel = relative_update(w, &dx, dp, &x, p);
+        if r1.is_nan() {
+            r1 = rel;
+        } else if r2.is_nan() {
+            r2 = rel;
+        }
         err_x = max_abs(&dx);
         err_p = dp.abs();
         if !rel.is_finite() {
