@@ -75,18 +75,24 @@ impl Problem for SwimmerProblem {
         if u >= CHART_RADIUS {
             return Err(format!("left the orientation chart (|u| = {u:.3} >= {CHART_RADIUS})"));
         }
-        if x[3].abs() >= std::f64::consts::PI {
-            return Err(format!("joint angle |delta| = {:.4} reached pi (links overlap)", x[3].abs()));
-        }
-        if !p.is_finite() {
-            return Err("omega is not finite".into());
-        }
-        Ok(())
+        shape_and_frequency(x[3], p)
     }
 
     fn name(&self) -> &str {
         "two-link swimmer (rotating frame, exponential chart)"
     }
+}
+
+/// The domain checks common to both charts: `|delta| < pi` (the links do not
+/// overlap) and a finite `omega`.
+fn shape_and_frequency(delta: f64, omega: f64) -> Result<(), String> {
+    if delta.abs() >= std::f64::consts::PI {
+        return Err(format!("joint angle |delta| = {:.4} reached pi (links overlap)", delta.abs()));
+    }
+    if !omega.is_finite() {
+        return Err("omega is not finite".into());
+    }
+    Ok(())
 }
 
 /// `x' = f(x, omega)` with `x = (gamma, a, b, delta)` in a [`SlipChart`]
@@ -136,13 +142,7 @@ impl Problem for SlipProblem {
         if s >= SLIP_CHART_LIMIT {
             return Err(format!("left the slip chart (swing angle {s:.3} >= {SLIP_CHART_LIMIT})"));
         }
-        if x[3].abs() >= std::f64::consts::PI {
-            return Err(format!("joint angle |delta| = {:.4} reached pi (links overlap)", x[3].abs()));
-        }
-        if !p.is_finite() {
-            return Err("omega is not finite".into());
-        }
-        Ok(())
+        shape_and_frequency(x[3], p)
     }
 
     fn name(&self) -> &str {
