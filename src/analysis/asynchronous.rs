@@ -30,6 +30,7 @@ use super::error::AnalysisError;
 use super::orbit::{summarize, OrbitChart, SwimmerOrbit};
 use super::problem::SlipProblem;
 use crate::continuation::periodic::{adapted_mesh_orbit, Orbit, OrbitContinuation, OrbitSettings};
+use crate::continuation::ContinuationError;
 use crate::model::{SlipChart, Swimmer};
 use crate::simulate::{integrate, Frame, IntegratorSettings, Sample, State};
 use std::f64::consts::PI;
@@ -180,7 +181,7 @@ fn crossings(t: &[f64], x: &[[f64; 4]], signal: impl Fn(&[f64; 4]) -> f64, level
 
 /// Slip events (the twist crossing its first value minus whole turns) or,
 /// without slip, upward crossings of `delta`'s mid-range.
-fn events(t: &[f64], x: &[[f64; 4]]) -> (Vec<(f64, [f64; 4])>, bool) {
+fn events(t: &[f64], x: &[[f64; 4]]) -> Vec<(f64, [f64; 4])> {
     let n = x.len();
     let turns = (x[n - 1][0] - x[0][0]) / (2.0 * PI);
     if turns.abs() >= 1.0 {
@@ -196,11 +197,26 @@ fn events(t: &[f64], x: &[[f64; 4]]) -> (Vec<(f64, [f64; 4])>, bool) {
                 ev.push(e);
             }
         }
-        (ev, true)
+        ev
     } else {
         let lo = x.iter().map(|v| v[3]).fold(f64::INFINITY, f64::min);
         let hi = x.iter().map(|v| v[3]).fold(f64::NEG_INFINITY, f64::max);
-        (crossings(t, x, |v| v[3], 0.5 * (lo + hi)), false)
+        crossings(t, x, |v| v[3], 0.5 * (lo + hi))
+    }
+}
+
+/// `settings` for correcting one orbit at `p` with `rotation`: the
+/// parameter interval widened to hold `p`.
+fn one_orbit(settings: &OrbitSettings, p: f64, rotation: Vec<f64>) -> OrbitSettings {
+    OrbitSettings { rotation, p_min: settings.p_min.min(p), p_max: settings.p_max.max(p), ..settings.clone() }
+}
+
+/// The corrected start orbit of a new continuation.
+fn start_orbit(c: Result<OrbitContinuation<'_, SlipProblem>, ContinuationError>) -> Result<Orbit, ContinuationError> {
+    match c?.next_point() {
+        Some(Ok(p)) => Ok(p.orbit),
+        Some(Err(e)) => Err(e),
+        None => Err(ContinuationError::NonFinite { context: "no start orbit" }),
     }
 }
 
@@ -213,7 +229,7 @@ fn correct_stretch(
     ea: &(f64, [f64; 4]),
     eb: &(f64, [f64; 4]),
     settings: &OrbitSettings,
-) -> Result<Orbit, crate::continuation::ContinuationError> {
+) -> Result<Orbit, ContinuationError> {
     let (ta, xa) = *ea;
     let (tb, xb) = *eb;
     let eps = 1e-9 * (tb - ta);
@@ -227,16 +243,8 @@ fn correct_stretch(
     }
     ts.push(tb);
     xs.push(xb.to_vec());
-    let mut os = settings.clone();
-    os.rotation = vec![2.0 * PI * ((xb[0] - xa[0]) / (2.0 * PI)).round(), 0.0, 0.0, 0.0];
-    os.p_min = os.p_min.min(omega);
-    os.p_max = os.p_max.max(omega);
-    let mut c = OrbitContinuation::from_time_series(problem, &ts, &xs, omega, os)?;
-    match c.next_point() {
-        Some(Ok(p)) => Ok(p.orbit),
-        Some(Err(e)) => Err(e),
-        None => Err(crate::continuation::ContinuationError::NonFinite { context: "no start orbit" }),
-    }
+    let os = one_orbit(settings, omega, vec![2.0 * PI * ((xb[0] - xa[0]) / (2.0 * PI)).round(), 0.0, 0.0, 0.0]);
+    start_orbit(OrbitContinuation::from_time_series(problem, &ts, &xs, omega, os))
 }
 
 /// The shortest orbit covering `o`: if `o` (with `m` slips or oscillations)
@@ -254,13 +262,9 @@ fn shortest_cover(problem: &SlipProblem, o: &Orbit, m: usize, settings: &OrbitSe
             let k = 40 * settings.ntst;
             let ts: Vec<f64> = (0..=k).map(|i| f * o.period * i as f64 / k as f64).collect();
             let xs: Vec<Vec<f64>> = (0..=k).map(|i| o.eval(f * i as f64 / k as f64)).collect();
-            let mut os = settings.clone();
-            os.rotation = o.rotation.iter().map(|r| r * f).collect();
-            os.p_min = os.p_min.min(o.p);
-            os.p_max = os.p_max.max(o.p);
-            let mut c = OrbitContinuation::from_time_series(problem, &ts, &xs, o.p, os).ok()?;
-            if let Some(Ok(p)) = c.next_point() {
-                return Some(p.orbit);
+            let os = one_orbit(settings, o.p, o.rotation.iter().map(|r| r * f).collect());
+            if let Ok(p) = start_orbit(OrbitContinuation::from_time_series(problem, &ts, &xs, o.p, os)) {
+                return Some(p);
             }
         }
     }
@@ -275,29 +279,23 @@ pub const TRIVIAL_MULTIPLIER_TARGET: f64 = 1e-9;
 /// rule and correct again; if that is not enough, halve every interval
 /// (up to 8 times the original `NTST`).
 fn refine(sw: &Swimmer, problem: &SlipProblem, mut o: Orbit, settings: &OrbitSettings) -> Result<Orbit, AnalysisError> {
-    let chart = OrbitChart::Slip(problem.chart);
+    let err = |orb: &Orbit| -> Result<f64, AnalysisError> { Ok(OrbitChart::Slip(problem.chart).multipliers(sw, orb)?.trivial_error()) };
+    // correct `orb` on its own mesh
+    let corrected = |orb: &Orbit| {
+        let os = OrbitSettings { ntst: orb.ntst, ..one_orbit(settings, orb.p, orb.rotation.clone()) };
+        start_orbit(OrbitContinuation::from_orbit(problem, orb, os)).ok()
+    };
     let limit = 8 * settings.ntst;
+    let mut err_o = err(&o)?;
     for _ in 0..6 {
-        if chart.multipliers(sw, &o)?.trivial_error() <= TRIVIAL_MULTIPLIER_TARGET {
+        if err_o <= TRIVIAL_MULTIPLIER_TARGET {
             break;
         }
-        let mut a = adapted_mesh_orbit(&o)?;
-        let err = |orb: &Orbit| -> Result<f64, AnalysisError> { Ok(chart.multipliers(sw, orb)?.trivial_error()) };
-        let mut os = settings.clone();
-        os.ntst = a.ntst;
-        os.rotation = o.rotation.clone();
-        os.p_min = os.p_min.min(o.p);
-        os.p_max = os.p_max.max(o.p);
-        let corrected = |orb: &Orbit, os: &OrbitSettings| -> Option<Orbit> {
-            let mut c = OrbitContinuation::from_orbit(problem, orb, os.clone()).ok()?;
-            match c.next_point() {
-                Some(Ok(p)) => Some(p.orbit),
-                _ => None,
-            }
-        };
-        let Some(c) = corrected(&a, &os) else { break };
-        if err(&c)? <= TRIVIAL_MULTIPLIER_TARGET || a.ntst * 2 > limit {
-            o = c;
+        let a = adapted_mesh_orbit(&o)?;
+        let Some(c) = corrected(&a) else { break };
+        let err_c = err(&c)?;
+        if err_c <= TRIVIAL_MULTIPLIER_TARGET || a.ntst * 2 > limit {
+            (o, err_o) = (c, err_c);
             continue;
         }
         // halve every interval of the adapted mesh
@@ -307,10 +305,11 @@ fn refine(sw: &Swimmer, problem: &SlipProblem, mut o: Orbit, settings: &OrbitSet
             mesh.push(0.5 * (w[0] + w[1]));
         }
         mesh.push(1.0);
-        a = c.remesh(&mesh);
-        os.ntst = a.ntst;
-        match corrected(&a, &os) {
-            Some(c2) => o = c2,
+        match corrected(&c.remesh(&mesh)) {
+            Some(c2) => {
+                err_o = err(&c2)?;
+                o = c2;
+            }
             None => {
                 o = c;
                 break;
@@ -381,7 +380,7 @@ pub fn asynchronous_motion(sw: &Swimmer, settings: &AsynchronousSettings) -> Res
                 reason: format!("the integration settles on an equilibrium (spread {tail_spread:.1e} rad over the last quarter)"),
             });
         }
-        let (ev, _) = events(&t, &x);
+        let ev = events(&t, &x);
         if let Some(last) = ev.len().checked_sub(1) {
             let problem = SlipProblem::new(*sw, chart);
             for m in 1..=(settings.max_slips as usize).min(last) {
