@@ -136,6 +136,9 @@ pub struct HelicalBranch {
     pub twin: i8,
     /// Frequency of the branch point it was switched from.
     pub from_omega: f64,
+    /// The tumbling state it was switched from: `1` ([`Diagram::tumbling`])
+    /// or `2` ([`Diagram::tumbling_2`]).
+    pub from_tumbling: u8,
     /// The continued branch.
     pub branch: SwimmerBranch,
 }
@@ -143,9 +146,17 @@ pub struct HelicalBranch {
 /// The whole diagram at `h = 0`.
 #[derive(Debug, Clone)]
 pub struct Diagram {
-    /// Planar tumbling from `omega_start` on (through its folds).
+    /// Planar tumbling from `omega_start` on (through its folds): state A
+    /// ([`TumblingState::A`], lagging the field by less than a quarter turn).
     pub tumbling: SwimmerBranch,
-    /// Every helical branch switched onto at a branch point of tumbling, both sides.
+    /// The second planar tumbling state T2 ([`TumblingState::B`], the
+    /// complementary phase `psi - beta = pi - asin(omega r_zz)`), continued
+    /// from `omega_start` when it is not part of [`Self::tumbling`]. The two
+    /// meet at the fold where `|omega r_zz(delta)| = 1`; a soft joint bends to
+    /// `delta -> pi` before that fold, and T2 is then a branch of its own,
+    /// with branch points of its own (helical pairs born unstable).
+    pub tumbling_2: Option<SwimmerBranch>,
+    /// Every helical branch switched onto at a branch point of either tumbling state, both sides.
     pub helical: Vec<HelicalBranch>,
     /// The branch point where tumbling loses stability (the paper's `omega_0`).
     pub omega_0: Option<SwimmerBifurcation>,
@@ -168,17 +179,23 @@ pub enum SearchReason {
     Asymptotic,
     /// The bound `search_max` (or `omega_max`) was reached first.
     Bound,
+    /// The weak pair's real part fell to the rounding level of the
+    /// (balanced) Jacobian, `64 eps ||f_x||`, before the asymptotic law was
+    /// established: its sign cannot be decided beyond, so nothing is claimed
+    /// there.
+    Precision,
     /// No stable helical branch to search on.
     NoStableBranch,
 }
 
 impl SearchReason {
-    /// `"found"`, `"asymptotic"`, `"bound"` or `"no_stable_branch"` (JSON `search_reason`).
+    /// `"found"`, `"asymptotic"`, `"bound"`, `"precision"` or `"no_stable_branch"` (JSON `search_reason`).
     pub fn name(&self) -> &'static str {
         match self {
             SearchReason::Found => "found",
             SearchReason::Asymptotic => "asymptotic",
             SearchReason::Bound => "bound",
+            SearchReason::Precision => "precision",
             SearchReason::NoStableBranch => "no_stable_branch",
         }
     }
@@ -234,6 +251,9 @@ pub fn first_loss_of_stability(branch: &SwimmerBranch) -> StepOut {
         .iter()
         .min_by(|x, y| on_segment(x).total_cmp(&on_segment(y)))
         .filter(|x| on_segment(x) < 0.5 * state_distance(a, b) + 1e-9);
+    // a converged defining system carries its own error estimate; otherwise
+    // the point is only known to lie between the two continued points
+    let accuracy_of = |x: &SwimmerBifurcation| if x.raw.located { x.raw.accuracy.p } else { 0.5 * (b.omega - a.omega).abs() };
     match located {
         Some(x) if x.kind == BifurcationKind::Hopf => {
             let h = x.hopf.as_ref();
@@ -243,10 +263,10 @@ pub fn first_loss_of_stability(branch: &SwimmerBranch) -> StepOut {
                 imag: h.map_or(f64::NAN, |h| h.omega),
                 l1: h.and_then(|h| h.l1),
                 located: x.raw.located,
-                accuracy: 0.5 * (b.omega - a.omega).abs(),
+                accuracy: accuracy_of(x),
             }
         }
-        Some(x) => StepOut::Fold { omega: x.point.omega, delta: x.point.delta, located: x.raw.located, accuracy: 0.5 * (b.omega - a.omega).abs() },
+        Some(x) => StepOut::Fold { omega: x.point.omega, delta: x.point.delta, located: x.raw.located, accuracy: accuracy_of(x) },
         None => {
             // not located: classify by the eigenvalues that became unstable
             let complex = b.eigenvalues.iter().any(|c| c.re > 0.0 && c.im.abs() > 1e-9);
@@ -263,9 +283,9 @@ pub fn first_loss_of_stability(branch: &SwimmerBranch) -> StepOut {
 }
 
 /// Slow tumbling at small `omega` from the closed form (state A, the one
-/// that lags the field by less than a quarter turn): orientation
-/// `R_x(pi) R_z(psi - beta)` and joint angle.
-fn tumbling_start(sw: &Swimmer, omega: f64) -> Result<(Matrix3<f64>, f64), AnalysisError> {
+/// that lags the field by less than a quarter turn, or state B):
+/// orientation `R_x(pi) R_z(psi - beta)` and joint angle.
+fn tumbling_start(sw: &Swimmer, omega: f64, state: TumblingState) -> Result<(Matrix3<f64>, f64), AnalysisError> {
     let p = sw.params();
     if p.h != 0.0 {
         return Err(AnalysisError::NoTumbling { reason: "an axial field h != 0 lifts the swimmer out of the plane" });
@@ -276,7 +296,7 @@ fn tumbling_start(sw: &Swimmer, omega: f64) -> Result<(Matrix3<f64>, f64), Analy
     let delta = tumbling_delta(sw, omega).map_err(|_| AnalysisError::NoTumbling {
         reason: "no planar tumbling joint angle in [1e-3, pi) at the start frequency (a very stiff joint bends less than 1e-3 rad there: lower omega_start)",
     })?;
-    let phase = tumbling_phase(sw, delta, omega, TumblingState::A)?; // beta - psi
+    let phase = tumbling_phase(sw, delta, omega, state)?; // beta - psi
     Ok((rot_x(std::f64::consts::PI) * rot_z(-phase), delta))
 }
 
@@ -293,10 +313,12 @@ fn tumbling_start(sw: &Swimmer, omega: f64) -> Result<(Matrix3<f64>, f64), Analy
 /// 2. on it the engine locates a branch point: the pitchfork `omega_0`
 ///    where tumbling loses stability (not given to it: found from the
 ///    test function `det [[f_x, f_p], [tau^T]]`);
-/// 3. [`crate::continuation::switch_branch`] starts both helical mirror
-///    twins there ([`HelicalBranch::twin`] is the sign of `V_z`), and each is
+/// 3. the second tumbling state T2 (state B) is continued too when it is
+///    not part of the first run, and its branch points located the same way;
+/// 4. [`crate::continuation::switch_branch`] starts both helical mirror
+///    twins at every branch point ([`HelicalBranch::twin`] is the sign of `V_z`), and each is
 ///    continued to `settings.omega_max`, across as many charts as it needs;
-/// 4. the step-out is the first loss of stability of the stable helical
+/// 5. the step-out is the first loss of stability of the stable helical
 ///    branch ([`first_loss_of_stability`]): a Hopf point, a fold, or none up
 ///    to the search limit.
 ///
@@ -344,16 +366,22 @@ pub fn bifurcation_diagram(sw: &Swimmer, settings: &DiagramSettings) -> Result<D
         omega_start = omega_start.max(w);
     }
     cs.p_min = cs.p_min.min(0.5 * omega_start);
-    let (q0, d0) = tumbling_start(sw, omega_start)?;
+    let (q0, d0) = tumbling_start(sw, omega_start, TumblingState::A)?;
     let (chart, start) = start_from_guess(sw, &q0, d0, omega_start, &cs)?;
     let tumbling = continue_branch(sw, chart, start, &cs)?;
+    let tumbling_2 = second_tumbling(sw, omega_start, &tumbling, &cs);
     let omega_0 = tumbling
         .bifurcations
         .iter()
         .find(|b| b.kind == BifurcationKind::BranchPoint && b.unstable_before == Some(0))
         .cloned();
     let mut helical = Vec::new();
-    for bp in tumbling.bifurcations.iter().filter(|b| b.kind == BifurcationKind::BranchPoint) {
+    let points_of = |t: &SwimmerBranch, k: u8| t.bifurcations.iter().filter(|b| b.kind == BifurcationKind::BranchPoint).map(move |b| (k, b.clone())).collect::<Vec<_>>();
+    let mut branch_points = points_of(&tumbling, 1);
+    if let Some(t2) = &tumbling_2 {
+        branch_points.extend(points_of(t2, 2));
+    }
+    for (from_tumbling, bp) in &branch_points {
         let problem = super::problem::SwimmerProblem::new(*sw, bp.chart);
         for side in [Side::Positive, Side::Negative] {
             let start = match switch_branch(&problem, &bp.raw, &cs, side) {
@@ -370,11 +398,12 @@ pub fn bifurcation_diagram(sw: &Swimmer, settings: &DiagramSettings) -> Result<D
             };
             let branch = continue_branch(sw, bp.chart, start, &s)?;
             let twin = if branch.points.first().map_or(0.0, |p| p.vz) >= 0.0 { 1 } else { -1 };
-            helical.push(HelicalBranch { twin, from_omega: bp.point.omega, branch });
+            helical.push(HelicalBranch { twin, from_omega: bp.point.omega, from_tumbling: *from_tumbling, branch });
         }
     }
     let mut d = Diagram {
         tumbling,
+        tumbling_2,
         helical,
         omega_0,
         step_out: StepOut::NotFound { search_limit: 0.0 },
@@ -382,6 +411,7 @@ pub fn bifurcation_diagram(sw: &Swimmer, settings: &DiagramSettings) -> Result<D
         search_reason: SearchReason::NoStableBranch,
     };
     d.search_limit = std::iter::once(&d.tumbling)
+        .chain(d.tumbling_2.iter())
         .chain(d.helical.iter().map(|h| &h.branch))
         .flat_map(|b| b.points.iter().map(|p| p.omega))
         .fold(0.0, f64::max);
@@ -401,6 +431,29 @@ pub fn bifurcation_diagram(sw: &Swimmer, settings: &DiagramSettings) -> Result<D
     Ok(d)
 }
 
+/// The second tumbling state (B) continued from `omega_start`, unless its
+/// start lies on `tumbling` (state A continued through the fold where the two
+/// meet) or it cannot be started (it does not exist there, or the start
+/// does not converge: then the diagram simply has no second state).
+fn second_tumbling(sw: &Swimmer, omega_start: f64, tumbling: &SwimmerBranch, cs: &ContinuationSettings) -> Option<SwimmerBranch> {
+    let (q0, d0) = tumbling_start(sw, omega_start, TumblingState::B).ok()?;
+    // A went round the fold into B if one of its points is a state-B point
+    // (its orientation that of the closed-form state B at its own delta and
+    // omega) well away from the fold, where A and B differ
+    let closed = |p: &super::branch::SwimmerPoint, state| {
+        tumbling_phase(sw, p.delta, p.omega, state).ok().map(|ph| (p.rotation - rot_x(std::f64::consts::PI) * rot_z(-ph)).norm())
+    };
+    let on_a = tumbling.points.iter().any(|p| match (closed(p, TumblingState::B), closed(p, TumblingState::A)) {
+        (Some(to_b), Some(to_a)) => to_b < 1e-6 && to_a > 0.1,
+        _ => false,
+    });
+    if on_a {
+        return None;
+    }
+    let (chart, start) = start_from_guess(sw, &q0, d0, omega_start, cs).ok()?;
+    continue_branch(sw, chart, start, cs).ok().filter(|b| b.points.len() >= 2)
+}
+
 /// The step-out of the stable helical branch `branch` (`h = 0`, born at
 /// `omega_0`): the first loss of stability on the continued branch
 /// ([`first_loss_of_stability`]); a Hopf point there is then located on the
@@ -409,7 +462,10 @@ pub fn bifurcation_diagram(sw: &Swimmer, settings: &DiagramSettings) -> Result<D
 /// branch from its last `delta` to `omega = search_max` (16 joint angles per
 /// decade, eigenvalues of the exact Jacobian), and stops early once
 /// `omega^2 max Re lambda` has settled to a negative constant (2 % over a
-/// decade) at `omega >= 1e4`: the asymptotic regime, stable beyond.
+/// decade) at `omega >= 1e4`: the asymptotic regime, stable beyond. A real
+/// part within the rounding level of the balanced Jacobian
+/// (`64 eps ||f_x||_F`) ends the search as [`SearchReason::Precision`]
+/// (no sign, hence no step-out, is read from it).
 /// Returns the step-out, the largest `omega` covered and the reason.
 pub fn step_out_search(sw: &Swimmer, branch: &SwimmerBranch, search_max: f64) -> (StepOut, f64, SearchReason) {
     use super::helical::{locate_hopf, HelicalLinearization};
@@ -458,6 +514,11 @@ pub fn step_out_search(sw: &Swimmer, branch: &SwimmerBranch, search_max: f64) ->
                 }
                 let ev = l.eigenvalues();
                 let top = ev[3].re;
+                // rounding level of the eigenvalues of the balanced Jacobian
+                let floor = 64.0 * f64::EPSILON * l.balanced().norm();
+                if top.abs() <= floor {
+                    return (StepOut::NotFound { search_limit: reached }, reached, SearchReason::Precision);
+                }
                 if top > 0.0 {
                     // lost stability between prev and l: a complex pair is a Hopf, a real root a fold
                     let p = prev.unwrap_or(l);

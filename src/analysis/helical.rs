@@ -53,12 +53,23 @@ impl HelicalLinearization {
 
     /// `(a_1, a_2, a_3, a_4)` of `det(lambda I - J)`.
     pub fn characteristic(&self) -> [f64; 4] {
-        characteristic_polynomial(&self.jacobian)
+        characteristic_polynomial(&self.balanced())
     }
 
-    /// Eigenvalues, ascending real part.
+    /// The Jacobian balanced by a diagonal similarity of powers of 2
+    /// (Parlett–Reinsch, nalgebra's `balance_parlett_reinsch`): the same
+    /// eigenvalues, and a norm of order `omega` instead of `omega^2` on the
+    /// helical branch at large `omega`, so that the rounding error of the
+    /// weak pair's real part (`~ -C/omega^2`) stays far below it.
+    pub fn balanced(&self) -> Matrix4<f64> {
+        let mut b = self.jacobian;
+        nalgebra::linalg::balancing::balance_parlett_reinsch(&mut b);
+        b
+    }
+
+    /// Eigenvalues (of [`Self::balanced`]), ascending real part.
     pub fn eigenvalues(&self) -> [Complex<f64>; 4] {
-        let ev = self.jacobian.complex_eigenvalues();
+        let ev = self.balanced().complex_eigenvalues();
         let mut v = [ev[0], ev[1], ev[2], ev[3]];
         v.sort_by(|a, b| a.re.total_cmp(&b.re));
         v

@@ -230,11 +230,17 @@ fn junction_at(sw: &Swimmer, a: f64, b: f64) -> Result<Junction, BranchError> {
 
 /// The intervals of `delta` in `(0, pi)` where the helical solution exists
 /// (`h = 0`): `X(delta) = omega(delta)^2 - u(delta)^2 >= 0` (equivalent to
-/// both existence conditions), scanned on 1024 intervals and refined by root finding.
+/// both existence conditions), scanned on 1024 intervals of `[1e-3, pi - 1e-3]`
+/// plus 48 geometric ones from `1e-9` up to `1e-3` (a very stiff joint,
+/// `alpha >~ 500`, meets tumbling below `delta = 1e-3`), and refined by root finding.
 pub fn helical_components(sw: &Swimmer) -> Result<Vec<HelicalComponent>, BranchError> {
     require_planar(sw)?;
-    const N: usize = 1024;
-    let ds: Vec<f64> = (0..=N).map(|i| DELTA_MIN + (DELTA_MAX - DELTA_MIN) * i as f64 / N as f64).collect();
+    const N_LOG: usize = 48;
+    const N: usize = 1024 + N_LOG;
+    let ds: Vec<f64> = (0..N_LOG)
+        .map(|i| DELTA_MIN * 1e-6f64.powf(1.0 - i as f64 / N_LOG as f64))
+        .chain((0..=1024).map(|i| DELTA_MIN + (DELTA_MAX - DELTA_MIN) * i as f64 / 1024.0))
+        .collect();
     let xs: Vec<f64> = ds.iter().map(|&d| existence_margin(sw, d)).collect();
     let mut comps = Vec::new();
     let mut i = 0;

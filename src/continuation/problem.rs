@@ -73,10 +73,17 @@ macro_rules! impl_state_dim {
             fn eigenvalues(a: &OMatrix<f64, Self, Self>) -> Result<OVector<Complex<f64>, Self>> {
                 // Eigenvalues-only Hessenberg + Francis QR (no Q): ~4x faster
                 // than nalgebra's Schur on 4x4; nalgebra as the fallback.
-                if let Some(ev) = super::linalg::eigenvalues_hqr(a) {
+                // Parlett–Reinsch balancing by powers of 2 (an exact
+                // similarity, as LAPACK's geev does by default): a badly
+                // scaled f_x (the swimmer's at large omega has entries of
+                // order omega^2 and 1 in transposed places) otherwise puts
+                // the rounding error eps ||f_x|| above a weak real part.
+                let mut b = *a;
+                nalgebra::linalg::balancing::balance_parlett_reinsch(&mut b);
+                if let Some(ev) = super::linalg::eigenvalues_hqr(&b) {
                     return Ok(ev);
                 }
-                let schur = nalgebra::Schur::try_new(*a, f64::EPSILON, 200 * $n).ok_or_else(|| {
+                let schur = nalgebra::Schur::try_new(b, f64::EPSILON, 200 * $n).ok_or_else(|| {
                     ContinuationError::EigenFailed {
                         reason: "real Schur (Francis QR) iteration did not converge".into(),
                     }

@@ -20,9 +20,14 @@ pub fn header() -> String {
     h
 }
 
-/// The labelled branches of a diagram: tumbling first, then the helical ones.
+/// The labelled branches of a diagram: tumbling first (`tumbling`, then
+/// `tumbling-2` for the second tumbling state when it is a branch of its
+/// own), then the helical ones (`helical±@<omega of the branch point>`).
 pub fn labelled_branches(d: &Diagram) -> Vec<(String, &SwimmerBranch)> {
     let mut out = vec![("tumbling".to_string(), &d.tumbling)];
+    if let Some(t2) = &d.tumbling_2 {
+        out.push(("tumbling-2".to_string(), t2));
+    }
     for h in &d.helical {
         let twin = if h.twin > 0 { "+" } else { "-" };
         out.push((format!("helical{twin}@{:.6}", h.from_omega), &h.branch));

@@ -147,14 +147,18 @@ pub fn continued_branches(s: &Summary) -> Vec<(String, &SwimmerBranch)> {
     let mut out = Vec::new();
     if let Some(d) = &s.diagram {
         out.push(("tumbling".to_string(), &d.tumbling));
+        if let Some(t2) = &d.tumbling_2 {
+            out.push(("tumbling T2".to_string(), t2));
+        }
         let both = d.helical.iter().any(|h| h.twin > 0) && d.helical.iter().any(|h| h.twin < 0);
         for h in &d.helical {
+            let from = if h.from_tumbling == 2 { ", from T2" } else { "" };
             let label = if h.twin > 0 {
-                "helical + (V_z > 0)".to_string()
+                format!("helical + (V_z > 0{from})")
             } else if both {
-                "helical − (V_z < 0; mirror of +, coincides)".to_string()
+                format!("helical − (V_z < 0{from}; mirror of +, coincides)")
             } else {
-                "helical − (V_z < 0)".to_string()
+                format!("helical − (V_z < 0{from})")
             };
             out.push((label, &h.branch));
         }
@@ -172,7 +176,8 @@ fn drawn_branches(s: &Summary) -> Vec<(String, &SwimmerBranch)> {
         .filter(|(l, _)| !(both && l.starts_with("helical −")))
         .map(|(l, b)| {
             if both && l.starts_with("helical +") {
-                ("helical ± (mirror twins coincide)".to_string(), b)
+                let from = if l.contains("from T2") { "from T2, " } else { "" };
+                (format!("helical ± ({from}mirror twins coincide)"), b)
             } else {
                 (l, b)
             }

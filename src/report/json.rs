@@ -17,8 +17,11 @@ fn num(x: Option<f64>) -> Value {
 /// `{omega, kind, delta, imag, located, accuracy}`), `omega_v`, `v_max`,
 /// `omega_z`, `pitch_max`, `search_limit` (nondimensional: `1/t_m`,
 /// `l_1/t_m`, `l_1`, rad), `search_reason` (`"found"`, `"asymptotic"`,
-/// `"bound"`, `"no_stable_branch"`) and `family` (the helical family of the
-/// step-out and the optima, e.g. `"{1+}"`, `+` swimming towards `+z`; `null` if none).
+/// `"bound"`, `"precision"`, `"no_stable_branch"`), `family` (the helical family of the
+/// step-out and the optima, e.g. `"{1+}"`, `+` swimming towards `+z`; `null` if none)
+/// and `branch_points` (`h = 0`: every branch point of planar tumbling with a
+/// helical pair born there, `{omega, delta, tumbling (1 or 2: the second
+/// tumbling state T2), helical_unstable}`, ascending in `omega`).
 pub fn summary_json(s: &Summary) -> Value {
     let step_out = match &s.step_out {
         None => Value::Null,
@@ -48,6 +51,12 @@ pub fn summary_json(s: &Summary) -> Value {
         "search_limit": num(Some(s.search_limit)),
         "search_reason": s.search_reason,
         "family": s.family,
+        "branch_points": s.branch_points.iter().map(|b| json!({
+            "omega": num(Some(b.omega)),
+            "delta": num(Some(b.delta)),
+            "tumbling": b.tumbling,
+            "helical_unstable": b.helical_unstable,
+        })).collect::<Vec<_>>(),
     })
 }
 

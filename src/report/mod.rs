@@ -23,7 +23,7 @@ pub mod planar;
 pub mod summary;
 
 pub use summary::{
-    summarize, summarize_physical, PhysicalSummary, Resolution, StepOutInfo,
+    summarize, summarize_physical, BranchPointInfo, PhysicalSummary, Resolution, StepOutInfo,
     Summary,
 };
 

@@ -109,6 +109,17 @@ pub fn summary_text(s: &Summary) -> String {
         opt(s.pitch_max, 5),
         opt(s.omega_z, 5)
     );
+    if s.branch_points.len() > 1 {
+        for b in &s.branch_points {
+            let born = match b.helical_unstable {
+                Some(0) => "a stable helical pair".to_string(),
+                Some(n) => format!("a helical pair with {n} unstable eigenvalues"),
+                None => "a helical pair".to_string(),
+            };
+            let state = if b.tumbling == 2 { "tumbling T2" } else { "tumbling" };
+            let _ = writeln!(o, "  branch point       = {}   on {state} (delta = {} rad): {born}", num(b.omega, 5), num(b.delta, 5));
+        }
+    }
     o
 }
 

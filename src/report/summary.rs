@@ -7,7 +7,9 @@
 //! branches, step-out) and [`crate::branches::helical_optimum`] (closed-form
 //! `omega_v`, `omega_z` on helical branch `{1+}`); `h != 0` (no planar
 //! tumbling) uses the stable helical family of
-//! [`crate::analysis::conic_diagram`] for the step-out *and* the optima (the
+//! [`crate::analysis::conic_diagram`] that is stable from the lowest
+//! frequency on (the state reached by raising the frequency from rest; ties
+//! go to the family swimming towards `+z`) for the step-out *and* the optima (the
 //! best continued point refined by golden section over the family's
 //! closed-form points), so that all three belong to one family (`family`).
 
@@ -62,6 +64,22 @@ pub struct StepOutInfo {
     pub accuracy: f64,
 }
 
+/// A branch point of planar tumbling where a pair of helical branches is
+/// born (JSON array `branch_points`, `h = 0`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BranchPointInfo {
+    /// `omega` there (units `1/t_m`).
+    pub omega: f64,
+    /// Joint angle there (rad).
+    pub delta: f64,
+    /// The tumbling state it lies on: `1` (the state that loses stability at
+    /// `omega_0`) or `2` (the second state T2, when it is a branch of its own).
+    pub tumbling: u8,
+    /// Unstable eigenvalues of the helical branches born there, at their
+    /// first continued point (`0`: a stable pair, as at `omega_0`).
+    pub helical_unstable: Option<usize>,
+}
+
 /// The key numbers of one dimensionless parameter set (`nanoswim summary`).
 #[derive(Debug, Clone)]
 pub struct Summary {
@@ -97,6 +115,9 @@ pub struct Summary {
     /// `{index sign}` with the user-facing twin convention (`+` swims towards
     /// `+z`); JSON `family`.
     pub family: Option<String>,
+    /// Every branch point of planar tumbling (both tumbling states) with a
+    /// helical pair born there, ascending in `omega` (`h = 0`; empty for `h != 0`).
+    pub branch_points: Vec<BranchPointInfo>,
     /// Remarks for a human reader (workarounds used, optimum beyond the step-out, ...).
     pub notes: Vec<String>,
     /// The diagram (for `h = 0`), for figures and CSV.
@@ -183,6 +204,7 @@ pub fn summarize(sw: &Swimmer, res: &Resolution) -> Result<Summary, ReportError>
         diagram: None,
         conic: None,
         stable_helical: None,
+        branch_points: Vec::new(),
         twin: Twin::Plus,
     };
     if p.h == 0.0 {
@@ -197,6 +219,7 @@ pub fn summarize(sw: &Swimmer, res: &Resolution) -> Result<Summary, ReportError>
         s.search_reason = d.search_reason.name();
         s.family = d.stable_helical().map(|_| "{1+}".to_string());
         s.stable_helical = d.stable_helical().map(|h| h.branch.clone());
+        s.branch_points = branch_points(&d);
         if s.omega_0.is_none() {
             s.notes.push(format!("no branch point found on tumbling up to omega = {:.4} (tumbling stop: {:?})", d.search_limit, d.tumbling.stop));
         }
@@ -217,11 +240,13 @@ pub fn summarize(sw: &Swimmer, res: &Resolution) -> Result<Summary, ReportError>
         }
         match crate::analysis::conic_diagram(sw, &settings) {
             Ok(cd) => {
-                // the stable family swimming towards +z, else any stable family
-                let fam = cd
-                    .stable_families()
-                    .find(|f| f.sense > 0)
-                    .or_else(|| cd.stable_families().next());
+                // the stable family reached by raising the frequency from
+                // rest: the one whose stable part starts at the lowest
+                // omega (at h = 0 the analogue is the branch born at
+                // omega_0); ties go to the one swimming towards +z
+                let fam = cd.stable_families().min_by(|a, b| {
+                    lowest_stable_omega(a).total_cmp(&lowest_stable_omega(b)).then(b.sense.cmp(&a.sense))
+                });
                 match fam {
                     Some(f) => {
                         s.search_limit = f.omega_range().1;
@@ -272,6 +297,32 @@ pub fn summarize(sw: &Swimmer, res: &Resolution) -> Result<Summary, ReportError>
         }
     }
     Ok(s)
+}
+
+/// The branch points of both tumbling states at which a helical branch was
+/// switched onto, ascending in `omega`.
+fn branch_points(d: &Diagram) -> Vec<BranchPointInfo> {
+    let mut out: Vec<BranchPointInfo> = Vec::new();
+    for h in &d.helical {
+        if out.iter().any(|b| (b.omega - h.from_omega).abs() <= 1e-9 * h.from_omega && b.tumbling == h.from_tumbling) {
+            continue;
+        }
+        let tumbling = if h.from_tumbling == 2 { d.tumbling_2.as_ref() } else { Some(&d.tumbling) };
+        let Some(bp) = tumbling.and_then(|t| t.bifurcations.iter().find(|b| (b.point.omega - h.from_omega).abs() <= 1e-12 * h.from_omega)) else { continue };
+        out.push(BranchPointInfo {
+            omega: bp.point.omega,
+            delta: bp.point.delta,
+            tumbling: h.from_tumbling,
+            helical_unstable: h.branch.points.first().map(|p| p.n_unstable),
+        });
+    }
+    out.sort_by(|a, b| a.omega.total_cmp(&b.omega));
+    out
+}
+
+/// The smallest `omega` at which family `f` is linearly stable (`+inf` if never).
+fn lowest_stable_omega(f: &crate::analysis::ConicFamily) -> f64 {
+    f.branch.points.iter().filter(|p| p.stable()).map(|p| p.omega).fold(f64::INFINITY, f64::min)
 }
 
 fn set_optimum(s: &mut Summary, q: Quantity, w: f64, v: f64) {

@@ -24,8 +24,9 @@ fn f(v: &Value, k: &str) -> Option<f64> {
     v.get(k).and_then(Value::as_f64)
 }
 
-const SUMMARY_KEYS: [&str; 14] = [
+const SUMMARY_KEYS: [&str; 15] = [
     "alpha",
+    "branch_points",
     "delta_at_omega_0",
     "eta",
     "family",
@@ -121,10 +122,12 @@ fn summary_json_axial_field_has_no_tumbling_but_a_step_out() {
         },
     )
     .unwrap();
+    // the family stable from the lowest frequency on (the state reached by
+    // raising the frequency from rest)
+    let lowest = |f: &nanoswim::analysis::ConicFamily| f.branch.points.iter().filter(|p| p.stable()).map(|p| p.omega).fold(f64::INFINITY, f64::min);
     let fam = cd
         .stable_families()
-        .find(|f| f.sense > 0)
-        .or_else(|| cd.stable_families().next())
+        .min_by(|a, b| lowest(a).total_cmp(&lowest(b)))
         .expect("a stable family");
     assert_eq!(fam.twin, s.twin);
     // the optima are those of the same stable family: at least its best

@@ -203,3 +203,30 @@ fn tumbling_stability_crossing() {
     assert!(b.iter().all(|s| s.max_re > 0.0), "state B is unstable");
     quotes("docs/branches.md", &format!("omega_0 = {w0:.4}"));
 }
+
+/// docs/branches.md: the second tumbling state's branch point and the
+/// family `summary` reads at h = 0.2.
+#[test]
+fn second_tumbling_state_and_h_family() {
+    let sum = |alpha: f64, h: f64, v: ModelVariant| {
+        let sw = Swimmer::new(Params::slender(alpha, 1.0, 1.0, h).unwrap(), v).unwrap();
+        nanoswim::report::summarize(&sw, &Resolution::default()).unwrap()
+    };
+    let t2 = |v| sum(0.05, 0.0, v).branch_points.iter().find(|b| b.tumbling == 2).map(|b| b.omega).unwrap();
+    quotes(
+        "docs/branches.md",
+        &format!(
+            "at `omega = {:.5}` (first principles; printed model `{:.5}`), where `{{2 +/-}}`",
+            t2(ModelVariant::FirstPrinciples),
+            t2(ModelVariant::PaperPrinted)
+        ),
+    );
+    let s = sum(0.05, 0.2, ModelVariant::PaperPrinted);
+    quotes("docs/branches.md", &format!("family `{}`, stable over the whole range, with `pitch_max = {:.5}` at", s.family.as_deref().unwrap(), s.pitch_max.unwrap()));
+    quotes("docs/branches.md", &format!("`omega_z = {:.5}`; a second stable family", s.omega_z.unwrap()));
+    let cd = s.conic.as_ref().unwrap();
+    let other = cd.stable_families().find(|f| f.sense > 0).unwrap();
+    let lo = other.branch.points.iter().filter(|p| p.stable()).map(|p| p.omega).fold(f64::INFINITY, f64::min);
+    let so = other.step_out.as_ref().and_then(|s| s.omega()).unwrap();
+    quotes("docs/branches.md", &format!("`omega = {lo:.2}` to its Hopf point near `{so:.2}`."));
+}

@@ -156,13 +156,41 @@ fn printed_hopf_reproducers() {
 
 #[test]
 fn first_principles_search_reaches_asymptotic_regime() {
-    for alpha in [0.01, 0.1, 1.0, 10.0, 100.0] {
+    // With the paper's slender-link drag the first-principles model never
+    // steps out: the helical branch stays stable to the asymptotic regime.
+    // alpha = 0.05 and 0.1 used to report a Hopf (omega 36433) and a fold
+    // (omega 25536) at delta ~ 2e-4: rounding of the weak pair's real part
+    // (~ -C/omega^2) against an unbalanced Jacobian of norm ~ omega^2/6.
+    for k in 0..21 {
+        let alpha = 0.01 * 10f64.powf(k as f64 / 5.0); // 0.01 .. 100
         let s = summary(alpha, 1.0, 0.0, ModelVariant::FirstPrinciples);
-        if s.step_out.is_none() {
-            assert_eq!(s.search_reason, "asymptotic", "alpha {alpha}");
-            assert!(s.search_limit >= 1e4, "alpha {alpha}: search limit {}", s.search_limit);
-        } else {
-            assert_eq!(s.search_reason, "found");
+        assert!(s.step_out.is_none(), "alpha {alpha}: invented step-out {:?}", s.step_out);
+        assert_eq!(s.search_reason, "asymptotic", "alpha {alpha}");
+        assert!(s.search_limit >= 1e4, "alpha {alpha}: search limit {}", s.search_limit);
+    }
+}
+
+/// The weak pair's real part at large omega, from the balanced Jacobian,
+/// follows `-C/omega^2` with the `C` measured at omega ~ 300, where even the
+/// unbalanced num-dual Jacobian resolves it (rounding 7e-12 against 1e-4).
+#[test]
+fn weak_pair_resolved_far_past_the_unbalanced_rounding_level() {
+    use nanoswim::analysis::HelicalLinearization;
+    for alpha in [0.05, 1.0] {
+        let sw = simplified(alpha, ModelVariant::FirstPrinciples);
+        let (w0, j0) = dual_jacobian(&sw, 0.019, Twin::Plus);
+        let c0 = -w0 * w0 * sorted_eigs(&j0)[0].re;
+        for d in [6e-4, 1.9e-4] {
+            let l = HelicalLinearization::new(&sw, d, Twin::Plus).unwrap();
+            let top = l.eigenvalues()[3].re;
+            let c = -l.omega * l.omega * top;
+            // the law's own correction between omega 300 and 3e4 is < 0.2 %
+            assert!((c - c0).abs() <= 5e-3 * c0, "alpha {alpha} omega {}: C {c} vs {c0} at omega {w0}", l.omega);
+            let unbalanced_floor = f64::EPSILON * l.jacobian.norm();
+            if d < 2e-4 {
+                // the unbalanced rounding level is above the real part here
+                assert!(unbalanced_floor > 0.5 * top.abs(), "{unbalanced_floor:e} vs {top:e}");
+            }
         }
     }
 }
@@ -180,7 +208,8 @@ fn sampled_optima(sw: &Swimmer) -> (f64, f64) {
 #[test]
 fn extreme_parameters_answered_against_closed_forms() {
     // issue: alpha 20 and (alpha 1, eta 0.3) were refused, alpha <= 1e-3 had no v_max
-    for (alpha, eta) in [(20.0, 1.0), (1.0, 0.3), (1e-3, 1.0), (100.0, 1.0)] {
+    // alpha 1000 meets tumbling below delta = 1e-3 (the old scan limit of helical_components)
+    for (alpha, eta) in [(20.0, 1.0), (1.0, 0.3), (1e-3, 1.0), (100.0, 1.0), (1000.0, 1.0)] {
         let s = summary(alpha, eta, 0.0, ModelVariant::FirstPrinciples);
         let sw = Swimmer::new(Params::slender(alpha, 1.0, eta, 0.0).unwrap(), ModelVariant::FirstPrinciples).unwrap();
         let j = nanoswim::branches::omega_0(&sw).unwrap_or_else(|e| panic!("alpha {alpha} eta {eta}: {e}"));
@@ -191,4 +220,72 @@ fn extreme_parameters_answered_against_closed_forms() {
         // the optimum is at least the best sample and within the sampling error of it
         assert!(v_max >= v * (1.0 - 1e-12) && v_max <= v * (1.0 + 1e-4), "alpha {alpha} eta {eta}: v_max {v_max} vs sampled {v}");
     }
+}
+
+/// Issue values: at alpha = 0.05 the second tumbling state T2 has a branch
+/// point at omega_b = 0.54150 (first principles) / 0.56108 (printed), where
+/// a helical pair is born unstable with two real positive eigenvalues.
+#[test]
+fn second_tumbling_state_and_its_helical_pair() {
+    use nanoswim::analysis::{bifurcation_diagram, DiagramSettings};
+    for (variant, w_ref) in [(ModelVariant::FirstPrinciples, 0.54150), (ModelVariant::PaperPrinted, 0.56108)] {
+        let s = summary(0.05, 1.0, 0.0, variant);
+        let t2: Vec<_> = s.branch_points.iter().filter(|b| b.tumbling == 2).collect();
+        assert_eq!(t2.len(), 1, "{variant:?}: {:?}", s.branch_points);
+        assert!((t2[0].omega - w_ref).abs() <= 5e-6, "{variant:?}: T2 branch point {} vs {w_ref}", t2[0].omega);
+        assert_eq!(t2[0].helical_unstable, Some(2));
+        let d = bifurcation_diagram(&simplified(0.05, variant), &DiagramSettings::default()).unwrap();
+        let pair: Vec<_> = d.helical.iter().filter(|h| h.from_tumbling == 2).collect();
+        assert_eq!(pair.len(), 2, "both twins from T2");
+        for h in pair {
+            let p = &h.branch.points[0];
+            let real_unstable = p.eigenvalues.iter().filter(|l| l.re > 0.0 && l.im == 0.0).count();
+            assert_eq!(real_unstable, 2, "{variant:?}: eigenvalues {:?}", p.eigenvalues);
+        }
+    }
+}
+
+/// Every junction of a closed-form helical component with planar tumbling
+/// (a root of the existence margin, `branches::helical_components`) is a
+/// branch point the continuation located on one of the two tumbling states.
+#[test]
+fn every_closed_form_junction_is_a_diagram_branch_point() {
+    let mut junctions = 0;
+    for variant in [ModelVariant::FirstPrinciples, ModelVariant::PaperPrinted] {
+        for k in 0..10 {
+            let alpha = 0.01 * 1000f64.powf(k as f64 / 9.0); // 0.01 .. 10
+            let sw = simplified(alpha, variant);
+            let s = summary(alpha, 1.0, 0.0, variant);
+            for c in nanoswim::branches::helical_components(&sw).unwrap() {
+                for j in &c.junctions {
+                    junctions += 1;
+                    let near = s.branch_points.iter().map(|b| (b.omega - j.omega).abs()).fold(f64::INFINITY, f64::min);
+                    assert!(near <= 1e-8 * j.omega, "{variant:?} alpha {alpha}: junction of component {} at omega {} not in {:?}", c.index, j.omega, s.branch_points);
+                }
+            }
+        }
+    }
+    assert!(junctions >= 24, "{junctions} junctions");
+}
+
+/// Issue values at alpha = 0.05, h = 0.2 (printed): the family stable from
+/// the lowest frequency has pitch_max 0.29880 at omega_z 0.3373; the step-out
+/// and both optima are read from it.
+#[test]
+fn h_nonzero_optima_on_the_family_stable_from_rest() {
+    let s = summary(0.05, 1.0, 0.2, ModelVariant::PaperPrinted);
+    let (wz, pm) = (s.omega_z.unwrap(), s.pitch_max.unwrap());
+    assert!((pm - 0.29880).abs() <= 5e-6, "pitch_max {pm}");
+    assert!((wz - 0.3373).abs() <= 5e-5, "omega_z {wz}");
+    let f = s.stable_helical.as_ref().unwrap();
+    let lowest = f.points.iter().filter(|p| p.stable()).map(|p| p.omega).fold(f64::INFINITY, f64::min);
+    let cd = s.conic.as_ref().unwrap();
+    for g in cd.stable_families() {
+        let l = g.branch.points.iter().filter(|p| p.stable()).map(|p| p.omega).fold(f64::INFINITY, f64::min);
+        assert!(lowest <= l, "a family is stable from {l} < {lowest}");
+    }
+    // the speed optimum lies on the same family: its V_z there is the family's
+    let wv = s.omega_v.unwrap();
+    let near = f.points.iter().min_by(|a, b| (a.omega - wv).abs().total_cmp(&(b.omega - wv).abs())).unwrap();
+    assert!((near.vz.abs() - s.v_max.unwrap()).abs() <= 0.02 * s.v_max.unwrap());
 }
