@@ -232,25 +232,43 @@ fn junction_at(sw: &Swimmer, a: f64, b: f64) -> Result<Junction, BranchError> {
 /// (`h = 0`): `X(delta) = omega(delta)^2 - u(delta)^2 >= 0` (equivalent to
 /// both existence conditions), scanned on 1024 intervals of `[1e-3, pi - 1e-3]`
 /// plus 48 geometric ones from `1e-9` up to `1e-3` (a very stiff joint,
-/// `alpha >~ 500`, meets tumbling below `delta = 1e-3`), and refined by root finding.
+/// `alpha >~ 500`, meets tumbling below `delta = 1e-3`); every positive local
+/// minimum of the sampled `X` is minimised by golden section, so that a gap
+/// narrower than the grid (the gap between components 1 and 2 is about
+/// `3.5 alpha` wide for a soft joint) is not missed; then refined by root finding.
 pub fn helical_components(sw: &Swimmer) -> Result<Vec<HelicalComponent>, BranchError> {
     require_planar(sw)?;
     const N_LOG: usize = 48;
-    const N: usize = 1024 + N_LOG;
-    let ds: Vec<f64> = (0..N_LOG)
+    let mut ds: Vec<f64> = (0..N_LOG)
         .map(|i| DELTA_MIN * 1e-6f64.powf(1.0 - i as f64 / N_LOG as f64))
         .chain((0..=1024).map(|i| DELTA_MIN + (DELTA_MAX - DELTA_MIN) * i as f64 / 1024.0))
         .collect();
-    let xs: Vec<f64> = ds.iter().map(|&d| existence_margin(sw, d)).collect();
+    let mut xs: Vec<f64> = ds.iter().map(|&d| existence_margin(sw, d)).collect();
+    let mut gaps = Vec::new();
+    for i in 1..ds.len() - 1 {
+        if xs[i] > 0.0 && xs[i] <= xs[i - 1] && xs[i] <= xs[i + 1] {
+            let m = super::optimum::golden_in_delta(|d| -existence_margin(sw, d), ds[i - 1], ds[i + 1]);
+            let x = existence_margin(sw, m);
+            if x < 0.0 {
+                gaps.push((m, x));
+            }
+        }
+    }
+    for (m, x) in gaps {
+        let k = ds.partition_point(|&d| d < m);
+        ds.insert(k, m);
+        xs.insert(k, x);
+    }
+    let n = ds.len() - 1;
     let mut comps = Vec::new();
     let mut i = 0;
-    while i <= N {
+    while i <= n {
         if !(xs[i] >= 0.0) {
             i += 1;
             continue;
         }
         let start = i;
-        while i < N && xs[i + 1] >= 0.0 {
+        while i < n && xs[i + 1] >= 0.0 {
             i += 1;
         }
         let end = i;
@@ -262,7 +280,7 @@ pub fn helical_components(sw: &Swimmer) -> Result<Vec<HelicalComponent>, BranchE
         } else {
             ds[start]
         };
-        let hi = if end < N && xs[end + 1].is_finite() {
+        let hi = if end < n && xs[end + 1].is_finite() {
             let j = junction_at(sw, ds[end], ds[end + 1])?;
             junctions.push(j);
             j.delta

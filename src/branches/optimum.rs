@@ -142,7 +142,7 @@ pub fn helical_optimum(sw: &Swimmer, index: usize, twin: Twin, q: Quantity) -> R
 }
 
 /// The maximiser of `f` on `[a, b]` by golden section (to relative width `4 eps`).
-fn golden_in_delta(mut f: impl FnMut(f64) -> f64, a: f64, b: f64) -> f64 {
+pub(crate) fn golden_in_delta(mut f: impl FnMut(f64) -> f64, a: f64, b: f64) -> f64 {
     let g = 0.5 * (5f64.sqrt() - 1.0);
     let (mut a, mut b) = (a, b);
     let (mut x1, mut x2) = (b - g * (b - a), a + g * (b - a));

@@ -289,3 +289,21 @@ fn h_nonzero_optima_on_the_family_stable_from_rest() {
     let near = f.points.iter().min_by(|a, b| (a.omega - wv).abs().total_cmp(&(b.omega - wv).abs())).unwrap();
     assert!((near.vz.abs() - s.v_max.unwrap()).abs() <= 0.02 * s.v_max.unwrap());
 }
+
+/// Issue: at alpha = 1e-4 the closed-form pitch optimum was 8.9e-5 at
+/// omega 3.92 while the continued branch reaches 0.137 near omega 1.6e-3:
+/// the gap between helical components 1 and 2 (3.5e-4 wide in delta) was
+/// narrower than the scan, so component 1 ran on to delta -> pi. Now the
+/// closed-form optimum is checked against the continued stable branch.
+#[test]
+fn soft_joint_pitch_optimum_agrees_with_the_continued_branch() {
+    let s = summary(1e-4, 1.0, 0.0, ModelVariant::FirstPrinciples);
+    let comps = nanoswim::branches::helical_components(&simplified(1e-4, ModelVariant::FirstPrinciples)).unwrap();
+    assert!(comps.len() >= 2 && comps[0].delta_hi < comps[1].delta_lo, "components {comps:?}");
+    let b = s.stable_helical.as_ref().unwrap();
+    let best = b.points.iter().filter(|p| p.stable()).max_by(|x, y| x.pitch.abs().total_cmp(&y.pitch.abs())).unwrap();
+    let (pm, wz) = (s.pitch_max.unwrap(), s.omega_z.unwrap());
+    assert!(pm >= best.pitch.abs() * (1.0 - 1e-9) && pm <= 1.05 * best.pitch.abs(), "pitch_max {pm} vs continued {}", best.pitch.abs());
+    assert!(wz / best.omega < 1.5 && best.omega / wz < 1.5, "omega_z {wz} vs continued {}", best.omega);
+    assert!(pm > 0.13, "{pm}");
+}
