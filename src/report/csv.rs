@@ -85,15 +85,17 @@ pub fn branches_csv(list: &[(String, &SwimmerBranch)]) -> String {
 }
 
 /// One row per simulated frequency of a [`crate::simulate::Sweep`]:
-/// `f_hz, omega, regime, vz_um_s, slip_hz, delta, theta, beta, settled`
-/// (`beta` empty where not defined).
+/// `f_hz, omega, regime, vz_um_s, slip_hz, delta, theta, beta, settled,
+/// vz_uncertainty_um_s, slip_uncertainty_hz` (`beta` empty where not
+/// defined; the last two are the estimated errors of the means, as in
+/// `simulate --json`).
 pub fn sweep_csv(sw: &crate::simulate::Sweep) -> String {
-    let mut s = String::from("f_hz,omega,regime,vz_um_s,slip_hz,delta,theta,beta,settled\n");
+    let mut s = String::from("f_hz,omega,regime,vz_um_s,slip_hz,delta,theta,beta,settled,vz_uncertainty_um_s,slip_uncertainty_hz\n");
     for p in &sw.points {
         let beta = p.beta.map_or(String::new(), |b| b.to_string());
         let _ = writeln!(
             s,
-            "{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{}",
             p.f_hz,
             p.omega,
             p.regime.name(),
@@ -102,7 +104,9 @@ pub fn sweep_csv(sw: &crate::simulate::Sweep) -> String {
             p.delta,
             p.theta,
             beta,
-            p.settled
+            p.settled,
+            p.vz_uncertainty_um_s,
+            p.slip_uncertainty_hz
         );
     }
     s

@@ -53,6 +53,15 @@ pub fn short(v: f64) -> String {
     unsigned_zero(s)
 }
 
+/// An estimated error in two significant digits (`7.1e-5`), `0` when there is none.
+pub fn error_num(v: f64) -> String {
+    if v == 0.0 {
+        "0".into()
+    } else {
+        format!("{v:.1e}")
+    }
+}
+
 /// Drop the sign of a printed zero (`-0`, `-0.000`, `-0.00e0`).
 fn unsigned_zero(s: String) -> String {
     match s.strip_prefix('-') {
@@ -487,22 +496,27 @@ pub fn orbit_text(omega: f64, units: Option<&crate::model::Units>, m: &crate::an
     o
 }
 
-/// A table of a frequency sweep ([`crate::simulate::sweep()`]) and its transitions.
+/// A table of a frequency sweep ([`crate::simulate::sweep()`]) and its
+/// transitions: per frequency the regime, mean `V_z`, slip rate, their
+/// estimated errors (`±`, [`crate::simulate::RunResult::uncertainty`]) and
+/// whether the run settled.
 pub fn sweep_text(sw: &crate::simulate::Sweep) -> String {
     let mut o = String::new();
     let _ = writeln!(
         o,
-        "{:>10} {:>14} {:>12} {:>10} {:>8}",
-        "f (Hz)", "regime", "V_z (um/s)", "slip (Hz)", "settled"
+        "{:>10} {:>14} {:>12} {:>12} {:>10} {:>12} {:>8}",
+        "f (Hz)", "regime", "V_z (um/s)", "±V_z (um/s)", "slip (Hz)", "±slip (Hz)", "settled"
     );
     for p in &sw.points {
         let _ = writeln!(
             o,
-            "{:>10} {:>14} {:>12} {:>10} {:>8}",
+            "{:>10} {:>14} {:>12} {:>12} {:>10} {:>12} {:>8}",
             num(p.f_hz, 4),
             p.regime.name(),
             num(p.vz_um_s, 4),
+            error_num(p.vz_uncertainty_um_s),
             num(p.slip_hz, 4),
+            error_num(p.slip_uncertainty_hz),
             if p.settled { "yes" } else { "no" }
         );
     }
