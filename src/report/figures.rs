@@ -18,7 +18,10 @@
 //! | `tumbling_eigen_<v>` | BetaEEigl | `max Re lambda` of both planar tumbling states vs `omega` |
 //!
 //! and, for both variants in one chart, `w_to_del_planar` (Fig. WtoDelPlanar):
-//! `omega / alpha = delta / r_dz(delta)` on planar tumbling.
+//! `omega / alpha = delta / r_dz(delta)` on planar tumbling; then the
+//! asynchronous regime's figures at the nominal physical parameters
+//! ([`super::asynchronous`]: `vz_regimes`, `series_4hz`, `series_20hz`,
+//! `series_40hz`, `orbit_20hz`).
 //!
 //! Twins are labelled by swimming direction everywhere: `+` swims towards
 //! `+z` (mean `V_z > 0`), `-` towards `-z` ([`swim_symbol`]). At `h = 0`
@@ -73,7 +76,7 @@ fn finite_any(v: &[(f64, f64)], log_x: bool) -> bool {
 }
 
 /// Add `pts` to `chart` as a stable (solid) and an unstable (dashed) series of colour `c`.
-fn add_stability_series(
+pub(crate) fn add_stability_series(
     mut chart: Chart,
     label: &str,
     pts: &[(f64, f64, bool)],
@@ -881,6 +884,7 @@ pub fn figure_stems() -> Vec<String> {
             v.push(format!("{s}_{}", m.name()));
         }
     }
+    v.extend(super::asynchronous::STEMS.iter().map(|s| s.to_string()));
     v
 }
 
@@ -987,6 +991,19 @@ pub fn build_all(
         let title = format!("{name}, α = {:.3}", s.alpha);
         out.push((format!("beta_e_planar_{name}"), Drawing::Chart(super::planar::beta_e_planar(&sw, &title, res.samples)?)));
         out.push((format!("tumbling_eigen_{name}"), Drawing::Chart(super::planar::tumbling_eigen(&sw, &title, res.samples)?)));
+    }
+    if let Some(ps) = physical.iter().find(|p| p.summary.model == super::asynchronous::VARIANT) {
+        progress("[paper] the asynchronous regime (nominal parameters, first principles): one-slip orbit family 14.5-300 Hz, simulations, time series at 4, 20, 40 Hz, the 20 Hz orbit");
+        let a = super::asynchronous::asynchronous_figures(ps)?;
+        progress(&format!(
+            "[paper] one-slip family: {} orbits over {:.2}-{:.1} Hz in {:.2} s, Neimark-Sacker point at {} Hz",
+            a.family.len(),
+            a.family.iter().map(|o| a.units.hz(o.omega)).fold(f64::INFINITY, f64::min),
+            a.family.iter().map(|o| a.units.hz(o.omega)).fold(0.0, f64::max),
+            a.family_seconds,
+            a.neimark_sacker_hz.map_or("-".into(), |f| format!("{f:.3}"))
+        ));
+        out.extend(a.drawings());
     }
     Ok(out)
 }

@@ -13,8 +13,11 @@
 //! * [`csv`]: every continued point of a diagram as one CSV row.
 //! * [`figures`]: the paper's figures built from a diagram and closed forms.
 //! * [`planar`]: the planar tumbling figures (phase and eigenvalues of both states).
+//! * [`asynchronous`]: the asynchronous regime's figures (mean speed across
+//!   the regimes, the paper's time series, one orbit).
 //! * [`paper`]: the whole `nanoswim paper` run: table beside the paper's claims, figures.
 
+pub mod asynchronous;
 pub mod csv;
 pub mod figures;
 pub mod json;
