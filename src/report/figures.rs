@@ -929,7 +929,8 @@ impl Drawing {
 }
 
 /// Every figure (see the module documentation) as data, with its stem, in
-/// the order of [`figure_stems`]: `simplified` and `physical` hold one
+/// the order of [`figure_stems`], but for the asynchronous regime's figures
+/// ([`asynchronous_drawings`]): `simplified` and `physical` hold one
 /// summary per variant, in [`ModelVariant::ALL`] order.
 pub fn build_all(
     physical: &[PhysicalSummary],
@@ -992,23 +993,32 @@ pub fn build_all(
         out.push((format!("beta_e_planar_{name}"), Drawing::Chart(super::planar::beta_e_planar(&sw, &title, res.samples)?)));
         out.push((format!("tumbling_eigen_{name}"), Drawing::Chart(super::planar::tumbling_eigen(&sw, &title, res.samples)?)));
     }
-    if let Some(ps) = physical.iter().find(|p| p.summary.model == super::asynchronous::VARIANT) {
-        progress("[paper] the asynchronous regime (nominal parameters, first principles): one-slip orbit family 14.5-300 Hz, simulations, time series at 4, 20, 40 Hz, the 20 Hz orbit");
-        let a = super::asynchronous::asynchronous_figures(ps)?;
-        progress(&format!(
-            "[paper] one-slip family: {} orbits over {:.2}-{:.1} Hz in {:.2} s, Neimark-Sacker point at {} Hz",
-            a.family.len(),
-            a.family.iter().map(|o| a.units.hz(o.omega)).fold(f64::INFINITY, f64::min),
-            a.family.iter().map(|o| a.units.hz(o.omega)).fold(0.0, f64::max),
-            a.family_seconds,
-            a.neimark_sacker_hz.map_or("-".into(), |f| format!("{f:.3}"))
-        ));
-        out.extend(a.drawings());
-    }
     Ok(out)
 }
 
-/// Write every figure of [`build_all`] to `dir` (SVG and PNG each).
+/// The asynchronous regime's figures ([`super::asynchronous`]) of the
+/// first-principles summary in `physical` (none without one), with their data.
+pub fn asynchronous_drawings(
+    physical: &[PhysicalSummary],
+    progress: &mut dyn FnMut(&str),
+) -> Result<Option<super::asynchronous::AsynchronousFigures>, ReportError> {
+    let Some(ps) = physical.iter().find(|p| p.summary.model == super::asynchronous::VARIANT) else {
+        return Ok(None);
+    };
+    progress("[paper] the asynchronous regime (nominal parameters, first principles): one-slip orbit family 14.5-300 Hz, simulations, time series at 4, 20, 40 Hz, the 20 Hz orbit");
+    let a = super::asynchronous::asynchronous_figures(ps)?;
+    progress(&format!(
+        "[paper] one-slip family: {} orbits over {:.2}-{:.1} Hz in {:.2} s, Neimark-Sacker point at {} Hz",
+        a.family.len(),
+        a.family.iter().map(|o| a.units.hz(o.omega)).fold(f64::INFINITY, f64::min),
+        a.family.iter().map(|o| a.units.hz(o.omega)).fold(0.0, f64::max),
+        a.family_seconds,
+        a.neimark_sacker_hz.map_or("-".into(), |f| format!("{f:.3}"))
+    ));
+    Ok(Some(a))
+}
+
+/// Write every figure of [`build_all`] and [`asynchronous_drawings`] to `dir` (SVG and PNG each).
 pub fn write_all(
     dir: &Path,
     physical: &[PhysicalSummary],
@@ -1019,6 +1029,11 @@ pub fn write_all(
     let mut files = Vec::new();
     for (stem, d) in build_all(physical, simplified, res, progress)? {
         files.extend(d.save(dir, &stem)?);
+    }
+    if let Some(a) = asynchronous_drawings(physical, progress)? {
+        for (stem, d) in a.drawings() {
+            files.extend(d.save(dir, &stem)?);
+        }
     }
     Ok(files)
 }

@@ -33,7 +33,7 @@ fn paper_writes_every_picture() {
     }
     assert!(stderr.contains("[paper]"), "no progress on stderr");
     let stems = nanoswim::report::figures::figure_stems();
-    assert_eq!(stems.len(), 1 + 2 * nanoswim::report::figures::VARIANT_STEMS.len());
+    assert_eq!(stems.len(), 1 + 2 * nanoswim::report::figures::VARIANT_STEMS.len() + nanoswim::report::asynchronous::STEMS.len());
     for stem in &stems {
         let svg = std::fs::read_to_string(dir.join(format!("{stem}.svg")))
             .unwrap_or_else(|e| panic!("{stem}.svg: {e}"));
@@ -129,7 +129,8 @@ fn figure_data() {
     use nanoswim::report::Resolution;
     let res = Resolution::default();
     let (physical, simplified) = headline(&res, &mut |_| {}).unwrap();
-    let all = build_all(&physical, &simplified, &res, &mut |_| {}).unwrap();
+    let mut all = build_all(&physical, &simplified, &res, &mut |_| {}).unwrap();
+    all.extend(asynchronous().drawings());
     let stems: Vec<&str> = all.iter().map(|(s, _)| s.as_str()).collect();
     assert_eq!(stems, nanoswim::report::figures::figure_stems().iter().map(|s| s.as_str()).collect::<Vec<_>>());
     let get = |stem: &str| &all.iter().find(|(s, _)| s == stem).unwrap().1;
@@ -243,5 +244,146 @@ fn figure_data() {
             }
             assert_eq!(turns, 0, "vz_{name}: the unstable helical series ({} points, f span {span} Hz) is traversed more than once", xs.len());
         }
+    }
+}
+
+/// The asynchronous regime's figure data, computed once for this binary.
+fn asynchronous() -> &'static nanoswim::report::asynchronous::AsynchronousFigures {
+    static A: std::sync::OnceLock<nanoswim::report::asynchronous::AsynchronousFigures> = std::sync::OnceLock::new();
+    A.get_or_init(|| {
+        let (physical, _) = nanoswim::report::paper::headline(&nanoswim::report::Resolution::default(), &mut |_| {}).unwrap();
+        let ps = physical.iter().find(|p| p.summary.model == nanoswim::model::ModelVariant::FirstPrinciples).unwrap();
+        nanoswim::report::asynchronous::asynchronous_figures(ps).unwrap()
+    })
+}
+
+/// `y` of the polyline `pts` at `x` by linear interpolation (finite points only).
+fn interp(pts: &[(f64, f64)], x: f64) -> Option<f64> {
+    pts.windows(2)
+        .filter(|w| w.iter().all(|p| p.0.is_finite() && p.1.is_finite()))
+        .find(|w| w[0].0.min(w[1].0) <= x && x <= w[0].0.max(w[1].0) && w[1].0 != w[0].0)
+        .map(|w| w[0].1 + (x - w[0].0) * (w[1].1 - w[0].1) / (w[1].0 - w[0].0))
+}
+
+/// The asynchronous regime's pictures plot the right numbers:
+///
+/// * average speed: the orbit family's curve at 20 Hz is the mean `V_z`
+///   of a direct lab-frame integration over one period from the orbit;
+///   every asynchronous dot agrees with the orbit corrected by Newton at
+///   exactly its frequency within three of its estimated errors; the
+///   helical dots lie on the continued helical branch, the tumbling dots
+///   at `V_z = 0`; the band spans the Neimark–Sacker point to the helical fold;
+/// * time series: the regime in the title is `simulate`'s, and the series
+///   ends where `simulate` says (4 Hz: `delta` and `V_z` of the helical
+///   state; 20 and 40 Hz: one turn of `beta` per slip at `simulate`'s slip rate);
+/// * the orbit figure: the simulation after its transient lies on the orbit.
+#[test]
+fn asynchronous_figure_data() {
+    use nanoswim::analysis::orbit::{orbit_start, summarize, OrbitChart};
+    use nanoswim::analysis::SlipProblem;
+    use nanoswim::continuation::periodic::{OrbitContinuation, OrbitSettings};
+    use nanoswim::model::{ModelVariant, PhysicalParams, Swimmer};
+    use nanoswim::simulate::{integrate, Frame, IntegratorSettings, Regime, State};
+    let a = asynchronous();
+    let u = a.units;
+    let pp = PhysicalParams::paper_nominal();
+    let sw_at = |f: f64| Swimmer::new(pp.to_params(f).unwrap(), ModelVariant::FirstPrinciples).unwrap();
+    let drawings = a.drawings();
+    let stems: Vec<&str> = drawings.iter().map(|(s, _)| s.as_str()).collect();
+    assert_eq!(stems, nanoswim::report::asynchronous::STEMS);
+    let speed = drawings[0].1.charts()[0].clone();
+    let series = |label: &str| speed.series.iter().find(|s| s.label.as_deref() == Some(label)).unwrap_or_else(|| panic!("no series {label}")).points.clone();
+
+    // the family at 20 Hz: the mean of a direct lab-frame integration over one period
+    let o = &a.start;
+    assert_eq!(o.slips, 1);
+    let x0 = orbit_start(o);
+    let q0 = o.chart.rotation(x0.as_slice());
+    let sw20 = sw_at(20.0);
+    let tight = IntegratorSettings::default().with_tolerances(1e-12, 1e-13);
+    let tr = integrate(&sw20, Frame::Lab, &State::from_relative(0.0, o.omega, nalgebra::Vector3::zeros(), q0, x0[3]), o.period, o.period, &tight).unwrap();
+    let vz_direct = u.um_per_s(tr.last().unwrap().position[2] / o.period);
+    let fam = series("asynchronous, one slip per period (orbit mean)");
+    let at20 = fam.iter().find(|p| (p.0 - 20.0).abs() < 1e-9 * 20.0).expect("the family's curve passes through its start at 20 Hz");
+    assert!((at20.1 - vz_direct).abs() < 1e-6 * vz_direct.abs(), "family at 20 Hz {} vs lab integration {vz_direct} um/s", at20.1);
+    assert!(fam.iter().any(|p| p.0 >= 299.0), "the family reaches 300 Hz");
+
+    // the dots are simulate's means; each against an independent value
+    let dots = series("simulate (whole-slip averages)");
+    assert_eq!(dots.len(), nanoswim::report::asynchronous::DOT_FREQUENCIES_HZ.len());
+    let helical = series("helical − (V_z < 0)");
+    let vmax = helical.iter().map(|p| p.1.abs()).filter(|v| v.is_finite()).fold(0.0, f64::max);
+    for (d, &(f, v)) in a.dots.iter().zip(&dots) {
+        assert_eq!((d.f_hz, d.vz_um_s), (f, v));
+        match d.regime {
+            Regime::Tumbling => assert!(v.abs() < 1e-6 * vmax, "{f} Hz: tumbling V_z {v}"),
+            Regime::Helical => {
+                let c = interp(&helical, f).unwrap_or_else(|| panic!("{f} Hz: no helical curve"));
+                assert!((v - c).abs() < 1e-2 * vmax, "{f} Hz: helical dot {v} vs branch {c} um/s");
+            }
+            Regime::Asynchronous => {
+                // the orbit at exactly f by Newton from the nearest orbit of the family
+                let w = u.omega(f);
+                let near = a.family.iter().filter(|o| o.stable).min_by(|x, y| (x.omega - w).abs().total_cmp(&(y.omega - w).abs())).unwrap();
+                let OrbitChart::Slip(chart) = near.chart else { panic!("slip chart") };
+                let sw = sw_at(f);
+                let problem = SlipProblem::new(sw, chart);
+                let mut guess = near.orbit.clone();
+                guess.p = w;
+                let s = OrbitSettings { ntst: guess.ntst, ncol: guess.ncol, rotation: guess.rotation.clone(), p_min: 0.0, ..OrbitSettings::default() };
+                let corrected = OrbitContinuation::from_orbit(&problem, &guess, s).unwrap().next_point().unwrap().unwrap().orbit;
+                assert!((corrected.p - w).abs() < 1e-12 * w);
+                let exact = u.um_per_s(summarize(&sw, &near.chart, &corrected).unwrap().mean_vz);
+                let tol = 3.0 * d.vz_uncertainty_um_s + 1e-4 * exact.abs();
+                assert!((v - exact).abs() <= tol, "{f} Hz: simulate {v} +- {} vs orbit {exact} um/s", d.vz_uncertainty_um_s);
+                // and the drawn curve passes near it (linear between continued orbits)
+                if let Some(c) = interp(&fam, f) {
+                    assert!((c - exact).abs() < 0.05 * exact.abs(), "{f} Hz: curve {c} vs orbit {exact}");
+                }
+            }
+        }
+    }
+    let band = &speed.bands[0];
+    assert_eq!((Some(band.x0), Some(band.x1)), (a.neimark_sacker_hz, a.helical_fold_hz));
+    assert!(band.x0 < band.x1 && band.x1 - band.x0 < 0.5, "window {} .. {} Hz", band.x0, band.x1);
+
+    // time series: regime in the title, and how each one ends
+    for (k, f) in nanoswim::report::asynchronous::SERIES_FREQUENCIES_HZ.iter().enumerate() {
+        let d = a.dots.iter().find(|d| d.f_hz == *f).unwrap();
+        let ts = &a.series[k];
+        assert_eq!(ts.regime, d.regime.name());
+        let title = match &drawings[1 + k].1 {
+            nanoswim::report::figures::Drawing::Figure(fig) => fig.title.clone(),
+            _ => panic!("a figure"),
+        };
+        assert!(title.starts_with(&format!("{f} Hz: {} (the paper: {})", d.regime.name(), nanoswim::report::asynchronous::PAPER_REGIMES[k])), "{title}");
+        let last = ts.rows.last().unwrap();
+        let back = ts.rows.iter().rev().find(|r| r[0] <= last[0] - 0.3).unwrap();
+        match d.regime {
+            Regime::Helical => {
+                assert!((last[6] - d.delta).abs() < 2e-2 * d.delta.abs(), "{f} Hz: delta {} vs simulate {}", last[6], d.delta);
+                let vz = (last[3] - back[3]) / (last[0] - back[0]);
+                assert!((vz - d.vz_um_s).abs() < 0.1 * d.vz_um_s.abs(), "{f} Hz: V_z {vz} vs simulate {}", d.vz_um_s);
+            }
+            Regime::Asynchronous => {
+                // beta falls by one turn per slip: count its net wraps over the last second
+                let rows: Vec<&[f64; 8]> = ts.rows.iter().filter(|r| r[0] >= last[0] - 1.0).collect();
+                let jumps = |sign: f64| rows.windows(2).filter(|w| sign * (w[1][7] - w[0][7]) > std::f64::consts::PI).count() as f64;
+                let wraps = jumps(1.0) - jumps(-1.0);
+                // (1.5 s from the start is still transient at 40 Hz, whose
+                // leading multiplier is close to 1: 10 %)
+                assert!((wraps - d.slip_hz.abs()).abs() <= 1.0 + 0.1 * d.slip_hz.abs(), "{f} Hz: {wraps} turns of beta in 1 s vs slip {} Hz", d.slip_hz);
+            }
+            Regime::Tumbling => panic!("{f} Hz: the first-principles model does not tumble here"),
+        }
+    }
+    assert_eq!(a.series.iter().map(|s| s.regime.as_str()).collect::<Vec<_>>(), ["helical", "asynchronous", "asynchronous"]);
+
+    // the orbit figure: the simulation after its transient lies on the orbit
+    assert_eq!(a.phased.points.len(), 64);
+    for &(phase, delta, theta) in &a.phased.points {
+        let x = o.orbit.eval(phase);
+        let th = nanoswim::model::chart::EulerAngles::from_rotation(&o.chart.rotation(&x)).theta;
+        assert!((x[3] - delta).abs() < 5e-3 && (th - theta).abs() < 5e-3, "phase {phase}: simulation ({delta}, {theta}) vs orbit ({}, {th})", x[3]);
     }
 }
