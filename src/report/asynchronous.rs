@@ -75,6 +75,8 @@ pub struct AsynchronousFigures {
     pub family: Vec<SwimmerOrbit>,
     /// The family's lowest Neimark–Sacker point (Hz, see [`one_slip_family`]): its lower end as a stable orbit.
     pub neimark_sacker_hz: Option<f64>,
+    /// Every located bifurcation of cycles of the family `(kind, f_hz)`, by frequency.
+    pub bifurcations: Vec<(CycleBifurcationKind, f64)>,
     /// The fold of the stable helical branch (the step-out, Hz).
     pub helical_fold_hz: Option<f64>,
     /// `simulate` at [`DOT_FREQUENCIES_HZ`].
@@ -96,6 +98,17 @@ fn sim(e: crate::simulate::SimError) -> ReportError {
     ReportError::Analysis(crate::analysis::AnalysisError::Simulation(Box::new(e)))
 }
 
+/// The result of [`one_slip_family`].
+#[derive(Debug, Clone)]
+pub struct OneSlipFamily {
+    /// The orbits in continuation order, from the lower end up.
+    pub orbits: Vec<SwimmerOrbit>,
+    /// The lowest Neimark–Sacker point (Hz).
+    pub neimark_sacker_hz: Option<f64>,
+    /// Every located bifurcation of cycles `(kind, f_hz)`, by frequency.
+    pub bifurcations: Vec<(CycleBifurcationKind, f64)>,
+}
+
 /// The one-slip family through `start`, continued down to `f_lo` and up to
 /// `f_hi` (Hz); returns the orbits in continuation order (from the lower
 /// end up) and the lowest-frequency Neimark–Sacker point located above
@@ -106,7 +119,7 @@ fn sim(e: crate::simulate::SimError) -> ReportError {
 /// Downward the steps are short (the family turns near its lower end);
 /// upward, where the orbit changes slowly with `omega`, steps of up to
 /// `Δω = 4` (about 5.5 Hz) cover 20–300 Hz in some fifty steps.
-pub fn one_slip_family(sw: &Swimmer, units: &Units, start: &SwimmerOrbit, f_lo: f64, f_hi: f64) -> Result<(Vec<SwimmerOrbit>, Option<f64>), ReportError> {
+pub fn one_slip_family(sw: &Swimmer, units: &Units, start: &SwimmerOrbit, f_lo: f64, f_hi: f64) -> Result<OneSlipFamily, ReportError> {
     let base = OrbitSettings { ntst: 80, ncol: 4, ds: 0.02, adapt_every: 3, p_min: units.omega(f_lo), p_max: units.omega(f_hi), ..OrbitSettings::default() };
     let down = continue_orbit_family(sw, start, OrbitSettings { ds_max: 0.1, max_steps: 120, direction: Direction::Backward, ..base.clone() })?;
     let up = continue_orbit_family(sw, start, OrbitSettings { ds: 0.2, ds_max: 4.0, max_steps: 200, direction: Direction::Forward, ..base })?;
@@ -116,9 +129,11 @@ pub fn one_slip_family(sw: &Swimmer, units: &Units, start: &SwimmerOrbit, f_lo: 
         .filter(|b| b.kind == CycleBifurcationKind::NeimarkSacker && b.orbit.p < start.omega)
         .map(|b| b.orbit.p)
         .fold(f64::INFINITY, f64::min);
-    let mut family: Vec<SwimmerOrbit> = down.orbits.into_iter().rev().collect();
-    family.extend(up.orbits.into_iter().skip(1));
-    Ok((family, ns.is_finite().then(|| units.hz(ns))))
+    let mut bifurcations: Vec<(CycleBifurcationKind, f64)> = down.bifurcations.iter().chain(&up.bifurcations).map(|b| (b.kind, units.hz(b.orbit.p))).collect();
+    bifurcations.sort_by(|a, b| a.1.total_cmp(&b.1));
+    let mut orbits: Vec<SwimmerOrbit> = down.orbits.into_iter().rev().collect();
+    orbits.extend(up.orbits.into_iter().skip(1));
+    Ok(OneSlipFamily { orbits, neimark_sacker_hz: ns.is_finite().then(|| units.hz(ns)), bifurcations })
 }
 
 /// Wrapped angles with a gap (NaN) where they jump by more than pi.
@@ -199,7 +214,7 @@ pub fn asynchronous_figures(ps: &PhysicalSummary) -> Result<AsynchronousFigures,
     let m = asynchronous_motion(&sw, &AsynchronousSettings::default())?;
     let start = m.orbit.filter(|o| o.stable && o.slips == 1).ok_or_else(|| ReportError::Invalid(format!("no stable one-slip orbit at {ORBIT_START_HZ} Hz: {}", m.reason)))?;
     let t0 = std::time::Instant::now();
-    let (family, neimark_sacker_hz) = one_slip_family(&sw, &u, &start, 14.5, SPEED_RANGE_HZ.1)?;
+    let OneSlipFamily { orbits: family, neimark_sacker_hz, bifurcations } = one_slip_family(&sw, &u, &start, 14.5, SPEED_RANGE_HZ.1)?;
     let family_seconds = t0.elapsed().as_secs_f64();
     let dots = DOT_FREQUENCIES_HZ
         .par_iter()
@@ -239,7 +254,7 @@ pub fn asynchronous_figures(ps: &PhysicalSummary) -> Result<AsynchronousFigures,
             (label.split(';').next().unwrap_or(&label).trim_end_matches(')').to_string() + if sign != 0.0 { ")" } else { "" }, pts)
         })
         .collect();
-    Ok(AsynchronousFigures { units: u, equilibria, start, family, neimark_sacker_hz, helical_fold_hz: ps.step_out_hz(), dots, series, phased, family_seconds })
+    Ok(AsynchronousFigures { units: u, equilibria, start, family, neimark_sacker_hz, bifurcations, helical_fold_hz: ps.step_out_hz(), dots, series, phased, family_seconds })
 }
 
 impl AsynchronousFigures {

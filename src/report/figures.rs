@@ -1008,12 +1008,13 @@ pub fn asynchronous_drawings(
     progress("[paper] the asynchronous regime (nominal parameters, first principles): one-slip orbit family 14.5-300 Hz, simulations, time series at 4, 20, 40 Hz, the 20 Hz orbit");
     let a = super::asynchronous::asynchronous_figures(ps)?;
     progress(&format!(
-        "[paper] one-slip family: {} orbits over {:.2}-{:.1} Hz in {:.2} s, Neimark-Sacker point at {} Hz",
+        "[paper] one-slip family: {} orbits over {:.2}-{:.1} Hz in {:.2} s, lowest Neimark-Sacker point at {} Hz; bifurcations of cycles: {}",
         a.family.len(),
         a.family.iter().map(|o| a.units.hz(o.omega)).fold(f64::INFINITY, f64::min),
         a.family.iter().map(|o| a.units.hz(o.omega)).fold(0.0, f64::max),
         a.family_seconds,
-        a.neimark_sacker_hz.map_or("-".into(), |f| format!("{f:.3}"))
+        a.neimark_sacker_hz.map_or("-".into(), |f| format!("{f:.3}")),
+        a.bifurcations.iter().map(|(k, f)| format!("{k:?} {f:.3} Hz")).collect::<Vec<_>>().join(", ")
     ));
     Ok(Some(a))
 }

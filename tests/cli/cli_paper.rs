@@ -347,6 +347,15 @@ fn asynchronous_figure_data() {
     assert_eq!((Some(band.x0), Some(band.x1)), (a.neimark_sacker_hz, a.helical_fold_hz));
     assert!(band.x0 < band.x1 && band.x1 - band.x0 < 0.5, "window {} .. {} Hz", band.x0, band.x1);
 
+    // docs/periodic.md quotes the family's bifurcations above the window
+    let above: Vec<&(nanoswim::continuation::periodic::CycleBifurcationKind, f64)> = a.bifurcations.iter().filter(|b| b.1 > 15.0).collect();
+    let of = |k| above.iter().filter(|b| b.0 == k).map(|b| format!("{:.3} Hz", b.1)).collect::<Vec<_>>().join(" and ");
+    use nanoswim::continuation::periodic::CycleBifurcationKind as K;
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/periodic.md")).unwrap().replace("\n  ", " ");
+    for q in [format!("two Neimark–Sacker points at {}", of(K::NeimarkSacker)), format!("two folds of cycles at {}", of(K::Fold))] {
+        assert!(text.contains(&q), "docs/periodic.md quotes: {q}");
+    }
+
     // time series: regime in the title, and how each one ends
     for (k, f) in nanoswim::report::asynchronous::SERIES_FREQUENCIES_HZ.iter().enumerate() {
         let d = a.dots.iter().find(|d| d.f_hz == *f).unwrap();
