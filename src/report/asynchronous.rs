@@ -61,13 +61,16 @@ pub struct PhasedSamples {
     pub transient: f64,
 }
 
+/// Samples `(f_hz, value, stable)` of one curve.
+pub type StabilityCurve = Vec<(f64, f64, bool)>;
+
 /// The data of the asynchronous regime's figures (see the module documentation).
 #[derive(Debug, Clone)]
 pub struct AsynchronousFigures {
     /// Time and length units of the nominal parameters.
     pub units: Units,
     /// The equilibrium branches `(label, [(f_hz, V_z um/s, stable)])`.
-    pub equilibria: Vec<(String, Vec<(f64, f64, bool)>)>,
+    pub equilibria: Vec<(String, StabilityCurve)>,
     /// The one-slip orbit at [`ORBIT_START_HZ`] from [`asynchronous_motion`].
     pub start: SwimmerOrbit,
     /// The continued one-slip family in increasing continuation order
