@@ -18,7 +18,10 @@
 //! | `tumbling_eigen_<v>` | BetaEEigl | `max Re lambda` of both planar tumbling states vs `omega` |
 //!
 //! and, for both variants in one chart, `w_to_del_planar` (Fig. WtoDelPlanar):
-//! `omega / alpha = delta / r_dz(delta)` on planar tumbling.
+//! `omega / alpha = delta / r_dz(delta)` on planar tumbling; then the
+//! asynchronous regime's figures at the nominal physical parameters
+//! ([`super::asynchronous`]: `vz_regimes`, `series_4hz`, `series_20hz`,
+//! `series_40hz`, `orbit_20hz`).
 //!
 //! Twins are labelled by swimming direction everywhere: `+` swims towards
 //! `+z` (mean `V_z > 0`), `-` towards `-z` ([`swim_symbol`]). At `h = 0`
@@ -73,7 +76,7 @@ fn finite_any(v: &[(f64, f64)], log_x: bool) -> bool {
 }
 
 /// Add `pts` to `chart` as a stable (solid) and an unstable (dashed) series of colour `c`.
-fn add_stability_series(
+pub(crate) fn add_stability_series(
     mut chart: Chart,
     label: &str,
     pts: &[(f64, f64, bool)],
@@ -886,6 +889,7 @@ pub fn figure_stems() -> Vec<String> {
             v.push(format!("{s}_{}", m.name()));
         }
     }
+    v.extend(super::asynchronous::STEMS.iter().map(|s| s.to_string()));
     v
 }
 
@@ -930,7 +934,8 @@ impl Drawing {
 }
 
 /// Every figure (see the module documentation) as data, with its stem, in
-/// the order of [`figure_stems`]: `simplified` and `physical` hold one
+/// the order of [`figure_stems`], but for the asynchronous regime's figures
+/// ([`asynchronous_drawings`]): `simplified` and `physical` hold one
 /// summary per variant, in [`ModelVariant::ALL`] order.
 pub fn build_all(
     physical: &[PhysicalSummary],
@@ -996,7 +1001,30 @@ pub fn build_all(
     Ok(out)
 }
 
-/// Write every figure of [`build_all`] to `dir` (SVG and PNG each).
+/// The asynchronous regime's figures ([`super::asynchronous`]) of the
+/// first-principles summary in `physical` (none without one), with their data.
+pub fn asynchronous_drawings(
+    physical: &[PhysicalSummary],
+    progress: &mut dyn FnMut(&str),
+) -> Result<Option<super::asynchronous::AsynchronousFigures>, ReportError> {
+    let Some(ps) = physical.iter().find(|p| p.summary.model == super::asynchronous::VARIANT) else {
+        return Ok(None);
+    };
+    progress("[paper] the asynchronous regime (nominal parameters, first principles): one-slip orbit family 14.5-300 Hz, simulations, time series at 4, 20, 40 Hz, the 20 Hz orbit");
+    let a = super::asynchronous::asynchronous_figures(ps)?;
+    progress(&format!(
+        "[paper] one-slip family: {} orbits over {:.2}-{:.1} Hz in {:.2} s, lowest Neimark-Sacker point at {} Hz; bifurcations of cycles: {}",
+        a.family.len(),
+        a.family.iter().map(|o| a.units.hz(o.omega)).fold(f64::INFINITY, f64::min),
+        a.family.iter().map(|o| a.units.hz(o.omega)).fold(0.0, f64::max),
+        a.family_seconds,
+        a.neimark_sacker_hz.map_or("-".into(), |f| format!("{f:.3}")),
+        a.bifurcations.iter().map(|(k, f)| format!("{k:?} {f:.3} Hz")).collect::<Vec<_>>().join(", ")
+    ));
+    Ok(Some(a))
+}
+
+/// Write every figure of [`build_all`] and [`asynchronous_drawings`] to `dir` (SVG and PNG each).
 pub fn write_all(
     dir: &Path,
     physical: &[PhysicalSummary],
@@ -1007,6 +1035,11 @@ pub fn write_all(
     let mut files = Vec::new();
     for (stem, d) in build_all(physical, simplified, res, progress)? {
         files.extend(d.save(dir, &stem)?);
+    }
+    if let Some(a) = asynchronous_drawings(physical, progress)? {
+        for (stem, d) in a.drawings() {
+            files.extend(d.save(dir, &stem)?);
+        }
     }
     Ok(files)
 }
