@@ -17,6 +17,7 @@ pub mod diagram;
 pub mod error;
 pub mod helical;
 pub mod homotopy;
+pub mod maps;
 pub mod orbit;
 pub mod problem;
 
@@ -26,6 +27,7 @@ pub use curves::{conic_fold_curves, generalized_hopf_points, omega0_curve, physi
 pub use conic::{conic_closed_form_at, conic_diagram, point_twin, ConicDiagram, ConicFamily, ConicRoot, ConicSettings, StabilityChange};
 pub use diagram::{bifurcation_diagram, first_loss_of_stability, step_out_search, Diagram, DiagramSettings, HelicalBranch, SearchReason, StepOut};
 pub use error::AnalysisError;
+pub use maps::{design_map, design_optimum, dimensionless_map, is_stable, map_cell, optimum_at, stable_synchronous, DesignMap, DesignOptimum, DimensionlessMap, MapAxis, MapBoundary, MapCell, MapSettings, OptimumPoint};
 pub use homotopy::{drag_homotopy, DragHomotopy, HopfTurn};
 pub use helical::{locate_hopf, ClosedFormHopf, HelicalLinearization};
 pub use problem::{SlipProblem, SwimmerProblem};

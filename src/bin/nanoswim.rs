@@ -80,6 +80,10 @@ enum Command {
     },
     /// A curve of bifurcations in two parameters: omega_0 or the step-out against a model parameter.
     Curve(CurveArgs),
+    /// A design map of the nominal physical swimmer: speed or pitch on the stable synchronous branch over
+    /// (f, eta), (f, h) or (f, k); its grid, its boundaries and its optimum in one CSV (column `row`:
+    /// grid, boundary, optimum); figures in --out.
+    Map(MapArgs),
     /// The motion after step-out at one frequency: the periodic orbit in the frame rotating with the field (period, slips, mean V_z, Floquet multipliers), found from a time integration and corrected by collocation.
     Orbit {
         #[command(flatten)]
@@ -277,6 +281,144 @@ enum CurveWhat {
     StepOut,
 }
 
+/// The vertical axis of `nanoswim map`.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+enum MapY {
+    /// Tail-to-head length ratio eta = l2 / l1 (the tail's length changes; spheroid drag).
+    Eta,
+    /// Axial field component h (over the rotating amplitude b), >= 0.
+    H,
+    /// Joint stiffness k in N m.
+    K,
+}
+
+/// The quantity of `nanoswim map`.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+enum MapQuantity {
+    /// |V_z| in um/s.
+    Speed,
+    /// |Delta z| in um per field turn.
+    Pitch,
+}
+
+/// Arguments of `nanoswim map`.
+#[derive(Args, Debug)]
+struct MapArgs {
+    /// The parameter on the vertical axis.
+    #[arg(long = "y", value_enum)]
+    y: MapY,
+    /// The quantity mapped.
+    #[arg(long, value_enum, default_value = "speed")]
+    quantity: MapQuantity,
+    /// Lowest field frequency (Hz, > 0).
+    #[arg(long, default_value_t = 0.25, allow_negative_numbers = true)]
+    f_min: f64,
+    /// Highest field frequency (Hz, > f-min).
+    #[arg(long, default_value_t = 20.0, allow_negative_numbers = true)]
+    f_max: f64,
+    /// Lower end of the parameter (default: eta 0.25, h 0, k 1e-17 N m).
+    #[arg(long, allow_negative_numbers = true)]
+    y_min: Option<f64>,
+    /// Upper end of the parameter (default: eta 3, h 1, k 8e-17 N m).
+    #[arg(long, allow_negative_numbers = true)]
+    y_max: Option<f64>,
+    /// Grid points per axis (>= 2).
+    #[arg(long, default_value_t = 40, allow_negative_numbers = true)]
+    n: i64,
+    /// Model variant.
+    #[arg(long, default_value = "first-principles", value_parser = model_parser())]
+    model: ModelVariant,
+    /// The CSV ("-": standard output): header `row,f_hz,y,value,branch,delta`; `row` is `grid` (one per
+    /// grid point, `value` empty and `branch` `none` where no stable synchronous state exists),
+    /// `boundary` (the points of each continued boundary curve, `branch` its name and type, e.g.
+    /// `step-out fold`), or `optimum` (the design optimum over the map's range: eta and k only).
+    /// y is in SI units (k in N m).
+    #[arg(long)]
+    csv: PathBuf,
+    /// Also draw the map as map_<quantity>_<y>.svg/.png in DIR.
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+fn run_map(a: MapArgs) -> Result<(), Failure> {
+    use nanoswim::analysis::{design_map, design_optimum, MapAxis, MapSettings};
+    use nanoswim::branches::Quantity;
+    let axis = match a.y {
+        MapY::Eta => MapAxis::Eta,
+        MapY::H => MapAxis::H,
+        MapY::K => MapAxis::K,
+    };
+    let q = match a.quantity {
+        MapQuantity::Speed => Quantity::Speed,
+        MapQuantity::Pitch => Quantity::Pitch,
+    };
+    if a.n < 2 || a.n > 2000 {
+        return Err(format!("--n {}: need 2 <= n <= 2000", a.n).into());
+    }
+    let pp = nanoswim::model::PhysicalParams::paper_nominal();
+    let mut s = MapSettings::paper(axis, a.n as usize, a.model);
+    s.f_hz = (a.f_min, a.f_max);
+    s.y = (a.y_min.unwrap_or(s.y.0), a.y_max.unwrap_or(s.y.1));
+    if !(a.f_min < a.f_max) {
+        return Err(format!("--f-min {} --f-max {}: need f-min < f-max", a.f_min, a.f_max).into());
+    }
+    if !(s.y.0 < s.y.1) {
+        return Err(format!("--y-min {} --y-max {}: need y-min < y-max", s.y.0, s.y.1).into());
+    }
+    s.validate(&pp).map_err(|e| format!("invalid map range: {e}"))?;
+    let m = design_map(&pp, &s).map_err(|e| format!("map failed: {e}"))?;
+    let optimum = if axis == MapAxis::H { None } else { design_optimum(&pp, a.model, axis, q, s.y, 25).ok() };
+    let mut t = String::from("row,f_hz,y,value,branch,delta\n");
+    let nf = m.f_hz.len();
+    for (k, c) in m.cells.iter().enumerate() {
+        let (f, y) = (m.f_hz[k % nf], m.y[k / nf]);
+        match c {
+            Some(c) => t.push_str(&format!("grid,{f},{y},{},{},{}\n", c.value(q), c.branch_name(), c.point.delta)),
+            None => t.push_str(&format!("grid,{f},{y},,none,\n")),
+        }
+    }
+    for b in &m.boundaries {
+        for (f, y) in &b.points {
+            t.push_str(&format!("boundary,{f},{y},,{} {},\n", b.name, b.kind));
+        }
+    }
+    if let Some(o) = &optimum {
+        t.push_str(&format!("optimum,{},{},{},{{1+}},\n", o.best.f_hz, o.best.y, o.best.value));
+    }
+    write_out(&a.csv, &t)?;
+    notes(&m.notes);
+    if let Some(dir) = &a.out {
+        let h = nanoswim::report::maps::map_heatmap(&m, q, a.model.name());
+        let qn = if q == Quantity::Speed { "speed" } else { "pitch" };
+        h.save(dir, &format!("map_{qn}_{}", axis.name())).map_err(|e| format!("plot: {e}"))?;
+    }
+    let unit = if q == Quantity::Speed { "um/s" } else { "um" };
+    let filled = m.cells.iter().filter(|c| c.is_some()).count();
+    let mut text = format!("map of {} over (f, {}) ({}): {} x {} grid, {filled} points with a stable synchronous state\n", if q == Quantity::Speed { "speed" } else { "pitch" }, axis.name(), a.model.name(), nf, m.y.len());
+    for b in &m.boundaries {
+        text.push_str(&format!("boundary {} ({}): {} points\n", b.name, b.kind, b.points.len()));
+    }
+    match &optimum {
+        Some(o) => text.push_str(&format!(
+            "optimum: {} = {:.6e}, f = {:.6} Hz, {} = {:.6} {unit} ({})\n",
+            axis.name(),
+            o.best.y,
+            o.best.f_hz,
+            if q == Quantity::Speed { "|V_z|" } else { "|Delta z|" },
+            o.best.value,
+            if o.interior { "interior maximum" } else { "at the end of the stable range" }
+        )),
+        None if axis == MapAxis::H => text.push_str("optimum: computed for eta and k (closed-form branch at h = 0)\n"),
+        None => text.push_str("optimum: none (no stable maximum in the range)\n"),
+    }
+    if a.csv.as_os_str() == "-" {
+        eprint!("{text}");
+        Ok(())
+    } else {
+        emit(&text)
+    }
+}
+
 /// Arguments of `nanoswim curve`.
 #[derive(Args, Debug)]
 struct CurveArgs {
@@ -420,7 +562,9 @@ fn curve_plot(a: &CurveArgs, curves: &[CurveOut], dir: &std::path::Path) -> Resu
     let hz = curves.iter().all(|c| c.f_hz.is_some());
     let what = if a.what == CurveWhat::Omega0 { "omega0" } else { "step-out" };
     let y_label = if hz { "f (Hz)" } else { "ω = Ω t_m" };
-    let mut chart = Chart::new(format!("{what} curve over {} ({})", a.param, a.model.name()), a.param.clone(), y_label)
+    // the drag homotopy's abscissa is s in drag(s) = (1 - s) slender + s spheroid
+    let x_label = if a.param == "drag" { String::from("homotopy parameter s") } else { a.param.clone() };
+    let mut chart = Chart::new(format!("{what} curve over {} ({})", a.param, a.model.name()), x_label, y_label)
         .log_x(matches!(a.param.as_str(), "alpha" | "eta" | "k" | "b" | "drag"));
     for (k, c) in curves.iter().enumerate() {
         let ys: Vec<f64> = match &c.f_hz {
@@ -793,6 +937,7 @@ fn sweep(f_min: f64, f_max: f64, n: u32, tol_hz: f64, phys: Physical, csv: Optio
 fn run(cli: Cli) -> Result<(), Failure> {
     match cli.command {
         Command::Curve(a) => run_curve(a),
+        Command::Map(a) => run_map(a),
         Command::Orbit { at, json } => orbit(at, json),
         Command::Orbits { at, from, to, max_steps, csv } => orbits(at, from, to, max_steps, csv),
         Command::Paper { out, samples } => paper(out, samples),

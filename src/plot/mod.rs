@@ -1,4 +1,6 @@
-//! Pictures: publication-style 2-D line charts written as SVG and PNG.
+//! Pictures: publication-style 2-D line charts and colour maps
+//! ([`Heatmap`]: values on a grid, a colour bar, overlaid boundary lines)
+//! written as SVG and PNG.
 //!
 //! This layer knows **nothing of physics**. It does not import any other
 //! module of the crate; the physics modules (branches, continuation,
@@ -43,6 +45,7 @@
 
 mod chart;
 mod figure;
+mod heatmap;
 pub mod layout;
 mod raster;
 mod render;
@@ -50,6 +53,7 @@ mod style;
 
 pub use chart::{Band, Chart, Marker, Series, DEFAULT_SIZE};
 pub use figure::Figure;
+pub use heatmap::{color_at, Heatmap, HeatmapLayout, EMPTY_GREY};
 pub use layout::{LabelBox, Layout, Rect};
 pub use style::{Color, LegendPosition, LineStyle, MarkerShape, PALETTE};
 

@@ -40,7 +40,7 @@ fn raster_font() -> Result<&'static ab_glyph::FontRef<'static>, PlotError> {
 }
 
 /// Registers the embedded font with plotters once per process.
-fn ensure_font() -> Result<(), PlotError> {
+pub(crate) fn ensure_font() -> Result<(), PlotError> {
     static OK: OnceLock<bool> = OnceLock::new();
     let ok = *OK.get_or_init(|| {
         // "sans-serif" too, so any plotters default text style also resolves.
@@ -56,7 +56,7 @@ fn ensure_font() -> Result<(), PlotError> {
     }
 }
 
-fn font(size: f64) -> TextStyle<'static> {
+pub(crate) fn font(size: f64) -> TextStyle<'static> {
     TextStyle::from((FontFamily::Name(FONT_FAMILY), size)).color(&BLACK)
 }
 
@@ -65,11 +65,11 @@ pub(crate) fn title_style(size: f64) -> TextStyle<'static> {
     font(size)
 }
 
-fn be<E: std::fmt::Display>(e: E) -> PlotError {
+pub(crate) fn be<E: std::fmt::Display>(e: E) -> PlotError {
     PlotError::Backend(e.to_string())
 }
 
-fn rgb((r, g, b): (u8, u8, u8)) -> RGBColor {
+pub(crate) fn rgb((r, g, b): (u8, u8, u8)) -> RGBColor {
     RGBColor(r, g, b)
 }
 
@@ -456,7 +456,7 @@ fn log_ticks(x0: f64, x1: f64) -> (Vec<f64>, Vec<f64>) {
 }
 
 /// Pretty tick label: `span` is the axis span (linear axes) or `None` (log).
-fn fmt_tick(v: f64, span: Option<f64>) -> String {
+pub(crate) fn fmt_tick(v: f64, span: Option<f64>) -> String {
     if let Some(span) = span {
         if v.abs() <= 1e-9 * span {
             return "0".into();
@@ -610,7 +610,7 @@ fn draw_shape<DB: DrawingBackend>(
 /// The dashes of the pixel polyline `pts`: pieces of arc length `dash`
 /// separated by gaps of arc length `gap`, the pattern running on across
 /// vertices.
-fn dash_polyline(pts: &[(f64, f64)], dash: f64, gap: f64) -> Vec<Vec<(i32, i32)>> {
+pub(crate) fn dash_polyline(pts: &[(f64, f64)], dash: f64, gap: f64) -> Vec<Vec<(i32, i32)>> {
     let px = |p: (f64, f64)| (p.0.round() as i32, p.1.round() as i32);
     let mut out = Vec::new();
     let (dash, gap) = (dash.max(1.0), gap.max(0.0));
@@ -648,7 +648,7 @@ fn dash_polyline(pts: &[(f64, f64)], dash: f64, gap: f64) -> Vec<Vec<(i32, i32)>
 }
 
 /// Dash length and gap (pixels) for a stroke of width `w`.
-fn dash_pattern(style: LineStyle, w: u32) -> (u32, u32) {
+pub(crate) fn dash_pattern(style: LineStyle, w: u32) -> (u32, u32) {
     match style {
         LineStyle::Dashed => (4 * w + 6, 4 * w + 3),
         LineStyle::Dotted => (w.max(1), 2 * w + 2),

@@ -18,6 +18,7 @@
 pub mod csv;
 pub mod figures;
 pub mod json;
+pub mod maps;
 pub mod paper;
 pub mod planar;
 pub mod summary;

@@ -385,6 +385,8 @@ pub fn run(
     }
     out.write_all(text.as_bytes()).map_err(io)?;
     let mut files = super::figures::write_all(dir, &physical, &simplified, res, progress)?;
+    progress("[paper] design maps (paper-printed model): speed and pitch over (f, eta), (f, h), (f, k), (omega, eta); speed and pitch against eta");
+    files.extend(super::maps::write_maps(dir, ModelVariant::PaperPrinted, super::maps::PAPER_MAP_N)?);
     progress("[paper] tables: paper.txt, paper.json, branches_*.csv");
     let mut put = |name: &str, content: &str| -> Result<(), ReportError> {
         let path = dir.join(name);

@@ -34,7 +34,7 @@ fn paper_writes_every_picture() {
     assert!(stderr.contains("[paper]"), "no progress on stderr");
     let stems = nanoswim::report::figures::figure_stems();
     assert_eq!(stems.len(), 1 + 2 * nanoswim::report::figures::VARIANT_STEMS.len());
-    for stem in &stems {
+    for stem in stems.iter().chain(&nanoswim::report::maps::map_stems()) {
         let svg = std::fs::read_to_string(dir.join(format!("{stem}.svg")))
             .unwrap_or_else(|e| panic!("{stem}.svg: {e}"));
         assert!(svg.len() > 1000, "{stem}.svg is tiny");
@@ -111,7 +111,7 @@ fn paper_writes_every_picture() {
     let n = std::fs::read_dir(&dir).unwrap().count();
     assert_eq!(
         n,
-        2 * stems.len() + nanoswim::report::paper::TABLE_FILES.len(),
+        2 * (stems.len() + nanoswim::report::maps::map_stems().len()) + nanoswim::report::paper::TABLE_FILES.len(),
         "unexpected files in {}",
         dir.display()
     );

@@ -6,6 +6,7 @@
 mod common;
 
 mod cli_errors;
+mod cli_map;
 mod cli_orbit;
 mod cli_paper;
 mod cli_simulate;
@@ -14,4 +15,5 @@ mod docs_numbers;
 mod examples_run;
 mod plot_charts;
 mod plot_gallery;
+mod plot_heatmap;
 mod robustness;

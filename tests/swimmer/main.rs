@@ -14,6 +14,7 @@ mod analysis_trust;
 mod branches_equilibria;
 mod branches_observables;
 mod branches_optima_independent;
+mod design_optimum;
 mod continuation_swimmer;
 mod model_independent_drag;
 mod model_invariants;
