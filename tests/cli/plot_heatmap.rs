@@ -61,7 +61,9 @@ fn heatmap_layout_matches_the_data() {
     assert_eq!(pts.len(), 36);
     for p in pts {
         let (x, y) = to_data(p);
-        assert!((y - (x - 3.0)).abs() < 2.0 * 7.0 / l.plot.width(), "({x}, {y}) off the diagonal");
+        // pixels are integers: two pixels of slack in each direction
+        let px = 2.0 * (7.0 / l.plot.width() + 5.0 / l.plot.height());
+        assert!((y - (x - 3.0)).abs() < px, "({x}, {y}) off the diagonal");
     }
     // the dashed level line: one polyline of two points at y = 2, full width
     let lv: Vec<(f64, f64)> = l.lines[1].iter().flatten().copied().collect();
