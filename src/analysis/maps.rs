@@ -29,7 +29,7 @@
 use super::curves::{conic_fold_curves, omega0_curve, step_out_curve, CurveParam, SwimmerCurve, SwimmerCurveSettings};
 use super::error::AnalysisError;
 use super::helical::{characteristic_polynomial, routh_unstable};
-use crate::branches::{find_roots_in_scaled, helical_at, helical_components, helical_optimum, helical_point_at_delta, scalar_equation_scaled, BranchKind, BranchPoint, Quantity, RootTolerance, Twin};
+use crate::branches::{find_roots_in_scaled, helical_at, helical_components, helical_optimum, helical_point_at_delta, scalar_equation_scaled, BranchKind, HelicalComponent, BranchPoint, Quantity, RootTolerance, Twin};
 use crate::model::chart::euler_zxz;
 use crate::model::{ExpChart, ModelVariant, Params, PhysicalParams, Swimmer, Units};
 use nalgebra::Vector4;
@@ -241,13 +241,19 @@ pub fn is_stable(sw: &Swimmer, p: &BranchPoint) -> Result<bool, AnalysisError> {
 /// several), states from the closed forms; for `h != 0` the conic roots of
 /// [`helical_at`].
 pub fn synchronous_states(sw: &Swimmer) -> Result<Vec<(BranchKind, BranchPoint)>, AnalysisError> {
-    let omega = sw.params().omega;
     if sw.params().h != 0.0 {
-        return Ok(helical_at(sw, omega)?);
+        return Ok(helical_at(sw, sw.params().omega)?);
     }
+    states_in(sw, &helical_components(sw)?)
+}
+
+/// [`synchronous_states`] at `h = 0` with the existence components given
+/// (they do not depend on `omega`: one scan serves a whole row of a map).
+fn states_in(sw: &Swimmer, comps: &[HelicalComponent]) -> Result<Vec<(BranchKind, BranchPoint)>, AnalysisError> {
+    let omega = sw.params().omega;
     let tol = RootTolerance::default();
     let mut out = Vec::new();
-    for comp in helical_components(sw)? {
+    for comp in comps {
         let eq = |d: f64| scalar_equation_scaled(sw, d, omega, Twin::Plus);
         let mut roots = find_roots_in_scaled(eq, comp.delta_lo, comp.delta_hi, 256, tol)?;
         if comp.index == 1 && comp.delta_lo < 2e-3 {
@@ -272,8 +278,12 @@ pub fn synchronous_states(sw: &Swimmer) -> Result<Vec<(BranchKind, BranchPoint)>
 /// first (lowest branch index) that swims towards `+z`, else (for `h != 0`,
 /// where the twins differ) the first stable one.
 pub fn stable_synchronous(sw: &Swimmer) -> Result<Option<(BranchKind, BranchPoint)>, AnalysisError> {
+    pick_stable(sw, synchronous_states(sw)?)
+}
+
+fn pick_stable(sw: &Swimmer, states: Vec<(BranchKind, BranchPoint)>) -> Result<Option<(BranchKind, BranchPoint)>, AnalysisError> {
     let mut first = None;
-    for (kind, p) in synchronous_states(sw)? {
+    for (kind, p) in states {
         if (p.vz > 0.0 || first.is_none()) && is_stable(sw, &p)? {
             if p.vz > 0.0 {
                 return Ok(Some((kind, p)));
@@ -287,10 +297,23 @@ pub fn stable_synchronous(sw: &Swimmer) -> Result<Option<(BranchKind, BranchPoin
 /// The map cell at `(f_hz, y)`: the stable synchronous state of
 /// `axis.set(pp, y)` at `f_hz`, in physical units.
 pub fn map_cell(pp: &PhysicalParams, variant: ModelVariant, axis: MapAxis, y: f64, f_hz: f64) -> Result<Option<MapCell>, AnalysisError> {
+    Ok(map_row(pp, variant, axis, y, &[f_hz])?.pop().flatten())
+}
+
+/// The cells `(f, y)` for every `f` of `f_hz` (one scan of the existence
+/// components for the row at `h = 0`).
+fn map_row(pp: &PhysicalParams, variant: ModelVariant, axis: MapAxis, y: f64, f_hz: &[f64]) -> Result<Vec<Option<MapCell>>, AnalysisError> {
     let q = axis.set(pp, y);
     let units = q.units()?;
-    let sw = Swimmer::new(q.to_params(f_hz)?, variant)?;
-    Ok(stable_synchronous(&sw)?.map(|(kind, point)| MapCell { kind, point, speed_um_s: units.um_per_s(point.vz.abs()), pitch_um: units.um(point.pitch.abs()) }))
+    let planar = q.h == 0.0;
+    let comps = if planar { helical_components(&Swimmer::new(q.to_params(1.0)?, variant)?)? } else { Vec::new() };
+    f_hz.iter()
+        .map(|&f| {
+            let sw = Swimmer::new(q.to_params(f)?, variant)?;
+            let states = if planar { states_in(&sw, &comps)? } else { helical_at(&sw, sw.params().omega)? };
+            Ok(pick_stable(&sw, states)?.map(|(kind, point)| MapCell { kind, point, speed_um_s: units.um_per_s(point.vz.abs()), pitch_um: units.um(point.pitch.abs()) }))
+        })
+        .collect()
 }
 
 /// The design map of `settings` around the physical parameters `pp`: the
@@ -298,11 +321,8 @@ pub fn map_cell(pp: &PhysicalParams, variant: ModelVariant, axis: MapAxis, y: f6
 pub fn design_map(pp: &PhysicalParams, settings: &MapSettings) -> Result<DesignMap, AnalysisError> {
     settings.validate(pp)?;
     let (fs, ys) = settings.grid();
-    let nf = fs.len();
-    let cells = (0..nf * ys.len())
-        .into_par_iter()
-        .map(|k| map_cell(pp, settings.variant, settings.axis, ys[k / nf], fs[k % nf]))
-        .collect::<Result<Vec<_>, _>>()?;
+    let rows = ys.par_iter().map(|&y| map_row(pp, settings.variant, settings.axis, y, &fs)).collect::<Result<Vec<_>, _>>()?;
+    let cells: Vec<Option<MapCell>> = rows.into_iter().flatten().collect();
     let (boundaries, notes) = map_boundaries(pp, settings);
     Ok(DesignMap { settings: settings.clone(), f_hz: fs, y: ys, cells, boundaries, notes })
 }
@@ -439,13 +459,19 @@ pub fn dimensionless_map(alpha: f64, variant: ModelVariant, omega_range: (f64, f
     }
     let lin = |(a, b): (f64, f64)| (0..n).map(|i| a + (b - a) * i as f64 / (n - 1) as f64).collect::<Vec<_>>();
     let (ws, es) = (lin(omega_range), lin(eta_range));
-    let cells = (0..n * n)
-        .into_par_iter()
-        .map(|k| {
-            let sw = Swimmer::new(Params::slender(alpha, ws[k % n], es[k / n], 0.0)?, variant)?;
-            Ok(stable_synchronous(&sw)?.map(|(_, p)| (p.vz.abs(), p.pitch.abs())))
+    let rows = es
+        .par_iter()
+        .map(|&e| {
+            let comps = helical_components(&Swimmer::new(Params::slender(alpha, 1.0, e, 0.0)?, variant)?)?;
+            ws.iter()
+                .map(|&w| {
+                    let sw = Swimmer::new(Params::slender(alpha, w, e, 0.0)?, variant)?;
+                    Ok(pick_stable(&sw, states_in(&sw, &comps)?)?.map(|(_, p)| (p.vz.abs(), p.pitch.abs())))
+                })
+                .collect::<Result<Vec<_>, AnalysisError>>()
         })
         .collect::<Result<Vec<_>, AnalysisError>>()?;
+    let cells: Vec<Option<(f64, f64)>> = rows.into_iter().flatten().collect();
     let mut boundaries = Vec::new();
     let mut notes = Vec::new();
     let sw = Swimmer::new(Params::slender(alpha, 1.0, 1.0, 0.0)?, variant)?;

@@ -203,3 +203,31 @@ fn tumbling_stability_crossing() {
     assert!(b.iter().all(|s| s.max_re > 0.0), "state B is unstable");
     quotes("docs/branches.md", &format!("omega_0 = {w0:.4}"));
 }
+
+/// The design optima quoted in docs/codim2.md ("Design maps"), first-principles
+/// model at the nominal parameters over the `map` command's default ranges.
+/// (Their independent check, a dense maximisation, is tests/swimmer/design_optimum.rs.)
+#[test]
+fn design_optimum_numbers() {
+    use nanoswim::analysis::{design_optimum, MapAxis, MapSettings};
+    let pp = PhysicalParams::paper_nominal();
+    let v = ModelVariant::FirstPrinciples;
+    let mut block = String::new();
+    for (axis, q, what) in [
+        (MapAxis::Eta, Quantity::Speed, "fastest, over (f, eta)"),
+        (MapAxis::Eta, Quantity::Pitch, "longest pitch, over (f, eta)"),
+        (MapAxis::K, Quantity::Speed, "fastest, over (f, k)"),
+        (MapAxis::K, Quantity::Pitch, "longest pitch, over (f, k)"),
+    ] {
+        let s = MapSettings::paper(axis, 40, v);
+        let o = design_optimum(&pp, v, axis, q, s.y, 25).unwrap();
+        let y = match axis {
+            MapAxis::K => format!("k = {:.4e} N m", o.best.y),
+            _ => format!("eta = {:.4}", o.best.y),
+        };
+        let unit = if q == Quantity::Speed { "um/s" } else { "um" };
+        let whr = if o.interior { "interior" } else { "end of the range" };
+        block.push_str(&format!("| {what} | {y} | {:.3} Hz | {:.3} {unit} | {whr} |\n", o.best.f_hz, o.best.value));
+    }
+    quotes("docs/codim2.md", &block);
+}
