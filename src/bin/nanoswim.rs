@@ -359,10 +359,10 @@ fn run_map(a: MapArgs) -> Result<(), Failure> {
     let mut s = MapSettings::paper(axis, a.n as usize, a.model);
     s.f_hz = (a.f_min, a.f_max);
     s.y = (a.y_min.unwrap_or(s.y.0), a.y_max.unwrap_or(s.y.1));
-    if !(a.f_min < a.f_max) {
+    if a.f_min.partial_cmp(&a.f_max) != Some(std::cmp::Ordering::Less) {
         return Err(format!("--f-min {} --f-max {}: need f-min < f-max", a.f_min, a.f_max).into());
     }
-    if !(s.y.0 < s.y.1) {
+    if s.y.0.partial_cmp(&s.y.1) != Some(std::cmp::Ordering::Less) {
         return Err(format!("--y-min {} --y-max {}: need y-min < y-max", s.y.0, s.y.1).into());
     }
     s.validate(&pp).map_err(|e| format!("invalid map range: {e}"))?;

@@ -249,7 +249,7 @@ impl Heatmap {
         let (bx, by) = body.get_base_pixel();
         let plot = Rect::at((bx + xr.start) as f64, (by + yr.start) as f64, (xr.end - xr.start) as f64, (yr.end - yr.start) as f64);
         let mut lines_px = Vec::new();
-        let mut legend_items: Vec<(String, (u8, u8, u8), LineStyle, u32)> = Vec::new();
+        let mut legend_items: Vec<LegendItem> = Vec::new();
         for (k, line) in self.lines.iter().enumerate() {
             let color = line.color.for_series(k);
             let width = line.width.clamp(1, 20);
@@ -351,6 +351,9 @@ impl Heatmap {
         Ok(HeatmapLayout { plot, colorbar: bar, value_range: (lo, hi), ticks, cells, lines: lines_px, legend })
     }
 }
+
+/// A legend line: text, colour, style, width.
+type LegendItem = (String, (u8, u8, u8), LineStyle, u32);
 
 struct Prep {
     xe: Vec<f64>,

@@ -67,13 +67,16 @@ pub fn map_heatmap(m: &DesignMap, q: Quantity, model: &str) -> Heatmap {
         Quantity::Speed => ("Swimming speed |V_z|", "|V_z| (µm/s)"),
         Quantity::Pitch => ("Pitch |Δz| per field turn", "|Δz| (µm)"),
     };
-    let mut h = Heatmap::new(format!("{title} over (f, {}) — {model}", axis.name()), "f (Hz)", axis.label(), unit, m.f_hz.clone(), m.y.iter().map(|y| y * sc).collect()).with_values(m.values(q));
-    let mut seen = 0;
-    for b in &m.boundaries {
-        if b.points.len() >= 2 {
-            h = h.with_line(boundary_series(b, seen, sc));
-            seen += 1;
-        }
+    let h = Heatmap::new(format!("{title} over (f, {}) — {model}", axis.name()), "f (Hz)", axis.label(), unit, m.f_hz.clone(), m.y.iter().map(|y| y * sc).collect()).with_values(m.values(q));
+    add_boundaries(h, &m.boundaries, sc)
+}
+
+/// The boundaries with at least two points as lines; curves of one name are
+/// numbered from 1.
+fn add_boundaries(mut h: Heatmap, bs: &[MapBoundary], y_scale: f64) -> Heatmap {
+    for (i, b) in bs.iter().enumerate().filter(|(_, b)| b.points.len() >= 2) {
+        let k = bs[..i].iter().filter(|o| o.name == b.name && o.points.len() >= 2).count();
+        h = h.with_line(boundary_series(b, k, y_scale));
     }
     h
 }
@@ -85,13 +88,8 @@ pub fn dimensionless_heatmap(d: &DimensionlessMap, q: Quantity, alpha: f64, mode
         Quantity::Pitch => ("Pitch |Δz / l₁|", "|Δz / l₁|"),
     };
     let vals = d.cells.iter().map(|c| c.map(|(v, p)| if q == Quantity::Speed { v } else { p })).collect();
-    let mut h = Heatmap::new(format!("{title}, slender links, α = {alpha:.3} — {model}"), "ω = Ω t_m", "η = l₂ / l₁", unit, d.omega.clone(), d.eta.clone()).with_values(vals);
-    for (k, b) in d.boundaries.iter().enumerate() {
-        if b.points.len() >= 2 {
-            h = h.with_line(boundary_series(b, k, 1.0));
-        }
-    }
-    h
+    let h = Heatmap::new(format!("{title}, slender links, α = {alpha:.3} — {model}"), "ω = Ω t_m", "η = l₂ / l₁", unit, d.omega.clone(), d.eta.clone()).with_values(vals);
+    add_boundaries(h, &d.boundaries, 1.0)
 }
 
 /// `q` against `eta` at `f_hz` on the stable synchronous branch (gaps where
