@@ -29,7 +29,7 @@
 use super::curves::{conic_fold_curves, omega0_curve, step_out_curve, CurveParam, SwimmerCurve, SwimmerCurveSettings};
 use super::error::AnalysisError;
 use super::helical::{characteristic_polynomial, routh_unstable};
-use crate::branches::{find_roots_in_scaled, helical_at, helical_components, helical_optimum, helical_point_at_delta, scalar_equation_scaled, BranchKind, HelicalComponent, BranchPoint, Quantity, RootTolerance, Twin};
+use crate::branches::{find_roots_in_scaled, golden_section, helical_at, helical_components, helical_optimum, helical_point_at_delta, scalar_equation_scaled, BranchKind, HelicalComponent, BranchPoint, Quantity, RootTolerance, Twin};
 use crate::model::chart::euler_zxz;
 use crate::model::{ExpChart, ModelVariant, Params, PhysicalParams, Swimmer, Units};
 use nalgebra::Vector4;
@@ -562,35 +562,7 @@ pub fn design_optimum(pp: &PhysicalParams, variant: ModelVariant, axis: MapAxis,
         return Ok(DesignOptimum { quantity: q, axis, best: curve[ib], curve, interior: false });
     }
     let f = |ly: f64| optimum_at(pp, variant, axis, q, ly.exp()).map(|p| if p.stable { p.value } else { f64::NEG_INFINITY }).unwrap_or(f64::NEG_INFINITY);
-    let ly = golden(f, curve[ib - 1].y.ln(), curve[ib + 1].y.ln(), 1e-10);
+    let ly = golden_section(f, curve[ib - 1].y.ln(), curve[ib + 1].y.ln(), 1e-10);
     let best = optimum_at(pp, variant, axis, q, ly.exp())?;
     Ok(DesignOptimum { quantity: q, axis, best, curve, interior: true })
-}
-
-/// The maximiser of `f` on `[a, b]` by golden section, to width `tol (1 + |x|)`.
-pub fn golden(mut f: impl FnMut(f64) -> f64, a: f64, b: f64, tol: f64) -> f64 {
-    let g = 0.5 * (5f64.sqrt() - 1.0);
-    let (mut a, mut b) = (a, b);
-    let (mut x1, mut x2) = (b - g * (b - a), a + g * (b - a));
-    let (mut f1, mut f2) = (f(x1), f(x2));
-    while (b - a).abs() > tol * (1.0 + x1.abs()) {
-        if f1 > f2 {
-            b = x2;
-            x2 = x1;
-            f2 = f1;
-            x1 = b - g * (b - a);
-            f1 = f(x1);
-        } else {
-            a = x1;
-            x1 = x2;
-            f1 = f2;
-            x2 = a + g * (b - a);
-            f2 = f(x2);
-        }
-    }
-    if f1 > f2 {
-        x1
-    } else {
-        x2
-    }
 }

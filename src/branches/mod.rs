@@ -32,6 +32,6 @@ pub use conic::{scalar_equation, scalar_equation_scaled, ConicTrial};
 pub use error::BranchError;
 pub use helical::{HelicalClosedForm, Twin};
 pub use observables::{equilibrium_vz, observables, Observables};
-pub use optimum::{golden_max, helical_optimum, optimum_on_branch, Optimum, Quantity};
+pub use optimum::{golden_max, golden_section, helical_optimum, optimum_on_branch, Optimum, Quantity};
 pub use solve::{find_root, find_root_scaled, find_roots_in, find_roots_in_scaled, RootTolerance, MAX_GRID};
 pub use tumbling::{tumbling_delta, tumbling_deltas, tumbling_existence, tumbling_omega, tumbling_phase, TumblingState};

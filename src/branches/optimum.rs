@@ -142,13 +142,20 @@ pub fn helical_optimum(sw: &Swimmer, index: usize, twin: Twin, q: Quantity) -> R
 }
 
 /// The maximiser of `f` on `[a, b]` by golden section (to relative width `4 eps`).
-fn golden_in_delta(mut f: impl FnMut(f64) -> f64, a: f64, b: f64) -> f64 {
+fn golden_in_delta(f: impl FnMut(f64) -> f64, a: f64, b: f64) -> f64 {
+    golden_section(f, a, b, 4.0 * f64::EPSILON)
+}
+
+/// The maximiser of a unimodal `f` on `[a, b]` by golden section: the
+/// bracket shrinks by `(sqrt 5 - 1)/2` per evaluation until its width is at
+/// most `rel * max(|b|, tiny)` (at most 200 steps).
+pub fn golden_section(mut f: impl FnMut(f64) -> f64, a: f64, b: f64, rel: f64) -> f64 {
     let g = 0.5 * (5f64.sqrt() - 1.0);
     let (mut a, mut b) = (a, b);
     let (mut x1, mut x2) = (b - g * (b - a), a + g * (b - a));
     let (mut f1, mut f2) = (f(x1), f(x2));
     for _ in 0..200 {
-        if (b - a).abs() <= 4.0 * f64::EPSILON * b.abs() {
+        if (b - a).abs() <= rel * b.abs().max(f64::MIN_POSITIVE) {
             break;
         }
         if f1 > f2 {

@@ -17,8 +17,23 @@ fn dense_max(pp: &PhysicalParams, v: ModelVariant, axis: MapAxis, q: Quantity, y
     let vs: Vec<f64> = xs.iter().map(|&x| val(x)).collect();
     let k = (0..=n).max_by(|&i, &j| vs[i].total_cmp(&vs[j])).unwrap();
     assert!(k > 0 && k < n && vs[k].is_finite(), "dense maximum at the grid's end");
-    let lf = nanoswim::analysis::maps::golden(val, xs[k - 1], xs[k + 1], 1e-12);
+    let lf = golden(val, xs[k - 1], xs[k + 1]);
     (lf.exp(), val(lf))
+}
+
+/// The maximiser of `f` on `[a, b]` by golden section (written here, apart
+/// from the library's), to a width of 1e-12.
+fn golden(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64) -> f64 {
+    let g = 0.5 * (5f64.sqrt() - 1.0);
+    while b - a > 1e-12 * (1.0 + a.abs()) {
+        let (x1, x2) = (b - g * (b - a), a + g * (b - a));
+        if f(x1) > f(x2) {
+            b = x2;
+        } else {
+            a = x1;
+        }
+    }
+    0.5 * (a + b)
 }
 
 fn check(axis: MapAxis, q: Quantity, range: (f64, f64), interior: bool) {
