@@ -21,6 +21,7 @@ pub mod asynchronous;
 pub mod csv;
 pub mod figures;
 pub mod json;
+pub mod maps;
 pub mod paper;
 pub mod planar;
 pub mod summary;
