@@ -153,6 +153,29 @@ fn first_lyapunov_coefficient_by_value() {
 }
 
 #[test]
+fn first_lyapunov_coefficient_eigen_tolerance_scale() {
+    // Normal form at mu = 0: f_x = [[0, -w], [w, 0]], so sigma_min(f_x - i w' I) = |w' - w|
+    // and ||f_x||_F = sqrt(2) w. The documented refusal test
+    // sigma_min > HOPF_EIGEN_TOL (||f_x||_F + w') at w' = w (1 + e) reads
+    // e / (1 + sqrt(2) + e) > HOPF_EIGEN_TOL: the edge is e* = HOPF_EIGEN_TOL (1 + sqrt 2) (to O(tol²)).
+    let edge = HOPF_EIGEN_TOL * (1.0 + 2f64.sqrt());
+    for omega in [1.0, 50.0] {
+        let pr = HopfNormal { omega, sigma: -1.0 };
+        let zero = Vector2::new(0.0, 0.0);
+        let l1 = first_lyapunov_coefficient(&pr, &zero, 0.0, omega * (1.0 + 0.8 * edge)).unwrap();
+        assert!((l1 * omega / -2.0 - 1.0).abs() < 1e-4, "omega = {omega}: l1 = {l1}");
+        let e = 1.25 * edge;
+        match first_lyapunov_coefficient(&pr, &zero, 0.0, omega * (1.0 + e)) {
+            Err(ContinuationError::NotAHopfPoint { residual, .. }) => {
+                let exact = e / (1.0 + 2f64.sqrt() + e);
+                assert!((residual / exact - 1.0).abs() < 1e-6, "omega = {omega}: residual {residual} vs {exact}");
+            }
+            other => panic!("omega = {omega}: {other:?}"),
+        }
+    }
+}
+
+#[test]
 fn first_lyapunov_coefficient_refuses_non_hopf_points() {
     let pr = Brusselator { a: 1.0 };
     // at the Hopf point but the wrong frequency

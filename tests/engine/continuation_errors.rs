@@ -198,8 +198,10 @@ fn stability_rejects_nonfinite_matrices() {
 fn hopf_l1_bad_input() {
     let r = first_lyapunov_coefficient(&Pitchfork, &Vector1::new(1.0), 1.0, -1.0);
     assert!(matches!(r, Err(ContinuationError::InvalidSettings { .. })));
-    let r = first_lyapunov_coefficient(&Pitchfork, &Vector1::new(1.0), 1.0, f64::NAN);
-    assert!(matches!(r, Err(ContinuationError::InvalidSettings { .. })));
+    for omega in [f64::NAN, 0.0, f64::INFINITY] {
+        let r = first_lyapunov_coefficient(&Pitchfork, &Vector1::new(1.0), 1.0, omega);
+        assert!(matches!(r, Err(ContinuationError::InvalidSettings { .. })), "omega = {omega}: {r:?}");
+    }
     let _ = Vector2::new(0.0, 0.0);
 }
 
