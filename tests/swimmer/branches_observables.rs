@@ -1,4 +1,4 @@
-//! Observables against the model's lab velocity and rotation matrix, the
+//! Observables (V_z, pitch, gamma) against the model's lab velocity and rotation matrix, the
 //! paper's eq. speed, stability by time integration, and the docs table.
 
 use nalgebra::{Matrix4, SVector, Vector3, Vector4};
@@ -17,6 +17,7 @@ fn vz_gamma_and_twins() {
     let mut worst_v: f64 = 0.0;
     let mut worst_twin: f64 = 0.0;
     let mut worst_g: f64 = 0.0;
+    let mut worst_pitch: f64 = 0.0;
     let mut ratio_min = f64::INFINITY;
     let mut ratio_max = f64::NEG_INFINITY;
     for &alpha in &[0.1, 0.266, 1.0] {
@@ -27,6 +28,9 @@ fn vz_gamma_and_twins() {
                 let s = sw.with_omega(p.omega).unwrap();
                 let v = s.euler_head_velocity(&p.qa).unwrap()[2];
                 worst_v = worst_v.max((v - p.vz).abs());
+                // rise per field turn: the lab velocity times the period 2 pi / omega, relative to |Delta z|
+                let rise = v * 2.0 * PI / p.omega;
+                worst_pitch = worst_pitch.max((p.pitch - rise).abs() / rise.abs().max(f64::MIN_POSITIVE));
                 let q = euler_zxz(p.qa[0], p.qa[1], p.qa[2]);
                 let t1 = q * Vector3::x();
                 let t2 = q * Vector3::new(p.delta.cos(), p.delta.sin(), 0.0);
@@ -51,8 +55,10 @@ fn vz_gamma_and_twins() {
             }
         }
     }
+    println!("pitch vs V_z 2 pi / omega {worst_pitch:e}");
     println!("V_z vs lab velocity {worst_v:e}; twins |V+ + V-| {worst_twin:e}; gamma vs axes {worst_g:e}; V_z / V_paper in [{ratio_min}, {ratio_max}]");
     assert!(worst_v < 1e-13 && worst_twin < 1e-13 && worst_g < 1e-13);
+    assert!(worst_pitch < 1e-12, "{worst_pitch:e}");
     // the model's V_z is exactly minus eq. speed (with c_n1 l_1 = 1)
     assert!((ratio_min + 1.0).abs() < 1e-9 && (ratio_max + 1.0).abs() < 1e-9, "[{ratio_min}, {ratio_max}]");
 }
