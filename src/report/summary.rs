@@ -288,6 +288,25 @@ pub fn summarize(sw: &Swimmer, res: &Resolution) -> Result<Summary, ReportError>
             .unwrap_or(1),
         _ => 1,
     };
+    // h = 0: the step-out must lie on the closed-form component of the
+    // stable branch; a continued branch that left it (two components nearly
+    // touching, as for alpha <~ 1e-5) jumped onto another branch
+    if let (true, Some(so)) = (p.h == 0.0, &s.step_out) {
+        if let Some(c) = branches::helical_components(sw).ok().and_then(|cs| cs.into_iter().find(|c| c.index == component)) {
+            let slack = 1e-9 * (1.0 + so.delta.abs());
+            let outside = so.delta < c.delta_lo - slack || so.delta > c.delta_hi + slack;
+            // and at its own delta the closed form must give its omega
+            let w_closed = branches::helical_point_at_delta(sw, so.delta, Twin::Plus).map(|q| q.omega).unwrap_or(f64::NAN);
+            let off = !((w_closed - so.omega).abs() <= 1e-6 * so.omega);
+            if outside || off {
+                s.notes.push(format!(
+                    "the step-out point (delta = {:.6}, omega = {:.6}) is not on the closed-form component of the stable branch (delta in [{:.3e}, {:.6}], closed-form omega there {:.6}): the continuation jumped onto another branch; the step-out is not trusted",
+                    so.delta, so.omega, c.delta_lo, c.delta_hi, w_closed
+                ));
+                s.step_out = s.step_out.map(|so| StepOutInfo { located: false, ..so });
+            }
+        }
+    }
     if p.h == 0.0 || s.stable_helical.is_none() {
         for q in [Quantity::Speed, Quantity::Pitch] {
             match optimum(sw, q, res, s.twin, component) {
