@@ -1,7 +1,7 @@
 //! The sparse pseudo-arclength driver: the dense engine's predictor–corrector
 //! and step control on sparse data structures.
 
-use super::eigen::{rightmost, EigenRequest, Spectrum};
+use super::eigen::{rightmost, EigenRequest, Spectrum, Warm};
 use super::lu::ShiftedLu;
 use super::pattern::{SparseLinearization, SparsityPattern};
 use super::solver::SparseSolver;
@@ -36,7 +36,7 @@ struct Work {
     solver: SparseSolver,
     shifted: ShiftedLu,
     /// Start vector of the next eigen solve: the last eigenvectors' sum.
-    warm: Vec<f64>,
+    warm: Warm,
 }
 
 /// Pseudo-arclength continuation of a large sparse problem, one [`Point`]
@@ -167,7 +167,7 @@ impl<'a, P: SparseProblem> SparseContinuation<'a, P> {
             None => SparsityPattern::detect(problem, x, p)?,
         };
         let shifted = ShiftedLu::new(&pattern)?;
-        Ok(Work { solver: SparseSolver::new(pattern)?, shifted, warm: Vec::new() })
+        Ok(Work { solver: SparseSolver::new(pattern)?, shifted, warm: Warm::default() })
     }
 
     fn empty(problem: &'a P, settings: ContinuationSettings, sparse: SparseSettings, weights: Weights<Dyn>, work: Work) -> Self {
@@ -189,7 +189,7 @@ impl<'a, P: SparseProblem> SparseContinuation<'a, P> {
     }
 
     fn start_with(&mut self, c: Corr, tx: DVector<f64>, tp: f64) -> Result<()> {
-        let spec = if self.settings.detect.stability { Some(self.spectrum(&c.lin, self.sparse.nev, 1)?) } else { None };
+        let spec = if self.settings.detect.stability { Some(self.spectrum(&c.lin, self.sparse.nev, 1, Some((&tx, tp)))?) } else { None };
         let smp = Sample { c, tx, tp, spec };
         let pt = self.make_point(&smp, 0.0, 0, 0.0)?;
         self.pending = Some((pt, smp));
@@ -261,7 +261,10 @@ impl<'a, P: SparseProblem> SparseContinuation<'a, P> {
         correct_arclength_from_with(&mut w.solver, self.problem, x_start, p_start, x_pred, p_pred, tx, tp, &self.settings, &self.weights)
     }
 
-    fn spectrum(&self, lin: &SparseLinearization, nev: usize, seed: u64) -> Result<Spectrum> {
+    /// The tracked eigenvalues at `lin`; `tangent` is `Some` when the bordered
+    /// LU of the solver is the tangent's factorisation at `lin` (then it
+    /// serves as `f_x⁻¹` for `σ = 0`).
+    fn spectrum(&self, lin: &SparseLinearization, nev: usize, seed: u64, tangent: Option<(&DVector<f64>, f64)>) -> Result<Spectrum> {
         let req = EigenRequest {
             nev,
             shift: self.sparse.shift,
@@ -273,7 +276,8 @@ impl<'a, P: SparseProblem> SparseContinuation<'a, P> {
         };
         let mut w = self.work.borrow_mut();
         let Work { solver, shifted, warm } = &mut *w;
-        rightmost(&solver.pattern, lin, shifted, &req, warm)
+        let bordered = tangent.map(|(tx, tp)| (solver.bordered(), tx.as_slice(), tp));
+        rightmost(&solver.pattern, lin, shifted, bordered, &req, warm)
     }
 
     fn stability_of(spec: &Spectrum) -> Stability<Dyn> {
@@ -318,7 +322,7 @@ impl<'a, P: SparseProblem> SparseContinuation<'a, P> {
                         continue;
                     }
                     let iters = c.iterations;
-                    let spec = if s.detect.stability { Some(self.spectrum(&c.lin, self.sparse.nev, 1)?) } else { None };
+                    let spec = if s.detect.stability { Some(self.spectrum(&c.lin, self.sparse.nev, 1, Some((&tx, tp)))?) } else { None };
                     let mut smp = Sample { c, tx, tp, spec };
                     let mut prev_smp = prev_smp.clone();
                     self.confirm_counts(&mut prev_smp, &mut smp)?;
@@ -358,10 +362,10 @@ impl<'a, P: SparseProblem> SparseContinuation<'a, P> {
         }
         let nev = (2 * self.sparse.nev).min(self.sparse.nev_max.max(self.sparse.nev));
         if nev > sa.eigenvalues.len() {
-            a.spec = Some(self.spectrum(&a.c.lin, nev, 7)?);
+            a.spec = Some(self.spectrum(&a.c.lin, nev, 7, None)?);
         }
         if nev > sb.eigenvalues.len() {
-            b.spec = Some(self.spectrum(&b.c.lin, nev, 7)?);
+            b.spec = Some(self.spectrum(&b.c.lin, nev, 7, None)?);
         }
         Ok(())
     }
@@ -381,13 +385,13 @@ impl<'a, P: SparseProblem> SparseContinuation<'a, P> {
             Err(ContinuationError::SingularJacobian { .. }) => corr(sigma + 0.1 * self.settings.location_tol)?,
             r => r?,
         };
-        let (tx, tp) = match self.tangent(&c.lin, &prev.tangent_x, prev.tangent_p) {
-            Ok(t) => t,
-            Err(ContinuationError::SingularJacobian { .. }) => (prev.tangent_x.clone(), prev.tangent_p),
+        let (tx, tp, factored) = match self.tangent(&c.lin, &prev.tangent_x, prev.tangent_p) {
+            Ok((tx, tp)) => (tx, tp, true),
+            Err(ContinuationError::SingularJacobian { .. }) => (prev.tangent_x.clone(), prev.tangent_p, false),
             Err(e) => return Err(e),
         };
         let nev = ta.spec.as_ref().map(|s| s.eigenvalues.len()).unwrap_or(self.sparse.nev).max(self.sparse.nev);
-        let spec = if with_spectrum { Some(self.spectrum(&c.lin, nev, 1)?) } else { None };
+        let spec = if with_spectrum { Some(self.spectrum(&c.lin, nev, 1, factored.then_some((&tx, tp)))?) } else { None };
         Ok(Sample { c, tx, tp, spec })
     }
 
@@ -446,7 +450,7 @@ impl<'a, P: SparseProblem> SparseContinuation<'a, P> {
             // the defining system: Newton on the minimally augmented fold system
             let refined = refine_fold_with(&mut self.work.borrow_mut().solver, self.problem, &mut b, ds, s, &self.weights);
             if s.detect.stability {
-                let spec = self.spectrum(refined.as_ref().unwrap_or(&lin), self.sparse.nev, 1)?;
+                let spec = self.spectrum(refined.as_ref().unwrap_or(&lin), self.sparse.nev, 1, None)?;
                 b.eigenvalues = Some(DVector::from_vec(spec.eigenvalues));
             }
             out.push(b);

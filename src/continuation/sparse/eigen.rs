@@ -3,11 +3,9 @@
 //! on `(f_x − σ I)⁻¹` applied through the sparse LU, and a certificate that the
 //! count of unstable eigenvalues is complete.
 
-use super::lu::ShiftedLu;
+use super::lu::{BorderedLu, ShiftedLu};
 use super::pattern::{SparseLinearization, SparsityPattern};
 use crate::continuation::error::{ContinuationError, Result};
-use faer::linalg::solvers::Eigen;
-use faer::{ColRef, Mat};
 use nalgebra::Complex;
 
 /// The tracked eigenvalues of `f_x` at one point.
@@ -34,88 +32,210 @@ pub struct Spectrum {
     pub certified: bool,
 }
 
-/// The `nev` eigenpairs `(μ, y)` of largest `|μ|` of `(f_x − σ I)⁻¹`
-/// (applied through its sparse LU) by Arnoldi with classical Gram–Schmidt
-/// and one reorthogonalisation, from the start vector `v0`, Krylov
-/// dimension `m` (at most `n`); while some of the `nev` Ritz pairs have a
-/// residual `|h_{m+1,m}| |e_mᵀ s| > tol |μ|`, restarted from the sum of the
-/// wanted Ritz vectors with a Krylov dimension growing by half (at most
-/// `max_restarts` restarts). Returns the Ritz values and unit Ritz vectors.
-fn arnoldi(lu: &ShiftedLu, n: usize, nev: usize, v0: &[f64], m: usize, tol: f64, max_restarts: usize) -> Option<(Vec<Complex<f64>>, Vec<Vec<Complex<f64>>>)> {
+/// The operator `y = (f_x − σ I)⁻¹ b` of the shift-invert transform.
+pub(crate) enum ShiftInvert<'a> {
+    /// Through the sparse LU of `f_x − σ I`.
+    Shifted(&'a ShiftedLu),
+    /// `σ = 0` through the bordered LU of `M = [[f_x, f_p], [cᵀ, d]]` factored
+    /// at the same point, with `(τ_x, τ_p) ∝ M⁻¹ e_{n+1}` its tangent
+    /// (`f_x τ_x + f_p τ_p = 0`, `τ_p ≠ 0`): with `(a_x, a_p) = M⁻¹ (b, 0)`,
+    /// `f_x⁻¹ b = a_x − (a_p / τ_p) τ_x` (no second factorisation).
+    Bordered(&'a BorderedLu, &'a [f64], f64),
+}
+
+impl ShiftInvert<'_> {
+    /// `b ← (f_x − σ I)⁻¹ b`; `ext` is scratch of length `n + 1`.
+    fn apply(&self, b: &mut [f64], ext: &mut [f64]) -> Result<()> {
+        match self {
+            ShiftInvert::Shifted(lu) => lu.solve_in_place(b),
+            ShiftInvert::Bordered(lu, tx, tp) => {
+                let n = b.len();
+                ext[..n].copy_from_slice(b);
+                ext[n] = 0.0;
+                lu.solve_in_place(ext)?;
+                let r = ext[n] / tp;
+                for ((bi, ai), ti) in b.iter_mut().zip(&ext[..n]).zip(tx.iter()) {
+                    *bi = ai - r * ti;
+                }
+                Ok(())
+            }
+        }
+    }
+}
+
+/// Solve `(H − μ I) s = r` for an upper Hessenberg `H` (`m × m`, column
+/// major) by Gaussian elimination with partial pivoting between adjacent
+/// rows (`O(m²)`); a zero pivot is replaced by `ε ‖H‖` (inverse iteration
+/// at an eigenvalue).
+fn hessenberg_solve(h: &[f64], m: usize, mu: Complex<f64>, rhs: &mut [Complex<f64>], work: &mut Vec<Complex<f64>>) {
+    let hn = h.iter().map(|v| v.abs()).fold(0.0f64, f64::max).max(f64::MIN_POSITIVE);
+    work.clear();
+    work.extend((0..m * m).map(|k| {
+        let (i, j) = (k % m, k / m);
+        Complex::new(h[k], 0.0) - if i == j { mu } else { Complex::new(0.0, 0.0) }
+    }));
+    let a = work;
+    for k in 0..m {
+        if k + 1 < m && a[k + 1 + k * m].norm() > a[k + k * m].norm() {
+            for j in k..m {
+                a.swap(k + j * m, k + 1 + j * m);
+            }
+            rhs.swap(k, k + 1);
+        }
+        if a[k + k * m].norm() == 0.0 {
+            a[k + k * m] = Complex::new(f64::EPSILON * hn, 0.0);
+        }
+        if k + 1 < m {
+            let l = a[k + 1 + k * m] / a[k + k * m];
+            for j in k + 1..m {
+                let t = a[k + j * m];
+                a[k + 1 + j * m] -= l * t;
+            }
+            let t = rhs[k];
+            rhs[k + 1] -= l * t;
+        }
+    }
+    for k in (0..m).rev() {
+        let mut acc = rhs[k];
+        for j in k + 1..m {
+            acc -= a[k + j * m] * rhs[j];
+        }
+        rhs[k] = acc / a[k + k * m];
+    }
+}
+
+/// Ritz values, unit Ritz vectors and the final Krylov dimension.
+type Ritz = (Vec<Complex<f64>>, Vec<Vec<Complex<f64>>>, usize);
+
+/// Relative Ritz residual below which a set that improves by less than 10x
+/// per extension is accepted (the eigenpair check of `attempt` is `1e-8`).
+const STALL_RESIDUAL: f64 = 5e-9;
+
+/// The `nev` eigenpairs `(μ, y)` of largest `|μ|` of the shift-invert
+/// operator by Arnoldi (classical Gram–Schmidt with one
+/// reorthogonalisation) from the start vector `v0`, Krylov dimension `m`
+/// (at most `n`). The Ritz values are the eigenvalues of the Hessenberg
+/// matrix `H_m` (Francis QR, nalgebra's real Schur form) and the Ritz
+/// vectors `V_m s` with `s` from two steps of inverse iteration on `H_m`.
+/// While some of the `nev` Ritz pairs have a residual
+/// `|h_{m+1,m}| |e_mᵀ s| > tol |μ|`, the same Arnoldi factorisation is
+/// extended to `1.25 m` (at least `m + 4`; at most `max_restarts` times; the Krylov space only
+/// grows, no information is discarded), unless the largest relative residual
+/// is below [`STALL_RESIDUAL`] and shrank by less than 10x (round-off). Returns the Ritz values and unit
+/// Ritz vectors.
+fn arnoldi(op: &ShiftInvert, n: usize, nev: usize, v0: &[f64], m: usize, tol: f64, max_restarts: usize) -> Option<Ritz> {
     let nev = nev.min(n);
     let mut m = m.clamp(nev.min(n), n);
-    let mut start: Vec<f64> = v0.to_vec();
+    let nrm = v0.iter().map(|v| v * v).sum::<f64>().sqrt();
+    if !(nrm.is_finite() && nrm > 0.0) {
+        return None;
+    }
+    // Krylov basis (columns, one flat vector) and Hessenberg matrix (rows of length `cap`)
+    let mut v: Vec<f64> = v0.iter().map(|x| x / nrm).collect();
+    let mut hcols: Vec<Vec<f64>> = Vec::new();
+    let mut w = vec![0.0; n];
+    let mut ext = vec![0.0; n + 1];
+    let mut c = Vec::new();
+    let mut size = 0;
+    let mut beta = 0.0;
+    let mut invariant = false;
+    let mut cw = Vec::new();
+    let mut prev_worst = f64::INFINITY;
     for restart in 0..=max_restarts {
-        let nrm = start.iter().map(|v| v * v).sum::<f64>().sqrt();
-        if !(nrm.is_finite() && nrm > 0.0) {
-            return None;
-        }
-        // Krylov basis (columns) and Hessenberg matrix
-        let mut v = Mat::<f64>::zeros(n, m + 1);
-        for (i, x) in start.iter().enumerate() {
-            v[(i, 0)] = x / nrm;
-        }
-        let mut h = Mat::<f64>::zeros(m + 1, m);
-        let mut size = m;
-        let mut beta = 0.0;
-        let mut w = vec![0.0; n];
-        for j in 0..m {
-            w.copy_from_slice(v.col(j).try_as_col_major().unwrap().as_slice());
-            lu.solve_in_place(&mut w).ok()?;
-            let mut wc = ColRef::from_slice(&w).to_owned();
-            let wn0 = wc.norm_l2();
-            let basis = v.as_ref().subcols(0, j + 1);
+        while size < m && !invariant {
+            let j = size;
+            w.copy_from_slice(&v[j * n..(j + 1) * n]);
+            op.apply(&mut w, &mut ext).ok()?;
+            let wn0 = w.iter().map(|x| x * x).sum::<f64>().sqrt();
+            let mut hc = vec![0.0; j + 2];
             // classical Gram–Schmidt, twice
             for _ in 0..2 {
-                let c = basis.transpose() * &wc;
-                wc -= basis * &c;
-                for i in 0..=j {
-                    h[(i, j)] += c[i];
+                c.clear();
+                c.extend((0..=j).map(|i| v[i * n..(i + 1) * n].iter().zip(&w).map(|(a, b)| a * b).sum::<f64>()));
+                for (i, ci) in c.iter().enumerate() {
+                    w.iter_mut().zip(&v[i * n..(i + 1) * n]).for_each(|(wk, vk)| *wk -= ci * vk);
+                    hc[i] += ci;
                 }
             }
-            beta = wc.norm_l2();
-            h[(j + 1, j)] = beta;
+            beta = w.iter().map(|x| x * x).sum::<f64>().sqrt();
+            hc[j + 1] = beta;
+            hcols.push(hc);
+            size = j + 1;
+            if !(beta.is_finite() && wn0.is_finite()) {
+                return None;
+            }
             if beta <= 1e-14 * wn0 {
                 // an invariant subspace: its Ritz pairs are exact
-                size = j + 1;
                 beta = 0.0;
+                invariant = true;
                 break;
             }
-            wc /= beta;
-            v.col_mut(j + 1).copy_from(&wc);
+            v.extend(w.iter().map(|x| x / beta));
         }
-        let hm = h.as_ref().submatrix(0, 0, size, size).to_owned();
-        let evd = Eigen::new_from_real(hm.as_ref()).ok()?;
-        let (s, u) = (evd.S(), evd.U());
+        let mut h = vec![0.0; size * size];
+        for (j, hc) in hcols.iter().enumerate() {
+            for (i, &x) in hc.iter().enumerate().take(size) {
+                h[i + j * size] = x;
+            }
+        }
+        let hm = nalgebra::DMatrix::from_column_slice(size, size, &h);
+        let s = nalgebra::Schur::try_new(hm, f64::EPSILON, 100 * size.max(10))?.complex_eigenvalues();
         let mut order: Vec<usize> = (0..size).collect();
         order.sort_by(|&a, &b| s[b].norm().total_cmp(&s[a].norm()));
         let k = nev.min(size);
         let mut vals = Vec::with_capacity(k);
+        let mut ys: Vec<Vec<Complex<f64>>> = Vec::with_capacity(k);
         let mut ok = true;
-        let mut y_re = Mat::<f64>::zeros(size, k);
-        let mut y_im = Mat::<f64>::zeros(size, k);
-        for (c, &i) in order.iter().take(k).enumerate() {
-            let yn = (0..size).map(|r| u[(r, i)].re.powi(2) + u[(r, i)].im.powi(2)).sum::<f64>().sqrt();
-            let mu = Complex::new(s[i].re, s[i].im);
-            if beta * Complex::new(u[(size - 1, i)].re, u[(size - 1, i)].im).norm() / yn > tol * mu.norm() {
+        for &i in order.iter().take(k) {
+            let mu = s[i];
+            let mut y = vec![Complex::new(1.0, 0.0); size];
+            for _ in 0..2 {
+                hessenberg_solve(&h, size, mu, &mut y, &mut cw);
+                let yn = y.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
+                if !(yn.is_finite() && yn > 0.0) {
+                    return None;
+                }
+                y.iter_mut().for_each(|z| *z /= yn);
+            }
+            if beta * y[size - 1].norm() > tol * mu.norm() {
                 ok = false;
             }
-            for r in 0..size {
-                y_re[(r, c)] = u[(r, i)].re / yn;
-                y_im[(r, c)] = u[(r, i)].im / yn;
-            }
             vals.push(mu);
+            ys.push(y);
         }
-        let basis = v.as_ref().subcols(0, size);
-        let (x_re, x_im) = (basis * &y_re, basis * &y_im);
-        let vecs: Vec<Vec<Complex<f64>>> = (0..k).map(|c| (0..n).map(|i| Complex::new(x_re[(i, c)], x_im[(i, c)])).collect()).collect();
-        if ok || restart == max_restarts || size < m {
-            return Some((vals, vecs));
+        // round-off next to a huge |μ| (a shift at an eigenvalue) limits the
+        // attainable residual of the others: accept a slowly improving set
+        // whose residuals are already below the eigenpair check of `attempt`
+        let worst = vals.iter().zip(&ys).map(|(mu, y)| beta * y[size - 1].norm() / mu.norm()).fold(0.0f64, f64::max);
+        // a shift at an eigenvalue (`|μ₁| ≫ |μ_k|`): the others are lost in the
+        // round-off of `μ₁`, return at once (the caller moves the shift)
+        let at_eigenvalue = vals.len() > 1 && vals[0].norm() > 1e8 * vals[vals.len() - 1].norm();
+        let stalled = at_eigenvalue || (worst <= STALL_RESIDUAL && worst > 0.1 * prev_worst);
+        prev_worst = worst;
+        if ok || stalled || restart == max_restarts || invariant || size == n {
+            let vecs = ys
+                .iter()
+                .map(|y| {
+                    let mut x = vec![Complex::new(0.0, 0.0); n];
+                    for (j, yj) in y.iter().enumerate() {
+                        x.iter_mut().zip(&v[j * n..(j + 1) * n]).for_each(|(xi, vi)| *xi += yj * vi);
+                    }
+                    x
+                })
+                .collect();
+            return Some((vals, vecs, size));
         }
-        start = warm_start(&vecs, n);
-        m = (m + m / 2).min(n);
+        m = (m + (m / 4).max(4)).min(n);
     }
     None
+}
+
+/// The warm start of the next eigen solve along a branch: the sum of the
+/// last eigenvectors and the Krylov dimension they needed.
+#[derive(Default)]
+pub(crate) struct Warm {
+    v: Vec<f64>,
+    size: usize,
 }
 
 /// A real start vector spanning the given (complex) vectors: the sum of
@@ -152,7 +272,7 @@ pub(crate) struct EigenRequest {
 
 /// Default Krylov dimension for `nev` wanted eigenvalues.
 fn default_krylov(nev: usize) -> usize {
-    4 * nev + 12
+    2 * nev + 8
 }
 
 /// Tracked eigenvalues of `f_x` (values `lin.fx` on `pattern`).
@@ -161,15 +281,22 @@ fn default_krylov(nev: usize) -> usize {
 /// relative to it; if fewer than `nev − 1` eigenpairs pass, the solve is
 /// repeated with the shift moved by half the distance to the second
 /// nearest eigenvalue (at most twice), and the largest set is kept.
+///
+/// `bordered` is the bordered LU factored at this point with its tangent
+/// `(τ_x, τ_p)`, if the caller has it: at `σ = 0` with `|τ_p| > 10⁻⁶ ‖τ_x‖_∞`
+/// it applies `f_x⁻¹` ([`ShiftInvert::Bordered`]) and `f_x − σ I` is not
+/// factored.
 pub(crate) fn rightmost(
     pattern: &SparsityPattern,
     lin: &SparseLinearization,
     shifted: &mut ShiftedLu,
+    bordered: Option<(&BorderedLu, &[f64], f64)>,
     req: &EigenRequest,
-    warm: &mut Vec<f64>,
+    warm: &mut Warm,
 ) -> Result<Spectrum> {
     let want = req.nev.min(pattern.n()).saturating_sub(1).max(1);
-    let mut best = attempt(pattern, lin, shifted, req, req.shift, warm);
+    let usable = bordered.filter(|(_, tx, tp)| req.shift == 0.0 && tp.abs() > 1e-6 * tx.iter().fold(0.0f64, |a, v| a.max(v.abs())));
+    let mut best = attempt(pattern, lin, shifted, usable, req, req.shift, warm);
     for _ in 0..2 {
         let (sigma, spec) = match &best {
             Ok((sg, sp)) if sp.eigenvalues.len() < want => (*sg, sp),
@@ -178,7 +305,7 @@ pub(crate) fn rightmost(
         let mut d: Vec<f64> = spec.eigenvalues.iter().map(|l| (l - sigma).norm()).collect();
         d.sort_by(f64::total_cmp);
         let step = 0.5 * d.get(1).copied().unwrap_or(d[0].max(1e-3));
-        let again = attempt(pattern, lin, shifted, req, sigma + step, warm);
+        let again = attempt(pattern, lin, shifted, None, req, sigma + step, warm);
         if let Ok((_, sp2)) = &again {
             if sp2.eigenvalues.len() > spec.eigenvalues.len() {
                 best = again;
@@ -192,9 +319,10 @@ fn attempt(
     pattern: &SparsityPattern,
     lin: &SparseLinearization,
     shifted: &mut ShiftedLu,
+    bordered: Option<(&BorderedLu, &[f64], f64)>,
     req: &EigenRequest,
     shift: f64,
-    warm: &mut Vec<f64>,
+    warm: &mut Warm,
 ) -> Result<(f64, Spectrum)> {
     let n = pattern.n();
     let norm1 = (0..n)
@@ -207,7 +335,7 @@ fn attempt(
     // A shift that is (numerically) an eigenvalue: move it slightly.
     let mut sigma = shift;
     let mut tries = 0;
-    loop {
+    while bordered.is_none() {
         match shifted.factor(&lin.fx, sigma) {
             Ok(()) => break,
             Err(ContinuationError::SingularJacobian { .. }) if tries < 3 => {
@@ -217,12 +345,15 @@ fn attempt(
             Err(e) => return Err(e),
         }
     }
-    let lu = &*shifted;
+    let op = match bordered {
+        Some((lu, tx, tp)) => ShiftInvert::Bordered(lu, tx, tp),
+        None => ShiftInvert::Shifted(shifted),
+    };
     let nev = req.nev.min(n);
     // warm start from the previous point's eigenvectors (seed 1), else a
     // pseudo-random vector (an independent check of a changed count)
-    let v0: Vec<f64> = if req.seed == 1 && warm.len() == n {
-        warm.clone()
+    let v0: Vec<f64> = if req.seed == 1 && warm.v.len() == n {
+        warm.v.clone()
     } else {
         let mut seed = req.seed;
         (0..n)
@@ -233,7 +364,9 @@ fn attempt(
             .collect()
     };
     let m = if req.krylov_dim == 0 { default_krylov(nev) } else { req.krylov_dim };
-    let (vals, vecs) = arnoldi(lu, n, nev, &v0, m, req.tol, req.max_restarts)
+    // the first pass starts at the dimension the last warm solve needed
+    let m = if req.seed == 1 && req.krylov_dim == 0 { m.max(warm.size.saturating_sub(2)) } else { m };
+    let (vals, vecs, size) = arnoldi(&op, n, nev, &v0, m, req.tol, req.max_restarts)
         .ok_or_else(|| ContinuationError::EigenFailed { reason: "shift-invert Arnoldi broke down".into() })?;
     let m = vals.len();
     // λ = σ + 1/μ, verified by the residual of the eigenpair
@@ -264,7 +397,8 @@ fn attempt(
     }
     if req.seed == 1 {
         let good: Vec<Vec<Complex<f64>>> = found.iter().map(|f| vecs[f.1].clone()).collect();
-        *warm = warm_start(&good, n);
+        warm.v = warm_start(&good, n);
+        warm.size = size;
     }
     // nearest first; a complex eigenvalue whose conjugate is missing is dropped
     found.sort_by(|a, b| (a.0 - sigma).norm().total_cmp(&(b.0 - sigma).norm()));

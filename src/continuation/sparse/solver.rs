@@ -26,6 +26,11 @@ impl SparseSolver {
         Ok(SparseSolver { pattern, colouring, bordered, rhs })
     }
 
+    /// The bordered LU of the last [`BorderedSolver::factor`].
+    pub(crate) fn bordered(&self) -> &BorderedLu {
+        &self.bordered
+    }
+
     /// `M⁻¹ (r_x, r_p)` or `M⁻ᵀ (r_x, r_p)`.
     fn solve_with(&self, rx: &DVector<f64>, rp: f64, transpose: bool) -> Result<(DVector<f64>, f64)> {
         let n = self.pattern.n();
