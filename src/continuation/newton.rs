@@ -245,7 +245,31 @@ pub(crate) fn correct_arclength_with<P: Problem, B: BorderedSolver<P::N>>(
 where
     DefaultAllocator: DimAllocator<P::N>,
 {
-    if let Some(c) = correct_chord(solver, problem, x_pred, p_pred, tx, tp, s, w) {
+    correct_arclength_reusing_with(solver, problem, None, x_pred, p_pred, tx, tp, s, w)
+}
+
+/// [`correct_arclength_with`] whose chord iteration starts, when `factored`
+/// is `Some(lin)`, from the solver's current factorisation (the previous
+/// point's `f_x`, `f_p`, linearised as `lin`) with its last row replaced
+/// by the new tangent ([`BorderedSolver::reborder`]) instead of a new
+/// linearisation and factorisation at the predictor; the chord's refresh
+/// rule replaces that Jacobian when the contraction is slow.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn correct_arclength_reusing_with<P: Problem, B: BorderedSolver<P::N>>(
+    solver: &mut B,
+    problem: &P,
+    factored: Option<&B::Lin>,
+    x_pred: &OVector<f64, P::N>,
+    p_pred: f64,
+    tx: &OVector<f64, P::N>,
+    tp: f64,
+    s: &ContinuationSettings,
+    w: &Weights<P::N>,
+) -> Result<Corrected<P::N, B::Lin>>
+where
+    DefaultAllocator: DimAllocator<P::N>,
+{
+    if let Some(c) = correct_chord(solver, problem, factored, x_pred, p_pred, tx, tp, s, w) {
         return Ok(c);
     }
     correct_arclength_from_with(solver, problem, x_pred, p_pred, x_pred, p_pred, tx, tp, s, w)
@@ -258,7 +282,8 @@ const CHORD_MAX_RATE: f64 = 0.25;
 const CHORD_MAX_UPDATES: usize = 30;
 
 /// Chord (simplified Newton) corrector on the bordered system, started at
-/// the predictor, with the Jacobian of the predictor; the Jacobian is
+/// the predictor, with the Jacobian of the predictor (or, with `factored`,
+/// the solver's current factorisation with the new last row); the Jacobian is
 /// refreshed at the current iterate when an update does not shrink by
 /// [`CHORD_MAX_RATE`] (Shamanskii), at most `newton_max_iter` Jacobians.
 ///
@@ -269,7 +294,7 @@ const CHORD_MAX_UPDATES: usize = 30;
 /// and the residual test repeated with that Jacobian. `None` on any
 /// difficulty (non-finite values, a singular bordered matrix, no
 /// convergence): the caller falls back to full Newton. The reported
-/// `iterations` is the Newton-equivalent count `j + ⌈log₂ m⌉` (`j`
+/// `iterations` is the Newton-equivalent count `j + ⌈log₂ m⌉` (`j` new
 /// Jacobians, `m` updates: with rate `θ` chord needs `m` updates where
 /// Newton needs about `1 + log₂ m`), so that the step control reacts as it
 /// does to Newton.
@@ -277,6 +302,7 @@ const CHORD_MAX_UPDATES: usize = 30;
 pub(crate) fn correct_chord<P: Problem, B: BorderedSolver<P::N>>(
     solver: &mut B,
     problem: &P,
+    factored: Option<&B::Lin>,
     x_pred: &OVector<f64, P::N>,
     p_pred: f64,
     tx: &OVector<f64, P::N>,
@@ -288,17 +314,28 @@ where
     DefaultAllocator: DimAllocator<P::N>,
 {
     const CONTEXT: &str = "bordered Jacobian in the chord corrector";
-    let lin0 = solver.linearize(problem, x_pred, p_pred);
-    if !B::is_finite(&lin0) {
-        return None;
-    }
-    let mut scale = residual_scale_with(&*solver, &lin0, x_pred, p_pred);
-    factor_arclength(solver, &lin0, tx, tp, w, CONTEXT).ok()?;
-    let mut jacobians = 1usize;
+    let reused = factored.filter(|_| solver.reborder(&tx.component_mul(&w.wx), w.wp * tp).unwrap_or(false));
+    let (mut scale, mut f) = match reused {
+        Some(lin) => {
+            let f = problem.residual(x_pred, p_pred);
+            if f.iter().any(|v| !v.is_finite()) {
+                return None;
+            }
+            (residual_scale_with(&*solver, lin, x_pred, p_pred), f)
+        }
+        None => {
+            let lin0 = solver.linearize(problem, x_pred, p_pred);
+            if !B::is_finite(&lin0) {
+                return None;
+            }
+            factor_arclength(solver, &lin0, tx, tp, w, CONTEXT).ok()?;
+            (residual_scale_with(&*solver, &lin0, x_pred, p_pred), B::f(&lin0).clone())
+        }
+    };
+    // a reused factorisation is not counted as a Jacobian of this step
+    let mut jacobians = if reused.is_some() { 0 } else { 1usize };
     let mut x = x_pred.clone();
     let mut p = p_pred;
-    let mut f = B::f(&lin0).clone();
-    drop(lin0);
     let mut g = 0.0;
     let mut prev_rel = f64::INFINITY;
     let mut updates = 0usize;
@@ -348,7 +385,7 @@ where
                 if !B::is_finite(&lin) || !residual_ok_with(&*solver, &lin, &x, p, s) {
                     return None;
                 }
-                let iterations = jacobians + (usize::BITS - (updates - 1).leading_zeros()) as usize;
+                let iterations = (jacobians + (usize::BITS - (updates - 1).leading_zeros()) as usize).max(1);
                 let (err_x, err_p) = (max_abs(&dx), dp.abs());
                 let contraction = if r2.is_nan() { 0.0 } else { contraction_of(r1, r2) };
                 return Some(Corrected { x, p, lin, iterations, converged: true, err_x, err_p, contraction });

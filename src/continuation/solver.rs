@@ -55,6 +55,13 @@ where
         context: &'static str,
     ) -> Result<()>;
 
+    /// Replace the last row of the factored `M` by `(cᵀ, d)`, keeping its
+    /// `f_x` and `b`, without a new factorisation: `Ok(true)` if done,
+    /// `Ok(false)` if this solver cannot (then the caller factors afresh).
+    fn reborder(&mut self, _c: &OVector<f64, N>, _d: f64) -> Result<bool> {
+        Ok(false)
+    }
+
     /// `M⁻¹ (r_x, r_p)` with the last factorisation.
     fn solve(&self, rx: &OVector<f64, N>, rp: f64) -> Result<(OVector<f64, N>, f64)>;
 

@@ -10,7 +10,7 @@ use crate::continuation::detection::illinois;
 use crate::continuation::error::{ContinuationError, Result};
 use crate::continuation::fold::refine_fold_with;
 use crate::continuation::linalg::Weights;
-use crate::continuation::newton::{correct_arclength_from_with, correct_arclength_with, correct_fixed_p_with, max_abs, residual_ok_with, unit_tangent_with, Corrected};
+use crate::continuation::newton::{correct_arclength_from_with, correct_arclength_reusing_with, correct_fixed_p_with, max_abs, residual_ok_with, unit_tangent_with, Corrected};
 use crate::continuation::point::{Accuracy, Bifurcation, BifurcationKind, Branch, HopfInfo, Point, StopReason};
 use crate::continuation::settings::ContinuationSettings;
 use crate::continuation::stability::Stability;
@@ -86,6 +86,10 @@ pub struct SparseContinuation<'a, P: SparseProblem> {
     bp_sign: f64,
     stop: Option<StopReason>,
     done: bool,
+    /// The bordered LU's factorisation count right after the last accepted
+    /// point's tangent: while it is unchanged, that factorisation (the
+    /// point's `f_x`, `f_p`) starts the next chord iteration.
+    tangent_stamp: Option<u64>,
 }
 
 impl<'a, P: SparseProblem> SparseContinuation<'a, P> {
@@ -185,10 +189,12 @@ impl<'a, P: SparseProblem> SparseContinuation<'a, P> {
             bp_sign: 1.0,
             stop: None,
             done: false,
+            tangent_stamp: None,
         }
     }
 
     fn start_with(&mut self, c: Corr, tx: DVector<f64>, tp: f64) -> Result<()> {
+        self.tangent_stamp = Some(self.work.borrow().solver.bordered().count);
         let spec = if self.settings.detect.stability { Some(self.spectrum(&c.lin, self.sparse.nev, 1, Some((&tx, tp)))?) } else { None };
         let smp = Sample { c, tx, tp, spec };
         let pt = self.make_point(&smp, 0.0, 0, 0.0)?;
@@ -249,9 +255,13 @@ impl<'a, P: SparseProblem> SparseContinuation<'a, P> {
         unit_tangent_with(&mut self.work.borrow_mut().solver, lin, tx_prev, tp_prev, &self.weights)
     }
 
-    /// The engine's corrector (chord, then Newton) on the sparse solver.
-    fn correct(&self, x_pred: &DVector<f64>, p_pred: f64, tx: &DVector<f64>, tp: f64) -> Result<Corr> {
-        correct_arclength_with(&mut self.work.borrow_mut().solver, self.problem, x_pred, p_pred, tx, tp, &self.settings, &self.weights)
+    /// The engine's corrector (chord, then Newton) on the sparse solver; the
+    /// chord starts from the factorisation at `prev` (linearisation `prev_lin`)
+    /// if it is still the solver's current one.
+    fn correct(&self, prev_lin: &SparseLinearization, x_pred: &DVector<f64>, p_pred: f64, tx: &DVector<f64>, tp: f64) -> Result<Corr> {
+        let mut w = self.work.borrow_mut();
+        let factored = (self.tangent_stamp == Some(w.solver.bordered().count)).then_some(prev_lin);
+        correct_arclength_reusing_with(&mut w.solver, self.problem, factored, x_pred, p_pred, tx, tp, &self.settings, &self.weights)
     }
 
     /// Newton on the hyperplane through the predictor, from `(x_start, p_start)`.
@@ -312,7 +322,7 @@ impl<'a, P: SparseProblem> SparseContinuation<'a, P> {
             let x_pred = &prev.x + &prev.tangent_x * ds;
             let p_pred = prev.p + prev.tangent_p * ds;
             let attempt = self
-                .correct(&x_pred, p_pred, &prev.tangent_x, prev.tangent_p)
+                .correct(&prev_smp.c.lin, &x_pred, p_pred, &prev.tangent_x, prev.tangent_p)
                 .and_then(|c| self.tangent(&c.lin, &prev.tangent_x, prev.tangent_p).map(|t| (c, t)));
             match attempt {
                 Ok((c, (tx, tp))) => {
@@ -322,6 +332,7 @@ impl<'a, P: SparseProblem> SparseContinuation<'a, P> {
                         continue;
                     }
                     let iters = c.iterations;
+                    self.tangent_stamp = Some(self.work.borrow().solver.bordered().count);
                     let spec = if s.detect.stability { Some(self.spectrum(&c.lin, self.sparse.nev, 1, Some((&tx, tp)))?) } else { None };
                     let mut smp = Sample { c, tx, tp, spec };
                     let mut prev_smp = prev_smp.clone();

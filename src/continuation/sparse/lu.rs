@@ -111,12 +111,17 @@ pub(crate) struct BorderedLu {
     w: Vec<f64>,
     wt: Vec<f64>,
     denom: f64,
+    /// Last-row entry `(k, c_k)` of the factored `M₀`.
+    k: usize,
+    ck: f64,
+    /// Number of numeric factorisations so far.
+    pub(crate) count: u64,
 }
 
 impl BorderedLu {
     pub(crate) fn new(pattern: &SparsityPattern) -> Result<Self> {
         let n = pattern.n();
-        let mut me = BorderedLu { n, cache: Vec::new(), current: 0, values: Vec::new(), u: vec![0.0; n + 1], w: vec![0.0; n + 1], wt: vec![0.0; n + 1], denom: 1.0 };
+        let mut me = BorderedLu { n, cache: Vec::new(), current: 0, values: Vec::new(), u: vec![0.0; n + 1], w: vec![0.0; n + 1], wt: vec![0.0; n + 1], denom: 1.0, k: n, ck: 0.0, count: 0 };
         me.select(pattern, n)?;
         Ok(me)
     }
@@ -164,15 +169,30 @@ impl BorderedLu {
         }
         self.values.extend_from_slice(b);
         self.values.push(if k == n { cp } else { 0.0 });
+        self.count += 1;
+        self.k = n + 1;
         let factor = &mut self.cache[self.current].1;
         factor.factor(&self.values)?;
-        for j in 0..n {
-            self.u[j] = if j == k { 0.0 } else { cx[j] };
-        }
-        self.u[n] = if k == n { 0.0 } else { cp };
         self.w.iter_mut().for_each(|v| *v = 0.0);
         self.w[n] = 1.0;
         factor.solve_in_place(&mut self.w)?;
+        self.k = k;
+        self.ck = if k == n { cp } else { cx[k] };
+        self.set_border(cx, cp)
+    }
+
+    /// Replace the last row by `(c_xᵀ, c_p)` keeping the factored `M₀`: only
+    /// the rank-one update changes (`u = (c_x, c_p) − c_k e_k`, one solve with
+    /// `M₀ᵀ`). Errors as [`BorderedLu::factor`]; also when nothing is factored.
+    pub(crate) fn set_border(&mut self, cx: &[f64], cp: f64) -> Result<()> {
+        let n = self.n;
+        if self.k > n {
+            return Err(ContinuationError::SingularJacobian { context: "sparse bordered Jacobian" });
+        }
+        self.u[..n].copy_from_slice(cx);
+        self.u[n] = cp;
+        self.u[self.k] -= self.ck;
+        let factor = &self.cache[self.current].1;
         self.wt.copy_from_slice(&self.u);
         factor.solve_transpose_in_place(&mut self.wt)?;
         let uw: f64 = self.u.iter().zip(&self.w).map(|(a, b)| a * b).sum();

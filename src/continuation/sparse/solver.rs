@@ -98,6 +98,12 @@ impl BorderedSolver<Dyn> for SparseSolver {
         self.bordered.factor(&self.pattern, &lin.fx, b.as_slice(), c.as_slice(), d, k)
     }
 
+    /// The rank-one (Sherman–Morrison) part of the bordered LU carries the
+    /// last row: a new one costs one transposed solve.
+    fn reborder(&mut self, c: &DVector<f64>, d: f64) -> Result<bool> {
+        self.bordered.set_border(c.as_slice(), d).map(|()| true)
+    }
+
     fn solve(&self, rx: &DVector<f64>, rp: f64) -> Result<(DVector<f64>, f64)> {
         self.solve_with(rx, rp, false)
     }
