@@ -16,10 +16,11 @@
 //!   `[[f_x, f_p], [c_xᵀ, c_p]]` (robust at folds, where `f_x` is singular), its
 //!   symbolic factorisation (COLAMD ordering, elimination tree, supernodes)
 //!   computed once per run and reused at every point.
-//! * **Eigensolver**: shift-invert Arnoldi on `(f_x − σ I)⁻¹` through a
-//!   second sparse LU (Krylov dimension `4 nev + 12`, warm-started from the
-//!   previous point's eigenvectors, restarted with a larger space while a
-//!   wanted Ritz pair has not converged), giving the [`SparseSettings::nev`] eigenvalues nearest
+//! * **Eigensolver**: shift-invert Arnoldi on `(f_x − σ I)⁻¹` (at `σ = 0`
+//!   through the tangent's bordered LU, else a second sparse LU; Krylov
+//!   dimension `2 nev + 8` or what the last solve needed, warm-started from
+//!   the previous point's eigenvectors, the Arnoldi factorisation extended
+//!   while a wanted Ritz pair has not converged), giving the [`SparseSettings::nev`] eigenvalues nearest
 //!   `σ`; each eigenpair is checked by its residual, and Gershgorin's theorem
 //!   certifies the unstable count when it confines the right half plane's
 //!   eigenvalues to the tracked disc ([`Spectrum::certified`]). When the count
@@ -118,10 +119,11 @@ pub struct SparseSettings {
     /// Convergence tolerance of the Arnoldi iteration (relative, on the
     /// transformed operator), `> 0` (default 1e-12).
     pub eig_tol: f64,
-    /// Maximum Arnoldi restarts (each with a Krylov space 1.5 times larger,
-    /// at most `n`), `≥ 1` (default 10).
+    /// Maximum extensions of the Arnoldi factorisation (each by a quarter of
+    /// its dimension, at least 4, at most `n`), `≥ 1` (default 10).
     pub max_restarts: usize,
-    /// Krylov subspace dimension of the first Arnoldi pass (0: `4 nev + 12`).
+    /// Krylov subspace dimension of the first Arnoldi pass (0: `2 nev + 8`,
+    /// or the dimension the previous point's warm-started solve needed).
     pub krylov_dim: usize,
 }
 
