@@ -227,35 +227,17 @@ pub(crate) fn correct_arclength<P: Problem>(
 where
     DefaultAllocator: DimAllocator<P::N>,
 {
-    correct_arclength_with(&mut DenseSolver::new(), problem, x_pred, p_pred, tx, tp, s, w)
+    correct_arclength_with(&mut DenseSolver::new(), problem, None, x_pred, p_pred, tx, tp, s, w)
 }
 
-/// [`correct_arclength`] with any [`BorderedSolver`].
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn correct_arclength_with<P: Problem, B: BorderedSolver<P::N>>(
-    solver: &mut B,
-    problem: &P,
-    x_pred: &OVector<f64, P::N>,
-    p_pred: f64,
-    tx: &OVector<f64, P::N>,
-    tp: f64,
-    s: &ContinuationSettings,
-    w: &Weights<P::N>,
-) -> Result<Corrected<P::N, B::Lin>>
-where
-    DefaultAllocator: DimAllocator<P::N>,
-{
-    correct_arclength_reusing_with(solver, problem, None, x_pred, p_pred, tx, tp, s, w)
-}
-
-/// [`correct_arclength_with`] whose chord iteration starts, when `factored`
+/// [`correct_arclength`] with any [`BorderedSolver`]; the chord iteration starts, when `factored`
 /// is `Some(lin)`, from the solver's current factorisation (the previous
 /// point's `f_x`, `f_p`, linearised as `lin`) with its last row replaced
 /// by the new tangent ([`BorderedSolver::reborder`]) instead of a new
 /// linearisation and factorisation at the predictor; the chord's refresh
 /// rule replaces that Jacobian when the contraction is slow.
 #[allow(clippy::too_many_arguments)]
-pub(crate) fn correct_arclength_reusing_with<P: Problem, B: BorderedSolver<P::N>>(
+pub(crate) fn correct_arclength_with<P: Problem, B: BorderedSolver<P::N>>(
     solver: &mut B,
     problem: &P,
     factored: Option<&B::Lin>,

@@ -10,7 +10,7 @@ use crate::continuation::detection::illinois;
 use crate::continuation::error::{ContinuationError, Result};
 use crate::continuation::fold::refine_fold_with;
 use crate::continuation::linalg::Weights;
-use crate::continuation::newton::{correct_arclength_from_with, correct_arclength_reusing_with, correct_fixed_p_with, max_abs, residual_ok_with, unit_tangent_with, Corrected};
+use crate::continuation::newton::{correct_arclength_from_with, correct_arclength_with, correct_fixed_p_with, max_abs, residual_ok_with, unit_tangent_with, Corrected};
 use crate::continuation::point::{Accuracy, Bifurcation, BifurcationKind, Branch, HopfInfo, Point, StopReason};
 use crate::continuation::settings::ContinuationSettings;
 use crate::continuation::stability::Stability;
@@ -261,7 +261,7 @@ impl<'a, P: SparseProblem> SparseContinuation<'a, P> {
     fn correct(&self, prev_lin: &SparseLinearization, x_pred: &DVector<f64>, p_pred: f64, tx: &DVector<f64>, tp: f64) -> Result<Corr> {
         let mut w = self.work.borrow_mut();
         let factored = (self.tangent_stamp == Some(w.solver.bordered().count)).then_some(prev_lin);
-        correct_arclength_reusing_with(&mut w.solver, self.problem, factored, x_pred, p_pred, tx, tp, &self.settings, &self.weights)
+        correct_arclength_with(&mut w.solver, self.problem, factored, x_pred, p_pred, tx, tp, &self.settings, &self.weights)
     }
 
     /// Newton on the hyperplane through the predictor, from `(x_start, p_start)`.

@@ -197,7 +197,8 @@ impl BorderedLu {
         factor.solve_transpose_in_place(&mut self.wt)?;
         let uw: f64 = self.u.iter().zip(&self.w).map(|(a, b)| a * b).sum();
         self.denom = 1.0 + uw;
-        if !(self.denom.abs() > 64.0 * f64::EPSILON * (1.0 + uw.abs())) {
+        let regular = self.denom.abs() > 64.0 * f64::EPSILON * (1.0 + uw.abs());
+        if !regular {
             return Err(ContinuationError::SingularJacobian { context: "sparse bordered Jacobian" });
         }
         Ok(())
