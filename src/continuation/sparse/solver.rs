@@ -26,6 +26,11 @@ impl SparseSolver {
         Ok(SparseSolver { pattern, colouring, bordered, rhs })
     }
 
+    /// The bordered LU of the last [`BorderedSolver::factor`].
+    pub(crate) fn bordered(&self) -> &BorderedLu {
+        &self.bordered
+    }
+
     /// `M⁻¹ (r_x, r_p)` or `M⁻ᵀ (r_x, r_p)`.
     fn solve_with(&self, rx: &DVector<f64>, rp: f64, transpose: bool) -> Result<(DVector<f64>, f64)> {
         let n = self.pattern.n();
@@ -91,6 +96,12 @@ impl BorderedSolver<Dyn> for SparseSolver {
     ) -> Result<()> {
         let k = largest(null.0, null.1);
         self.bordered.factor(&self.pattern, &lin.fx, b.as_slice(), c.as_slice(), d, k)
+    }
+
+    /// The rank-one (Sherman–Morrison) part of the bordered LU carries the
+    /// last row: a new one costs one transposed solve.
+    fn reborder(&mut self, c: &DVector<f64>, d: f64) -> Result<bool> {
+        self.bordered.set_border(c.as_slice(), d).map(|()| true)
     }
 
     fn solve(&self, rx: &DVector<f64>, rp: f64) -> Result<(DVector<f64>, f64)> {
