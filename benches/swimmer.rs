@@ -65,6 +65,13 @@ fn bench(c: &mut Criterion) {
     let lin = linearize(&problem, &x, p);
     g.bench_function("eigenvalues (4x4)", |b| b.iter(|| black_box(stability(black_box(&lin.fx), 1e-11).unwrap().n_unstable)));
     let dm = nalgebra::DMatrix::from_fn(4, 4, |i, j| lin.fx[(i, j)]);
+    g.bench_function("balance (4x4, nalgebra Parlett-Reinsch)", |b| {
+        b.iter(|| {
+            let mut m = black_box(lin.fx);
+            nalgebra::linalg::balancing::balance_parlett_reinsch(&mut m);
+            black_box(m[(0, 0)])
+        })
+    });
     g.bench_function("eigenvalues (4x4, hqr only)", |b| b.iter(|| black_box(nanoswim::continuation::linalg::eigenvalues_hqr(black_box(&lin.fx)).unwrap()[0])));
     g.bench_function("eigenvalues (4x4, faer via Dyn)", |b| b.iter(|| black_box(<nalgebra::Dyn as StateDim>::eigenvalues(black_box(&dm)).unwrap()[0])));
     g.bench_function("eigenvalues (4x4, nalgebra Schur with Q)", |b| b.iter(|| black_box(nalgebra::Schur::try_new(black_box(lin.fx), f64::EPSILON, 800).unwrap().complex_eigenvalues()[0])));
