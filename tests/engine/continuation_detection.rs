@@ -324,3 +324,114 @@ fn randomised_settings_never_miss_or_invent() {
     // what cannot be verified is the exception
     assert!(flagged <= 6 * runs / 20, "{flagged} of {} runs flagged", 6 * runs);
 }
+
+#[test]
+fn hopf_test_sign_is_the_sign_of_the_pair_sum_product() {
+    use nalgebra::{Complex, DVector};
+    use nanoswim::continuation::bialternate::hopf_test_sign;
+    // independent: Π_{i<j} (λᵢ + λⱼ) multiplied out in complex arithmetic over
+    // all pairs (O(n²)); the function counts negative real factors in O(n log n)
+    let direct = |ev: &[Complex<f64>]| -> f64 {
+        let mut p = Complex::new(1.0, 0.0);
+        for i in 0..ev.len() {
+            for j in (i + 1)..ev.len() {
+                p *= ev[i] + ev[j];
+            }
+        }
+        p.re
+    };
+    let mut rng = Rng::new(14);
+    let mut seen = [0usize; 2];
+    for _ in 0..2000 {
+        let mut ev = Vec::new();
+        for _ in 0..rng.next_u64() % 7 {
+            ev.push(Complex::new(rng.uniform(-3.0, 3.0), 0.0));
+        }
+        for _ in 0..rng.next_u64() % 3 {
+            let (re, im) = (rng.uniform(-3.0, 3.0), rng.uniform(0.1, 3.0));
+            ev.push(Complex::new(re, im));
+            ev.push(Complex::new(re, -im));
+        }
+        for i in (1..ev.len()).rev() {
+            ev.swap(i, (rng.next_u64() % (i as u64 + 1)) as usize);
+        }
+        let exact = direct(&ev);
+        assert!(exact != 0.0, "{ev:?}");
+        let got = hopf_test_sign(&DVector::from_vec(ev.clone()));
+        assert_eq!(got, exact.signum(), "{ev:?}: product {exact:e}");
+        seen[(exact > 0.0) as usize] += 1;
+    }
+    // both signs, each often (odd and even numbers of negative factors)
+    assert!(seen[0] > 300 && seen[1] > 300, "{seen:?}");
+    // a factor that is exactly zero counts as positive (the documented
+    // convention): λ + λ̄ = 0 for λ = ±2i, μ₁ + μ₂ = 0 for ∓1.5
+    let c = |re: f64, im: f64| Complex::new(re, im);
+    for (ev, negative) in [
+        (vec![c(0.0, 2.0), c(0.0, -2.0)], 0),
+        (vec![c(0.0, 2.0), c(-1.0, 0.0), c(0.0, -2.0)], 0),
+        (vec![c(-1.5, 0.0), c(1.5, 0.0)], 0),
+        // factors 0, −3.5, −0.5
+        (vec![c(1.5, 0.0), c(-2.0, 0.0), c(-1.5, 0.0)], 2),
+        // real factors 0, −4, −1 and 2 Re λ = −1
+        (vec![c(-1.5, 0.0), c(1.5, 0.0), c(-2.5, 0.0), c(-0.5, 1.0), c(-0.5, -1.0)], 3),
+    ] {
+        let want = if negative % 2 == 1 { -1.0 } else { 1.0 };
+        assert_eq!(hopf_test_sign(&DVector::from_vec(ev.clone())), want, "{ev:?}");
+    }
+}
+
+#[test]
+fn hopf_test_is_the_product_of_pair_sums() {
+    use nalgebra::{Complex, DMatrix, DVector};
+    use nanoswim::continuation::bialternate::{bialternate_2a, hopf_test, BIALTERNATE_MAX_N};
+    // independent: A = T D T⁻¹ with chosen eigenvalues (D block diagonal,
+    // a ± ib as [[a, −b], [b, a]]), against Π_{i<j} (λᵢ + λⱼ) multiplied out
+    // in complex arithmetic; both paths of `hopf_test` (the LU of the
+    // bialternate matrix for n ≤ 12, the eigenvalues above)
+    let mut rng = Rng::new(1406);
+    for n in [2, 3, 4, 5, 7, BIALTERNATE_MAX_N, BIALTERNATE_MAX_N + 1, 15] {
+        for _ in 0..3 {
+            let (d, ev) = loop {
+                let mut d = DMatrix::<f64>::zeros(n, n);
+                let mut ev = Vec::new();
+                while ev.len() < n {
+                    let k = ev.len();
+                    if k + 1 < n && rng.uniform(0.0, 1.0) < 0.5 {
+                        let (a, b) = (rng.uniform(-2.0, 2.0), rng.uniform(0.3, 2.0));
+                        d[(k, k)] = a;
+                        d[(k, k + 1)] = -b;
+                        d[(k + 1, k)] = b;
+                        d[(k + 1, k + 1)] = a;
+                        ev.extend([Complex::new(a, b), Complex::new(a, -b)]);
+                    } else {
+                        d[(k, k)] = rng.uniform(-2.0, 2.0);
+                        ev.push(Complex::new(d[(k, k)], 0.0));
+                    }
+                }
+                // keep every factor away from 0 so that its relative rounding stays small
+                let far = (0..n).all(|i| ((i + 1)..n).all(|j| (ev[i] + ev[j]).norm() > 0.1));
+                if far {
+                    break (d, ev);
+                }
+            };
+            let mut p = Complex::new(1.0, 0.0);
+            for i in 0..n {
+                for j in (i + 1)..n {
+                    p *= ev[i] + ev[j];
+                }
+            }
+            assert!(p.im.abs() <= 1e-12 * p.norm());
+            let t = DMatrix::from_fn(n, n, |i, j| if i == j { 1.0 } else { 0.3 * rng.uniform(-1.0, 1.0) / n as f64 });
+            let a = &t * &d * t.clone().try_inverse().unwrap();
+            let (s, l) = hopf_test(&a, &DVector::from_vec(ev.clone()));
+            assert_eq!(s, p.re.signum(), "n = {n}");
+            // ln|φ_H| to 1e-9 relative in φ_H
+            assert!((l - p.re.abs().ln()).abs() < 1e-9, "n = {n}: {l} vs {}", p.re.abs().ln());
+            if n > BIALTERNATE_MAX_N {
+                // the bialternate matrix beyond the LU path, by nalgebra's determinant
+                let det = bialternate_2a(&a).determinant();
+                assert!((det - p.re).abs() < 1e-9 * p.re.abs(), "n = {n}: {det} vs {}", p.re);
+            }
+        }
+    }
+}
