@@ -7,6 +7,7 @@ mod common;
 
 mod analysis_asynchronous;
 mod analysis_conic;
+mod analysis_families;
 mod analysis_curves;
 mod analysis_orbit;
 mod analysis_swimmer;

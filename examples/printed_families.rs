@@ -1,0 +1,38 @@
+//! The printed model's Hopf-born orbit families (alpha = 0.4, 1, 0.05),
+//! continued from the Hopf step-out until they end; one line per orbit.
+//!
+//! `cargo run --release --example printed_families [alpha] [max_steps] [ntst]`
+
+use nanoswim::analysis::orbit::{hopf_orbit_family, SwimmerOrbit};
+use nanoswim::continuation::periodic::OrbitSettings;
+use nanoswim::model::{ModelVariant, Params, Swimmer};
+
+fn line(o: &SwimmerOrbit) -> String {
+    let mu: Vec<String> = o.multipliers.iter().map(|m| format!("{:.6}{:+.6}i", m.re, m.im)).collect();
+    format!(
+        "omega {:.9} T {:.6} slips {} delta [{:.4}, {:.4}] theta [{:.4}, {:.4}] vz {:.6e} stable {} triv {:.1e} mu {}",
+        o.omega, o.period, o.slips, o.delta_range.0, o.delta_range.1, o.theta_range.0, o.theta_range.1, o.mean_vz, o.stable, o.trivial_multiplier_error, mu.join(" ")
+    )
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let alphas: Vec<f64> = if args.len() > 1 { vec![args[1].parse().unwrap()] } else { vec![0.4, 1.0, 0.05] };
+    let steps: usize = args.get(2).map(|s| s.parse().unwrap()).unwrap_or(200);
+    let ntst: usize = args.get(3).map(|s| s.parse().unwrap()).unwrap_or(40);
+    for alpha in alphas {
+        let sw = Swimmer::new(Params::paper_simplified(alpha, 1.0).unwrap(), ModelVariant::PaperPrinted).unwrap();
+        let settings = OrbitSettings { ntst, ncol: 4, max_steps: steps, ds: 0.01, ds_max: 0.2, p_min: 0.0, period_max: 1e4, adapt_every: 5, ..Default::default() };
+        let t0 = std::time::Instant::now();
+        let fam = hopf_orbit_family(&sw, 100.0, 1e-3, settings).unwrap();
+        println!("alpha {alpha}: omega_s {:.9} omega_H {:.6} l1 {:?} ({} orbits, {:.2?})", fam.omega_s, fam.hopf.omega, fam.hopf.l1, fam.orbits.len(), t0.elapsed());
+        for o in &fam.orbits {
+            println!("  {}", line(o));
+        }
+        for b in &fam.bifurcations {
+            let mu = b.multipliers.as_ref().map(|m| format!("{:?}", m.nontrivial)).unwrap_or_default();
+            println!("  BIF {:?} at omega {:.10} T {:.6} located {} err {:.1e} step {} mu {mu}", b.kind, b.orbit.p, b.orbit.period, b.located, b.location_error, b.step);
+        }
+        println!("  stop: {:?}", fam.stop);
+    }
+}

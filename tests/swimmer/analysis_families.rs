@@ -1,0 +1,65 @@
+//! Where the printed model's Hopf-born orbit families go (soft step-out at
+//! alpha = 0.4, hard at alpha = 0.05): the fold of cycles of the soft family
+//! located at two meshes (independent discretisations), and the direction
+//! and stability of the families against the sign of l1.
+
+use nanoswim::analysis::orbit::hopf_orbit_family;
+use nanoswim::continuation::periodic::{CycleBifurcationKind, OrbitSettings};
+use nanoswim::model::{ModelVariant, Params, Swimmer};
+
+fn printed(alpha: f64) -> Swimmer {
+    Swimmer::new(Params::paper_simplified(alpha, 1.0).unwrap(), ModelVariant::PaperPrinted).unwrap()
+}
+
+/// The soft family (alpha = 0.4) is stable from omega_s up to a fold of
+/// cycles, where one multiplier passes through +1 and the family turns back
+/// unstable. The fold's `omega` and period on an adapted mesh of NTST = 40
+/// and on a uniform mesh of NTST = 160 (NCOL = 4) agree to 1e-6 relative;
+/// its critical multiplier is +1.
+#[test]
+fn alpha_0_4_family_ends_stable_at_a_fold_of_cycles() {
+    let sw = printed(0.4);
+    let mut folds = Vec::new();
+    let mut omega_s = 0.0;
+    for (ntst, adapt) in [(40, 5), (160, 0)] {
+        let settings = OrbitSettings { ntst, ncol: 4, max_steps: 130, ds: 0.01, ds_max: 0.2, p_min: 0.0, adapt_every: adapt, ..Default::default() };
+        let fam = hopf_orbit_family(&sw, 100.0, 1e-3, settings).unwrap();
+        let fold = fam.bifurcations.iter().find(|b| b.kind == CycleBifurcationKind::Fold).expect("a fold of cycles");
+        assert!(fold.located, "NTST {ntst}: fold bracketed to {}", fold.location_error);
+        let m = fold.multipliers.as_ref().unwrap();
+        // at the fold +1 is a double multiplier (a Jordan block): a
+        // discretisation error e splits it into 1 ± O(√e), 1 + O(e) in real part
+        let mu = m.nontrivial.iter().min_by(|a, b| (*a - 1.0).norm().total_cmp(&(*b - 1.0).norm())).unwrap();
+        assert!((mu.re - 1.0).abs() < 1e-6 && (mu - 1.0).norm() < 1e-5, "NTST {ntst}: critical multiplier {mu} (all {:?})", m.nontrivial);
+        // before the fold: stable orbits beyond omega_s; after it: unstable
+        let before = &fam.orbits[..=fold.step];
+        assert!(before.iter().all(|o| o.omega >= fam.omega_s && o.slips == 0), "NTST {ntst}: forward, no slip");
+        assert!(before[1..].iter().all(|o| o.stable), "NTST {ntst}: stable up to the fold");
+        let after = &fam.orbits[fold.step + 2..];
+        assert!(after.len() > 5 && after.iter().all(|o| o.multipliers[0].re > 1.0 && o.omega < fold.orbit.p), "NTST {ntst}: turns back past the fold, a multiplier above 1");
+        assert!(!after.last().unwrap().stable, "NTST {ntst}: unstable past the fold");
+        folds.push((fold.orbit.p, fold.orbit.period));
+        omega_s = fam.omega_s;
+    }
+    let (a, b) = (folds[0], folds[1]);
+    assert!((a.0 - b.0).abs() < 1e-6 * b.0, "fold omega {} (NTST 40, adapted) vs {} (NTST 160)", a.0, b.0);
+    assert!((a.1 - b.1).abs() < 1e-6 * b.1, "fold period {} (NTST 40, adapted) vs {} (NTST 160)", a.1, b.1);
+    // the fold lies well beyond omega_s: the small stable orbits of the soft
+    // step-out grow until they meet the unstable ones
+    assert!(b.0 > 1.5 * omega_s, "fold at omega {} vs omega_s {omega_s}", b.0);
+}
+
+/// The hard family (alpha = 0.05, l1 > 0) goes backward from omega_s and is
+/// unstable through a real multiplier above 1 all along.
+#[test]
+fn alpha_0_05_family_is_unstable_below_omega_s() {
+    let sw = printed(0.05);
+    let settings = OrbitSettings { ntst: 24, ncol: 4, max_steps: 30, ds: 0.01, ds_max: 0.2, p_min: 0.0, ..Default::default() };
+    let fam = hopf_orbit_family(&sw, 100.0, 1e-3, settings).unwrap();
+    assert!(fam.hopf.l1.unwrap() > 0.0);
+    for o in &fam.orbits[1..] {
+        assert!(o.omega < fam.omega_s && o.slips == 0, "omega {} vs omega_s {}", o.omega, fam.omega_s);
+        let mu = o.multipliers[0];
+        assert!(!o.stable && mu.im == 0.0 && mu.re > 1.0, "omega {}: {:?}", o.omega, o.multipliers);
+    }
+}
