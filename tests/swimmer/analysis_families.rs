@@ -63,3 +63,44 @@ fn alpha_0_05_family_is_unstable_below_omega_s() {
         assert!(!o.stable && mu.im == 0.0 && mu.re > 1.0, "omega {}: {:?}", o.omega, o.multipliers);
     }
 }
+
+/// Beyond the hard step-out (alpha = 0.05) the swimmer settles on a stable
+/// orbit with one slip per period (found by simulation at 1.02 omega_s).
+/// Continued up in omega it stays stable to a fold of cycles; the fold's
+/// `omega` and period at NTST = 80 and NTST = 100 (each on its own adapted
+/// mesh) agree to 1e-6 relative, and its critical multiplier is +1 (to 1e-5:
+/// at a fold +1 is a double multiplier, split by O(√e) by an error e). Continued down
+/// it stays stable below 0.8 omega_s: the hysteresis window of the hard
+/// step-out.
+#[test]
+fn alpha_0_05_one_slip_orbit_beyond_the_hard_step_out() {
+    use nanoswim::analysis::orbit::continue_orbit_family;
+    use nanoswim::analysis::{asynchronous_motion, AsynchronousSettings, MotionKind};
+    use nanoswim::continuation::Direction;
+    let omega_s = 15.088008871; // the Hopf step-out at alpha = 0.05 (checked in analysis_curves)
+    let sw = printed(0.05);
+    let m = asynchronous_motion(&sw.with_omega(1.02 * omega_s).unwrap(), &AsynchronousSettings::default()).unwrap();
+    assert_eq!(m.kind, MotionKind::Periodic, "{}", m.reason);
+    let o = m.orbit.unwrap();
+    assert!(o.slips == 1 && o.stable && o.trivial_multiplier_error < 1e-8, "{} slips, {:?}", o.slips, o.multipliers);
+    let mut folds = Vec::new();
+    for ntst in [80, 100] {
+        let st = OrbitSettings { ntst, ncol: 4, max_steps: 22, ds: 0.01, ds_max: 2.0, p_min: 0.0, adapt_every: 5, direction: Direction::Forward, ..Default::default() };
+        let fam = continue_orbit_family(&sw, &o, st).unwrap();
+        let fold = fam.bifurcations.iter().find(|b| b.kind == CycleBifurcationKind::Fold).expect("a fold of cycles");
+        assert!(fold.located);
+        let mu = fold.multipliers.as_ref().unwrap().nontrivial.iter().min_by(|a, b| (*a - 1.0).norm().total_cmp(&(*b - 1.0).norm())).copied().unwrap();
+        assert!((mu - 1.0).norm() < 1e-5, "NTST {ntst}: critical multiplier {mu}");
+        assert!(fam.orbits[..=fold.step].iter().all(|o| o.stable && o.slips == 1), "NTST {ntst}: stable one-slip orbits up to the fold");
+        folds.push((fold.orbit.p, fold.orbit.period));
+    }
+    let (a, b) = (folds[0], folds[1]);
+    assert!((a.0 - b.0).abs() < 1e-6 * b.0, "fold omega {} (NTST 80) vs {} (NTST 100)", a.0, b.0);
+    assert!((a.1 - b.1).abs() < 1e-6 * b.1, "fold period {} (NTST 80) vs {} (NTST 100)", a.1, b.1);
+    assert!(b.0 > 1.3 * omega_s, "fold at omega {}", b.0);
+    let st = OrbitSettings { ntst: 80, ncol: 4, max_steps: 30, ds: 0.01, ds_max: 2.0, p_min: 0.75 * omega_s, adapt_every: 5, direction: Direction::Backward, ..Default::default() };
+    let fam = continue_orbit_family(&sw, &o, st).unwrap();
+    let low = fam.orbits.last().unwrap();
+    assert!(low.omega < 0.8 * omega_s, "reached omega {}", low.omega);
+    assert!(fam.orbits.iter().all(|o| o.stable && o.slips == 1), "stable one-slip orbits down to omega {}", low.omega);
+}
