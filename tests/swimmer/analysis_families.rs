@@ -7,6 +7,18 @@ use nanoswim::analysis::orbit::hopf_orbit_family;
 use nanoswim::continuation::periodic::{CycleBifurcationKind, OrbitSettings};
 use nanoswim::model::{ModelVariant, Params, Swimmer};
 
+/// docs/periodic.md quotes `q` (line breaks read as spaces).
+fn quoted(q: &str) {
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/periodic.md")).unwrap().replace("\n  ", " ").replace('\n', " ");
+    assert!(text.contains(q), "docs/periodic.md quotes: {q}");
+}
+
+/// `re ± im i` of the complex pair among `mu`, to `prec` digits.
+fn pair(mu: &[nalgebra::Complex<f64>], prec: usize) -> String {
+    let c = mu.iter().find(|m| m.im > 0.0).unwrap();
+    format!("{:.prec$} ± {:.prec$}i", c.re, c.im)
+}
+
 fn printed(alpha: f64) -> Swimmer {
     Swimmer::new(Params::paper_simplified(alpha, 1.0).unwrap(), ModelVariant::PaperPrinted).unwrap()
 }
@@ -40,6 +52,9 @@ fn alpha_0_4_family_ends_stable_at_a_fold_of_cycles() {
         assert!(!after.last().unwrap().stable, "NTST {ntst}: unstable past the fold");
         folds.push((fold.orbit.p, fold.orbit.period));
         omega_s = fam.omega_s;
+        if ntst == 160 {
+            quoted(&format!("fold of cycles at `omega = {:.5}`** (period {:.6}, multipliers `+1` and `{}`", fold.orbit.p, fold.orbit.period, pair(&m.nontrivial, 5)));
+        }
     }
     let (a, b) = (folds[0], folds[1]);
     assert!((a.0 - b.0).abs() < 1e-6 * b.0, "fold omega {} (NTST 40, adapted) vs {} (NTST 160)", a.0, b.0);
@@ -83,6 +98,11 @@ fn alpha_0_05_one_slip_orbit_beyond_the_hard_step_out() {
     assert_eq!(m.kind, MotionKind::Periodic, "{}", m.reason);
     let o = m.orbit.unwrap();
     assert!(o.slips == 1 && o.stable && o.trivial_multiplier_error < 1e-8, "{} slips, {:?}", o.slips, o.multipliers);
+    let real = o.multipliers.iter().find(|m| m.im == 0.0).unwrap().re;
+    quoted(&format!(
+        "period {:.5}, mean `V_z = {:.3e}`, multipliers `{}` and `{real:.4}`, `delta` in `[{:.3}, {:.3}]`, `theta` in `[{:.3}, {:.3}]`",
+        o.period, o.mean_vz, pair(&o.multipliers, 4), o.delta_range.0, o.delta_range.1, o.theta_range.0, o.theta_range.1
+    ));
     let mut folds = Vec::new();
     for ntst in [80, 100] {
         let st = OrbitSettings { ntst, ncol: 4, max_steps: 22, ds: 0.01, ds_max: 2.0, p_min: 0.0, adapt_every: 5, direction: Direction::Forward, ..Default::default() };
@@ -93,6 +113,10 @@ fn alpha_0_05_one_slip_orbit_beyond_the_hard_step_out() {
         assert!((mu - 1.0).norm() < 1e-5, "NTST {ntst}: critical multiplier {mu}");
         assert!(fam.orbits[..=fold.step].iter().all(|o| o.stable && o.slips == 1), "NTST {ntst}: stable one-slip orbits up to the fold");
         folds.push((fold.orbit.p, fold.orbit.period));
+        if ntst == 100 {
+            let m = fold.multipliers.as_ref().unwrap();
+            quoted(&format!("fold of cycles at `omega = {:.5}`** (period {:.6}, multipliers `+1` and `{}`)", fold.orbit.p, fold.orbit.period, pair(&m.nontrivial, 5)));
+        }
     }
     let (a, b) = (folds[0], folds[1]);
     assert!((a.0 - b.0).abs() < 1e-6 * b.0, "fold omega {} (NTST 80) vs {} (NTST 100)", a.0, b.0);
@@ -103,4 +127,24 @@ fn alpha_0_05_one_slip_orbit_beyond_the_hard_step_out() {
     let low = fam.orbits.last().unwrap();
     assert!(low.omega < 0.8 * omega_s, "reached omega {}", low.omega);
     assert!(fam.orbits.iter().all(|o| o.stable && o.slips == 1), "stable one-slip orbits down to omega {}", low.omega);
+}
+
+/// Each Hopf-born family, continued until it stops, ends where the orbit's
+/// smallest joint angle reaches 0 (aligned slender links, where the printed
+/// model is undefined), without a slip and at the `omega` docs/periodic.md
+/// quotes (the end depends on the mesh by a few per cent).
+#[test]
+fn hopf_families_end_where_delta_reaches_zero() {
+    use nanoswim::continuation::periodic::OrbitStopReason;
+    for (alpha, lo, hi) in [(0.05, 8.6, 9.0), (0.4, 33.0, 34.5), (1.0, 25.5, 27.5)] {
+        let sw = printed(alpha);
+        let settings = OrbitSettings { ntst: 40, ncol: 4, max_steps: 400, ds: 0.01, ds_max: 0.2, p_min: 0.0, adapt_every: 5, ..Default::default() };
+        let fam = hopf_orbit_family(&sw, 100.0, 1e-3, settings).unwrap();
+        let end = fam.orbits.last().unwrap();
+        assert!(matches!(fam.stop, OrbitStopReason::Error(_)), "alpha {alpha}: stop {:?} at omega {}", fam.stop, end.omega);
+        assert!(end.delta_range.0 < 0.01 * end.delta_range.1.max(1.0), "alpha {alpha}: min delta {} at the end", end.delta_range.0);
+        assert!(end.omega > lo && end.omega < hi, "alpha {alpha}: ends at omega {}", end.omega);
+        assert!(fam.orbits.iter().all(|o| o.slips == 0));
+        assert!(fam.orbits[1..].iter().all(|o| o.multipliers[0].re > 1.0 || o.stable), "alpha {alpha}");
+    }
 }
