@@ -5,13 +5,22 @@
 
 use nanoswim::analysis::orbit::{continue_orbit_family, hopf_orbit_family, SwimmerOrbit};
 use nanoswim::analysis::{asynchronous_motion, AsynchronousSettings};
-use nanoswim::continuation::Direction;
 use nanoswim::continuation::periodic::OrbitSettings;
+use nanoswim::continuation::Direction;
 use nanoswim::model::{ModelVariant, Params, Swimmer};
 
 fn line(o: &SwimmerOrbit) -> String {
-    let mu: Vec<String> = o.multipliers.iter().map(|m| format!("{:.6}{:+.6}i", m.re, m.im)).collect();
-    let umax = o.orbit.time_series().iter().map(|(_, x)| (x[0] * x[0] + x[1] * x[1] + x[2] * x[2]).sqrt()).fold(0.0, f64::max);
+    let mu: Vec<String> = o
+        .multipliers
+        .iter()
+        .map(|m| format!("{:.6}{:+.6}i", m.re, m.im))
+        .collect();
+    let umax = o
+        .orbit
+        .time_series()
+        .iter()
+        .map(|(_, x)| (x[0] * x[0] + x[1] * x[1] + x[2] * x[2]).sqrt())
+        .fold(0.0, f64::max);
     format!(
         "|u|max {umax:.4} omega {:.9} T {:.6} slips {} delta [{:.4}, {:.4}] theta [{:.4}, {:.4}] vz {:.6e} stable {} triv {:.1e} mu {}",
         o.omega, o.period, o.slips, o.delta_range.0, o.delta_range.1, o.theta_range.0, o.theta_range.1, o.mean_vz, o.stable, o.trivial_multiplier_error, mu.join(" ")
@@ -20,21 +29,53 @@ fn line(o: &SwimmerOrbit) -> String {
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    let alphas: Vec<f64> = if args.len() > 1 { vec![args[1].parse().unwrap()] } else { vec![0.4, 1.0, 0.05] };
+    let alphas: Vec<f64> = if args.len() > 1 {
+        vec![args[1].parse().unwrap()]
+    } else {
+        vec![0.4, 1.0, 0.05]
+    };
     let steps: usize = args.get(2).map(|s| s.parse().unwrap()).unwrap_or(200);
     let ntst: usize = args.get(3).map(|s| s.parse().unwrap()).unwrap_or(40);
     for alpha in alphas {
-        let sw = Swimmer::new(Params::paper_simplified(alpha, 1.0).unwrap(), ModelVariant::PaperPrinted).unwrap();
-        let settings = OrbitSettings { ntst, ncol: 4, max_steps: steps, ds: 0.01, ds_max: 0.2, p_min: 0.0, period_max: 1e4, adapt_every: 5, ..Default::default() };
+        let sw = Swimmer::new(
+            Params::paper_simplified(alpha, 1.0).unwrap(),
+            ModelVariant::PaperPrinted,
+        )
+        .unwrap();
+        let settings = OrbitSettings {
+            ntst,
+            ncol: 4,
+            max_steps: steps,
+            ds: 0.01,
+            ds_max: 0.2,
+            p_min: 0.0,
+            period_max: 1e4,
+            adapt_every: 5,
+            ..Default::default()
+        };
         let t0 = std::time::Instant::now();
         let fam = hopf_orbit_family(&sw, 100.0, 1e-3, settings).unwrap();
-        println!("alpha {alpha}: omega_s {:.9} omega_H {:.6} l1 {:?} ({} orbits, {:.2?})", fam.omega_s, fam.hopf.omega, fam.hopf.l1, fam.orbits.len(), t0.elapsed());
+        println!(
+            "alpha {alpha}: omega_s {:.9} omega_H {:.6} l1 {:?} ({} orbits, {:.2?})",
+            fam.omega_s,
+            fam.hopf.omega,
+            fam.hopf.l1,
+            fam.orbits.len(),
+            t0.elapsed()
+        );
         for o in &fam.orbits {
             println!("  {}", line(o));
         }
         for b in &fam.bifurcations {
-            let mu = b.multipliers.as_ref().map(|m| format!("{:?}", m.nontrivial)).unwrap_or_default();
-            println!("  BIF {:?} at omega {:.10} T {:.6} located {} err {:.1e} step {} mu {mu}", b.kind, b.orbit.p, b.orbit.period, b.located, b.location_error, b.step);
+            let mu = b
+                .multipliers
+                .as_ref()
+                .map(|m| format!("{:?}", m.nontrivial))
+                .unwrap_or_default();
+            println!(
+                "  BIF {:?} at omega {:.10} T {:.6} located {} err {:.1e} step {} mu {mu}",
+                b.kind, b.orbit.p, b.orbit.period, b.located, b.location_error, b.step
+            );
         }
         println!("  stop: {:?}", fam.stop);
         if fam.hopf.l1.unwrap() > 0.0 {
@@ -42,8 +83,15 @@ fn main() {
             let mut found = None;
             for f in [1.02, 1.05, 1.1, 1.2, 1.5] {
                 let w0 = fam.omega_s * f;
-                let m = asynchronous_motion(&sw.with_omega(w0).unwrap(), &AsynchronousSettings::default()).unwrap();
-                println!("  async at omega {w0:.6}: {:?} {} sampled {:?}", m.kind, m.reason, m.sampled);
+                let m = asynchronous_motion(
+                    &sw.with_omega(w0).unwrap(),
+                    &AsynchronousSettings::default(),
+                )
+                .unwrap();
+                println!(
+                    "  async at omega {w0:.6}: {:?} {} sampled {:?}",
+                    m.kind, m.reason, m.sampled
+                );
                 if let Some(o) = m.orbit {
                     if o.slips >= 1 && o.trivial_multiplier_error < 1e-6 {
                         found = Some(o);
@@ -54,7 +102,18 @@ fn main() {
             let Some(o) = found else { continue };
             println!("  {}", line(&o));
             for dir in [Direction::Backward, Direction::Forward] {
-                let st = OrbitSettings { ntst, ncol: 4, max_steps: steps, ds: 0.01, ds_max: 2.0, p_min: 0.0, p_max: 1000.0, adapt_every: 5, direction: dir, ..Default::default() };
+                let st = OrbitSettings {
+                    ntst,
+                    ncol: 4,
+                    max_steps: steps,
+                    ds: 0.01,
+                    ds_max: 2.0,
+                    p_min: 0.0,
+                    p_max: 1000.0,
+                    adapt_every: 5,
+                    direction: dir,
+                    ..Default::default()
+                };
                 let t0 = std::time::Instant::now();
                 let f = match continue_orbit_family(&sw, &o, st) {
                     Ok(f) => f,
@@ -63,15 +122,27 @@ fn main() {
                         continue;
                     }
                 };
-                println!("  slip family {dir:?}: {} orbits, {:.2?}, stop {:?}", f.orbits.len(), t0.elapsed(), f.stop);
+                println!(
+                    "  slip family {dir:?}: {} orbits, {:.2?}, stop {:?}",
+                    f.orbits.len(),
+                    t0.elapsed(),
+                    f.stop
+                );
                 for (k, o) in f.orbits.iter().enumerate() {
                     if k % 10 == 0 || k + 1 == f.orbits.len() {
                         println!("    {}", line(o));
                     }
                 }
                 for b in &f.bifurcations {
-                    let mu = b.multipliers.as_ref().map(|m| format!("{:?}", m.nontrivial)).unwrap_or_default();
-                    println!("    BIF {:?} at omega {:.10} T {:.6} located {} step {} mu {mu}", b.kind, b.orbit.p, b.orbit.period, b.located, b.step);
+                    let mu = b
+                        .multipliers
+                        .as_ref()
+                        .map(|m| format!("{:?}", m.nontrivial))
+                        .unwrap_or_default();
+                    println!(
+                        "    BIF {:?} at omega {:.10} T {:.6} located {} step {} mu {mu}",
+                        b.kind, b.orbit.p, b.orbit.period, b.located, b.step
+                    );
                 }
             }
         }
