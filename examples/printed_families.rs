@@ -5,7 +5,7 @@
 
 use nanoswim::analysis::orbit::{continue_orbit_family, hopf_orbit_family, SwimmerOrbit};
 use nanoswim::analysis::{asynchronous_motion, AsynchronousSettings};
-use nanoswim::continuation::periodic::OrbitSettings;
+use nanoswim::continuation::periodic::{CycleBifurcation, OrbitSettings};
 use nanoswim::continuation::Direction;
 use nanoswim::model::{ModelVariant, Params, Swimmer};
 
@@ -25,6 +25,21 @@ fn line(o: &SwimmerOrbit) -> String {
         "|u|max {umax:.4} omega {:.9} T {:.6} slips {} delta [{:.4}, {:.4}] theta [{:.4}, {:.4}] vz {:.6e} stable {} triv {:.1e} mu {}",
         o.omega, o.period, o.slips, o.delta_range.0, o.delta_range.1, o.theta_range.0, o.theta_range.1, o.mean_vz, o.stable, o.trivial_multiplier_error, mu.join(" ")
     )
+}
+
+/// One line per located bifurcation of cycles.
+fn bifurcations(bifs: &[CycleBifurcation], indent: &str) {
+    for b in bifs {
+        let mu = b
+            .multipliers
+            .as_ref()
+            .map(|m| format!("{:?}", m.nontrivial))
+            .unwrap_or_default();
+        println!(
+            "{indent}BIF {:?} at omega {:.10} T {:.6} located {} err {:.1e} step {} mu {mu}",
+            b.kind, b.orbit.p, b.orbit.period, b.located, b.location_error, b.step
+        );
+    }
 }
 
 fn main() {
@@ -66,17 +81,7 @@ fn main() {
         for o in &fam.orbits {
             println!("  {}", line(o));
         }
-        for b in &fam.bifurcations {
-            let mu = b
-                .multipliers
-                .as_ref()
-                .map(|m| format!("{:?}", m.nontrivial))
-                .unwrap_or_default();
-            println!(
-                "  BIF {:?} at omega {:.10} T {:.6} located {} err {:.1e} step {} mu {mu}",
-                b.kind, b.orbit.p, b.orbit.period, b.located, b.location_error, b.step
-            );
-        }
+        bifurcations(&fam.bifurcations, "  ");
         println!("  stop: {:?}", fam.stop);
         if fam.hopf.l1.unwrap() > 0.0 {
             // hard step-out: the one-slip orbit just above omega_s, continued both ways
@@ -133,17 +138,7 @@ fn main() {
                         println!("    {}", line(o));
                     }
                 }
-                for b in &f.bifurcations {
-                    let mu = b
-                        .multipliers
-                        .as_ref()
-                        .map(|m| format!("{:?}", m.nontrivial))
-                        .unwrap_or_default();
-                    println!(
-                        "    BIF {:?} at omega {:.10} T {:.6} located {} step {} mu {mu}",
-                        b.kind, b.orbit.p, b.orbit.period, b.located, b.step
-                    );
-                }
+                bifurcations(&f.bifurcations, "    ");
             }
         }
     }

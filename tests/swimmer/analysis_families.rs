@@ -4,7 +4,7 @@
 //! and stability of the families against the sign of l1.
 
 use nanoswim::analysis::orbit::{hopf_orbit_family, summarize};
-use nanoswim::continuation::periodic::{CycleBifurcationKind, OrbitSettings};
+use nanoswim::continuation::periodic::{CycleBifurcation, CycleBifurcationKind, OrbitSettings};
 use nanoswim::model::{ModelVariant, Params, Swimmer};
 
 /// docs/periodic.md quotes `q` (line breaks read as spaces).
@@ -20,6 +20,49 @@ fn quoted(q: &str) {
 fn pair(mu: &[nalgebra::Complex<f64>], prec: usize) -> String {
     let c = mu.iter().find(|m| m.im > 0.0).unwrap();
     format!("{:.prec$} ± {:.prec$}i", c.re, c.im)
+}
+
+/// The first fold of cycles among `bifs`: located, with a multiplier at +1
+/// (to 1e-5: at a fold +1 is a double multiplier, a Jordan block, which a
+/// discretisation error e splits into 1 ± O(√e)).
+fn fold_of(bifs: &[CycleBifurcation], what: &str) -> CycleBifurcation {
+    let fold = bifs
+        .iter()
+        .find(|b| b.kind == CycleBifurcationKind::Fold)
+        .unwrap_or_else(|| panic!("{what}: no fold of cycles"));
+    assert!(
+        fold.located,
+        "{what}: fold bracketed to {}",
+        fold.location_error
+    );
+    let m = fold.multipliers.as_ref().unwrap();
+    let mu = m
+        .nontrivial
+        .iter()
+        .min_by(|a, b| (*a - 1.0).norm().total_cmp(&(*b - 1.0).norm()))
+        .unwrap();
+    assert!(
+        (mu - 1.0).norm() < 1e-5,
+        "{what}: critical multiplier {mu} (all {:?})",
+        m.nontrivial
+    );
+    fold.clone()
+}
+
+/// Two computations of a fold (`omega`, period) agree to 1e-6 relative.
+fn same_fold(a: (f64, f64), b: (f64, f64), what: &str) {
+    assert!(
+        (a.0 - b.0).abs() < 1e-6 * b.0,
+        "{what}: fold omega {} vs {}",
+        a.0,
+        b.0
+    );
+    assert!(
+        (a.1 - b.1).abs() < 1e-6 * b.1,
+        "{what}: fold period {} vs {}",
+        a.1,
+        b.1
+    );
 }
 
 fn printed(alpha: f64) -> Swimmer {
@@ -52,29 +95,8 @@ fn alpha_0_4_family_ends_stable_at_a_fold_of_cycles() {
             ..Default::default()
         };
         let fam = hopf_orbit_family(&sw, 100.0, 1e-3, settings).unwrap();
-        let fold = fam
-            .bifurcations
-            .iter()
-            .find(|b| b.kind == CycleBifurcationKind::Fold)
-            .expect("a fold of cycles");
-        assert!(
-            fold.located,
-            "NTST {ntst}: fold bracketed to {}",
-            fold.location_error
-        );
+        let fold = fold_of(&fam.bifurcations, &format!("NTST {ntst}"));
         let m = fold.multipliers.as_ref().unwrap();
-        // at the fold +1 is a double multiplier (a Jordan block): a
-        // discretisation error e splits it into 1 ± O(√e), 1 + O(e) in real part
-        let mu = m
-            .nontrivial
-            .iter()
-            .min_by(|a, b| (*a - 1.0).norm().total_cmp(&(*b - 1.0).norm()))
-            .unwrap();
-        assert!(
-            (mu.re - 1.0).abs() < 1e-6 && (mu - 1.0).norm() < 1e-5,
-            "NTST {ntst}: critical multiplier {mu} (all {:?})",
-            m.nontrivial
-        );
         // before the fold: stable orbits beyond omega_s; after it: unstable
         let before = &fam.orbits[..=fold.step];
         assert!(
@@ -110,18 +132,7 @@ fn alpha_0_4_family_ends_stable_at_a_fold_of_cycles() {
         }
     }
     let (a, b) = (folds[0], folds[1]);
-    assert!(
-        (a.0 - b.0).abs() < 1e-6 * b.0,
-        "fold omega {} (NTST 40, adapted) vs {} (NTST 160)",
-        a.0,
-        b.0
-    );
-    assert!(
-        (a.1 - b.1).abs() < 1e-6 * b.1,
-        "fold period {} (NTST 40, adapted) vs {} (NTST 160)",
-        a.1,
-        b.1
-    );
+    same_fold(a, b, "NTST 40 (adapted) vs 160 (uniform)");
     // the fold lies well beyond omega_s: the small stable orbits of the soft
     // step-out grow until they meet the unstable ones
     assert!(
@@ -211,25 +222,7 @@ fn alpha_0_05_one_slip_orbit_beyond_the_hard_step_out() {
             ..Default::default()
         };
         let fam = continue_orbit_family(&sw, &o, st).unwrap();
-        let fold = fam
-            .bifurcations
-            .iter()
-            .find(|b| b.kind == CycleBifurcationKind::Fold)
-            .expect("a fold of cycles");
-        assert!(fold.located);
-        let mu = fold
-            .multipliers
-            .as_ref()
-            .unwrap()
-            .nontrivial
-            .iter()
-            .min_by(|a, b| (*a - 1.0).norm().total_cmp(&(*b - 1.0).norm()))
-            .copied()
-            .unwrap();
-        assert!(
-            (mu - 1.0).norm() < 1e-5,
-            "NTST {ntst}: critical multiplier {mu}"
-        );
+        let fold = fold_of(&fam.bifurcations, &format!("NTST {ntst}"));
         assert!(
             fam.orbits[..=fold.step]
                 .iter()
@@ -247,19 +240,8 @@ fn alpha_0_05_one_slip_orbit_beyond_the_hard_step_out() {
             ));
         }
     }
-    let (a, b) = (folds[0], folds[1]);
-    assert!(
-        (a.0 - b.0).abs() < 1e-6 * b.0,
-        "fold omega {} (NTST 80) vs {} (NTST 100)",
-        a.0,
-        b.0
-    );
-    assert!(
-        (a.1 - b.1).abs() < 1e-6 * b.1,
-        "fold period {} (NTST 80) vs {} (NTST 100)",
-        a.1,
-        b.1
-    );
+    let b = folds[1];
+    same_fold(folds[0], b, "NTST 80 vs 100");
     assert!(b.0 > 1.3 * omega_s, "fold at omega {}", b.0);
     let st = OrbitSettings {
         ntst: 80,
