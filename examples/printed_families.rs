@@ -86,7 +86,7 @@ fn main() {
         if fam.hopf.l1.unwrap() > 0.0 {
             // hard step-out: the one-slip orbit just above omega_s, continued both ways
             let mut found = None;
-            for f in [1.02, 1.05, 1.1, 1.2, 1.5] {
+            for f in [1.02, 1.05, 1.1, 1.2, 1.5, 2.0, 3.0, 5.0, 10.0] {
                 let w0 = fam.omega_s * f;
                 let m = asynchronous_motion(
                     &sw.with_omega(w0).unwrap(),
