@@ -370,3 +370,110 @@ fn scaling_f_gives_the_same_branch_on_the_sparse_path() {
         assert!((fs.p - fold).abs() <= 1e-10 * fold, "s = {s}: fold {} vs {fold}", fs.p);
     }
 }
+
+// ---- matrix-free mode --------------------------------------------------------
+
+fn no_stability(mut s: ContinuationSettings) -> ContinuationSettings {
+    s.detect = Detection { stability: false, hopf: false, branch_point: false, ..s.detect };
+    s
+}
+
+/// Run `run` until the first point past the fold (`τ_p < 0`, `p` below `p_past`).
+fn until_past_fold<I: Iterator<Item = Result<Point<Dyn>>>>(run: I, p_past: f64) -> Vec<Bifurcation<Dyn>> {
+    let mut bifs = Vec::new();
+    for r in run {
+        let pt = r.unwrap();
+        bifs.extend(pt.bifurcations.iter().cloned());
+        if pt.tangent_p < 0.0 && pt.p < p_past {
+            break;
+        }
+    }
+    bifs
+}
+
+#[test]
+fn matrix_free_with_lu_preconditioner_reaches_the_discrete_fold_bratu2d_n20() {
+    let m = 20;
+    let pr = Bratu2 { m };
+    let mut s = no_stability(bratu_settings());
+    s.max_steps = 60;
+    let run = SparseContinuation::matrix_free(&pr, &DVector::zeros(m * m), 0.0, s, GmresSettings::default(), Box::new(SparseLuPreconditioner::new())).unwrap();
+    assert!(run.pattern().is_none());
+    assert_eq!(run.n_colours(), 0);
+    let bifs = until_past_fold(run, 6.0);
+    let f = bifs.iter().find(|b| b.kind == BifurcationKind::Fold).expect("a fold");
+    // the discrete fold, also reached to 1e-10 by the sparse LU path above
+    let reference = 6.804690882680;
+    assert!(f.located);
+    assert!((f.p - reference).abs() <= 1e-8 * reference, "matrix-free fold {} vs {reference}", f.p);
+    // the point solves f = 0 (scale ‖f_x‖_∞ ≈ 8/h²)
+    let res = pr.residual(&f.x, f.p).amax();
+    assert!(res <= 1e-9 * 8.0 * ((m + 1) as f64).powi(2) * (1.0 + f.x.amax()), "{res}");
+}
+
+#[test]
+fn identity_preconditioned_gmres_solves_a_bordered_system_to_its_tolerance() {
+    // [[f_x, f_p], [cᵀ, d]] z = r for 2-D Bratu N = 8 at a non-trivial state;
+    // the residual is checked with the coloured sparse Jacobian (another
+    // computation than the dual-sweep products GMRES used)
+    let m = 8;
+    let n = m * m;
+    let pr = Bratu2 { m };
+    let x = DVector::from_fn(n, |k, _| 0.3 * ((k % m + 1) as f64 * (k / m + 1) as f64 / 81.0).sqrt());
+    let lam = 3.0;
+    let pattern = pr.jacobian_pattern().unwrap();
+    let lin = linearize_coloured(&pr, &pattern, &pattern.colouring(), &x, lam);
+    let c = DVector::from_fn(n, |k, _| ((k * 7 % 11) as f64 - 5.0) / 11.0);
+    let d = 0.5;
+    let r: Vec<f64> = (0..=n).map(|k| ((k * 13 % 17) as f64 - 8.0) / 17.0).collect();
+    let apply_a = |v: &[f64], out: &mut [f64]| {
+        let vx = DVector::from_column_slice(&v[..n]);
+        let (_, jv) = jacobian_vector_product(&pr, &x, lam, &vx, v[n]);
+        out[..n].copy_from_slice(jv.as_slice());
+        out[n] = c.dot(&vx) + d * v[n];
+        Ok(())
+    };
+    let identity = |v: &[f64], out: &mut [f64]| {
+        out.copy_from_slice(v);
+        Ok(())
+    };
+    let st = GmresSettings { restart: 30, tol: 1e-10, max_iter: 2000, ..Default::default() };
+    let out = gmres(apply_a, identity, &r, &st).unwrap();
+    assert!(out.converged, "{} after {} products", out.relative_residual, out.iterations);
+    assert!(out.iterations > 1);
+    let zx = DVector::from_column_slice(&out.z[..n]);
+    let zp = out.z[n];
+    let mut res = lin.fx_mul(&pattern, &zx) + &lin.fp * zp;
+    for k in 0..n {
+        res[k] -= r[k];
+    }
+    let last = c.dot(&zx) + d * zp - r[n];
+    let rel = (res.norm_squared() + last * last).sqrt() / r.iter().map(|v| v * v).sum::<f64>().sqrt();
+    // the recomputed residual meets the tolerance (up to the round-off of ‖M‖ ‖z‖)
+    assert!(rel <= 1.5e-10, "relative residual {rel}");
+    assert!((rel - out.relative_residual).abs() <= 1e-12, "{rel} vs {}", out.relative_residual);
+}
+
+#[test]
+fn dyn_problem_without_pattern_works_matrix_free() {
+    // 1-D Bratu declares no pattern; matrix-free with plain GMRES (restart
+    // above n + 1: exact in exact arithmetic) against the dense engine
+    let n = 30;
+    let pr = sparse_common::Bratu1 { n };
+    let s = no_stability(ContinuationSettings { ds: 0.1, ds_max: 0.5, p_min: -1.0, p_max: 4.0, max_steps: 80, ..Default::default() });
+    let gm = GmresSettings { restart: 40, ..Default::default() };
+    let bad = SparseContinuation::matrix_free(&pr, &DVector::zeros(n), 0.0, ContinuationSettings::default(), gm.clone(), Box::new(IdentityPreconditioner));
+    assert!(matches!(bad, Err(ContinuationError::InvalidSettings { field: "detect.stability", .. })));
+    let bad = SparseContinuation::matrix_free(&pr, &DVector::zeros(n), 0.0, s.clone(), GmresSettings { restart: 0, ..gm.clone() }, Box::new(IdentityPreconditioner));
+    assert!(matches!(bad, Err(ContinuationError::InvalidSettings { .. })));
+    let run = SparseContinuation::matrix_free(&pr, &DVector::zeros(n), 0.0, s.clone(), gm, Box::new(IdentityPreconditioner)).unwrap();
+    let bifs = until_past_fold(run, 3.4);
+    let f = bifs.iter().find(|b| b.kind == BifurcationKind::Fold).expect("a fold");
+    let dense = Continuation::new(&pr, &DVector::zeros(n), 0.0, s).unwrap();
+    let db = until_past_fold(dense, 3.4);
+    let fd = db.iter().find(|b| b.kind == BifurcationKind::Fold).expect("a dense fold");
+    assert!(f.located && fd.located);
+    assert!((f.p - fd.p).abs() <= 1e-8 * fd.p, "matrix-free {} vs dense {}", f.p, fd.p);
+    // continuum fold 3.513830719, second-order error at n = 30
+    assert!((f.p - 3.513830719).abs() <= 2e-2 * 3.513830719, "{}", f.p);
+}

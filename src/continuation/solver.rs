@@ -160,16 +160,31 @@ where
         w: &OVector<f64, N>,
         v: &OVector<f64, N>,
     ) -> (OVector<f64, N>, f64) {
-        let (nd, _) = x.shape_generic();
-        let zero = OVector::<f64, N>::zeros_generic(nd, U1);
-        let mut ej = zero.clone();
-        let mut gx = zero.clone();
-        for j in 0..nd.value() {
-            ej[j] = 1.0;
-            gx[j] = w.dot(&second_derivative(problem, x, p, (v, 0.0), (&ej, 0.0)));
-            ej[j] = 0.0;
-        }
-        let gp = w.dot(&second_derivative(problem, x, p, (v, 0.0), (&zero, 1.0)));
-        (gx, gp)
+        dense_contracted_hessian(problem, x, p, w, v)
     }
+}
+
+/// `(wᵀ f_xx[v, ·], wᵀ f_xp v)` from `n + 1` hyper-dual sweeps (one per
+/// unit direction `e_j` and one for `p`), for solvers without a pattern.
+pub(crate) fn dense_contracted_hessian<N: StateDim, P: Problem<N = N>>(
+    problem: &P,
+    x: &OVector<f64, N>,
+    p: f64,
+    w: &OVector<f64, N>,
+    v: &OVector<f64, N>,
+) -> (OVector<f64, N>, f64)
+where
+    DefaultAllocator: DimAllocator<N>,
+{
+    let (nd, _) = x.shape_generic();
+    let zero = OVector::<f64, N>::zeros_generic(nd, U1);
+    let mut ej = zero.clone();
+    let mut gx = zero.clone();
+    for j in 0..nd.value() {
+        ej[j] = 1.0;
+        gx[j] = w.dot(&second_derivative(problem, x, p, (v, 0.0), (&ej, 0.0)));
+        ej[j] = 0.0;
+    }
+    let gp = w.dot(&second_derivative(problem, x, p, (v, 0.0), (&zero, 1.0)));
+    (gx, gp)
 }

@@ -2,6 +2,7 @@
 //! and step control on sparse data structures.
 
 use super::eigen::{rightmost, EigenRequest, Spectrum, Warm};
+use super::gmres::{FreeLinearization, GmresSettings, MatrixFreeSolver, Preconditioner};
 use super::lu::ShiftedLu;
 use super::pattern::{SparseLinearization, SparsityPattern};
 use super::solver::SparseSolver;
@@ -13,14 +14,122 @@ use crate::continuation::linalg::Weights;
 use crate::continuation::newton::{correct_arclength_from_with, correct_arclength_with, correct_fixed_p_with, max_abs, residual_ok_with, unit_tangent_with, Corrected};
 use crate::continuation::point::{Accuracy, Bifurcation, BifurcationKind, Branch, HopfInfo, Point, StopReason};
 use crate::continuation::settings::ContinuationSettings;
+use crate::continuation::problem::Problem;
 use crate::continuation::stability::Stability;
 use crate::continuation::solver::BorderedSolver;
 use crate::continuation::StartPoint;
 use nalgebra::{Complex, DVector, Dyn};
 use std::cell::RefCell;
 
-/// A corrected point with its sparse linearisation.
-type Corr = Corrected<Dyn, SparseLinearization>;
+/// A corrected point with its linearisation.
+type Corr = Corrected<Dyn, Lin>;
+
+/// The linear algebra of a run: sparse LU, or matrix-free GMRES.
+enum Backend<'a, P: Problem<N = Dyn>> {
+    Lu(SparseSolver),
+    Free(MatrixFreeSolver<'a, P>),
+}
+
+/// The linearisation of either [`Backend`].
+#[derive(Clone)]
+enum Lin {
+    Lu(SparseLinearization),
+    Free(FreeLinearization),
+}
+
+impl Lin {
+    fn f(&self) -> &DVector<f64> {
+        match self {
+            Lin::Lu(l) => &l.f,
+            Lin::Free(l) => &l.f,
+        }
+    }
+}
+
+const MISMATCH: ContinuationError = ContinuationError::SingularJacobian { context: "linearisation of another backend" };
+
+impl<P: Problem<N = Dyn>> Backend<'_, P> {
+    /// Number of factorisations so far.
+    fn count(&self) -> u64 {
+        match self {
+            Backend::Lu(s) => s.bordered().count,
+            Backend::Free(s) => s.count,
+        }
+    }
+}
+
+impl<P: Problem<N = Dyn>> BorderedSolver<Dyn> for Backend<'_, P> {
+    type Lin = Lin;
+
+    fn linearize<Q: Problem<N = Dyn>>(&self, problem: &Q, x: &DVector<f64>, p: f64) -> Lin {
+        match self {
+            Backend::Lu(s) => Lin::Lu(s.linearize(problem, x, p)),
+            Backend::Free(s) => Lin::Free(s.linearize(problem, x, p)),
+        }
+    }
+
+    fn f(lin: &Lin) -> &DVector<f64> {
+        lin.f()
+    }
+
+    fn fp(lin: &Lin) -> &DVector<f64> {
+        match lin {
+            Lin::Lu(l) => &l.fp,
+            Lin::Free(l) => &l.fp,
+        }
+    }
+
+    fn is_finite(lin: &Lin) -> bool {
+        match lin {
+            Lin::Lu(l) => l.is_finite(),
+            Lin::Free(l) => MatrixFreeSolver::<P>::is_finite(l),
+        }
+    }
+
+    fn fx_norm_inf(&self, lin: &Lin) -> f64 {
+        match (self, lin) {
+            (Backend::Lu(s), Lin::Lu(l)) => s.fx_norm_inf(l),
+            (Backend::Free(s), Lin::Free(l)) => s.fx_norm_inf(l),
+            _ => f64::NAN,
+        }
+    }
+
+    fn factor(&mut self, lin: &Lin, b: &DVector<f64>, c: &DVector<f64>, d: f64, null: (&DVector<f64>, f64), context: &'static str) -> Result<()> {
+        match (self, lin) {
+            (Backend::Lu(s), Lin::Lu(l)) => s.factor(l, b, c, d, null, context),
+            (Backend::Free(s), Lin::Free(l)) => s.factor(l, b, c, d, null, context),
+            _ => Err(MISMATCH),
+        }
+    }
+
+    fn reborder(&mut self, c: &DVector<f64>, d: f64) -> Result<bool> {
+        match self {
+            Backend::Lu(s) => s.reborder(c, d),
+            Backend::Free(s) => s.reborder(c, d),
+        }
+    }
+
+    fn solve(&self, rx: &DVector<f64>, rp: f64) -> Result<(DVector<f64>, f64)> {
+        match self {
+            Backend::Lu(s) => s.solve(rx, rp),
+            Backend::Free(s) => s.solve(rx, rp),
+        }
+    }
+
+    fn solve_transpose(&self, rx: &DVector<f64>, rp: f64) -> Result<(DVector<f64>, f64)> {
+        match self {
+            Backend::Lu(s) => s.solve_transpose(rx, rp),
+            Backend::Free(s) => s.solve_transpose(rx, rp),
+        }
+    }
+
+    fn contracted_hessian<Q: Problem<N = Dyn>>(&self, problem: &Q, x: &DVector<f64>, p: f64, w: &DVector<f64>, v: &DVector<f64>) -> (DVector<f64>, f64) {
+        match self {
+            Backend::Lu(s) => s.contracted_hessian(problem, x, p, w, v),
+            Backend::Free(s) => s.contracted_hessian(problem, x, p, w, v),
+        }
+    }
+}
 
 /// Everything evaluated at a corrected point.
 #[derive(Clone)]
@@ -31,10 +140,11 @@ struct Sample {
     spec: Option<Spectrum>,
 }
 
-/// The sparse linear algebra of a run (factorisations reused along it).
-struct Work {
-    solver: SparseSolver,
-    shifted: ShiftedLu,
+/// The linear algebra of a run (factorisations reused along it).
+struct Work<'a, P: Problem<N = Dyn>> {
+    solver: Backend<'a, P>,
+    /// `f_x − σ I` for the eigensolver (sparse LU backend only).
+    shifted: Option<ShiftedLu>,
     /// Start vector of the next eigen solve: the last eigenvectors' sum.
     warm: Warm,
 }
@@ -77,7 +187,7 @@ pub struct SparseContinuation<'a, P: SparseProblem> {
     settings: ContinuationSettings,
     sparse: SparseSettings,
     weights: Weights<Dyn>,
-    work: RefCell<Work>,
+    work: RefCell<Work<'a, P>>,
     last: Option<(Point<Dyn>, Sample)>,
     pending: Option<(Point<Dyn>, Sample)>,
     spectra: Vec<Option<Spectrum>>,
@@ -97,8 +207,48 @@ impl<'a, P: SparseProblem> SparseContinuation<'a, P> {
     /// (Newton at fixed `p` with the sparse LU of `f_x`, then the tangent), with
     /// the sparse settings validated too.
     pub fn new(problem: &'a P, x0: &DVector<f64>, p0: f64, settings: ContinuationSettings, sparse: SparseSettings) -> Result<Self> {
-        settings.validate()?;
         sparse.validate()?;
+        Self::check_guess(problem, x0, p0, &settings)?;
+        let work = Self::work(problem, x0, p0)?;
+        Self::start_from_guess(problem, x0, p0, settings, sparse, work)
+    }
+
+    /// Start from a guess `(x0, p0)` in **matrix-free mode**: no Jacobian is
+    /// formed; `f_x v` comes from one `Dual64` sweep of the residual in
+    /// direction `v`, `f_p` from one sweep in `p`, and every bordered system
+    /// `[[f_x, b], [cᵀ, d]] z = r` is solved by restarted GMRES
+    /// ([`super::gmres()`]) preconditioned by `precond` (`≈ f_x⁻¹`, rebuilt
+    /// as [`GmresSettings::rebuild_above`] says) through block elimination.
+    ///
+    /// No eigenvalues are computed in this mode: `settings.detect.stability`
+    /// must be `false` (else [`ContinuationError::InvalidSettings`]), so
+    /// Hopf and branch points are not detected; folds are detected by the
+    /// sign change of `τ_p` and located by bracketing to `location_tol`
+    /// (the minimally augmented fold system needs `f_xᵀ`, which forward-mode
+    /// dual numbers do not give). [`Self::pattern`] is `None`, [`Self::n_colours`] 0.
+    pub fn matrix_free(
+        problem: &'a P,
+        x0: &DVector<f64>,
+        p0: f64,
+        settings: ContinuationSettings,
+        gmres: GmresSettings,
+        precond: Box<dyn Preconditioner<P> + 'a>,
+    ) -> Result<Self> {
+        gmres.validate()?;
+        if settings.detect.stability {
+            return Err(ContinuationError::InvalidSettings {
+                field: "detect.stability",
+                reason: "must be false in matrix-free mode: it computes no eigenvalues (stability, Hopf and branch points need the sparse LU path)".into(),
+            });
+        }
+        Self::check_guess(problem, x0, p0, &settings)?;
+        let work = Work { solver: Backend::Free(MatrixFreeSolver::new(problem, precond, gmres)), shifted: None, warm: Warm::default() };
+        Self::start_from_guess(problem, x0, p0, settings, SparseSettings::default(), work)
+    }
+
+    /// The checks of a start guess: settings, dimension, finiteness, `p` range.
+    fn check_guess(problem: &P, x0: &DVector<f64>, p0: f64, settings: &ContinuationSettings) -> Result<()> {
+        settings.validate()?;
         let n = problem.dim().0;
         if n == 0 || x0.nrows() != n {
             return Err(ContinuationError::DimensionMismatch { expected: n.max(1), got: x0.nrows() });
@@ -112,8 +262,11 @@ impl<'a, P: SparseProblem> SparseContinuation<'a, P> {
                 reason: format!("start parameter {p0} lies outside [p_min, p_max]"),
             });
         }
-        let weights = Weights::new(problem.state_weights(), Dyn(n), settings.theta)?;
-        let work = Self::work(problem, x0, p0)?;
+        Ok(())
+    }
+
+    fn start_from_guess(problem: &'a P, x0: &DVector<f64>, p0: f64, settings: ContinuationSettings, sparse: SparseSettings, work: Work<'a, P>) -> Result<Self> {
+        let weights = Weights::new(problem.state_weights(), Dyn(problem.dim().0), settings.theta)?;
         let mut me = Self::empty(problem, settings, sparse, weights, work);
         let c = me.correct_fixed_p(x0, p0)?;
         let moved = me.weights.norm(&(&c.x - x0), 0.0);
@@ -121,7 +274,7 @@ impl<'a, P: SparseProblem> SparseContinuation<'a, P> {
             let residual = max_abs(&problem.residual(x0, p0));
             return Err(ContinuationError::StartOffBranch { p: p0, residual });
         }
-        let zero = DVector::zeros(n);
+        let zero = DVector::zeros(x0.nrows());
         let (mut tx, mut tp) = me.tangent(&c.lin, &zero, 1.0)?;
         let sign = me.settings.direction.sign();
         tx *= sign;
@@ -148,10 +301,10 @@ impl<'a, P: SparseProblem> SparseContinuation<'a, P> {
         let work = Self::work(problem, &start.x, start.p)?;
         let mut me = Self::empty(problem, settings, sparse, weights, work);
         let lin = me.linearize(&start.x, start.p);
-        if !lin.is_finite() {
+        if !Backend::<P>::is_finite(&lin) {
             return Err(ContinuationError::NonFinite { context: "residual or Jacobian at the start" });
         }
-        let res = max_abs(&lin.f);
+        let res = max_abs(lin.f());
         if !residual_ok_with(&me.work.borrow().solver, &lin, &start.x, start.p, &me.settings) {
             return Err(ContinuationError::StartOffBranch { p: start.p, residual: res });
         }
@@ -160,7 +313,7 @@ impl<'a, P: SparseProblem> SparseContinuation<'a, P> {
         Ok(me)
     }
 
-    fn work(problem: &P, x: &DVector<f64>, p: f64) -> Result<Work> {
+    fn work(problem: &P, x: &DVector<f64>, p: f64) -> Result<Work<'a, P>> {
         let pattern = match problem.jacobian_pattern() {
             Some(pt) => {
                 if pt.n() != x.nrows() {
@@ -171,10 +324,10 @@ impl<'a, P: SparseProblem> SparseContinuation<'a, P> {
             None => SparsityPattern::detect(problem, x, p)?,
         };
         let shifted = ShiftedLu::new(&pattern)?;
-        Ok(Work { solver: SparseSolver::new(pattern)?, shifted, warm: Warm::default() })
+        Ok(Work { solver: Backend::Lu(SparseSolver::new(pattern)?), shifted: Some(shifted), warm: Warm::default() })
     }
 
-    fn empty(problem: &'a P, settings: ContinuationSettings, sparse: SparseSettings, weights: Weights<Dyn>, work: Work) -> Self {
+    fn empty(problem: &'a P, settings: ContinuationSettings, sparse: SparseSettings, weights: Weights<Dyn>, work: Work<'a, P>) -> Self {
         SparseContinuation {
             problem,
             ds: settings.ds,
@@ -194,7 +347,7 @@ impl<'a, P: SparseProblem> SparseContinuation<'a, P> {
     }
 
     fn start_with(&mut self, c: Corr, tx: DVector<f64>, tp: f64) -> Result<()> {
-        self.tangent_stamp = Some(self.work.borrow().solver.bordered().count);
+        self.tangent_stamp = Some(self.work.borrow().solver.count());
         let spec = if self.settings.detect.stability { Some(self.spectrum(&c.lin, self.sparse.nev, 1, Some((&tx, tp)))?) } else { None };
         let smp = Sample { c, tx, tp, spec };
         let pt = self.make_point(&smp, 0.0, 0, 0.0)?;
@@ -202,14 +355,21 @@ impl<'a, P: SparseProblem> SparseContinuation<'a, P> {
         Ok(())
     }
 
-    /// The sparsity pattern of `f_x` in use.
-    pub fn pattern(&self) -> SparsityPattern {
-        self.work.borrow().solver.pattern.clone()
+    /// The sparsity pattern of `f_x` in use (`None` in matrix-free mode).
+    pub fn pattern(&self) -> Option<SparsityPattern> {
+        match &self.work.borrow().solver {
+            Backend::Lu(s) => Some(s.pattern.clone()),
+            Backend::Free(_) => None,
+        }
     }
 
-    /// Number of colours of the column colouring (dual sweeps per Jacobian, plus one for `f_p`).
+    /// Number of colours of the column colouring (dual sweeps per Jacobian,
+    /// plus one for `f_p`; 0 in matrix-free mode).
     pub fn n_colours(&self) -> usize {
-        self.work.borrow().solver.colouring.n_colours()
+        match &self.work.borrow().solver {
+            Backend::Lu(s) => s.colouring.n_colours(),
+            Backend::Free(_) => 0,
+        }
     }
 
     /// The tracked spectra of the points yielded so far (index = step),
@@ -237,7 +397,7 @@ impl<'a, P: SparseProblem> SparseContinuation<'a, P> {
         }
     }
 
-    fn linearize(&self, x: &DVector<f64>, p: f64) -> SparseLinearization {
+    fn linearize(&self, x: &DVector<f64>, p: f64) -> Lin {
         self.work.borrow().solver.linearize(self.problem, x, p)
     }
 
@@ -251,16 +411,16 @@ impl<'a, P: SparseProblem> SparseContinuation<'a, P> {
     }
 
     /// Unit tangent from `[[f_x, f_p], [W t_prev]] τ = (0, 1)`.
-    fn tangent(&self, lin: &SparseLinearization, tx_prev: &DVector<f64>, tp_prev: f64) -> Result<(DVector<f64>, f64)> {
+    fn tangent(&self, lin: &Lin, tx_prev: &DVector<f64>, tp_prev: f64) -> Result<(DVector<f64>, f64)> {
         unit_tangent_with(&mut self.work.borrow_mut().solver, lin, tx_prev, tp_prev, &self.weights)
     }
 
     /// The engine's corrector (chord, then Newton) on the sparse solver; the
     /// chord starts from the factorisation at `prev` (linearisation `prev_lin`)
     /// if it is still the solver's current one.
-    fn correct(&self, prev_lin: &SparseLinearization, x_pred: &DVector<f64>, p_pred: f64, tx: &DVector<f64>, tp: f64) -> Result<Corr> {
+    fn correct(&self, prev_lin: &Lin, x_pred: &DVector<f64>, p_pred: f64, tx: &DVector<f64>, tp: f64) -> Result<Corr> {
         let mut w = self.work.borrow_mut();
-        let factored = (self.tangent_stamp == Some(w.solver.bordered().count)).then_some(prev_lin);
+        let factored = (self.tangent_stamp == Some(w.solver.count())).then_some(prev_lin);
         correct_arclength_with(&mut w.solver, self.problem, factored, x_pred, p_pred, tx, tp, &self.settings, &self.weights)
     }
 
@@ -274,7 +434,7 @@ impl<'a, P: SparseProblem> SparseContinuation<'a, P> {
     /// The tracked eigenvalues at `lin`; `tangent` is `Some` when the bordered
     /// LU of the solver is the tangent's factorisation at `lin` (then it
     /// serves as `f_x⁻¹` for `σ = 0`).
-    fn spectrum(&self, lin: &SparseLinearization, nev: usize, seed: u64, tangent: Option<(&DVector<f64>, f64)>) -> Result<Spectrum> {
+    fn spectrum(&self, lin: &Lin, nev: usize, seed: u64, tangent: Option<(&DVector<f64>, f64)>) -> Result<Spectrum> {
         let req = EigenRequest {
             nev,
             shift: self.sparse.shift,
@@ -286,8 +446,13 @@ impl<'a, P: SparseProblem> SparseContinuation<'a, P> {
         };
         let mut w = self.work.borrow_mut();
         let Work { solver, shifted, warm } = &mut *w;
-        let bordered = tangent.map(|(tx, tp)| (solver.bordered(), tx.as_slice(), tp));
-        rightmost(&solver.pattern, lin, shifted, bordered, &req, warm)
+        match (solver, shifted, lin) {
+            (Backend::Lu(solver), Some(shifted), Lin::Lu(lin)) => {
+                let bordered = tangent.map(|(tx, tp)| (solver.bordered(), tx.as_slice(), tp));
+                rightmost(&solver.pattern, lin, shifted, bordered, &req, warm)
+            }
+            _ => Err(ContinuationError::EigenFailed { reason: "no eigenvalues in matrix-free mode".into() }),
+        }
     }
 
     fn stability_of(spec: &Spectrum) -> Stability<Dyn> {
@@ -332,7 +497,7 @@ impl<'a, P: SparseProblem> SparseContinuation<'a, P> {
                         continue;
                     }
                     let iters = c.iterations;
-                    self.tangent_stamp = Some(self.work.borrow().solver.bordered().count);
+                    self.tangent_stamp = Some(self.work.borrow().solver.count());
                     let spec = if s.detect.stability { Some(self.spectrum(&c.lin, self.sparse.nev, 1, Some((&tx, tp)))?) } else { None };
                     let mut smp = Sample { c, tx, tp, spec };
                     let mut prev_smp = prev_smp.clone();
@@ -459,7 +624,13 @@ impl<'a, P: SparseProblem> SparseContinuation<'a, P> {
             smp.spec = None;
             let mut b = finish(BifurcationKind::Fold, loc.sigma, loc.value, loc.located, loc.width, smp, None);
             // the defining system: Newton on the minimally augmented fold system
-            let refined = refine_fold_with(&mut self.work.borrow_mut().solver, self.problem, &mut b, ds, s, &self.weights);
+            // (not in matrix-free mode: the fold system needs transposed solves)
+            let mut w = self.work.borrow_mut();
+            let refined = match &mut w.solver {
+                Backend::Lu(_) => refine_fold_with(&mut w.solver, self.problem, &mut b, ds, s, &self.weights),
+                Backend::Free(_) => None,
+            };
+            drop(w);
             if s.detect.stability {
                 let spec = self.spectrum(refined.as_ref().unwrap_or(&lin), self.sparse.nev, 1, None)?;
                 b.eigenvalues = Some(DVector::from_vec(spec.eigenvalues));

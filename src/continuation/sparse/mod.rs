@@ -74,12 +74,14 @@
 
 mod driver;
 mod eigen;
+mod gmres;
 mod lu;
 mod pattern;
 mod solver;
 
 pub use driver::SparseContinuation;
 pub use eigen::Spectrum;
+pub use gmres::{gmres, GmresOutcome, GmresSettings, IdentityPreconditioner, Preconditioner, SparseLuPreconditioner};
 pub use pattern::{jacobian_vector_product, linearize_coloured, Colouring, SparseLinearization, SparsityPattern};
 
 use super::error::{ContinuationError, Result};
