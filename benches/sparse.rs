@@ -20,7 +20,11 @@ fn settings() -> ContinuationSettings {
 
 /// Time `next_point` along the branch, restarting from λ = 0 after the fold.
 fn steps<P: SparseProblem>(c: &mut Criterion, name: &str, pr: &P, n: usize) {
-    let start = || SparseContinuation::new(pr, &DVector::zeros(n), 0.0, settings(), SparseSettings::default()).unwrap();
+    steps_with(c, name, || SparseContinuation::new(pr, &DVector::zeros(n), 0.0, settings(), SparseSettings::default()).unwrap());
+}
+
+/// [`steps`] for runs made by `start`.
+fn steps_with<'a, P: SparseProblem + 'a>(c: &mut Criterion, name: &str, start: impl Fn() -> SparseContinuation<'a, P>) {
     let mut cont = start();
     c.bench_function(name, |b| {
         b.iter(|| match cont.next_point() {
@@ -58,6 +62,19 @@ fn bench(c: &mut Criterion) {
     });
 }
 
+/// One step without stability on 2-D Bratu N = 40: sparse LU against the
+/// matrix-free mode (GMRES, sparse LU preconditioner), restarting after the fold.
+fn bench_matrix_free(c: &mut Criterion) {
+    let pr = Bratu2 { m: 40 };
+    let n = 1600;
+    let mut s = settings();
+    s.detect = Detection { stability: false, hopf: false, branch_point: false, ..s.detect };
+    steps_with(c, "sparse LU step 2-D Bratu N=40 (no stability)", || SparseContinuation::new(&pr, &DVector::zeros(n), 0.0, s.clone(), SparseSettings::default()).unwrap());
+    steps_with(c, "matrix-free step 2-D Bratu N=40 (no stability)", || {
+        SparseContinuation::matrix_free(&pr, &DVector::zeros(n), 0.0, s.clone(), GmresSettings::default(), Box::new(SparseLuPreconditioner::new())).unwrap()
+    });
+}
+
 fn bench_large(c: &mut Criterion) {
     steps(c, "sparse step 2-D Bratu N=100 (with stability)", &Bratu2 { m: 100 }, 10_000);
 }
@@ -65,7 +82,7 @@ fn bench_large(c: &mut Criterion) {
 criterion_group! {
     name = small;
     config = Criterion::default().sample_size(10).measurement_time(Duration::from_secs(5)).warm_up_time(Duration::from_secs(1));
-    targets = bench
+    targets = bench, bench_matrix_free
 }
 criterion_group! {
     name = large;
