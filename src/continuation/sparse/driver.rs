@@ -182,6 +182,10 @@ struct Work<'a, P: Problem<N = Dyn>> {
 ///
 /// No `n × n` dense matrix is formed: the largest dense arrays are the
 /// Krylov basis (`n ×` Krylov dimension) and vectors of length `n`.
+///
+/// [`SparseContinuation::matrix_free`] runs the same corrector, step control
+/// and fold detection with GMRES on Jacobian–vector products instead of the
+/// sparse LU (no eigenvalues, no fold system; see there).
 pub struct SparseContinuation<'a, P: SparseProblem> {
     problem: &'a P,
     settings: ContinuationSettings,

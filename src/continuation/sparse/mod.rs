@@ -28,6 +28,12 @@
 //!   eigenvalues.
 //! * **Matrix-free products**: [`jacobian_vector_product`] gives `f_x v + f_p v_p`
 //!   from one dual sweep.
+//! * **Matrix-free mode** ([`SparseContinuation::matrix_free`]): no Jacobian
+//!   is formed; the bordered systems are solved by restarted GMRES
+//!   ([`gmres()`]) on those products, preconditioned by a user
+//!   [`Preconditioner`] (`≈ f_x⁻¹`; provided: [`IdentityPreconditioner`],
+//!   [`SparseLuPreconditioner`]). No eigenvalues in this mode
+//!   (`detect.stability` must be `false`); folds are located by bracketing.
 //!
 //! [`SparseContinuation`] is the driver (same settings, [`Point`] / [`Branch`]
 //! output and iterator style as the dense
