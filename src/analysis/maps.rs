@@ -29,7 +29,7 @@
 use super::curves::{conic_fold_curves, omega0_curve, step_out_curve, CurveParam, SwimmerCurve, SwimmerCurveSettings};
 use super::error::AnalysisError;
 use super::helical::{characteristic_polynomial, routh_unstable};
-use crate::branches::{find_roots_in_scaled, golden_section, helical_at, helical_components, helical_optimum, helical_point_at_delta, scalar_equation_scaled, BranchKind, HelicalComponent, BranchPoint, Quantity, RootTolerance, Twin};
+use crate::branches::{golden_section, helical_at, helical_components, helical_optimum, helical_states_in, BranchKind, HelicalComponent, BranchPoint, Quantity, Twin};
 use crate::model::chart::euler_zxz;
 use crate::model::{ExpChart, ModelVariant, Params, PhysicalParams, Swimmer, Units};
 use nalgebra::Vector4;
@@ -250,28 +250,7 @@ pub fn synchronous_states(sw: &Swimmer) -> Result<Vec<(BranchKind, BranchPoint)>
 /// [`synchronous_states`] at `h = 0` with the existence components given
 /// (they do not depend on `omega`: one scan serves a whole row of a map).
 fn states_in(sw: &Swimmer, comps: &[HelicalComponent]) -> Result<Vec<(BranchKind, BranchPoint)>, AnalysisError> {
-    let omega = sw.params().omega;
-    let tol = RootTolerance::default();
-    let mut out = Vec::new();
-    for comp in comps {
-        let eq = |d: f64| scalar_equation_scaled(sw, d, omega, Twin::Plus);
-        let mut roots = find_roots_in_scaled(eq, comp.delta_lo, comp.delta_hi, 256, tol)?;
-        if comp.index == 1 && comp.delta_lo < 2e-3 {
-            // component 1 reaches delta -> 0 (omega ~ 6/delta): below the scan's first interval
-            let lo = comp.delta_lo.min(1e-3);
-            roots.extend(find_roots_in_scaled(eq, 1e-3 * lo, lo, 64, tol)?);
-        }
-        roots.sort_by(f64::total_cmp);
-        roots.dedup_by(|a, b| (*a - *b).abs() <= 1e-12);
-        for d in roots {
-            for twin in Twin::BOTH {
-                if let Ok(p) = helical_point_at_delta(sw, d, twin) {
-                    out.push((BranchKind::Helical { index: comp.index, twin }, p));
-                }
-            }
-        }
-    }
-    Ok(out)
+    Ok(helical_states_in(sw, sw.params().omega, comps)?)
 }
 
 /// The stable synchronous state of `sw` at its own `omega`, if any: the

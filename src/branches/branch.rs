@@ -313,38 +313,56 @@ fn conic_point(sw: &Swimmer, delta: f64, omega: f64, twin: Twin) -> Result<Branc
 /// All helical solutions at frequency `omega` with `0 < delta < pi`, both
 /// twins, labelled as in the module documentation.
 ///
-/// `h = 0`: in each component, the roots of `omega(delta) = omega` (via the
+/// `h = 0`: in each component, every root of `omega(delta) = omega` (via the
 /// scalar equation `omega^2 P^2 + K^2 - 1 = 0`), states from the closed forms.
+/// A component that folds in `omega` (the spheroid-drag swimmer's component 1
+/// below its step-out fold) gives several states with the same label, in
+/// ascending `delta`.
 /// `h != 0`: the roots of `sin^2(theta) E(delta, omega) = 0` ([`super::conic`]).
 pub fn helical_at(sw: &Swimmer, omega: f64) -> Result<Vec<(BranchKind, BranchPoint)>, BranchError> {
     check_positive("omega", omega)?;
     check_positive("alpha", sw.params().alpha)?;
+    if sw.params().h == 0.0 {
+        return helical_states_in(sw, omega, &helical_components(sw)?);
+    }
     let tol = RootTolerance::default();
     let mut out = Vec::new();
-    if sw.params().h == 0.0 {
-        for comp in helical_components(sw)? {
-            let eq = |d: f64| scalar_equation_scaled(sw, d, omega, Twin::Plus);
-            let mut roots = find_roots_in_scaled(eq, comp.delta_lo, comp.delta_hi, 64, tol)?;
-            if roots.is_empty() && comp.delta_lo <= DELTA_MIN {
-                // component 1 reaches delta -> 0 (omega ~ 6/delta): look below the scan limit
-                roots = find_roots_in_scaled(eq, 1e-3 * DELTA_MIN, DELTA_MIN, 64, tol)?;
-            }
-            if let Some(&d) = roots.first() {
-                for twin in Twin::BOTH {
-                    if let Ok(p) = helical_point_at_delta(sw, d, twin) {
-                        out.push((BranchKind::Helical { index: comp.index, twin }, p));
-                    }
-                }
+    for twin in Twin::BOTH {
+        let roots = find_roots_in_scaled(|d| scalar_equation_scaled(sw, d, omega, twin), DELTA_MIN, DELTA_MAX, 512, tol)?;
+        let mut index = 0;
+        for d in roots {
+            if let Ok(p) = conic_point(sw, d, omega, twin) {
+                index += 1;
+                out.push((BranchKind::Helical { index, twin }, p));
             }
         }
-    } else {
-        for twin in Twin::BOTH {
-            let roots = find_roots_in_scaled(|d| scalar_equation_scaled(sw, d, omega, twin), DELTA_MIN, DELTA_MAX, 512, tol)?;
-            let mut index = 0;
-            for d in roots {
-                if let Ok(p) = conic_point(sw, d, omega, twin) {
-                    index += 1;
-                    out.push((BranchKind::Helical { index, twin }, p));
+    }
+    Ok(out)
+}
+
+/// The `h = 0` part of [`helical_at`] with the existence components given
+/// (they do not depend on `omega`: one scan of [`helical_components`] serves
+/// many frequencies): in each component every root `delta` of
+/// `omega^2 P^2 + K^2 - 1 = 0` (256 scan intervals, and below the scan's
+/// first interval where component 1 reaches `delta -> 0`, `omega ~ 6/delta`),
+/// ascending in `delta`, both twins.
+pub fn helical_states_in(sw: &Swimmer, omega: f64, comps: &[HelicalComponent]) -> Result<Vec<(BranchKind, BranchPoint)>, BranchError> {
+    check_positive("omega", omega)?;
+    let tol = RootTolerance::default();
+    let mut out = Vec::new();
+    for comp in comps {
+        let eq = |d: f64| scalar_equation_scaled(sw, d, omega, Twin::Plus);
+        let mut roots = find_roots_in_scaled(eq, comp.delta_lo, comp.delta_hi, 256, tol)?;
+        if comp.index == 1 && comp.delta_lo < 2e-3 {
+            let lo = comp.delta_lo.min(1e-3);
+            roots.extend(find_roots_in_scaled(eq, 1e-3 * lo, lo, 64, tol)?);
+        }
+        roots.sort_by(f64::total_cmp);
+        roots.dedup_by(|a, b| (*a - *b).abs() <= 1e-12);
+        for d in roots {
+            for twin in Twin::BOTH {
+                if let Ok(p) = helical_point_at_delta(sw, d, twin) {
+                    out.push((BranchKind::Helical { index: comp.index, twin }, p));
                 }
             }
         }
@@ -352,7 +370,9 @@ pub fn helical_at(sw: &Swimmer, omega: f64) -> Result<Vec<(BranchKind, BranchPoi
     Ok(out)
 }
 
-/// The helical point of one branch at `omega`, if it exists there.
+/// The helical point of one branch at `omega`, if it exists there: where the
+/// branch's component folds in `omega`, the root of smallest `delta`
+/// ([`helical_at`] gives them all).
 pub fn helical_point(sw: &Swimmer, omega: f64, index: usize, twin: Twin) -> Result<BranchPoint, BranchError> {
     helical_at(sw, omega)?
         .into_iter()
@@ -362,7 +382,9 @@ pub fn helical_point(sw: &Swimmer, omega: f64, index: usize, twin: Twin) -> Resu
 }
 
 /// All helical branches sampled at `n` frequencies in `omega_range`, ordered
-/// by `(index, twin)`.
+/// by `(index, twin)`; each branch's points ascend in `omega`, and where its
+/// component folds in `omega` one frequency holds several points (ascending
+/// in `delta`).
 pub fn helical_branches(sw: &Swimmer, omega_range: (f64, f64), n: usize) -> Result<Vec<Branch>, BranchError> {
     let mut branches: Vec<Branch> = Vec::new();
     for w in omega_grid(omega_range, n)? {

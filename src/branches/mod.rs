@@ -24,7 +24,7 @@ pub mod solve;
 pub mod tumbling;
 
 pub use branch::{
-    helical_at, helical_branch_by_delta, helical_branches, helical_components, helical_point, helical_point_at_delta, omega_0,
+    helical_at, helical_branch_by_delta, helical_branches, helical_components, helical_point, helical_point_at_delta, helical_states_in, omega_0,
     tumbling_branch, tumbling_point, Branch, BranchKind, BranchPoint, HelicalComponent, Junction,
 };
 pub use coefficients::Coefficients;

@@ -152,3 +152,38 @@ fn helical_meets_tumbling_at_single_omega() {
         }
     }
 }
+
+/// The spheroid-drag swimmer's component 1 folds in omega below its step-out
+/// (the fold at 14.71 Hz): at 14 Hz it holds the stable state and the
+/// unstable one past the fold. `helical_at` gives both, as the continued
+/// branch (requested value exactly at 14 Hz) does.
+#[test]
+fn a_component_folded_in_omega_gives_every_root() {
+    use nanoswim::analysis::{bifurcation_diagram, DiagramSettings};
+    use nanoswim::model::PhysicalParams;
+    let pp = PhysicalParams::paper_nominal();
+    let units = pp.units().unwrap();
+    let sw = Swimmer::new(pp.to_params(14.0).unwrap(), ModelVariant::FirstPrinciples).unwrap();
+    let w = units.omega(14.0);
+    let mut s = DiagramSettings { omega_max: 20.0, ..Default::default() };
+    s.continuation.user_values = vec![w];
+    let d = bifurcation_diagram(&sw, &s).unwrap();
+    let continued: Vec<_> = d.stable_helical().unwrap().branch.points.iter().filter(|p| (p.omega - w).abs() <= 1e-12 * w).collect();
+    assert!(continued.len() >= 2, "the continued branch passes 14 Hz before and after its fold: {}", continued.len());
+    assert!(continued.iter().any(|p| p.stable()) && continued.iter().any(|p| !p.stable()));
+    let roots: Vec<f64> = helical_at(&sw, w)
+        .unwrap()
+        .into_iter()
+        .filter(|(k, _)| *k == BranchKind::Helical { index: 1, twin: Twin::Plus })
+        .map(|(_, p)| p.delta)
+        .collect();
+    assert!(roots.windows(2).all(|r| r[0] < r[1]), "ascending in delta: {roots:?}");
+    for p in &continued {
+        // the continued twin may carry the mirror sign of delta
+        let d0 = p.delta.abs();
+        assert!(roots.iter().any(|d| (d - d0).abs() <= 1e-8 * d0), "continued |delta| {d0} among the closed-form roots {roots:?}");
+    }
+    // the first root is what helical_point gives
+    let first = helical_point(&sw, w, 1, Twin::Plus).unwrap();
+    assert_eq!(first.delta, roots[0]);
+}
