@@ -2,7 +2,7 @@
 //! adaptive step), exposed as an iterator.
 
 use super::derivatives::linearize;
-use super::detection::detect_between;
+use super::detection::{detect_between, BranchWarning};
 use super::error::{ContinuationError, Result};
 use super::linalg::Weights;
 use super::newton::{correct_arclength, correct_fixed_p, residual_ok, tangent, Corrected, TangentInfo};
@@ -14,6 +14,19 @@ use super::settings::{ContinuationSettings, ParameterMap, StepControl};
 use super::stability::stability;
 use super::derivatives::Linearization;
 use nalgebra::{allocator::Allocator, DefaultAllocator, OVector};
+
+/// Jump guard: a step is rejected (and halved) when the secant's angles with
+/// the old and the new tangent add up to more than `JUMP_ANGLE_SUM` times the
+/// angle between the tangents plus `JUMP_ANGLE_SLACK · max_angle` (on a
+/// smooth branch the sum equals the tangents' angle to third order in the
+/// step; a landing on a nearly parallel neighbour branch doubles it).
+const JUMP_ANGLE_SUM: f64 = 1.5;
+/// See [`JUMP_ANGLE_SUM`].
+const JUMP_ANGLE_SLACK: f64 = 0.1;
+/// A step whose events do not account for its change of the unstable count
+/// is retried with half the step up to this many times (the step shrinks by
+/// up to `2^-6`) before it is accepted with its warnings.
+const MAX_EVENT_REFINEMENTS: u32 = 6;
 
 /// The problem as the engine sees it under the settings' [`ParameterMap`]:
 /// `g(x, q) = f(x, p(q))` with `p(q) = q` or `p(q) = e^q`.
@@ -150,8 +163,10 @@ where
 ///    `⟨τ₀, τ⟩_w > 0`;
 /// 4. step control: on Newton failure, if the angle `acos⟨τ₀, τ⟩_w`
 ///    exceeds `max_angle`, or if the secant `z − z₀` makes an angle larger
-///    than `max_angle` with `τ₀` or with `τ` (the corrector jumped to another
-///    branch: parallel tangents, oblique secant), `Δs` is halved and the step retried
+///    than `max_angle` with `τ₀` or with `τ`, or if those two angles add up
+///    to more than `1.5 acos⟨τ₀, τ⟩_w + 0.1 max_angle` (the corrector jumped
+///    to another branch: parallel tangents, oblique secant; or a nearly
+///    parallel neighbour branch), `Δs` is halved and the step retried
 ///    ([`ContinuationError::StepCollapsed`] below `ds_min`). An accepted
 ///    step sets the next one by [`crate::continuation::StepControl`]: with
 ///    `Iterations` (default) after an easy correction (≤ 3 iterations)
@@ -457,6 +472,7 @@ where
         let prev = self.last.as_ref().expect("advance is called after the start point");
         let cos_max = s.max_angle.cos();
         let mut ds = self.ds;
+        let mut refinements = 0u32;
         loop {
             let x_pred = &prev.x + &prev.tangent_x * ds;
             let p_pred = prev.p + prev.tangent_p * ds;
@@ -468,28 +484,48 @@ where
                     // jump guard: on a smooth branch the secant lies between
                     // the two tangents; a corrector that landed on another
                     // branch gives a secant oblique to both (its distance from
-                    // the predictor is tan(angle) times the step)
+                    // the predictor is tan(angle) times the step: another
+                    // branch: parallel tangents, oblique secant); and on a
+                    // smooth branch the secant's angles with the two tangents
+                    // add up to the tangents' angle (exactly, on a circular
+                    // arc), while a landing on a nearly parallel neighbour
+                    // branch adds about twice the angle it turned
                     let (sx, sp) = (&c.x - &prev.x, c.p - prev.p);
                     let sn = w.norm(&sx, sp);
-                    let jumped = sn > 0.0
-                        && (w.dot(&sx, sp, &prev.tangent_x, prev.tangent_p) < cos_max * sn
-                            || w.dot(&sx, sp, &t.tx, t.tp) < cos_max * sn);
+                    let jumped = sn > 0.0 && {
+                        let angle = |cos: f64| cos.clamp(-1.0, 1.0).acos();
+                        let a0 = angle(w.dot(&sx, sp, &prev.tangent_x, prev.tangent_p) / sn);
+                        let a1 = angle(w.dot(&sx, sp, &t.tx, t.tp) / sn);
+                        a0 > s.max_angle || a1 > s.max_angle || a0 + a1 > JUMP_ANGLE_SUM * angle(cosang) + JUMP_ANGLE_SLACK * s.max_angle
+                    };
                     if (cosang < cos_max || jumped) && 0.5 * ds >= s.ds_min {
                         ds *= 0.5;
                         continue;
                     }
                     let (iters, contraction) = (c.iterations, c.contraction);
                     let next = next_step(s, ds, iters, contraction, cosang);
-                    let (c, t, ds) = match self.user_point(prev, &c, ds) {
+                    let (c, t, ds_used) = match self.user_point(prev, &c, ds) {
                         Some((cu, tu, dsu)) => (cu, tu, dsu),
                         None => (c, t, ds),
                     };
                     let step = prev.step + 1;
-                    let arclength = prev.arclength + ds;
-                    let mut pt = self.make_point(c, t.tx, t.tp, t.det_sign, arclength, step, ds)?;
+                    let arclength = prev.arclength + ds_used;
+                    let mut pt = self.make_point(c, t.tx, t.tp, t.det_sign, arclength, step, ds_used)?;
                     let (mut found, warnings) = detect_between(&self.problem, s, w, prev, &pt)?;
                     for b in found.iter_mut().filter(|b| b.kind == BifurcationKind::Fold) {
-                        self.refine_fold(b, ds);
+                        self.refine_fold(b, ds_used);
+                    }
+                    // a change of the unstable count that the events do not
+                    // account for: a shorter step resolves a smooth stretch,
+                    // and after a landing on a neighbouring branch it stays
+                    // on this one
+                    let unresolved = warnings.iter().any(|w| {
+                        matches!(w, BranchWarning::UnexplainedStabilityChange { unstable_before, unstable_after, .. } if unstable_before != unstable_after)
+                    });
+                    if unresolved && refinements < MAX_EVENT_REFINEMENTS && 0.5 * ds >= s.ds_min {
+                        refinements += 1;
+                        ds *= 0.5;
+                        continue;
                     }
                     found.retain(|b| {
                         let p = self.problem.to_p(b.p);

@@ -307,3 +307,30 @@ fn soft_joint_pitch_optimum_agrees_with_the_continued_branch() {
     assert!(wz / best.omega < 1.5 && best.omega / wz < 1.5, "omega_z {wz} vs continued {}", best.omega);
     assert!(pm > 0.13, "{pm}");
 }
+
+/// For a very soft joint the two helical components nearly touch: at
+/// `alpha = 1e-5` both run at `omega ≈ 3.7496` with `delta` 2.3e-3 apart, and
+/// a step of the engine once landed on component 2 (four unstable
+/// eigenvalues) and reported a step-out there. Independently (num-dual
+/// Jacobians along component 1, from its junction to `delta = 0.05`) the
+/// stable branch never loses stability: `summary` must report no step-out.
+#[test]
+fn soft_joint_branch_stays_on_its_component() {
+    use nanoswim::branches::helical_components;
+    for alpha in [1e-5, 3e-6] {
+        let sw = simplified(alpha, ModelVariant::FirstPrinciples);
+        let c1 = helical_components(&sw).unwrap().into_iter().next().unwrap();
+        let mut top_max = f64::NEG_INFINITY;
+        for k in 0..=56 {
+            let t = 10f64.powf(-7.0 + k as f64 / 8.0);
+            let d = c1.delta_hi - (c1.delta_hi - 0.05) * t;
+            let (_, j) = dual_jacobian(&sw, d, Twin::Plus);
+            let top = sorted_eigs(&j)[0].re;
+            top_max = top_max.max(top / j.norm());
+        }
+        assert!(top_max < 0.0, "alpha {alpha}: component 1 is stable (largest Re lambda / |J| = {top_max:e})");
+        let s = summary(alpha, 1.0, 0.0, ModelVariant::FirstPrinciples);
+        assert!(s.step_out.is_none(), "alpha {alpha}: no step-out, got {:?}", s.step_out);
+        assert!(s.search_limit >= 1e4, "alpha {alpha}: searched to {}", s.search_limit);
+    }
+}
