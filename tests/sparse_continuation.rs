@@ -53,17 +53,23 @@ fn bratu_settings() -> ContinuationSettings {
 }
 
 fn bratu_fold(m: usize) -> (Branch<Dyn>, usize) {
-    let pr = Bratu2 { m };
     let mut s = bratu_settings();
     s.max_steps = 60;
+    bratu_fold_with(m, s)
+}
+
+/// Continue 2-D Bratu on the `N × N` grid from `λ = 0` with `s`, stopping at
+/// the first point past the fold (`τ_p < 0`); the branch and the number of colours.
+fn bratu_fold_with(m: usize, s: ContinuationSettings) -> (Branch<Dyn>, usize) {
+    let pr = Bratu2 { m };
     let run = SparseContinuation::new(&pr, &DVector::zeros(m * m), 0.0, s, SparseSettings::default()).unwrap();
     let colours = run.n_colours();
-    // stop once past the fold
+    // stop at the step that holds the fold
     let mut points = Vec::new();
     let mut bifs = Vec::new();
     for r in run {
         let pt = r.unwrap();
-        let past = pt.tangent_p < 0.0 && pt.p < 6.0;
+        let past = pt.tangent_p < 0.0;
         bifs.extend(pt.bifurcations.iter().cloned());
         points.push(pt);
         if past {
@@ -97,14 +103,28 @@ fn bratu2d_discrete_folds_n20_n40() {
     }
 }
 
-/// Slow (N = 80 and 100): run with `cargo test --release -- --ignored`.
+/// The fold alone at `N = 80` and `100` (6,400 and 10,000 unknowns): no
+/// eigenvalues (the fold is detected by the sign change of `τ_p` and solved
+/// by Newton on the minimally augmented fold system, which needs none), and
+/// long steps (`ds_max = 2`), so that the test runs in CI.
 #[test]
-#[ignore]
 fn bratu2d_folds_n80_n100_converge_at_second_order() {
     let continuum = 6.80812442259;
     let mut grids = vec![(40usize, 6.807229187631)];
     for m in [80usize, 100] {
-        grids.push((m, fold_of(&bratu_fold(m).0).p));
+        let mut s = bratu_settings();
+        s.ds_max = 2.0;
+        s.max_steps = 40;
+        s.detect = Detection { stability: false, hopf: false, branch_point: false, ..s.detect };
+        let (branch, _) = bratu_fold_with(m, s);
+        let f = fold_of(&branch);
+        // Newton on the fold system converged: the point solves f = 0 to
+        // round-off relative to ‖f_x‖ ≈ 8/h²
+        assert!(f.located && f.test_value == 0.0, "N = {m}");
+        let h2 = ((m + 1) as f64).powi(2);
+        let res = Bratu2 { m }.residual(&f.x, f.p).amax();
+        assert!(res <= 1e-10 * 8.0 * h2 * (1.0 + f.x.amax()), "N = {m}: residual {res}");
+        grids.push((m, f.p));
     }
     for w in grids.windows(2) {
         let ((m0, f0), (m1, f1)) = (w[0], w[1]);
