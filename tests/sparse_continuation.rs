@@ -169,6 +169,13 @@ fn brusselator_hopf_first_n1000() {
         assert_eq!((b.unstable_before, b.unstable_after), (Some(2 * k), Some(2 * k + 2)));
     }
     assert!((omega(0) - pr.a).abs() <= 1e-12 * pr.a);
+    // the homogeneous mode is the ODE Brusselator in every cell: with
+    // ⟨q, q⟩ = 1 spread over n cells, l1 = l1_ODE / n, and l1_ODE = −1/6 at
+    // A = 2 (Kuznetsov's normalisation, as the dense engine's tests check)
+    let l1 = bifs[0].hopf.unwrap().l1.expect("l1 on the sparse path");
+    let want = -1.0 / 6.0 / pr.n as f64;
+    assert!((l1 - want).abs() <= 1e-9 * want.abs(), "l1 {l1} vs {want}");
+    assert_eq!(bifs[0].hopf.unwrap().criticality, Some(Criticality::Supercritical));
     assert_eq!(branch.points.last().unwrap().stability.as_ref().unwrap().n_unstable, 4);
 }
 
@@ -232,6 +239,12 @@ fn agree(dense: &Branch<Dyn>, sparse: &Branch<Dyn>, nev: usize) {
     for (a, b) in dense.bifurcations.iter().zip(&sparse.bifurcations) {
         assert!((a.p - b.p).abs() <= 1e-9 * (1.0 + a.p.abs()), "{:?} {} vs {}", a.kind, a.p, b.p);
         assert_eq!((a.unstable_before, a.unstable_after), (b.unstable_before, b.unstable_after));
+        // l1: dense SVD eigenvectors and dense LUs against inverse iteration
+        // and sparse LUs
+        if let (Some(ha), Some(hb)) = (a.hopf, b.hopf) {
+            let (la, lb) = (ha.l1.unwrap(), hb.l1.unwrap());
+            assert!((la - lb).abs() <= 1e-10 * la.abs(), "l1 dense {la} vs sparse {lb}");
+        }
     }
 }
 

@@ -38,11 +38,11 @@
 
 use super::error::{ContinuationError, Result};
 use super::bialternate::{hopf_test, hopf_test_sign};
-use super::hopf::{first_lyapunov_coefficient, locate_hopf, HopfSettings};
+use super::hopf::{criticality_of, first_lyapunov_coefficient, locate_hopf, HopfSettings};
 use super::linalg::Weights;
 use super::derivatives::linearize;
 use super::newton::{correct_arclength_from, tangent, Corrected, TangentInfo};
-use super::point::{Accuracy, Bifurcation, BifurcationKind, Criticality, HopfInfo, Point};
+use super::point::{Accuracy, Bifurcation, BifurcationKind, HopfInfo, Point};
 use super::problem::{DimAllocator, Problem};
 use super::settings::ContinuationSettings;
 use super::stability::{is_complex, stability, Stability};
@@ -529,14 +529,6 @@ where
         }
     }
     let l1 = first_lyapunov_coefficient(problem, &loc.data.c.x, loc.data.c.p, omega).ok();
-    let criticality = l1.map(|l| {
-        if l.abs() <= 1e-12 {
-            Criticality::Degenerate
-        } else if l < 0.0 {
-            Criticality::Supercritical
-        } else {
-            Criticality::Subcritical
-        }
-    });
+    let criticality = l1.map(criticality_of);
     Some((loc, HopfInfo { omega, l1, criticality }))
 }

@@ -5,6 +5,7 @@
 use super::derivatives::{complex_second_derivative, complex_third_derivative, linearize, second_derivative};
 use super::error::{ContinuationError, Result};
 use super::linalg::Lu;
+use super::point::Criticality;
 use super::problem::{DimAllocator, Problem, StateDim};
 use nalgebra::{Complex, DMatrix, DVector, DefaultAllocator, Dim, OVector, U1};
 
@@ -43,10 +44,6 @@ pub(crate) fn null_vector(m: DMatrix<Complex<f64>>) -> Result<(DVector<Complex<f
         .ok_or_else(|| ContinuationError::EigenFailed { reason: "empty matrix".into() })?;
     // v_t = Vᴴ, so the right singular vector is the conjugate of row k.
     Ok((DVector::from_iterator(n, vt.row(k).iter().map(|c| c.conj())), svd.singular_values[k]))
-}
-
-fn cdot(p: &DVector<Complex<f64>>, v: &DVector<Complex<f64>>) -> Complex<f64> {
-    p.iter().zip(v.iter()).map(|(a, b)| a.conj() * b).sum()
 }
 
 /// First Lyapunov coefficient `l1` at a Hopf point `(x, p)` with critical
@@ -89,46 +86,87 @@ where
     let iw = Complex::new(0.0, omega);
     let m = DMatrix::<Complex<f64>>::from_fn(n, n, |i, j| Complex::from(a[(i, j)]) - if i == j { iw } else { Complex::from(0.0) });
     let mt = DMatrix::<Complex<f64>>::from_fn(n, n, |i, j| Complex::from(a[(j, i)]) + if i == j { iw } else { Complex::from(0.0) });
-    let (mut q, smin) = null_vector(m)?;
+    let (q, smin) = null_vector(m)?;
     let residual = smin / (a.norm() + omega);
     if !(residual <= HOPF_EIGEN_TOL) {
         return Err(ContinuationError::NotAHopfPoint { omega, residual });
     }
-    let (mut pv, _) = null_vector(mt)?;
+    let (pv, _) = null_vector(mt)?;
+    let lu = Lu::new(lin.fx.clone(), "f_x at the Hopf point")?;
+    let m2 = DMatrix::<Complex<f64>>::from_fn(n, n, |i, j| {
+        (if i == j { Complex::new(0.0, 2.0 * omega) } else { Complex::from(0.0) }) - Complex::from(a[(i, j)])
+    });
+    let m2 = m2.lu();
+    let to_o = |v: &DVector<Complex<f64>>| OVector::<Complex<f64>, P::N>::from_iterator_generic(nd, U1, v.iter().copied());
+    lyapunov_from_eigenvectors(
+        problem,
+        x,
+        p,
+        omega,
+        to_o(&q),
+        to_o(&pv),
+        |r| Ok(lu.solve(r)),
+        |r| {
+            let rd = DVector::from_iterator(n, r.iter().copied());
+            m2.solve(&rd).map(|h| to_o(&h)).ok_or(ContinuationError::SingularJacobian { context: "2iωI − A at the Hopf point" })
+        },
+    )
+}
+
+/// Kuznetsov's formula for `l1` (see [`first_lyapunov_coefficient`]) from
+/// the eigenvectors `A q = iω q`, `Aᵀ p = −iω p` (any scaling; normalised
+/// here to `⟨q, q⟩ = 1`, `⟨p, q⟩ = 1`) and the two solves it needs:
+/// `solve_a(r) = A⁻¹ r` and `solve_2iw(r) = (2iω I − A)⁻¹ r`. Shared by the
+/// dense engine and the sparse path, which differ only in how these are
+/// obtained.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn lyapunov_from_eigenvectors<P: Problem>(
+    problem: &P,
+    x: &OVector<f64, P::N>,
+    p: f64,
+    omega: f64,
+    mut q: OVector<Complex<f64>, P::N>,
+    mut pv: OVector<Complex<f64>, P::N>,
+    solve_a: impl Fn(&OVector<f64, P::N>) -> Result<OVector<f64, P::N>>,
+    solve_2iw: impl Fn(&OVector<Complex<f64>, P::N>) -> Result<OVector<Complex<f64>, P::N>>,
+) -> Result<f64>
+where
+    DefaultAllocator: DimAllocator<P::N>,
+{
     let qn = q.iter().map(|c| c.norm_sqr()).sum::<f64>().sqrt();
     q /= Complex::from(qn);
-    let c = cdot(&pv, &q);
+    let dot = |a: &OVector<Complex<f64>, P::N>, b: &OVector<Complex<f64>, P::N>| -> Complex<f64> { a.iter().zip(b.iter()).map(|(u, v)| u.conj() * v).sum() };
+    let c = dot(&pv, &q);
     if c.norm() == 0.0 || !c.re.is_finite() {
         return Err(ContinuationError::SingularJacobian { context: "⟨p, q⟩ = 0 at the Hopf point" });
     }
     pv /= c.conj();
-    let to_o = |v: &DVector<Complex<f64>>| OVector::<Complex<f64>, P::N>::from_iterator_generic(nd, U1, v.iter().copied());
-    let to_d = |v: &OVector<Complex<f64>, P::N>| DVector::from_iterator(n, v.iter().copied());
-    let qo = to_o(&q);
-    let qbo = qo.map(|c| c.conj());
+    let qb = q.map(|c| c.conj());
     // h11 = A⁻¹ B(q, q̄)  (real)
-    let bqqb = complex_second_derivative(problem, x, p, &qo, &qbo);
-    let lu = Lu::new(lin.fx.clone(), "f_x at the Hopf point")?;
-    let h11 = lu.solve(&bqqb.map(|c| c.re));
-    let h11c = h11.map(Complex::from);
-    let b_q_h11 = to_d(&complex_second_derivative(problem, x, p, &qo, &h11c));
+    let bqqb = complex_second_derivative(problem, x, p, &q, &qb);
+    let h11 = solve_a(&bqqb.map(|c| c.re))?.map(Complex::from);
+    let b_q_h11 = complex_second_derivative(problem, x, p, &q, &h11);
     // h20 = (2iω I − A)⁻¹ B(q, q)
-    let bqq = to_d(&complex_second_derivative(problem, x, p, &qo, &qo));
-    let m2 = DMatrix::<Complex<f64>>::from_fn(n, n, |i, j| {
-        (if i == j { Complex::new(0.0, 2.0 * omega) } else { Complex::from(0.0) }) - Complex::from(a[(i, j)])
-    });
-    let h20 = m2
-        .lu()
-        .solve(&bqq)
-        .ok_or(ContinuationError::SingularJacobian { context: "2iωI − A at the Hopf point" })?;
-    let b_qb_h20 = to_d(&complex_second_derivative(problem, x, p, &qbo, &to_o(&h20)));
-    let cqqqb = to_d(&complex_third_derivative(problem, x, p, &qo, &qo, &qbo));
-    let val = cdot(&pv, &cqqqb) - cdot(&pv, &b_q_h11) * 2.0 + cdot(&pv, &b_qb_h20);
+    let h20 = solve_2iw(&complex_second_derivative(problem, x, p, &q, &q))?;
+    let b_qb_h20 = complex_second_derivative(problem, x, p, &qb, &h20);
+    let cqqqb = complex_third_derivative(problem, x, p, &q, &q, &qb);
+    let val = dot(&pv, &cqqqb) - dot(&pv, &b_q_h11) * 2.0 + dot(&pv, &b_qb_h20);
     let l1 = val.re / (2.0 * omega);
     if !l1.is_finite() {
         return Err(ContinuationError::NonFinite { context: "first Lyapunov coefficient" });
     }
     Ok(l1)
+}
+
+/// The criticality of a Hopf point from `l1`: degenerate for `|l1| ≤ 1e-12`.
+pub(crate) fn criticality_of(l1: f64) -> Criticality {
+    if l1.abs() <= 1e-12 {
+        Criticality::Degenerate
+    } else if l1 < 0.0 {
+        Criticality::Supercritical
+    } else {
+        Criticality::Subcritical
+    }
 }
 
 /// Settings of [`locate_hopf`] (plain struct + `Default` + `validate()`).

@@ -3,13 +3,15 @@
 
 use super::eigen::{rightmost, EigenRequest, Spectrum, Warm};
 use super::gmres::{FreeLinearization, GmresSettings, MatrixFreeSolver, Preconditioner};
-use super::lu::ShiftedLu;
+use super::hopf::sparse_first_lyapunov;
+use super::lu::{ComplexShiftedLu, ShiftedLu};
 use super::pattern::{SparseLinearization, SparsityPattern};
 use super::solver::SparseSolver;
 use super::{SparseProblem, SparseSettings};
 use crate::continuation::detection::illinois;
 use crate::continuation::error::{ContinuationError, Result};
 use crate::continuation::fold::refine_fold_with;
+use crate::continuation::hopf::criticality_of;
 use crate::continuation::linalg::Weights;
 use crate::continuation::newton::{correct_arclength_from_with, correct_arclength_with, correct_fixed_p_with, max_abs, residual_ok_with, unit_tangent_with, Corrected};
 use crate::continuation::point::{Accuracy, Bifurcation, BifurcationKind, Branch, HopfInfo, Point, StopReason};
@@ -147,6 +149,9 @@ struct Work<'a, P: Problem<N = Dyn>> {
     shifted: Option<ShiftedLu>,
     /// Start vector of the next eigen solve: the last eigenvectors' sum.
     warm: Warm,
+    /// The real `2n` form of `f_x − sI` for complex shifts (made at the
+    /// first Hopf point).
+    complex: Option<ComplexShiftedLu>,
 }
 
 /// Pseudo-arclength continuation of a large sparse problem, one [`Point`]
@@ -178,7 +183,10 @@ struct Work<'a, P: Problem<N = Dyn>> {
 ///   point = a real tracked eigenvalue crosses zero without a fold (located
 ///   on that eigenvalue), so branch points need `detect.stability`.
 ///   [`Point::bp_test`] is `±1`, starting at `+1` and changing sign at every
-///   detected branch point. Hopf points carry `ω`; `l1` is `None` on this path.
+///   detected branch point. Hopf points carry `ω` and the first Lyapunov
+///   coefficient `l1` (Kuznetsov's formula as in the dense engine, the
+///   eigenvectors by inverse iteration and all solves by sparse LUs; `None`
+///   in matrix-free mode).
 ///
 /// No `n × n` dense matrix is formed: the largest dense arrays are the
 /// Krylov basis (`n ×` Krylov dimension) and vectors of length `n`.
@@ -246,7 +254,7 @@ impl<'a, P: SparseProblem> SparseContinuation<'a, P> {
             });
         }
         Self::check_guess(problem, x0, p0, &settings)?;
-        let work = Work { solver: Backend::Free(MatrixFreeSolver::new(problem, precond, gmres)), shifted: None, warm: Warm::default() };
+        let work = Work { solver: Backend::Free(MatrixFreeSolver::new(problem, precond, gmres)), shifted: None, warm: Warm::default(), complex: None };
         Self::start_from_guess(problem, x0, p0, settings, SparseSettings::default(), work)
     }
 
@@ -328,7 +336,7 @@ impl<'a, P: SparseProblem> SparseContinuation<'a, P> {
             None => SparsityPattern::detect(problem, x, p)?,
         };
         let shifted = ShiftedLu::new(&pattern)?;
-        Ok(Work { solver: Backend::Lu(SparseSolver::new(pattern)?), shifted: Some(shifted), warm: Warm::default() })
+        Ok(Work { solver: Backend::Lu(SparseSolver::new(pattern)?), shifted: Some(shifted), warm: Warm::default(), complex: None })
     }
 
     fn empty(problem: &'a P, settings: ContinuationSettings, sparse: SparseSettings, weights: Weights<Dyn>, work: Work<'a, P>) -> Self {
@@ -449,7 +457,7 @@ impl<'a, P: SparseProblem> SparseContinuation<'a, P> {
             seed,
         };
         let mut w = self.work.borrow_mut();
-        let Work { solver, shifted, warm } = &mut *w;
+        let Work { solver, shifted, warm, .. } = &mut *w;
         match (solver, shifted, lin) {
             (Backend::Lu(solver), Some(shifted), Lin::Lu(lin)) => {
                 let bordered = tangent.map(|(tx, tp)| (solver.bordered(), tx.as_slice(), tp));
@@ -672,13 +680,27 @@ impl<'a, P: SparseProblem> SparseContinuation<'a, P> {
                 let loc = illinois(g, 0.0, g0, e0.clone(), ds, g1, e1.clone(), tol);
                 let lam = loc.data.spec.as_ref().and_then(|st| critical_pair(&st.eigenvalues, Some(wref)));
                 if let Some(lam) = lam {
-                    let info = HopfInfo { omega: lam.im.abs(), l1: None, criticality: None };
+                    let omega = lam.im.abs();
+                    let l1 = self.first_lyapunov(&loc.data.c, omega);
+                    let info = HopfInfo { omega, l1, criticality: l1.map(criticality_of) };
                     out.push(finish(BifurcationKind::Hopf, loc.sigma, loc.value, loc.located, loc.width, loc.data, Some(info)));
                 }
             }
         }
         out.sort_by(|a, b| a.arclength.total_cmp(&b.arclength));
         Ok(out)
+    }
+
+    /// `l1` at a corrected point with critical eigenvalues `±iω` (sparse LU
+    /// backend; `None` in matrix-free mode or when it fails).
+    fn first_lyapunov(&self, c: &Corr, omega: f64) -> Option<f64> {
+        let mut w = self.work.borrow_mut();
+        let Work { solver, shifted, complex, .. } = &mut *w;
+        let (Backend::Lu(solver), Some(shifted), Lin::Lu(lin)) = (solver, shifted, &c.lin) else { return None };
+        if complex.is_none() {
+            *complex = ComplexShiftedLu::new(&solver.pattern).ok();
+        }
+        sparse_first_lyapunov(self.problem, &solver.pattern, lin, &c.x, c.p, omega, shifted, complex.as_mut()?).ok()
     }
 
     /// Compute the next point (same as [`Iterator::next`]).

@@ -290,3 +290,88 @@ impl ShiftedLu {
         self.factor.solve_in_place(b)
     }
 }
+
+/// The real form of `f_x − s I` for a complex shift `s = a + ib`, of size
+/// `2n` with the real and imaginary parts interleaved
+/// (`z = (Re z₀, Im z₀, Re z₁, …)`):
+///
+/// ```text
+/// Re[(f_x − sI) z]_i = Σ_j f_ij Re z_j − a Re z_i + b Im z_i,
+/// Im[(f_x − sI) z]_i = Σ_j f_ij Im z_j − a Im z_i − b Re z_i.
+/// ```
+///
+/// Its transpose is the real form of `f_xᵀ − s̄ I`, so the same factorisation
+/// solves with `f_x − sI` and with `f_xᵀ − s̄ I`. The structure (the pattern
+/// of `f_x` twice, plus the diagonal and the `±b` couplings) is fixed: one
+/// symbolic factorisation for every shift.
+pub(crate) struct ComplexShiftedLu {
+    n: usize,
+    /// Per entry of the `2n` structure: the index into the `f_x` values
+    /// (`usize::MAX` for none) and the coefficients of `a` and `b`.
+    source: Vec<(usize, f64, f64)>,
+    factor: SparseFactor,
+    values: Vec<f64>,
+}
+
+impl ComplexShiftedLu {
+    pub(crate) fn new(pattern: &SparsityPattern) -> Result<Self> {
+        let n = pattern.n();
+        let mut col_ptr = Vec::with_capacity(2 * n + 1);
+        let mut row_idx = Vec::new();
+        let mut source = Vec::new();
+        col_ptr.push(0);
+        let mut col: Vec<(usize, (usize, f64, f64))> = Vec::new();
+        for j in 0..n {
+            for part in 0..2 {
+                // column 2j + part: f_x on the rows of the same part, −a on
+                // the diagonal, ∓b on the other part's row of the same cell
+                col.clear();
+                let base = pattern.col_ptr()[j];
+                col.extend(pattern.col(j).iter().enumerate().map(|(k, &i)| (2 * i + part, (base + k, 0.0, 0.0))));
+                col.push((2 * j + part, (usize::MAX, -1.0, 0.0)));
+                col.push((2 * j + 1 - part, (usize::MAX, 0.0, if part == 0 { -1.0 } else { 1.0 })));
+                col.sort_by_key(|e| e.0);
+                let mut last = usize::MAX;
+                for &(i, (s, ca, cb)) in col.iter() {
+                    if i == last {
+                        let e = source.last_mut().expect("a previous entry");
+                        let e: &mut (usize, f64, f64) = e;
+                        if s != usize::MAX {
+                            e.0 = s;
+                        }
+                        e.1 += ca;
+                        e.2 += cb;
+                    } else {
+                        row_idx.push(i);
+                        source.push((s, ca, cb));
+                        last = i;
+                    }
+                }
+                col_ptr.push(row_idx.len());
+            }
+        }
+        let values = vec![0.0; row_idx.len()];
+        let factor = SparseFactor::new(2 * n, col_ptr, row_idx, "complex shifted Jacobian f_x - s I")?;
+        Ok(ComplexShiftedLu { n, source, factor, values })
+    }
+
+    /// Factor the real form of `f_x − s I`.
+    pub(crate) fn factor(&mut self, fx: &[f64], s: nalgebra::Complex<f64>) -> Result<()> {
+        for (v, &(k, ca, cb)) in self.values.iter_mut().zip(&self.source) {
+            *v = if k == usize::MAX { 0.0 } else { fx[k] } + ca * s.re + cb * s.im;
+        }
+        self.factor.factor(&self.values)
+    }
+
+    /// `(f_x − sI)⁻¹ r` (`transpose = false`) or `(f_xᵀ − s̄ I)⁻¹ r`.
+    pub(crate) fn solve(&self, r: &[nalgebra::Complex<f64>], transpose: bool) -> Result<Vec<nalgebra::Complex<f64>>> {
+        let mut z: Vec<f64> = r.iter().flat_map(|c| [c.re, c.im]).collect();
+        debug_assert_eq!(z.len(), 2 * self.n);
+        if transpose {
+            self.factor.solve_transpose_in_place(&mut z)?;
+        } else {
+            self.factor.solve_in_place(&mut z)?;
+        }
+        Ok(z.chunks_exact(2).map(|c| nalgebra::Complex::new(c[0], c[1])).collect())
+    }
+}

@@ -81,6 +81,7 @@
 mod driver;
 mod eigen;
 mod gmres;
+mod hopf;
 mod lu;
 mod pattern;
 mod solver;
