@@ -510,3 +510,76 @@ fn dyn_problem_without_pattern_works_matrix_free() {
     // continuum fold 3.513830719, second-order error at n = 30
     assert!((f.p - 3.513830719).abs() <= 2e-2 * 3.513830719, "{}", f.p);
 }
+
+// ---- degenerate eigenvalues --------------------------------------------------
+
+/// `Δu + λu − u³ = 0` on the unit square, zero Dirichlet data, 5-point
+/// differences on an `N × N` grid: the trivial branch `u = 0` has
+/// `f_x = Δ_h + λ I`, whose eigenvalues `λ − μ_ij`,
+/// `μ_ij = (4/h²)(sin²(iπh/2) + sin²(jπh/2))`, are double for `i ≠ j`
+/// (the square's symmetry).
+struct SquareAc {
+    m: usize,
+}
+impl Problem for SquareAc {
+    type N = Dyn;
+    fn dim(&self) -> Dyn {
+        Dyn(self.m * self.m)
+    }
+    fn residual<D: DualScalar>(&self, u: &nalgebra::OVector<D, Dyn>, lam: D) -> nalgebra::OVector<D, Dyn>
+    where
+        nalgebra::DefaultAllocator: nalgebra::allocator::Allocator<Dyn>,
+    {
+        let m = self.m;
+        let h2 = ((m + 1) as f64).powi(2);
+        let zero = D::from(0.0);
+        nalgebra::OVector::<D, Dyn>::from_fn(m * m, |k, _| {
+            let (i, j) = (k % m, k / m);
+            let w = if i > 0 { u[k - 1] } else { zero };
+            let e = if i + 1 < m { u[k + 1] } else { zero };
+            let s = if j > 0 { u[k - m] } else { zero };
+            let n = if j + 1 < m { u[k + m] } else { zero };
+            (w + e + s + n - u[k] * 4.0) * h2 + lam * u[k] - u[k] * u[k] * u[k]
+        })
+    }
+}
+impl SparseProblem for SquareAc {
+    fn jacobian_pattern(&self) -> Option<SparsityPattern> {
+        Bratu2 { m: self.m }.jacobian_pattern()
+    }
+}
+
+#[test]
+fn a_double_eigenvalue_crossing_is_counted_twice() {
+    let m = 20;
+    let pr = SquareAc { m };
+    let h = 1.0 / (m + 1) as f64;
+    let mu = |i: usize, j: usize| 4.0 / (h * h) * ((i as f64 * std::f64::consts::PI * h / 2.0).sin().powi(2) + (j as f64 * std::f64::consts::PI * h / 2.0).sin().powi(2));
+    // exact count of eigenvalues λ − μ_ij > 0
+    let count = |lam: f64| (1..=m).flat_map(|i| (1..=m).map(move |j| (i, j))).filter(|&(i, j)| lam - mu(i, j) > 0.0).count();
+    let (m11, m12, m22) = (mu(1, 1), mu(1, 2), mu(2, 2));
+    assert!((mu(2, 1) - m12).abs() <= 1e-12 * m12);
+    let s = ContinuationSettings { ds: 1.0, ds_max: 3.0, p_min: -1.0, p_max: 0.5 * (m22 + mu(1, 3)), max_steps: 200, ..Default::default() };
+    let run = SparseContinuation::new(&pr, &DVector::zeros(m * m), 0.0, s, SparseSettings::default()).unwrap();
+    let branch = run.run();
+    let mut seen = Vec::new();
+    for pt in &branch.points {
+        let st = pt.stability.as_ref().unwrap();
+        // far from a crossing (a relative 1e-9 of μ), the tracked count is exact
+        let near = [m11, m12, m22].iter().any(|&c| (pt.p - c).abs() <= 1e-9 * c);
+        if !near {
+            assert_eq!(st.n_unstable, count(pt.p), "λ = {}", pt.p);
+        }
+        // between the double and the next crossing, λ − μ_12 is tracked twice
+        if pt.p > m12 * (1.0 + 1e-6) && pt.p < m22 {
+            let want = pt.p - m12;
+            let copies = st.eigenvalues.iter().filter(|l| (*l - want).norm() <= 1e-9 * m12).count();
+            assert_eq!(copies, 2, "λ = {}: {:?}", pt.p, st.eigenvalues);
+        }
+        if seen.last() != Some(&st.n_unstable) {
+            seen.push(st.n_unstable);
+        }
+    }
+    // 0, then the simple (1,1), the double (1,2)/(2,1), the simple (2,2)
+    assert_eq!(seen, vec![0, 1, 3, 4]);
+}

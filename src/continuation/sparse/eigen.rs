@@ -104,6 +104,19 @@ fn hessenberg_solve(h: &[f64], m: usize, mu: Complex<f64>, rhs: &mut [Complex<f6
     }
 }
 
+/// `aᵀ b` with four partial sums (vectorisable).
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let mut acc = [0.0; 4];
+    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    let tail: f64 = ca.remainder().iter().zip(cb.remainder()).map(|(x, y)| x * y).sum();
+    for (x, y) in ca.zip(cb) {
+        for k in 0..4 {
+            acc[k] += x[k] * y[k];
+        }
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
+}
+
 /// Ritz values, unit Ritz vectors and the final Krylov dimension.
 type Ritz = (Vec<Complex<f64>>, Vec<Vec<Complex<f64>>>, usize);
 
@@ -112,8 +125,8 @@ type Ritz = (Vec<Complex<f64>>, Vec<Vec<Complex<f64>>>, usize);
 const STALL_RESIDUAL: f64 = 5e-9;
 
 /// The `nev` eigenpairs `(μ, y)` of largest `|μ|` of the shift-invert
-/// operator by Arnoldi (classical Gram–Schmidt with one
-/// reorthogonalisation) from the start vector `v0`, Krylov dimension `m`
+/// operator by Arnoldi (classical Gram–Schmidt, reorthogonalised once when
+/// the first pass loses more than `1 − 1/√2` of the norm) from the start vector `v0`, Krylov dimension `m`
 /// (at most `n`). The Ritz values are the eigenvalues of the Hessenberg
 /// matrix `H_m` (Francis QR, nalgebra's real Schur form) and the Ritz
 /// vectors `V_m s` with `s` from two steps of inverse iteration on `H_m`.
@@ -146,18 +159,24 @@ fn arnoldi(op: &ShiftInvert, n: usize, nev: usize, v0: &[f64], m: usize, tol: f6
             let j = size;
             w.copy_from_slice(&v[j * n..(j + 1) * n]);
             op.apply(&mut w, &mut ext).ok()?;
-            let wn0 = w.iter().map(|x| x * x).sum::<f64>().sqrt();
+            let wn0 = dot(&w, &w).sqrt();
             let mut hc = vec![0.0; j + 2];
-            // classical Gram–Schmidt, twice
-            for _ in 0..2 {
+            // classical Gram–Schmidt, repeated once unless the first pass kept
+            // more than 1/√2 of the norm (Daniel–Gragg–Kaufman–Stewart)
+            let mut before = wn0;
+            for pass in 0..2 {
                 c.clear();
-                c.extend((0..=j).map(|i| v[i * n..(i + 1) * n].iter().zip(&w).map(|(a, b)| a * b).sum::<f64>()));
+                c.extend((0..=j).map(|i| dot(&v[i * n..(i + 1) * n], &w)));
                 for (i, ci) in c.iter().enumerate() {
                     w.iter_mut().zip(&v[i * n..(i + 1) * n]).for_each(|(wk, vk)| *wk -= ci * vk);
                     hc[i] += ci;
                 }
+                beta = dot(&w, &w).sqrt();
+                if pass == 0 && beta > std::f64::consts::FRAC_1_SQRT_2 * before {
+                    break;
+                }
+                before = beta;
             }
-            beta = w.iter().map(|x| x * x).sum::<f64>().sqrt();
             hc[j + 1] = beta;
             hcols.push(hc);
             size = j + 1;
@@ -213,14 +232,22 @@ fn arnoldi(op: &ShiftInvert, n: usize, nev: usize, v0: &[f64], m: usize, tol: f6
         let stalled = at_eigenvalue || (worst <= STALL_RESIDUAL && worst > 0.1 * prev_worst);
         prev_worst = worst;
         if ok || stalled || restart == max_restarts || invariant || size == n {
+            // V y in real arithmetic (the imaginary part only for a complex y)
             let vecs = ys
                 .iter()
                 .map(|y| {
-                    let mut x = vec![Complex::new(0.0, 0.0); n];
+                    let complex = y.iter().any(|z| z.im != 0.0);
+                    let (mut xr, mut xi) = (vec![0.0; n], vec![0.0; if complex { n } else { 0 }]);
                     for (j, yj) in y.iter().enumerate() {
-                        x.iter_mut().zip(&v[j * n..(j + 1) * n]).for_each(|(xi, vi)| *xi += yj * vi);
+                        let vj = &v[j * n..(j + 1) * n];
+                        xr.iter_mut().zip(vj).for_each(|(a, b)| *a += yj.re * b);
+                        xi.iter_mut().zip(vj).for_each(|(a, b)| *a += yj.im * b);
                     }
-                    x
+                    if complex {
+                        xr.into_iter().zip(xi).map(|(a, b)| Complex::new(a, b)).collect()
+                    } else {
+                        xr.into_iter().map(|a| Complex::new(a, 0.0)).collect()
+                    }
                 })
                 .collect();
             return Some((vals, vecs, size));
