@@ -163,9 +163,10 @@ fn brusselator_hopf_first_n1000() {
     assert!(bifs.len() >= 2, "{:?}", bifs.iter().map(|b| (b.kind, b.p)).collect::<Vec<_>>());
     for (k, b) in bifs.iter().take(2).enumerate() {
         assert_eq!(b.kind, BifurcationKind::Hopf);
-        assert!(b.located);
-        assert!((b.p - b_h(k)).abs() <= 1e-8 * b_h(k), "mode {k}: {} vs {}", b.p, b_h(k));
-        assert!((b.hopf.unwrap().omega - omega(k)).abs() <= 1e-8 * omega(k));
+        // located by Newton on the Hopf defining system (test value 0)
+        assert!(b.located && b.test_value == 0.0);
+        assert!((b.p - b_h(k)).abs() <= 1e-10 * b_h(k), "mode {k}: {} vs {}", b.p, b_h(k));
+        assert!((b.hopf.unwrap().omega - omega(k)).abs() <= 1e-10 * omega(k));
         assert_eq!((b.unstable_before, b.unstable_after), (Some(2 * k), Some(2 * k + 2)));
     }
     assert!((omega(0) - pr.a).abs() <= 1e-12 * pr.a);
@@ -277,16 +278,27 @@ fn sparse_and_dense_agree_point_by_point() {
 
 #[test]
 fn no_dense_n_by_n_allocation_on_the_sparse_path() {
-    let pr = Bratu2 { m: 40 };
+    // 2-D Bratu N = 40 (n = 1600) from λ = 0 through its fold: coloured
+    // Jacobians, bordered LUs, Arnoldi, the fold location and fold system
     let n = 1600;
     TRACK.with(|t| t.set(true));
-    let run = SparseContinuation::new(&pr, &DVector::zeros(n), 0.0, bratu_settings(), SparseSettings::default()).unwrap();
-    let pts: Vec<_> = run.take(8).map(|r| r.unwrap()).collect();
+    let (branch, _) = bratu_fold(40);
     TRACK.with(|t| t.set(false));
-    let largest = LARGEST.with(|m| m.get());
-    assert_eq!(pts.len(), 8);
+    let largest = LARGEST.with(|m| m.replace(0));
+    assert!(branch.bifurcations.iter().any(|b| b.kind == BifurcationKind::Fold && b.located));
     // an n × n f64 matrix is 20.5 MB; the largest block here is the Krylov
     // basis (n × 65) or the LU factors
+    assert!(largest < n * n * 8 / 4, "largest allocation {largest} bytes");
+    // Brusselator n = 1000 (2000 unknowns) through its first Hopf point: the
+    // complex 2n form of f_x − iωI, the 3n + 2 Hopf defining system, l1
+    let pr = Bruss { n: 1000, a: 2.0, len: 10.0, du: 1.0, dv: 0.5 };
+    let n = 2 * pr.n;
+    TRACK.with(|t| t.set(true));
+    let branch = bruss_run(&pr, 4.0, 5.0 + 0.05, 8);
+    TRACK.with(|t| t.set(false));
+    let largest = LARGEST.with(|m| m.replace(0));
+    let hopf = branch.bifurcations.iter().find(|b| b.kind == BifurcationKind::Hopf).expect("a Hopf point");
+    assert!(hopf.located && hopf.hopf.unwrap().l1.is_some());
     assert!(largest < n * n * 8 / 4, "largest allocation {largest} bytes");
 }
 

@@ -169,6 +169,23 @@ pub(crate) fn criticality_of(l1: f64) -> Criticality {
     }
 }
 
+/// The failure reason when Newton on the Hopf system drives `ω` out of `(0, ∞)`.
+pub(crate) const OMEGA_LEFT: &str = "the frequency left (0, inf) (a Bogdanov-Takens point or no Hopf point nearby)";
+
+/// The convergence test of Newton on the Hopf defining system (dense and
+/// sparse): with the last updates `(‖Δ(x, p)‖_∞, |Δω|, ‖Δq‖_∞)`, `size =
+/// ‖(x, p)‖_∞` and `scale = 1 + size`, converged when `‖Δ(x, p)‖_∞ ≤ tol scale`,
+/// `|Δω| ≤ tol ω`, `‖Δq‖_∞ ≤ tol`, or when the relative update stopped
+/// shrinking (by 2x) below `10³ tol` from iteration 3 on (the round-off floor).
+pub(crate) fn hopf_newton_converged(settings: &HopfSettings, k: usize, (dxp, dw, dq): (f64, f64, f64), size: f64, omega: f64, prev_update: &mut f64) -> bool {
+    let scale = 1.0 + size;
+    let update = (dxp / scale).max(dw / omega).max(dq);
+    let done = dxp <= settings.tol * scale && dw <= settings.tol * omega && dq <= settings.tol;
+    let stalled = k >= 3 && update > 0.5 * *prev_update && update <= 1e3 * settings.tol;
+    *prev_update = update;
+    done || stalled
+}
+
 /// Settings of [`locate_hopf`] (plain struct + `Default` + `validate()`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct HopfSettings {
@@ -346,18 +363,12 @@ where
         p += dy[n];
         omega += dy[n + 1];
         if !(omega > 0.0) || !omega.is_finite() {
-            return Err(fail("the frequency left (0, inf) (a Bogdanov-Takens point or no Hopf point nearby)"));
+            return Err(fail(OMEGA_LEFT));
         }
-        let scale = 1.0 + x.amax().max(p.abs());
-        let update = (dxp / scale).max(dw / omega).max(dq);
-        let done = dxp <= settings.tol * scale && dw <= settings.tol * omega && dq <= settings.tol;
-        // Round-off floor: the update stopped shrinking at a tiny size.
-        let stalled = k >= 3 && update > 0.5 * prev_update && update <= 1e3 * settings.tol;
-        if done || stalled {
+        if hopf_newton_converged(settings, k, (dxp, dw, dq), x.amax().max(p.abs()), omega, &mut prev_update) {
             let q = OVector::<Complex<f64>, P::N>::from_iterator_generic(nd, U1, (0..n).map(|i| Complex::new(u[i], v[i])));
             return Ok(HopfPoint { x, p, omega, eigenvector: q, iterations: k, accuracy: dxp });
         }
-        prev_update = update;
     }
     Err(fail("Newton on the defining system did not converge"))
 }

@@ -3,7 +3,7 @@
 
 use super::eigen::{rightmost, EigenRequest, Spectrum, Warm};
 use super::gmres::{FreeLinearization, GmresSettings, MatrixFreeSolver, Preconditioner};
-use super::hopf::sparse_first_lyapunov;
+use super::hopf::{sparse_first_lyapunov, sparse_locate_hopf};
 use super::lu::{ComplexShiftedLu, ShiftedLu};
 use super::pattern::{SparseLinearization, SparsityPattern};
 use super::solver::SparseSolver;
@@ -11,7 +11,7 @@ use super::{SparseProblem, SparseSettings};
 use crate::continuation::detection::illinois;
 use crate::continuation::error::{ContinuationError, Result};
 use crate::continuation::fold::refine_fold_with;
-use crate::continuation::hopf::criticality_of;
+use crate::continuation::hopf::{criticality_of, HopfSettings};
 use crate::continuation::linalg::Weights;
 use crate::continuation::newton::{correct_arclength_from_with, correct_arclength_with, correct_fixed_p_with, max_abs, residual_ok_with, unit_tangent_with, Corrected};
 use crate::continuation::point::{Accuracy, Bifurcation, BifurcationKind, Branch, HopfInfo, Point, StopReason};
@@ -680,15 +680,47 @@ impl<'a, P: SparseProblem> SparseContinuation<'a, P> {
                 let loc = illinois(g, 0.0, g0, e0.clone(), ds, g1, e1.clone(), tol);
                 let lam = loc.data.spec.as_ref().and_then(|st| critical_pair(&st.eigenvalues, Some(wref)));
                 if let Some(lam) = lam {
-                    let omega = lam.im.abs();
-                    let l1 = self.first_lyapunov(&loc.data.c, omega);
+                    // the defining system from the bracketed point: `located`
+                    // only if its Newton iteration converged inside the step
+                    let (sigma, value, located, width, smp, omega) = match self.hopf_system(prev, &loc.data, lam.im.abs(), ds) {
+                        Some((sg, smp, acc, om)) => (sg, 0.0, true, acc, smp, om),
+                        None => (loc.sigma, loc.value, false, loc.width, loc.data, lam.im.abs()),
+                    };
+                    let l1 = self.first_lyapunov(&smp.c, omega);
                     let info = HopfInfo { omega, l1, criticality: l1.map(criticality_of) };
-                    out.push(finish(BifurcationKind::Hopf, loc.sigma, loc.value, loc.located, loc.width, loc.data, Some(info)));
+                    out.push(finish(BifurcationKind::Hopf, sigma, value, located, width, smp, Some(info)));
                 }
             }
         }
         out.sort_by(|a, b| a.arclength.total_cmp(&b.arclength));
         Ok(out)
+    }
+
+    /// Newton on the Hopf defining system (sparse LU backend) from a
+    /// bracketed point `start` with frequency `omega`: the arclength `σ` of
+    /// the solution along the step after `prev` (`None` unless inside
+    /// `[0, ds]` up to a margin), its sample, the last update and `ω`.
+    fn hopf_system(&self, prev: &Point<Dyn>, start: &Sample, omega: f64, ds: f64) -> Option<(f64, Sample, f64, f64)> {
+        let h = {
+            let mut w = self.work.borrow_mut();
+            let Work { solver, complex, .. } = &mut *w;
+            let Backend::Lu(solver) = solver else { return None };
+            if complex.is_none() {
+                *complex = ComplexShiftedLu::new(&solver.pattern).ok();
+            }
+            sparse_locate_hopf(self.problem, &solver.pattern, &solver.colouring, &start.c.x, start.c.p, omega, &HopfSettings::default(), complex.as_mut()?).ok()?
+        };
+        let sigma = self.weights.dot(&prev.tangent_x, prev.tangent_p, &(&h.x - &prev.x), h.p - prev.p);
+        let margin = 1e-6 * ds.abs() + 10.0 * self.settings.location_tol;
+        if !(sigma >= -margin && sigma <= ds + margin) {
+            return None;
+        }
+        let lin = self.linearize(&h.x, h.p);
+        let (tx, tp) = self.tangent(&lin, &prev.tangent_x, prev.tangent_p).ok()?;
+        let nev = start.spec.as_ref().map(|s| s.eigenvalues.len()).unwrap_or(self.sparse.nev).max(self.sparse.nev);
+        let spec = self.spectrum(&lin, nev, 1, Some((&tx, tp))).ok()?;
+        let c = Corr { iterations: h.iterations, ..Corr::at(h.x, h.p, lin) };
+        Some((sigma, Sample { c, tx, tp, spec: Some(spec) }, h.accuracy, h.omega))
     }
 
     /// `l1` at a corrected point with critical eigenvalues `±iω` (sparse LU

@@ -29,7 +29,7 @@ pub(crate) struct SparseFactor {
 }
 
 impl SparseFactor {
-    fn new(n: usize, col_ptr: Vec<usize>, row_idx: Vec<usize>, context: &'static str) -> Result<Self> {
+    pub(crate) fn new(n: usize, col_ptr: Vec<usize>, row_idx: Vec<usize>, context: &'static str) -> Result<Self> {
         let sym = SymbolicSparseColMatRef::new_checked(n, n, &col_ptr, None, &row_idx);
         let params = LuSymbolicParams { supernodal_flop_ratio_threshold: SupernodalThreshold(0.25), ..Default::default() };
         let symbolic = factorize_symbolic_lu(sym, params).map_err(|_| ContinuationError::SingularJacobian { context })?;
@@ -44,7 +44,7 @@ impl SparseFactor {
     }
 
     /// Numeric factorisation of the matrix with this structure and `values`.
-    fn factor(&mut self, values: &[f64]) -> Result<()> {
+    pub(crate) fn factor(&mut self, values: &[f64]) -> Result<()> {
         self.factored = false;
         if values.iter().any(|v| !v.is_finite()) {
             return Err(ContinuationError::NonFinite { context: self.context });

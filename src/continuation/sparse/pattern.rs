@@ -4,7 +4,7 @@
 use crate::continuation::error::{ContinuationError, Result};
 use crate::continuation::problem::Problem;
 use nalgebra::{DVector, Dyn};
-use num_dual::Dual64;
+use num_dual::{Dual64, HyperDual64};
 
 fn bad(reason: String) -> ContinuationError {
     ContinuationError::InvalidSettings { field: "sparsity pattern", reason }
@@ -267,6 +267,37 @@ pub fn linearize_coloured<P: Problem<N = Dyn>>(
     let f = DVector::from_iterator(n, r.iter().map(|d| d.re));
     let fp = DVector::from_iterator(n, r.iter().map(|d| d.eps));
     SparseLinearization { f, fx, fp }
+}
+
+/// The derivatives of `f_x(x, p) v` for a fixed `v`: the matrix
+/// `H = ∂(f_x v)/∂x` (values on the pattern of `f_x`, which holds it) and the
+/// vector `∂(f_x v)/∂p`, exact, from one `HyperDual64` sweep per colour
+/// (`ε₁` along `v`, `ε₂` on the colour's columns) plus one for `p`.
+pub(crate) fn directional_hessian<P: Problem<N = Dyn>>(
+    problem: &P,
+    pattern: &SparsityPattern,
+    colouring: &Colouring,
+    x: &DVector<f64>,
+    p: f64,
+    v: &DVector<f64>,
+) -> (Vec<f64>, DVector<f64>) {
+    let mut xd: DVector<HyperDual64> = x.zip_map(v, |xi, vi| HyperDual64::new(xi, vi, 0.0, 0.0));
+    let pd = HyperDual64::from_re(p);
+    let mut h = vec![0.0; pattern.nnz()];
+    for c in 0..colouring.n_colours() {
+        for &j in colouring.members(c) {
+            xd[j].eps2 = 1.0;
+        }
+        let r = problem.residual(&xd, pd);
+        for &j in colouring.members(c) {
+            xd[j].eps2 = 0.0;
+            for k in pattern.col_ptr[j]..pattern.col_ptr[j + 1] {
+                h[k] = r[pattern.row_idx[k]].eps1eps2;
+            }
+        }
+    }
+    let r = problem.residual(&xd, HyperDual64::new(p, 0.0, 1.0, 0.0));
+    (h, r.map(|d| d.eps1eps2))
 }
 
 /// Directional derivative `f_x v + f_p v_p` at `(x, p)` from one `Dual64`

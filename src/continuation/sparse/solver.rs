@@ -2,12 +2,11 @@
 //! bordered matrix, for the engine's one corrector and fold solver.
 
 use super::lu::BorderedLu;
-use super::pattern::{linearize_coloured, Colouring, SparseLinearization, SparsityPattern};
+use super::pattern::{directional_hessian, linearize_coloured, Colouring, SparseLinearization, SparsityPattern};
 use crate::continuation::error::Result;
 use crate::continuation::problem::Problem;
 use crate::continuation::solver::BorderedSolver;
 use nalgebra::{DVector, Dyn};
-use num_dual::HyperDual64;
 
 /// `f_x` on a [`SparsityPattern`] from coloured dual sweeps, and faer's sparse
 /// LU of `[[f_x, b], [cᵀ, d]]` with cached symbolic factorisations.
@@ -112,9 +111,10 @@ impl BorderedSolver<Dyn> for SparseSolver {
         self.solve_with(rx, rp, true)
     }
 
-    /// One `HyperDual64` sweep per colour (`ε₁` along `v`, `ε₂` on the
-    /// colour's columns) plus one for `p`: the matrix `H = ∂(f_x v)/∂x` has
-    /// the pattern of `f_x`, so the colouring separates its columns too.
+    /// `(Hᵀ w, wᵀ ∂(f_x v)/∂p)` with `H = ∂(f_x v)/∂x` from
+    /// [`directional_hessian`] (one `HyperDual64` sweep per colour plus one
+    /// for `p`: `H` has the pattern of `f_x`, so the colouring separates its
+    /// columns too).
     fn contracted_hessian<P: Problem<N = Dyn>>(
         &self,
         problem: &P,
@@ -123,22 +123,9 @@ impl BorderedSolver<Dyn> for SparseSolver {
         w: &DVector<f64>,
         v: &DVector<f64>,
     ) -> (DVector<f64>, f64) {
-        let n = self.pattern.n();
-        let mut xd: DVector<HyperDual64> = x.zip_map(v, |xi, vi| HyperDual64::new(xi, vi, 0.0, 0.0));
-        let pd = HyperDual64::from_re(p);
-        let mut gx = DVector::zeros(n);
-        for c in 0..self.colouring.n_colours() {
-            for &j in self.colouring.members(c) {
-                xd[j].eps2 = 1.0;
-            }
-            let r = problem.residual(&xd, pd);
-            for &j in self.colouring.members(c) {
-                xd[j].eps2 = 0.0;
-                gx[j] = self.pattern.col(j).iter().map(|&i| w[i] * r[i].eps1eps2).sum();
-            }
-        }
-        let r = problem.residual(&xd, HyperDual64::new(p, 0.0, 1.0, 0.0));
-        let gp = r.iter().zip(w.iter()).map(|(ri, wi)| wi * ri.eps1eps2).sum();
+        let (h, fxp_v) = directional_hessian(problem, &self.pattern, &self.colouring, x, p, v);
+        let gx = DVector::from_fn(self.pattern.n(), |j, _| self.pattern.col(j).iter().zip(&h[self.pattern.col_ptr()[j]..]).map(|(&i, hk)| w[i] * hk).sum());
+        let gp = fxp_v.dot(w);
         (gx, gp)
     }
 }
