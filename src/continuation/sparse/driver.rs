@@ -179,9 +179,12 @@ struct Work<'a, P: Problem<N = Dyn>> {
 ///   solver, second derivatives from one hyper-dual sweep per colour):
 ///   `located` means that system converged; Hopf = the count of
 ///   unstable non-real tracked eigenvalues changes by ±2 together with the
-///   unstable count (located on the real part of the critical pair); branch
-///   point = a real tracked eigenvalue crosses zero without a fold (located
-///   on that eigenvalue), so branch points need `detect.stability`.
+///   unstable count, bracketed on the real part of the critical pair, then
+///   Newton on the Hopf defining system (`f = 0`, `f_x q = iω q`, `q_k = 1`;
+///   sparse Jacobian and LU): `located` means it converged inside the step;
+///   branch point = a real tracked eigenvalue crosses zero without a fold
+///   (bracketed on that eigenvalue, `located` = the bracket reached
+///   `location_tol`), so branch points need `detect.stability`.
 ///   [`Point::bp_test`] is `±1`, starting at `+1` and changing sign at every
 ///   detected branch point. Hopf points carry `ω` and the first Lyapunov
 ///   coefficient `l1` (Kuznetsov's formula as in the dense engine, the
