@@ -73,9 +73,7 @@ pub fn first_lyapunov_coefficient<P: Problem>(problem: &P, x: &OVector<f64, P::N
 where
     DefaultAllocator: DimAllocator<P::N>,
 {
-    if !omega.is_finite() || omega <= 0.0 {
-        return Err(ContinuationError::InvalidSettings { field: "omega", reason: "must be finite and > 0".into() });
-    }
+    check_omega(omega)?;
     let nd = problem.dim();
     let n = x.nrows();
     let lin = linearize(problem, x, p);
@@ -158,6 +156,15 @@ where
     Ok(l1)
 }
 
+/// `ω` must be finite and `> 0`, else [`ContinuationError::InvalidSettings`]
+/// (field `"omega"`).
+pub(crate) fn check_omega(omega: f64) -> Result<()> {
+    if !omega.is_finite() || omega <= 0.0 {
+        return Err(ContinuationError::InvalidSettings { field: "omega", reason: "must be finite and > 0".into() });
+    }
+    Ok(())
+}
+
 /// The criticality of a Hopf point from `l1`: degenerate for `|l1| ≤ 1e-12`.
 pub(crate) fn criticality_of(l1: f64) -> Criticality {
     if l1.abs() <= 1e-12 {
@@ -169,15 +176,51 @@ pub(crate) fn criticality_of(l1: f64) -> Criticality {
     }
 }
 
-/// The failure reason when Newton on the Hopf system drives `ω` out of `(0, ∞)`.
-pub(crate) const OMEGA_LEFT: &str = "the frequency left (0, inf) (a Bogdanov-Takens point or no Hopf point nearby)";
+/// The unknowns `(x, p, ω, u, v)` of Newton on the Hopf defining system
+/// (dense and sparse), updated in place by [`HopfStep::apply`].
+pub(crate) struct HopfStep<'a> {
+    pub x: &'a mut [f64],
+    pub p: &'a mut f64,
+    pub omega: &'a mut f64,
+    pub u: &'a mut [f64],
+    pub v: &'a mut [f64],
+}
+
+impl HopfStep<'_> {
+    /// Add the Newton update `dy` (ordered `x, p, ω, u, v`) of iteration `k`:
+    /// `Some(‖Δ(x, p)‖_∞)` once converged ([`hopf_newton_converged`]), errors
+    /// ([`ContinuationError::HopfLocationFailed`]) on a non-finite update or
+    /// when `ω` leaves `(0, ∞)`.
+    pub(crate) fn apply(self, settings: &HopfSettings, k: usize, dy: &[f64], prev_update: &mut f64) -> Result<Option<f64>> {
+        let fail = |reason: &str| ContinuationError::HopfLocationFailed { reason: reason.to_string() };
+        let n = self.x.len();
+        if dy.iter().any(|t| !t.is_finite()) {
+            return Err(fail("non-finite Newton update"));
+        }
+        let amax = |s: &[f64]| s.iter().fold(0.0f64, |a, t| a.max(t.abs()));
+        let (dxp, dw, dq) = (amax(&dy[..=n]), dy[n + 1].abs(), amax(&dy[n + 2..]));
+        for i in 0..n {
+            self.x[i] += dy[i];
+            self.u[i] += dy[n + 2 + i];
+            self.v[i] += dy[2 * n + 2 + i];
+        }
+        *self.p += dy[n];
+        *self.omega += dy[n + 1];
+        let omega = *self.omega;
+        if !(omega > 0.0) || !omega.is_finite() {
+            return Err(fail("the frequency left (0, inf) (a Bogdanov-Takens point or no Hopf point nearby)"));
+        }
+        let size = amax(self.x).max(self.p.abs());
+        Ok(hopf_newton_converged(settings, k, (dxp, dw, dq), size, omega, prev_update).then_some(dxp))
+    }
+}
 
 /// The convergence test of Newton on the Hopf defining system (dense and
 /// sparse): with the last updates `(‖Δ(x, p)‖_∞, |Δω|, ‖Δq‖_∞)`, `size =
 /// ‖(x, p)‖_∞` and `scale = 1 + size`, converged when `‖Δ(x, p)‖_∞ ≤ tol scale`,
 /// `|Δω| ≤ tol ω`, `‖Δq‖_∞ ≤ tol`, or when the relative update stopped
 /// shrinking (by 2x) below `10³ tol` from iteration 3 on (the round-off floor).
-pub(crate) fn hopf_newton_converged(settings: &HopfSettings, k: usize, (dxp, dw, dq): (f64, f64, f64), size: f64, omega: f64, prev_update: &mut f64) -> bool {
+fn hopf_newton_converged(settings: &HopfSettings, k: usize, (dxp, dw, dq): (f64, f64, f64), size: f64, omega: f64, prev_update: &mut f64) -> bool {
     let scale = 1.0 + size;
     let update = (dxp / scale).max(dw / omega).max(dq);
     let done = dxp <= settings.tol * scale && dw <= settings.tol * omega && dq <= settings.tol;
@@ -269,9 +312,7 @@ where
     DefaultAllocator: DimAllocator<P::N>,
 {
     settings.validate()?;
-    if !omega0.is_finite() || omega0 <= 0.0 {
-        return Err(ContinuationError::InvalidSettings { field: "omega", reason: "must be finite and > 0".into() });
-    }
+    check_omega(omega0)?;
     let nd = problem.dim();
     let n = nd.value();
     if x0.nrows() != n {
@@ -349,23 +390,8 @@ where
             return Err(ContinuationError::NonFinite { context: "Hopf defining system" });
         }
         let dy = jm.lu().solve(&(-g)).ok_or_else(|| fail("singular Jacobian of the defining system"))?;
-        if dy.iter().any(|t| !t.is_finite()) {
-            return Err(fail("non-finite Newton update"));
-        }
-        let dxp = dy.rows(0, n + 1).amax();
-        let dw = dy[n + 1].abs();
-        let dq = dy.rows(n + 2, 2 * n).amax();
-        for i in 0..n {
-            x[i] += dy[i];
-            u[i] += dy[n + 2 + i];
-            v[i] += dy[2 * n + 2 + i];
-        }
-        p += dy[n];
-        omega += dy[n + 1];
-        if !(omega > 0.0) || !omega.is_finite() {
-            return Err(fail(OMEGA_LEFT));
-        }
-        if hopf_newton_converged(settings, k, (dxp, dw, dq), x.amax().max(p.abs()), omega, &mut prev_update) {
+        let step = HopfStep { x: x.as_mut_slice(), p: &mut p, omega: &mut omega, u: u.as_mut_slice(), v: v.as_mut_slice() };
+        if let Some(dxp) = step.apply(settings, k, dy.as_slice(), &mut prev_update)? {
             let q = OVector::<Complex<f64>, P::N>::from_iterator_generic(nd, U1, (0..n).map(|i| Complex::new(u[i], v[i])));
             return Ok(HopfPoint { x, p, omega, eigenvector: q, iterations: k, accuracy: dxp });
         }

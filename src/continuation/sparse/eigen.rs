@@ -4,7 +4,7 @@
 //! count of unstable eigenvalues is complete.
 
 use super::lu::{BorderedLu, ShiftedLu};
-use super::pattern::{SparseLinearization, SparsityPattern};
+use super::pattern::{uniform, SparseLinearization, SparsityPattern};
 use crate::continuation::error::{ContinuationError, Result};
 use nalgebra::Complex;
 
@@ -383,12 +383,7 @@ fn attempt(
         warm.v.clone()
     } else {
         let mut seed = req.seed;
-        (0..n)
-            .map(|_| {
-                seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-                ((seed >> 11) as f64 / (1u64 << 53) as f64) - 0.5
-            })
-            .collect()
+        (0..n).map(|_| uniform(&mut seed) - 0.5).collect()
     };
     let m = if req.krylov_dim == 0 { default_krylov(nev) } else { req.krylov_dim };
     // the first pass starts at the dimension the last warm solve needed

@@ -4,9 +4,9 @@
 //! and every solve by a sparse LU.
 
 use super::lu::{ComplexShiftedLu, ShiftedLu, SparseFactor};
-use super::pattern::{directional_hessian, linearize_coloured, Colouring, SparseLinearization, SparsityPattern};
+use super::pattern::{directional_hessian, uniform, linearize_coloured, Colouring, SparseLinearization, SparsityPattern};
 use crate::continuation::error::{ContinuationError, Result};
-use crate::continuation::hopf::{hopf_newton_converged, lyapunov_from_eigenvectors, HopfSettings, HOPF_EIGEN_TOL, OMEGA_LEFT};
+use crate::continuation::hopf::{check_omega, lyapunov_from_eigenvectors, HopfSettings, HopfStep, HOPF_EIGEN_TOL};
 use crate::continuation::problem::Problem;
 use nalgebra::{Complex, DVector, Dyn};
 
@@ -27,10 +27,7 @@ fn factor_at_eigenvalue(cplx: &mut ComplexShiftedLu, fx: &[f64], s: Complex<f64>
 /// of `f_xᵀ` for `s̄`) by inverse iteration from a fixed pseudo-random start.
 fn inverse_iteration(cplx: &ComplexShiftedLu, n: usize, transpose: bool) -> Result<Vec<Complex<f64>>> {
     let mut seed = 0x2545_F491_4F6C_DD1Du64;
-    let mut rnd = move || {
-        seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-        ((seed >> 11) as f64 / (1u64 << 53) as f64) - 0.5
-    };
+    let mut rnd = move || uniform(&mut seed) - 0.5;
     let mut v: Vec<Complex<f64>> = (0..n).map(|_| Complex::new(rnd(), rnd())).collect();
     for _ in 0..INVERSE_ITERATIONS {
         v = cplx.solve(&v, transpose)?;
@@ -67,9 +64,7 @@ pub(crate) fn sparse_first_lyapunov<P: Problem<N = Dyn>>(
     real: &mut ShiftedLu,
     cplx: &mut ComplexShiftedLu,
 ) -> Result<f64> {
-    if !omega.is_finite() || omega <= 0.0 {
-        return Err(ContinuationError::InvalidSettings { field: "omega", reason: "must be finite and > 0".into() });
-    }
+    check_omega(omega)?;
     let n = pattern.n();
     let norm1 = (0..n).map(|j| lin.fx[pattern.col_ptr()[j]..pattern.col_ptr()[j + 1]].iter().map(|v| v.abs()).sum::<f64>()).fold(0.0f64, f64::max);
     let iw = Complex::new(0.0, omega);
@@ -148,9 +143,7 @@ pub(crate) fn sparse_locate_hopf<P: Problem<N = Dyn>>(
 ) -> Result<SparseHopf> {
     settings.validate()?;
     let fail = |reason: &str| ContinuationError::HopfLocationFailed { reason: reason.to_string() };
-    if !omega0.is_finite() || omega0 <= 0.0 {
-        return Err(ContinuationError::InvalidSettings { field: "omega", reason: "must be finite and > 0".into() });
-    }
+    check_omega(omega0)?;
     let n = pattern.n();
     let lin0 = linearize_coloured(problem, pattern, colouring, x0, p0);
     if !lin0.is_finite() {
@@ -244,21 +237,8 @@ pub(crate) fn sparse_locate_hopf<P: Problem<N = Dyn>>(
         f.factor(&vals).map_err(|_| fail("singular Jacobian of the defining system"))?;
         g.iter_mut().for_each(|t| *t = -*t);
         f.solve_in_place(&mut g).map_err(|_| fail("non-finite Newton update"))?;
-        let dy = g;
-        let dxp = dy[..=n].iter().fold(0.0f64, |a, t| a.max(t.abs()));
-        let dw = dy[n + 1].abs();
-        let dq = dy[n + 2..].iter().fold(0.0f64, |a, t| a.max(t.abs()));
-        for i in 0..n {
-            x[i] += dy[i];
-            u[i] += dy[n + 2 + i];
-            v[i] += dy[2 * n + 2 + i];
-        }
-        p += dy[n];
-        omega += dy[n + 1];
-        if !(omega > 0.0) || !omega.is_finite() {
-            return Err(fail(OMEGA_LEFT));
-        }
-        if hopf_newton_converged(settings, it, (dxp, dw, dq), x.amax().max(p.abs()), omega, &mut prev_update) {
+        let step = HopfStep { x: x.as_mut_slice(), p: &mut p, omega: &mut omega, u: u.as_mut_slice(), v: v.as_mut_slice() };
+        if let Some(dxp) = step.apply(settings, it, &g, &mut prev_update)? {
             return Ok(SparseHopf { x, p, omega, iterations: it, accuracy: dxp });
         }
     }

@@ -6,6 +6,14 @@ use crate::continuation::problem::Problem;
 use nalgebra::{DVector, Dyn};
 use num_dual::{Dual64, HyperDual64};
 
+/// The next number in `[0, 1)` of a 64-bit linear congruential generator
+/// (Knuth's MMIX constants): fixed, reproducible start vectors and
+/// perturbations.
+pub(crate) fn uniform(seed: &mut u64) -> f64 {
+    *seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+    (*seed >> 11) as f64 / (1u64 << 53) as f64
+}
+
 fn bad(reason: String) -> ContinuationError {
     ContinuationError::InvalidSettings { field: "sparsity pattern", reason }
 }
@@ -68,10 +76,7 @@ impl SparsityPattern {
             return Err(ContinuationError::DimensionMismatch { expected: 1, got: 0 });
         }
         let mut seed = 0x9E37_79B9_7F4A_7C15u64;
-        let mut rnd = move || {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            0.5 + 0.5 * ((seed >> 11) as f64 / (1u64 << 53) as f64)
-        };
+        let mut rnd = move || 0.5 + 0.5 * uniform(&mut seed);
         let mut xd: DVector<Dual64> = x.map(|v| Dual64::from_re(v + 1e-3 * (1.0 + v.abs()) * rnd()));
         let pd = Dual64::from_re(p + 1e-3 * (1.0 + p.abs()) * rnd());
         let mut col_ptr = Vec::with_capacity(n + 1);
