@@ -6,6 +6,7 @@
 use super::lu::{BorderedLu, ShiftedLu};
 use super::pattern::{uniform, SparseLinearization, SparsityPattern};
 use crate::continuation::error::{ContinuationError, Result};
+use crate::continuation::linalg::eigenvalues_hqr;
 use nalgebra::Complex;
 
 /// The tracked eigenvalues of `f_x` at one point.
@@ -128,7 +129,8 @@ const STALL_RESIDUAL: f64 = 5e-9;
 /// operator by Arnoldi (classical Gram–Schmidt, reorthogonalised once when
 /// the first pass loses more than `1 − 1/√2` of the norm) from the start vector `v0`, Krylov dimension `m`
 /// (at most `n`). The Ritz values are the eigenvalues of the Hessenberg
-/// matrix `H_m` (Francis QR, nalgebra's real Schur form) and the Ritz
+/// matrix `H_m` (Francis double-shift QR without accumulated
+/// transformations, [`eigenvalues_hqr`]) and the Ritz
 /// vectors `V_m s` with `s` from two steps of inverse iteration on `H_m`.
 /// While some of the `nev` Ritz pairs have a residual
 /// `|h_{m+1,m}| |e_mᵀ s| > tol |μ|`, the same Arnoldi factorisation is
@@ -198,7 +200,9 @@ fn arnoldi(op: &ShiftInvert, n: usize, nev: usize, v0: &[f64], m: usize, tol: f6
             }
         }
         let hm = nalgebra::DMatrix::from_column_slice(size, size, &h);
-        let s = nalgebra::Schur::try_new(hm, f64::EPSILON, 100 * size.max(10))?.complex_eigenvalues();
+        // H is already Hessenberg: Francis QR without accumulating the
+        // transformations (only the eigenvalues are needed here)
+        let s = eigenvalues_hqr(&hm)?;
         let mut order: Vec<usize> = (0..size).collect();
         order.sort_by(|&a, &b| s[b].norm().total_cmp(&s[a].norm()));
         let k = nev.min(size);
