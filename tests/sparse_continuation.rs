@@ -53,17 +53,23 @@ fn bratu_settings() -> ContinuationSettings {
 }
 
 fn bratu_fold(m: usize) -> (Branch<Dyn>, usize) {
-    let pr = Bratu2 { m };
     let mut s = bratu_settings();
     s.max_steps = 60;
+    bratu_fold_with(m, s)
+}
+
+/// Continue 2-D Bratu on the `N × N` grid from `λ = 0` with `s`, stopping at
+/// the first point past the fold (`τ_p < 0`); the branch and the number of colours.
+fn bratu_fold_with(m: usize, s: ContinuationSettings) -> (Branch<Dyn>, usize) {
+    let pr = Bratu2 { m };
     let run = SparseContinuation::new(&pr, &DVector::zeros(m * m), 0.0, s, SparseSettings::default()).unwrap();
     let colours = run.n_colours();
-    // stop once past the fold
+    // stop at the step that holds the fold
     let mut points = Vec::new();
     let mut bifs = Vec::new();
     for r in run {
         let pt = r.unwrap();
-        let past = pt.tangent_p < 0.0 && pt.p < 6.0;
+        let past = pt.tangent_p < 0.0;
         bifs.extend(pt.bifurcations.iter().cloned());
         points.push(pt);
         if past {
@@ -97,14 +103,28 @@ fn bratu2d_discrete_folds_n20_n40() {
     }
 }
 
-/// Slow (N = 80 and 100): run with `cargo test --release -- --ignored`.
+/// The fold alone at `N = 80` and `100` (6,400 and 10,000 unknowns): no
+/// eigenvalues (the fold is detected by the sign change of `τ_p` and solved
+/// by Newton on the minimally augmented fold system, which needs none), and
+/// long steps (`ds_max = 2`), so that the test runs in CI.
 #[test]
-#[ignore]
 fn bratu2d_folds_n80_n100_converge_at_second_order() {
     let continuum = 6.80812442259;
     let mut grids = vec![(40usize, 6.807229187631)];
     for m in [80usize, 100] {
-        grids.push((m, fold_of(&bratu_fold(m).0).p));
+        let mut s = bratu_settings();
+        s.ds_max = 2.0;
+        s.max_steps = 40;
+        s.detect = Detection { stability: false, hopf: false, branch_point: false, ..s.detect };
+        let (branch, _) = bratu_fold_with(m, s);
+        let f = fold_of(&branch);
+        // Newton on the fold system converged: the point solves f = 0 to
+        // round-off relative to ‖f_x‖ ≈ 8/h²
+        assert!(f.located && f.test_value == 0.0, "N = {m}");
+        let h2 = ((m + 1) as f64).powi(2);
+        let res = Bratu2 { m }.residual(&f.x, f.p).amax();
+        assert!(res <= 1e-10 * 8.0 * h2 * (1.0 + f.x.amax()), "N = {m}: residual {res}");
+        grids.push((m, f.p));
     }
     for w in grids.windows(2) {
         let ((m0, f0), (m1, f1)) = (w[0], w[1]);
@@ -143,12 +163,20 @@ fn brusselator_hopf_first_n1000() {
     assert!(bifs.len() >= 2, "{:?}", bifs.iter().map(|b| (b.kind, b.p)).collect::<Vec<_>>());
     for (k, b) in bifs.iter().take(2).enumerate() {
         assert_eq!(b.kind, BifurcationKind::Hopf);
-        assert!(b.located);
-        assert!((b.p - b_h(k)).abs() <= 1e-8 * b_h(k), "mode {k}: {} vs {}", b.p, b_h(k));
-        assert!((b.hopf.unwrap().omega - omega(k)).abs() <= 1e-8 * omega(k));
+        // located by Newton on the Hopf defining system (test value 0)
+        assert!(b.located && b.test_value == 0.0);
+        assert!((b.p - b_h(k)).abs() <= 1e-10 * b_h(k), "mode {k}: {} vs {}", b.p, b_h(k));
+        assert!((b.hopf.unwrap().omega - omega(k)).abs() <= 1e-10 * omega(k));
         assert_eq!((b.unstable_before, b.unstable_after), (Some(2 * k), Some(2 * k + 2)));
     }
     assert!((omega(0) - pr.a).abs() <= 1e-12 * pr.a);
+    // the homogeneous mode is the ODE Brusselator in every cell: with
+    // ⟨q, q⟩ = 1 spread over n cells, l1 = l1_ODE / n, and l1_ODE = −1/6 at
+    // A = 2 (Kuznetsov's normalisation, as the dense engine's tests check)
+    let l1 = bifs[0].hopf.unwrap().l1.expect("l1 on the sparse path");
+    let want = -1.0 / 6.0 / pr.n as f64;
+    assert!((l1 - want).abs() <= 1e-9 * want.abs(), "l1 {l1} vs {want}");
+    assert_eq!(bifs[0].hopf.unwrap().criticality, Some(Criticality::Supercritical));
     assert_eq!(branch.points.last().unwrap().stability.as_ref().unwrap().n_unstable, 4);
 }
 
@@ -212,6 +240,12 @@ fn agree(dense: &Branch<Dyn>, sparse: &Branch<Dyn>, nev: usize) {
     for (a, b) in dense.bifurcations.iter().zip(&sparse.bifurcations) {
         assert!((a.p - b.p).abs() <= 1e-9 * (1.0 + a.p.abs()), "{:?} {} vs {}", a.kind, a.p, b.p);
         assert_eq!((a.unstable_before, a.unstable_after), (b.unstable_before, b.unstable_after));
+        // l1: dense SVD eigenvectors and dense LUs against inverse iteration
+        // and sparse LUs
+        if let (Some(ha), Some(hb)) = (a.hopf, b.hopf) {
+            let (la, lb) = (ha.l1.unwrap(), hb.l1.unwrap());
+            assert!((la - lb).abs() <= 1e-10 * la.abs(), "l1 dense {la} vs sparse {lb}");
+        }
     }
 }
 
@@ -244,16 +278,27 @@ fn sparse_and_dense_agree_point_by_point() {
 
 #[test]
 fn no_dense_n_by_n_allocation_on_the_sparse_path() {
-    let pr = Bratu2 { m: 40 };
+    // 2-D Bratu N = 40 (n = 1600) from λ = 0 through its fold: coloured
+    // Jacobians, bordered LUs, Arnoldi, the fold location and fold system
     let n = 1600;
     TRACK.with(|t| t.set(true));
-    let run = SparseContinuation::new(&pr, &DVector::zeros(n), 0.0, bratu_settings(), SparseSettings::default()).unwrap();
-    let pts: Vec<_> = run.take(8).map(|r| r.unwrap()).collect();
+    let (branch, _) = bratu_fold(40);
     TRACK.with(|t| t.set(false));
-    let largest = LARGEST.with(|m| m.get());
-    assert_eq!(pts.len(), 8);
+    let largest = LARGEST.with(|m| m.replace(0));
+    assert!(branch.bifurcations.iter().any(|b| b.kind == BifurcationKind::Fold && b.located));
     // an n × n f64 matrix is 20.5 MB; the largest block here is the Krylov
     // basis (n × 65) or the LU factors
+    assert!(largest < n * n * 8 / 4, "largest allocation {largest} bytes");
+    // Brusselator n = 1000 (2000 unknowns) through its first Hopf point: the
+    // complex 2n form of f_x − iωI, the 3n + 2 Hopf defining system, l1
+    let pr = Bruss { n: 1000, a: 2.0, len: 10.0, du: 1.0, dv: 0.5 };
+    let n = 2 * pr.n;
+    TRACK.with(|t| t.set(true));
+    let branch = bruss_run(&pr, 4.0, 5.0 + 0.05, 8);
+    TRACK.with(|t| t.set(false));
+    let largest = LARGEST.with(|m| m.replace(0));
+    let hopf = branch.bifurcations.iter().find(|b| b.kind == BifurcationKind::Hopf).expect("a Hopf point");
+    assert!(hopf.located && hopf.hopf.unwrap().l1.is_some());
     assert!(largest < n * n * 8 / 4, "largest allocation {largest} bytes");
 }
 
@@ -476,4 +521,77 @@ fn dyn_problem_without_pattern_works_matrix_free() {
     assert!((f.p - fd.p).abs() <= 1e-8 * fd.p, "matrix-free {} vs dense {}", f.p, fd.p);
     // continuum fold 3.513830719, second-order error at n = 30
     assert!((f.p - 3.513830719).abs() <= 2e-2 * 3.513830719, "{}", f.p);
+}
+
+// ---- degenerate eigenvalues --------------------------------------------------
+
+/// `Δu + λu − u³ = 0` on the unit square, zero Dirichlet data, 5-point
+/// differences on an `N × N` grid: the trivial branch `u = 0` has
+/// `f_x = Δ_h + λ I`, whose eigenvalues `λ − μ_ij`,
+/// `μ_ij = (4/h²)(sin²(iπh/2) + sin²(jπh/2))`, are double for `i ≠ j`
+/// (the square's symmetry).
+struct SquareAc {
+    m: usize,
+}
+impl Problem for SquareAc {
+    type N = Dyn;
+    fn dim(&self) -> Dyn {
+        Dyn(self.m * self.m)
+    }
+    fn residual<D: DualScalar>(&self, u: &nalgebra::OVector<D, Dyn>, lam: D) -> nalgebra::OVector<D, Dyn>
+    where
+        nalgebra::DefaultAllocator: nalgebra::allocator::Allocator<Dyn>,
+    {
+        let m = self.m;
+        let h2 = ((m + 1) as f64).powi(2);
+        let zero = D::from(0.0);
+        nalgebra::OVector::<D, Dyn>::from_fn(m * m, |k, _| {
+            let (i, j) = (k % m, k / m);
+            let w = if i > 0 { u[k - 1] } else { zero };
+            let e = if i + 1 < m { u[k + 1] } else { zero };
+            let s = if j > 0 { u[k - m] } else { zero };
+            let n = if j + 1 < m { u[k + m] } else { zero };
+            (w + e + s + n - u[k] * 4.0) * h2 + lam * u[k] - u[k] * u[k] * u[k]
+        })
+    }
+}
+impl SparseProblem for SquareAc {
+    fn jacobian_pattern(&self) -> Option<SparsityPattern> {
+        Bratu2 { m: self.m }.jacobian_pattern()
+    }
+}
+
+#[test]
+fn a_double_eigenvalue_crossing_is_counted_twice() {
+    let m = 20;
+    let pr = SquareAc { m };
+    let h = 1.0 / (m + 1) as f64;
+    let mu = |i: usize, j: usize| 4.0 / (h * h) * ((i as f64 * std::f64::consts::PI * h / 2.0).sin().powi(2) + (j as f64 * std::f64::consts::PI * h / 2.0).sin().powi(2));
+    // exact count of eigenvalues λ − μ_ij > 0
+    let count = |lam: f64| (1..=m).flat_map(|i| (1..=m).map(move |j| (i, j))).filter(|&(i, j)| lam - mu(i, j) > 0.0).count();
+    let (m11, m12, m22) = (mu(1, 1), mu(1, 2), mu(2, 2));
+    assert!((mu(2, 1) - m12).abs() <= 1e-12 * m12);
+    let s = ContinuationSettings { ds: 1.0, ds_max: 3.0, p_min: -1.0, p_max: 0.5 * (m22 + mu(1, 3)), max_steps: 200, ..Default::default() };
+    let run = SparseContinuation::new(&pr, &DVector::zeros(m * m), 0.0, s, SparseSettings::default()).unwrap();
+    let branch = run.run();
+    let mut seen = Vec::new();
+    for pt in &branch.points {
+        let st = pt.stability.as_ref().unwrap();
+        // far from a crossing (a relative 1e-9 of μ), the tracked count is exact
+        let near = [m11, m12, m22].iter().any(|&c| (pt.p - c).abs() <= 1e-9 * c);
+        if !near {
+            assert_eq!(st.n_unstable, count(pt.p), "λ = {}", pt.p);
+        }
+        // between the double and the next crossing, λ − μ_12 is tracked twice
+        if pt.p > m12 * (1.0 + 1e-6) && pt.p < m22 {
+            let want = pt.p - m12;
+            let copies = st.eigenvalues.iter().filter(|l| (*l - want).norm() <= 1e-9 * m12).count();
+            assert_eq!(copies, 2, "λ = {}: {:?}", pt.p, st.eigenvalues);
+        }
+        if seen.last() != Some(&st.n_unstable) {
+            seen.push(st.n_unstable);
+        }
+    }
+    // 0, then the simple (1,1), the double (1,2)/(2,1), the simple (2,2)
+    assert_eq!(seen, vec![0, 1, 3, 4]);
 }

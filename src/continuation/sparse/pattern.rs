@@ -4,7 +4,15 @@
 use crate::continuation::error::{ContinuationError, Result};
 use crate::continuation::problem::Problem;
 use nalgebra::{DVector, Dyn};
-use num_dual::Dual64;
+use num_dual::{Dual64, HyperDual64};
+
+/// The next number in `[0, 1)` of a 64-bit linear congruential generator
+/// (Knuth's MMIX constants): fixed, reproducible start vectors and
+/// perturbations.
+pub(crate) fn uniform(seed: &mut u64) -> f64 {
+    *seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+    (*seed >> 11) as f64 / (1u64 << 53) as f64
+}
 
 fn bad(reason: String) -> ContinuationError {
     ContinuationError::InvalidSettings { field: "sparsity pattern", reason }
@@ -68,10 +76,7 @@ impl SparsityPattern {
             return Err(ContinuationError::DimensionMismatch { expected: 1, got: 0 });
         }
         let mut seed = 0x9E37_79B9_7F4A_7C15u64;
-        let mut rnd = move || {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            0.5 + 0.5 * ((seed >> 11) as f64 / (1u64 << 53) as f64)
-        };
+        let mut rnd = move || 0.5 + 0.5 * uniform(&mut seed);
         let mut xd: DVector<Dual64> = x.map(|v| Dual64::from_re(v + 1e-3 * (1.0 + v.abs()) * rnd()));
         let pd = Dual64::from_re(p + 1e-3 * (1.0 + p.abs()) * rnd());
         let mut col_ptr = Vec::with_capacity(n + 1);
@@ -267,6 +272,37 @@ pub fn linearize_coloured<P: Problem<N = Dyn>>(
     let f = DVector::from_iterator(n, r.iter().map(|d| d.re));
     let fp = DVector::from_iterator(n, r.iter().map(|d| d.eps));
     SparseLinearization { f, fx, fp }
+}
+
+/// The derivatives of `f_x(x, p) v` for a fixed `v`: the matrix
+/// `H = ∂(f_x v)/∂x` (values on the pattern of `f_x`, which holds it) and the
+/// vector `∂(f_x v)/∂p`, exact, from one `HyperDual64` sweep per colour
+/// (`ε₁` along `v`, `ε₂` on the colour's columns) plus one for `p`.
+pub(crate) fn directional_hessian<P: Problem<N = Dyn>>(
+    problem: &P,
+    pattern: &SparsityPattern,
+    colouring: &Colouring,
+    x: &DVector<f64>,
+    p: f64,
+    v: &DVector<f64>,
+) -> (Vec<f64>, DVector<f64>) {
+    let mut xd: DVector<HyperDual64> = x.zip_map(v, |xi, vi| HyperDual64::new(xi, vi, 0.0, 0.0));
+    let pd = HyperDual64::from_re(p);
+    let mut h = vec![0.0; pattern.nnz()];
+    for c in 0..colouring.n_colours() {
+        for &j in colouring.members(c) {
+            xd[j].eps2 = 1.0;
+        }
+        let r = problem.residual(&xd, pd);
+        for &j in colouring.members(c) {
+            xd[j].eps2 = 0.0;
+            for k in pattern.col_ptr[j]..pattern.col_ptr[j + 1] {
+                h[k] = r[pattern.row_idx[k]].eps1eps2;
+            }
+        }
+    }
+    let r = problem.residual(&xd, HyperDual64::new(p, 0.0, 1.0, 0.0));
+    (h, r.map(|d| d.eps1eps2))
 }
 
 /// Directional derivative `f_x v + f_p v_p` at `(x, p)` from one `Dual64`
