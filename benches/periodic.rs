@@ -1,6 +1,8 @@
 //! Timing of one periodic-orbit continuation step (predictor, chord/Newton
 //! corrector on the condensed collocation system, tangent, Floquet
-//! multipliers, test functions):
+//! multipliers, test functions), the second step after the start orbit (the
+//! first carries no history: no curvature for the predictor, no evidence for
+//! the chord):
 //!
 //! * the printed model's orbit family from its Hopf point at alpha = 0.4,
 //!   NCOL = 4, at NTST = 20, 50 and 100 (the cost is linear in NTST);
@@ -25,7 +27,9 @@ use std::hint::black_box;
 mod problems;
 use problems::Brusselator;
 
-/// Time one step after `start` (the start point itself is returned first, untimed work).
+/// Time the second step after `start` (untimed: the start point itself and
+/// the first step, so that the timed step has the history of a running
+/// continuation: the previous point's matrix and the curvature predictor).
 fn step<P: Problem>(b: &mut criterion::Bencher<'_>, pb: &P, start: &nanoswim::continuation::periodic::Orbit, settings: &OrbitSettings)
 where
     DefaultAllocator: nanoswim::continuation::DimAllocator<P::N>,
@@ -33,6 +37,7 @@ where
     b.iter_batched(
         || {
             let mut cont = OrbitContinuation::from_orbit(pb, start, settings.clone()).unwrap();
+            let _ = cont.next();
             let _ = cont.next();
             cont
         },
@@ -46,7 +51,7 @@ fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("periodic");
     group.sample_size(30);
     for ntst in [20usize, 50, 100] {
-        let settings = OrbitSettings { ntst, ncol: 4, max_steps: 3, ds: 0.01, ds_max: 0.01, ..Default::default() };
+        let settings = OrbitSettings { ntst, ncol: 4, max_steps: 4, ds: 0.01, ds_max: 0.01, ..Default::default() };
         let fam = hopf_orbit_family(&sw, 100.0, 1e-3, settings.clone()).unwrap();
         let start = fam.orbits.last().unwrap();
         let nanoswim::analysis::orbit::OrbitChart::Exp(chart) = start.chart else { panic!("the Hopf family is written in the exponential chart") };
@@ -58,7 +63,7 @@ fn bench(c: &mut Criterion) {
     // Brusselator (A = 1): Hopf point at B = 2, equilibrium (1, 2), omega = 1.
     let pb = Brusselator { a: 1.0 };
     let l1 = first_lyapunov_coefficient(&pb, &Vector2::new(1.0, 2.0), 2.0, 1.0).unwrap();
-    let settings = OrbitSettings { ntst: 50, ncol: 4, max_steps: 3, ds: 0.01, ds_max: 0.01, ..Default::default() };
+    let settings = OrbitSettings { ntst: 50, ncol: 4, max_steps: 4, ds: 0.01, ds_max: 0.01, ..Default::default() };
     let fam = OrbitContinuation::from_hopf(&pb, &Vector2::new(1.0, 2.0), 2.0, 1.0, Some(l1), 1e-2, settings.clone()).unwrap().run();
     let start = fam.points.last().unwrap().orbit.clone();
     group.bench_function("orbit step (Brusselator, NTST 50, NCOL 4, with multipliers)", |b| step(b, &pb, &start, &settings));

@@ -19,7 +19,7 @@
 use super::diagram::{bifurcation_diagram, DiagramSettings, StepOut};
 use super::error::AnalysisError;
 use super::problem::{SlipProblem, SwimmerProblem};
-use crate::continuation::periodic::{floquet_multipliers, CycleBifurcation, Multipliers, Orbit, OrbitContinuation, OrbitSettings, OrbitStopReason};
+use crate::continuation::periodic::{floquet_multipliers, CycleBifurcation, Multipliers, Orbit, OrbitContinuation, OrbitPoint, OrbitSettings, OrbitStopReason};
 use crate::continuation::{BifurcationKind, HopfInfo};
 use crate::model::chart::EulerAngles;
 use crate::model::{ExpChart, SlipChart, Swimmer};
@@ -92,7 +92,16 @@ pub fn orbit_vz(sw: &Swimmer, chart: &OrbitChart, x: &[f64], omega: f64) -> Resu
 
 /// Observables and multipliers of a corrected orbit of `sw` in `chart`.
 pub fn summarize(sw: &Swimmer, chart: &OrbitChart, orbit: &Orbit) -> Result<SwimmerOrbit, AnalysisError> {
-    let m = chart.multipliers(sw, orbit)?;
+    summarize_with(sw, chart, orbit, None)
+}
+
+/// [`summarize`] with the orbit's multipliers when the continuation already
+/// computed them (`None`: computed here).
+fn summarize_with(sw: &Swimmer, chart: &OrbitChart, orbit: &Orbit, multipliers: Option<&Multipliers>) -> Result<SwimmerOrbit, AnalysisError> {
+    let m = match multipliers {
+        Some(m) => m.clone(),
+        None => chart.multipliers(sw, orbit)?,
+    };
     let mut err = None;
     let mean_vz = orbit.mean(|x| match orbit_vz(sw, chart, x, orbit.p) {
         Ok(v) => v,
@@ -152,8 +161,13 @@ pub fn continue_orbit_family(sw: &Swimmer, start: &SwimmerOrbit, settings: Orbit
         OrbitChart::Exp(c) => OrbitContinuation::from_orbit(&SwimmerProblem::new(*sw, c), &start.orbit, settings)?.run(),
         OrbitChart::Slip(c) => OrbitContinuation::from_orbit(&SlipProblem::new(*sw, c), &start.orbit, settings)?.run(),
     };
-    let orbits = branch.points.iter().map(|p| summarize(sw, &start.chart, &p.orbit)).collect::<Result<Vec<_>, _>>()?;
+    let orbits = summarize_points(sw, &start.chart, &branch.points)?;
     Ok(SwimmerOrbitFamily { orbits, bifurcations: branch.bifurcations, stop: branch.stop_reason })
+}
+
+/// [`summarize`] every point of a family (with the multipliers the continuation computed).
+fn summarize_points(sw: &Swimmer, chart: &OrbitChart, points: &[OrbitPoint]) -> Result<Vec<SwimmerOrbit>, AnalysisError> {
+    points.iter().map(|p| summarize_with(sw, chart, &p.orbit, p.multipliers.as_ref())).collect()
 }
 
 /// The state `x(0)` of an orbit as a 4-vector.
@@ -201,10 +215,6 @@ pub fn hopf_orbit_family(sw: &Swimmer, omega_max: f64, amplitude: f64, settings:
     let hopf = bif.hopf.ok_or(AnalysisError::InvalidSettings { field: "swimmer", reason: "Hopf point without data" })?;
     let problem = SwimmerProblem::new(*sw, bif.chart);
     let branch = OrbitContinuation::from_hopf_bifurcation(&problem, &bif.raw, amplitude, settings)?.run();
-    let orbits = branch
-        .points
-        .iter()
-        .map(|p| summarize(sw, &OrbitChart::Exp(bif.chart), &p.orbit))
-        .collect::<Result<Vec<_>, _>>()?;
+    let orbits = summarize_points(sw, &OrbitChart::Exp(bif.chart), &branch.points)?;
     Ok(HopfOrbitFamily { omega_s: bif.raw.p, hopf, orbits, bifurcations: branch.bifurcations, stop: branch.stop_reason })
 }

@@ -61,10 +61,7 @@ impl Problem for SwimmerProblem {
     /// `delta` only, in one `Dual64` pass instead of five); NaN where the
     /// model is undefined, as for the residual.
     fn linearize(&self, x: &OVector<f64, Const<4>>, p: f64) -> Linearization<Const<4>> {
-        match self.swimmer.regular_linearization(&self.chart, x, p) {
-            Ok((f, fx, fp)) => Linearization { f, fx, fp },
-            Err(_) => Linearization { f: Vector4::repeat(f64::NAN), fx: Matrix4::repeat(f64::NAN), fp: Vector4::repeat(f64::NAN) },
-        }
+        nan_or(self.swimmer.regular_linearization(&self.chart, x, p))
     }
 
     fn validate(&self, x: &OVector<f64, Const<4>>, p: f64) -> Result<(), String>
@@ -80,6 +77,15 @@ impl Problem for SwimmerProblem {
 
     fn name(&self) -> &str {
         "two-link swimmer (rotating frame, exponential chart)"
+    }
+}
+
+/// A model linearisation as the engine's, NaN where the model is undefined.
+#[allow(clippy::type_complexity)]
+fn nan_or<E>(r: Result<(Vector4<f64>, Matrix4<f64>, Vector4<f64>), E>) -> Linearization<Const<4>> {
+    match r {
+        Ok((f, fx, fp)) => Linearization { f, fx, fp },
+        Err(_) => Linearization { f: Vector4::repeat(f64::NAN), fx: Matrix4::repeat(f64::NAN), fp: Vector4::repeat(f64::NAN) },
     }
 }
 
@@ -132,6 +138,13 @@ impl Problem for SlipProblem {
         self.swimmer
             .slip_field_at(&self.chart, x, p)
             .unwrap_or_else(|_| Vector4::repeat(D::from(f64::NAN)))
+    }
+
+    /// Exact `f`, `f_x`, `f_omega` ([`Swimmer::slip_linearization`]: the
+    /// resistance, a function of `delta` only, computed once); NaN where the
+    /// model is undefined, as for the residual.
+    fn linearize(&self, x: &OVector<f64, Const<4>>, p: f64) -> Linearization<Const<4>> {
+        nan_or(self.swimmer.slip_linearization(&self.chart, x, p))
     }
 
     fn validate(&self, x: &OVector<f64, Const<4>>, p: f64) -> Result<(), String>

@@ -31,9 +31,11 @@
 
 use super::chart::{nearest_rotation, rot_x, rot_z, so3_exp, so3_right_jacobian_inv};
 use super::error::ModelError;
+use super::resistance::ReducedResistance;
 use super::scalar::{c, DualScalar};
 use super::swimmer::{check_finite, Swimmer};
-use nalgebra::{Matrix3, Vector3, Vector4};
+use nalgebra::{Matrix3, Matrix4, Vector3, Vector4};
+use num_dual::Dual64;
 use std::f64::consts::PI;
 
 /// Swing angles `|v|` at or beyond this are outside the chart (`z_3 <= 0.01`
@@ -154,17 +156,66 @@ impl Swimmer {
         for v in x.iter() {
             check_finite("slip-chart state", v.re())?;
         }
+        let rr = self.resistance(x[3])?;
+        self.slip_field_with(chart, x, omega, &rr)
+    }
+
+    /// [`Swimmer::slip_field_at`] with a given reduced resistance `rr` at the
+    /// state's `delta = x[3]` ([`Swimmer::body_rates_with`]).
+    pub fn slip_field_with<D: DualScalar>(&self, chart: &SlipChart, x: &Vector4<D>, omega: D, rr: &ReducedResistance<D>) -> Result<Vector4<D>, ModelError> {
+        for v in x.iter() {
+            check_finite("slip-chart state", v.re())?;
+        }
         let v = Vector3::new(x[1], x[2], D::zero());
         if x[1].re().hypot(x[2].re()) >= SLIP_CHART_LIMIT {
             return Err(ModelError::Singular { reason: "swing angle of the slip chart reached its limit (re-base the chart)" });
         }
         let q = chart.rotation(x[0], x[1], x[2]);
-        let r = self.body_rates_at(&q, x[3], omega)?;
+        let r = self.body_rates_with(rr, &q, x[3], omega)?;
         let w0 = chart.base.map(c::<D>) * r.w_rel;
         let y = so3_right_jacobian_inv(&v) * w0;
         let z = so3_right_jacobian_inv(&(-v)) * Vector3::new(D::zero(), D::zero(), D::one());
         let gd = y[2] / z[2];
         Ok(Vector4::new(gd, y[0] - gd * z[0], y[1] - gd * z[1], r.delta_dot))
+    }
+
+    /// `f = slip_field_at(chart, x, omega)` with its exact Jacobian `f_x`
+    /// and `f_omega`: the reduced resistance (a function of `delta` only)
+    /// once, in one `Dual64` pass in `delta`, then one `Dual64` sweep of
+    /// [`Swimmer::slip_field_with`] per direction `(gamma, a, b, delta,
+    /// omega)`, with the resistance's derivative in the `delta` sweep only.
+    /// The same derivatives as five `Dual64` sweeps of the field (up to
+    /// rounding). Returns `(f, f_x, f_omega)`.
+    #[allow(clippy::type_complexity)]
+    pub fn slip_linearization(&self, chart: &SlipChart, x: &Vector4<f64>, omega: f64) -> Result<(Vector4<f64>, Matrix4<f64>, Vector4<f64>), ModelError> {
+        for v in x.iter() {
+            check_finite("slip-chart state", *v)?;
+        }
+        let rd = self.resistance(Dual64::new(x[3], 1.0))?;
+        let r0 = ReducedResistance { rotational: rd.rotational.map(|v| Dual64::from(v.re)), translation: rd.translation.map(|v| Dual64::from(v.re)) };
+        let mut f = Vector4::zeros();
+        let mut fx = Matrix4::zeros();
+        let mut fp = Vector4::zeros();
+        for j in 0..5 {
+            let mut xd = x.map(Dual64::from);
+            let mut od = Dual64::from(omega);
+            if j < 4 {
+                xd[j].eps = 1.0;
+            } else {
+                od.eps = 1.0;
+            }
+            let col = self.slip_field_with(chart, &xd, od, if j == 3 { &rd } else { &r0 })?;
+            if j == 0 {
+                f = col.map(|d| d.re);
+            }
+            let d = col.map(|d| d.eps);
+            if j < 4 {
+                fx.set_column(j, &d);
+            } else {
+                fp = d;
+            }
+        }
+        Ok((f, fx, fp))
     }
 
     /// Head-centre velocity in rotating-frame components (`l_1/t_m`; its
@@ -205,6 +256,45 @@ mod tests {
             let x = c.coordinates(q, 0.0).unwrap();
             assert!(PI - x[1].hypot(x[2]) >= margin - 1e-9, "swing {} margin {margin}", x[1].hypot(x[2]));
         }
+    }
+
+    /// `slip_linearization` against five independent `Dual64` sweeps of the
+    /// whole field (the resistance recomputed in every direction), both
+    /// variants, at states across the chart and through large `omega`.
+    #[test]
+    fn slip_linearization_matches_dual_sweeps() {
+        for variant in ModelVariant::ALL {
+            for alpha in [0.2, 1.0, 3.0] {
+                let sw = Swimmer::new(Params::paper_simplified(alpha, 0.7).unwrap(), variant).unwrap();
+                for chart in [SlipChart::planar(), SlipChart::new(crate::model::chart::euler_zxz(0.3, 1.1, -0.4))] {
+                    for (x, om) in [
+                        (Vector4::new(0.1, -0.2, 0.3, 0.4), 0.7),
+                        (Vector4::new(-7.0, 1.5, 2.0, -1.3), 15.0),
+                        (Vector4::new(0.0, 0.0, 0.0, 0.05), 2.0),
+                    ] {
+                        let (f, fx, fp) = sw.slip_linearization(&chart, &x, om).unwrap();
+                        let f0 = sw.slip_field_at(&chart, &x, om).unwrap();
+                        assert!((f - f0).amax() <= 1e-14 * f0.amax().max(1.0), "f {f} vs {f0}");
+                        let scale = fx.amax().max(fp.amax()).max(1.0);
+                        for j in 0..5 {
+                            let mut xd = x.map(Dual64::from);
+                            let mut od = Dual64::from(om);
+                            if j < 4 {
+                                xd[j].eps = 1.0;
+                            } else {
+                                od.eps = 1.0;
+                            }
+                            let col = sw.slip_field_at(&chart, &xd, od).unwrap().map(|d| d.eps);
+                            let ours = if j < 4 { fx.column(j).into_owned() } else { fp };
+                            assert!((ours - col).amax() <= 1e-12 * scale, "{variant:?} alpha {alpha} x {x} column {j}: {ours} vs {col}");
+                        }
+                    }
+                }
+            }
+        }
+        let sw = Swimmer::new(Params::paper_simplified(1.0, 0.7).unwrap(), ModelVariant::FirstPrinciples).unwrap();
+        assert!(sw.slip_linearization(&SlipChart::planar(), &Vector4::new(f64::NAN, 0.0, 0.0, 0.0), 1.0).is_err());
+        assert!(sw.slip_linearization(&SlipChart::planar(), &Vector4::new(0.0, 3.5, 0.0, 0.0), 1.0).is_err());
     }
 
     /// The field reproduces the body angular velocity: `Q^T dQ/dt = [w]`,

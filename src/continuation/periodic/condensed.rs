@@ -46,40 +46,102 @@ pub(crate) struct PartialLu {
     perm: Vec<usize>,
 }
 
+/// Call `$f(cols, args…)` with `cols` a literal for the block widths of the
+/// common systems (`n ≤ 4` with `NCOL = 4`: interval blocks `(NCOL + 1) n + 2`,
+/// mesh-point steps `3n + 2`, the final `n + 2`), so that the inlined loops
+/// have compile-time strides and bounds; any other width runs the same code.
+macro_rules! by_cols {
+    ($cols:expr, $f:ident($($arg:expr),*)) => {
+        match $cols {
+            4 => $f(4, $($arg),*),
+            5 => $f(5, $($arg),*),
+            6 => $f(6, $($arg),*),
+            8 => $f(8, $($arg),*),
+            11 => $f(11, $($arg),*),
+            12 => $f(12, $($arg),*),
+            14 => $f(14, $($arg),*),
+            17 => $f(17, $($arg),*),
+            22 => $f(22, $($arg),*),
+            c => $f(c, $($arg),*),
+        }
+    };
+}
+
+/// Row-pivoted elimination of the first `p` columns (see [`PartialLu::new`]);
+/// `false` on a zero or non-finite pivot.
+#[inline(always)]
+fn eliminate(cols: usize, a: &mut [f64], rows: usize, p: usize, perm: &mut Vec<usize>) -> bool {
+    for c in 0..p {
+        let mut rb = c;
+        let mut best = a[c * cols + c].abs();
+        for r in c + 1..rows {
+            let v = a[r * cols + c].abs();
+            if v > best {
+                best = v;
+                rb = r;
+            }
+        }
+        if !(best > 0.0) || !best.is_finite() {
+            return false;
+        }
+        if rb != c {
+            let (top, bot) = a.split_at_mut(rb * cols);
+            top[c * cols..(c + 1) * cols].swap_with_slice(&mut bot[..cols]);
+        }
+        perm.push(rb);
+        let (top, bot) = a.split_at_mut((c + 1) * cols);
+        let prow = &top[c * cols..(c + 1) * cols];
+        let piv = prow[c];
+        for row in bot.chunks_exact_mut(cols) {
+            let l = row[c] / piv;
+            row[c] = l;
+            if l != 0.0 {
+                for (x, y) in row[c + 1..].iter_mut().zip(&prow[c + 1..]) {
+                    *x -= l * y;
+                }
+            }
+        }
+    }
+    true
+}
+
+#[inline(always)]
+fn apply_lower(cols: usize, lu: &PartialLu, b: &mut [f64]) {
+    for (c, &r) in lu.perm.iter().enumerate() {
+        b.swap(c, r);
+    }
+    for c in 0..lu.p {
+        let bc = b[c];
+        if bc != 0.0 {
+            for (r, br) in b.iter_mut().enumerate().take(lu.rows).skip(c + 1) {
+                *br -= lu.a[r * cols + c] * bc;
+            }
+        }
+    }
+}
+
+#[inline(always)]
+fn upper_solve(cols: usize, lu: &PartialLu, b: &[f64], x_rest: &[f64], out: &mut [f64]) {
+    let p = lu.p;
+    for c in (0..p).rev() {
+        let row = &lu.a[c * cols..(c + 1) * cols];
+        let mut v = b[c];
+        for q in c + 1..p {
+            v -= row[q] * out[q];
+        }
+        for (r, x) in row[p..].iter().zip(x_rest) {
+            v -= r * x;
+        }
+        out[c] = v / row[c];
+    }
+}
+
 impl PartialLu {
     pub fn new(mut a: Vec<f64>, rows: usize, cols: usize, p: usize, context: &'static str) -> Result<Self> {
         debug_assert!(a.len() == rows * cols && p <= rows && p <= cols);
         let mut perm = Vec::with_capacity(p);
-        for c in 0..p {
-            let mut rb = c;
-            let mut best = a[c * cols + c].abs();
-            for r in c + 1..rows {
-                let v = a[r * cols + c].abs();
-                if v > best {
-                    best = v;
-                    rb = r;
-                }
-            }
-            if !(best > 0.0) || !best.is_finite() {
-                return Err(singular(context));
-            }
-            if rb != c {
-                let (top, bot) = a.split_at_mut(rb * cols);
-                top[c * cols..(c + 1) * cols].swap_with_slice(&mut bot[..cols]);
-            }
-            perm.push(rb);
-            let (top, bot) = a.split_at_mut((c + 1) * cols);
-            let prow = &top[c * cols..];
-            let piv = prow[c];
-            for row in bot.chunks_exact_mut(cols) {
-                let l = row[c] / piv;
-                row[c] = l;
-                if l != 0.0 {
-                    for (x, y) in row[c + 1..].iter_mut().zip(&prow[c + 1..]) {
-                        *x -= l * y;
-                    }
-                }
-            }
+        if !by_cols!(cols, eliminate(&mut a, rows, p, &mut perm)) {
+            return Err(singular(context));
         }
         Ok(PartialLu { rows, cols, p, a, perm })
     }
@@ -87,17 +149,7 @@ impl PartialLu {
     /// `b ← L⁻¹ P b` (length `rows`): all row swaps first, then the unit
     /// lower factor (the multipliers moved with their rows).
     pub fn apply(&self, b: &mut [f64]) {
-        for (c, &r) in self.perm.iter().enumerate() {
-            b.swap(c, r);
-        }
-        for c in 0..self.p {
-            let bc = b[c];
-            if bc != 0.0 {
-                for r in c + 1..self.rows {
-                    b[r] -= self.a[r * self.cols + c] * bc;
-                }
-            }
-        }
+        by_cols!(self.cols, apply_lower(self, b))
     }
 
     /// Entry of the eliminated block in row `r`, column `p + q`.
@@ -110,18 +162,7 @@ impl PartialLu {
     /// [`PartialLu::apply`]) and the remaining unknowns `x_rest`:
     /// `U x = b_top − B x_rest`.
     pub fn solve_top(&self, b: &[f64], x_rest: &[f64], out: &mut [f64]) {
-        let cols = self.cols;
-        for c in (0..self.p).rev() {
-            let row = &self.a[c * cols..(c + 1) * cols];
-            let mut v = b[c];
-            for q in c + 1..self.p {
-                v -= row[q] * out[q];
-            }
-            for (q, x) in x_rest.iter().enumerate() {
-                v -= row[self.p + q] * x;
-            }
-            out[c] = v / row[c];
-        }
+        by_cols!(self.cols, upper_solve(self, b, x_rest, out))
     }
 
     /// `y` with `y U = c` (a row vector against the upper factor).
@@ -156,16 +197,51 @@ fn interval_values(o: &Orbit, s: &Scheme, j: usize, x: &mut [f64], dx: &mut [f64
     x.iter_mut().for_each(|v| *v = 0.0);
     dx.iter_mut().for_each(|v| *v = 0.0);
     let nodes = o.nodes();
+    let mut wrapped = [0.0; 16];
     for i in 0..=m {
         let idx = j * m + i;
-        let (base, wrap) = if idx >= nodes { ((idx - nodes) * n, true) } else { (idx * n, false) };
+        // the node's values (the closing node: u_0 plus the rotation)
+        let v: &[f64] = if idx >= nodes {
+            let k = idx - nodes;
+            if n <= wrapped.len() {
+                for a in 0..n {
+                    wrapped[a] = o.u[k * n + a] + o.rotation[a];
+                }
+                &wrapped[..n]
+            } else {
+                // large systems: fall back to a heap copy
+                return interval_values_wide(o, s, j, x, dx);
+            }
+        } else {
+            &o.u[idx * n..(idx + 1) * n]
+        };
         for k in 0..m {
             let l = s.lag[k][i];
             let d = s.dlag[k][i] / h;
+            let (xk, dxk) = (&mut x[k * n..(k + 1) * n], &mut dx[k * n..(k + 1) * n]);
+            for ((xa, da), va) in xk.iter_mut().zip(dxk.iter_mut()).zip(v) {
+                *xa += l * va;
+                *da += d * va;
+            }
+        }
+    }
+}
+
+/// [`interval_values`] for `n > 16` (the closing node copied on the heap).
+#[cold]
+fn interval_values_wide(o: &Orbit, s: &Scheme, j: usize, x: &mut [f64], dx: &mut [f64]) {
+    let n = o.n;
+    let m = s.m;
+    let h = o.mesh[j + 1] - o.mesh[j];
+    x.iter_mut().for_each(|v| *v = 0.0);
+    dx.iter_mut().for_each(|v| *v = 0.0);
+    for i in 0..=m {
+        let v = o.node(j, i);
+        for k in 0..m {
+            let (l, d) = (s.lag[k][i], s.dlag[k][i] / h);
             for a in 0..n {
-                let v = o.u[base + a] + if wrap { o.rotation[a] } else { 0.0 };
-                x[k * n + a] += l * v;
-                dx[k * n + a] += d * v;
+                x[k * n + a] += l * v[a];
+                dx[k * n + a] += d * v[a];
             }
         }
     }
@@ -266,6 +342,8 @@ impl Condensed {
         let t = o.period;
         let mut x = vec![0.0; m * n];
         let mut dx = vec![0.0; m * n];
+        // −T f_x, row-major
+        let mut tfx = vec![0.0; n * n];
         let mut blocks = Vec::with_capacity(o.ntst);
         for j in 0..o.ntst {
             interval_values(o, s, j, &mut x, &mut dx);
@@ -277,6 +355,11 @@ impl Condensed {
                 if !lin.is_finite() {
                     return Err(ContinuationError::NonFinite { context: "vector field on the orbit" });
                 }
+                for r in 0..n {
+                    for b in 0..n {
+                        tfx[r * n + b] = -t * lin.fx[(r, b)];
+                    }
+                }
                 for i in 0..=m {
                     // column of node (j, i): interior nodes first, then u_j, u_{j+1}
                     let c0 = match i {
@@ -286,12 +369,12 @@ impl Condensed {
                     };
                     let l = s.lag[k][i];
                     let d = s.dlag[k][i] / h;
-                    for r in 0..n {
-                        let row = &mut a[(k * n + r) * cols..(k * n + r + 1) * cols];
-                        for b in 0..n {
-                            row[c0 + b] = -t * l * lin.fx[(r, b)];
+                    for (r, fr) in tfx.chunks_exact(n).enumerate() {
+                        let row = &mut a[(k * n + r) * cols + c0..(k * n + r) * cols + c0 + n];
+                        for (x, f) in row.iter_mut().zip(fr) {
+                            *x = l * f;
                         }
-                        row[c0 + r] += d;
+                        row[r] += d;
                     }
                 }
                 for r in 0..n {
@@ -341,7 +424,9 @@ impl Condensed {
 /// rows), factorised for repeated solves.
 #[derive(Clone, Debug)]
 pub(crate) struct Solver {
-    cond: Arc<Condensed>,
+    pub cond: Arc<Condensed>,
+    /// The border rows it was factorised with (phase, last).
+    pub rows: [Vec<f64>; 2],
     /// Per interval and border row: `y` with `y U_j = c_interior` (`(m−1) n` each).
     ys: [Vec<f64>; 2],
     /// Reduction steps `k = 1..NTST` (index `k − 1`): `2n × (3n + 2)` blocks.
@@ -472,7 +557,7 @@ impl Solver {
             }
         }
         let last = PartialLu::new(f, nb, nb, nb, "reduced collocation system in (u_0, T, p)")?;
-        Ok(Solver { cond, ys, steps, zs, last })
+        Ok(Solver { cond, rows: rows.clone(), ys, steps, zs, last })
     }
 
     /// Solve `J x = b`; an error if the solution is not finite.

@@ -210,13 +210,68 @@ fn max_abs(v: &[f64]) -> f64 {
     v.iter().fold(0.0, |m, x| m.max(x.abs()))
 }
 
+/// The Newton matrix as a factorised base matrix `A` (a [`Solver`]) whose
+/// border rows (phase, last) are replaced by the current correction's:
+/// `A + Σ e_r vᵣᵀ` (`vᵣ` the difference of row `r`), solved by the Woodbury
+/// identity `(A + U Vᵀ)⁻¹ b = y − Z (I + Vᵀ Z)⁻¹ Vᵀ y`, `y = A⁻¹ b`,
+/// `Z = A⁻¹ U`. The previous point's matrix thus serves the next correction
+/// (whose last row holds the new tangent) without a new reduction.
+struct Chord {
+    solver: Arc<Solver>,
+    /// `(vᵣ, A⁻¹ e_r)` for each border row that differs.
+    rows: Vec<(Vec<f64>, Vec<f64>)>,
+}
+
+impl Chord {
+    fn new(solver: Arc<Solver>, border: &[Vec<f64>; 2]) -> Result<Self> {
+        let dim = border[0].len();
+        let mut rows = Vec::new();
+        for (b, row) in border.iter().enumerate() {
+            let v: Vec<f64> = row.iter().zip(&solver.rows[b]).map(|(a, c)| a - c).collect();
+            if v.iter().any(|x| *x != 0.0) {
+                let mut e = vec![0.0; dim];
+                e[dim - 2 + b] = 1.0;
+                let z = solver.solve(&e)?;
+                rows.push((v, z));
+            }
+        }
+        Ok(Chord { solver, rows })
+    }
+
+    fn solve(&self, rhs: &[f64]) -> Result<Vec<f64>> {
+        let mut y = self.solver.solve(rhs)?;
+        let k = self.rows.len();
+        if k == 0 {
+            return Ok(y);
+        }
+        let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(a, b)| a * b).sum::<f64>();
+        let cap = DMatrix::<f64>::from_fn(k, k, |i, j| f64::from(u8::from(i == j)) + dot(&self.rows[i].0, &self.rows[j].1));
+        let g = DVector::<f64>::from_fn(k, |i, _| dot(&self.rows[i].0, &y));
+        let a = cap.lu().solve(&g).ok_or(ContinuationError::SingularJacobian { context: "border rows of the collocation Jacobian" })?;
+        for (j, (_, z)) in self.rows.iter().enumerate() {
+            for (yi, zi) in y.iter_mut().zip(z) {
+                *yi -= a[j] * zi;
+            }
+        }
+        if y.iter().any(|v| !v.is_finite()) {
+            return Err(ContinuationError::SingularJacobian { context: "collocation Jacobian" });
+        }
+        Ok(y)
+    }
+}
+
 /// Newton on the collocation system from `x0` (chord iterations).
 ///
-/// The matrix is the condensed Jacobian `jac` (the previous point's, when
-/// the caller has it) or the Jacobian at `x0`; it is recomputed at the
-/// current iterate whenever an update contracts by less than a factor
-/// `CHORD_RATE` (or the residual grows), so the iteration turns into
-/// Newton's where the chord is slow.
+/// The matrix is the factorised Jacobian `jac` (the previous point's, when
+/// the caller has it, with its border rows brought up to date by [`Chord`])
+/// or the Jacobian at `x0`; it is recomputed at the current
+/// iterate whenever an update contracts by less than a factor `CHORD_RATE`
+/// (or the residual grows), so the iteration turns into Newton's where the
+/// chord is slow. Converged when the residual is below `residual_tol` and
+/// either the last update is below `newton_tol` or the error estimate of
+/// the iterate, `θ/(1 − θ)` times the last update (`θ < 1/2` the observed
+/// contraction with the same matrix), is below `newton_tol / 100` (the
+/// accuracy the update criterion reaches one iteration later).
 #[allow(clippy::too_many_arguments)]
 fn newton<P: Problem>(
     problem: &P,
@@ -227,7 +282,7 @@ fn newton<P: Problem>(
     phase: &PhaseRef,
     last: &LastRow<'_>,
     w: &[f64],
-    jac: Option<&Arc<Condensed>>,
+    jac: Option<&Arc<Solver>>,
 ) -> Result<(Vec<f64>, usize, bool)>
 where
     DefaultAllocator: DimAllocator<P::N>,
@@ -236,9 +291,9 @@ where
     let border = border_rows(template, s, phase, last);
     let mut x = x0.to_vec();
     let mut o = unpack(template, &x);
-    let factor = |o: &Orbit| -> Result<Solver> { Solver::new(Arc::new(Condensed::at(problem, o, s)?), &border) };
-    let (mut solver, mut fresh) = match jac.filter(|c| c.fits(template)) {
-        Some(c) => (Solver::new(c.clone(), &border)?, false),
+    let factor = |o: &Orbit| -> Result<Chord> { Chord::new(Arc::new(Solver::new(Arc::new(Condensed::at(problem, o, s)?), &border)?), &border) };
+    let (mut chord, mut fresh) = match jac.filter(|c| c.cond.fits(template)) {
+        Some(c) => (Chord::new(c.clone(), &border)?, false),
         None => (factor(&o)?, true),
     };
     let mut f = condensed::residual(problem, &o, s, phase, last)?;
@@ -254,12 +309,14 @@ where
     let mut refreshed = false;
     for it in 1..=set.newton_max_iter {
         let rhs: Vec<f64> = f.iter().map(|v| -v).collect();
-        let dx = match solver.solve(&rhs) {
+        let dx = match chord.solve(&rhs) {
             Ok(dx) => dx,
             Err(_) if !fresh => {
-                solver = factor(&o)?;
+                chord = factor(&o)?;
                 refreshed = true;
-                solver.solve(&rhs)?
+                fresh = true;
+                prev_step = f64::INFINITY;
+                chord.solve(&rhs)?
             }
             Err(e) => return Err(e),
         };
@@ -272,13 +329,12 @@ where
         res = new_f.as_ref().map_or(f64::INFINITY, |f| max_abs(f));
         let step = wdot(w, &dx, &dx).sqrt();
         if it == 1 && !fresh && !(res <= CHORD_RATE * res0 && step <= CHORD_RATE * ds_w) {
-            // The previous point's matrix is poor here (e.g. a small orbit
-            // near a Hopf point, whose T column scales with the amplitude):
-            // the update is not small against the predictor step. Discard
-            // it and factorise at the predictor.
+            // The previous point's matrix is poor here: the update is not
+            // small against the predictor step. Discard it and factorise at
+            // the predictor.
             x.copy_from_slice(x0);
             o = unpack(template, &x);
-            solver = factor(&o)?;
+            chord = factor(&o)?;
             f = f0.clone();
             res = res0;
             fresh = true;
@@ -288,7 +344,9 @@ where
         let Some(nf) = new_f else { break };
         f = nf;
         let scale = 1.0 + wdot(w, &x, &x).sqrt();
-        if step <= set.newton_tol * scale && res <= set.residual_tol * (1.0 + o.period) {
+        let theta = step / prev_step;
+        let err = if prev_step.is_finite() && theta < 0.5 { theta / (1.0 - theta) * step } else { f64::INFINITY };
+        if (step <= set.newton_tol * scale || err <= 0.01 * set.newton_tol * scale) && res <= set.residual_tol * (1.0 + o.period) {
             return Ok((x, it, refreshed));
         }
         if !res.is_finite() || step > 1e6 * scale {
@@ -297,16 +355,17 @@ where
         let slow = step > CHORD_RATE * prev_step && step > 10.0 * set.newton_tol * scale;
         if slow || (res > res_prev && res > set.residual_tol * (1.0 + o.period)) {
             match factor(&o) {
-                Ok(sv) => {
-                    solver = sv;
+                Ok(c) => {
+                    chord = c;
                     fresh = true;
                     refreshed = true;
+                    prev_step = f64::INFINITY;
+                    continue;
                 }
                 Err(_) => break,
             }
-        } else {
-            fresh = false;
         }
+        fresh = false;
         prev_step = step;
     }
     Err(ContinuationError::NewtonFailed { iterations: set.newton_max_iter, residual: res })
@@ -322,12 +381,12 @@ fn tangent_at<P: Problem>(
     phase: &PhaseRef,
     last: &LastRow<'_>,
     w: &[f64],
-) -> Result<(Vec<f64>, Arc<Condensed>)>
+) -> Result<(Vec<f64>, Arc<Solver>)>
 where
     DefaultAllocator: DimAllocator<P::N>,
 {
     let cond = Arc::new(Condensed::at(problem, o, s)?);
-    let solver = Solver::new(cond.clone(), &border_rows(o, s, phase, last))?;
+    let solver = Solver::new(cond, &border_rows(o, s, phase, last))?;
     let dim = o.u.len() + 2;
     let mut rhs = vec![0.0; dim];
     rhs[dim - 1] = 1.0;
@@ -337,7 +396,7 @@ where
         return Err(ContinuationError::SingularJacobian { context: "orbit tangent" });
     }
     t.iter_mut().for_each(|v| *v /= nrm);
-    Ok((t, cond))
+    Ok((t, Arc::new(solver)))
 }
 
 /// Multipliers from the condensed Jacobian at the orbit.
@@ -405,9 +464,16 @@ struct State {
     phase: PhaseRef,
     weights: Vec<f64>,
     tests: Tests,
-    /// The condensed Jacobian at `point.orbit` (the chord matrix of the next
+    /// The factorised Jacobian at `point.orbit` (the chord matrix of the next
     /// correction; `None` after a change of mesh).
-    jac: Option<Arc<Condensed>>,
+    jac: Option<Arc<Solver>>,
+    /// Use `jac` as the next chord matrix (the last chord converged without
+    /// refactorisation, or a periodic retry); else factorise at the predictor.
+    chord: bool,
+    /// `(t₀ − t₋₁)/Δs₋₁`: the change of the unit tangent over the last step
+    /// (`None` at a start or after a change of mesh), the curvature term of
+    /// the predictor.
+    curvature: Option<Vec<f64>>,
 }
 
 /// Pseudo-arclength continuation of periodic orbits, one [`OrbitPoint`] per
@@ -472,11 +538,11 @@ impl<'a, P: Problem> OrbitContinuation<'a, P>
 where
     DefaultAllocator: DimAllocator<P::N>,
 {
-    fn build(problem: &'a P, settings: OrbitSettings, orbit: Orbit, tangent: Vec<f64>, iters: usize, jac: Arc<Condensed>) -> Result<Self> {
+    fn build(problem: &'a P, settings: OrbitSettings, orbit: Orbit, tangent: Vec<f64>, iters: usize, jac: Arc<Solver>) -> Result<Self> {
         let scheme = Scheme::new(orbit.ncol);
         let phase = PhaseRef::new(&orbit, &scheme);
         let weights = norm_weights(&orbit, &settings);
-        let multipliers = if settings.detect.floquet { Some(multipliers_condensed(&jac)?) } else { None };
+        let multipliers = if settings.detect.floquet { Some(multipliers_condensed(&jac.cond)?) } else { None };
         let stable = multipliers.as_ref().map(|m| m.unstable(settings.stability_tol) == 0);
         let tests = tests_of(&tangent, multipliers.as_ref());
         let point = OrbitPoint {
@@ -494,7 +560,7 @@ where
         Ok(OrbitContinuation {
             problem,
             scheme,
-            last: Some(State { point: point.clone(), phase, weights, tests, jac: Some(jac) }),
+            last: Some(State { point: point.clone(), phase, weights, tests, jac: Some(jac), chord: false, curvature: None }),
             pending: Some(point),
             ds,
             steps: 0,
@@ -726,26 +792,37 @@ where
     }
 
     /// Correct at arclength `s` from the state `st`.
-    fn correct_at(&self, st: &State, s: f64) -> Result<(OrbitPoint, PhaseRef, Tests, Arc<Condensed>, bool)> {
+    /// Also returns whether the next correction should start with this
+    /// point's matrix (the chord here converged without refactorisation, or
+    /// every fourth step a retry).
+    fn correct_at(&self, st: &State, s: f64) -> Result<(OrbitPoint, PhaseRef, Tests, Arc<Solver>, bool, bool)> {
         let o0 = &st.point.orbit;
         let x0 = pack(o0);
-        let pred: Vec<f64> = x0.iter().zip(&st.point.tangent).map(|(x, t)| x + s * t).collect();
+        // Predictor X₀ + s t₀ + (s²/2) κ, κ the tangent's change per unit
+        // arclength over the last step (dropped where the quadratic term
+        // would exceed the step).
+        let mut pred: Vec<f64> = x0.iter().zip(&st.point.tangent).map(|(x, t)| x + s * t).collect();
+        if let Some(k) = st.curvature.as_ref().filter(|k| k.len() == pred.len() && wdot(&st.weights, k, k).sqrt() * s.abs() < 1.0) {
+            pred.iter_mut().zip(k).for_each(|(p, k)| *p += 0.5 * s * s * k);
+        }
         let last = LastRow::Arclength { pred: &pred, tangent: &st.point.tangent, weights: &st.weights };
-        let (x, iters, refreshed) = newton(self.problem, &self.scheme, &self.settings, o0, &pred, &st.phase, &last, &st.weights, st.jac.as_ref())?;
+        let jac0 = st.jac.as_ref().filter(|_| st.chord);
+        let (x, iters, refreshed) = newton(self.problem, &self.scheme, &self.settings, o0, &pred, &st.phase, &last, &st.weights, jac0)?;
+        let chord_next = if jac0.is_some() { !refreshed } else { (st.point.step + 1) % 4 == 0 };
         // An easy correction (the step may grow): ≤ 3 iterations, or a
         // chord that kept the previous point's matrix and converged at a
         // rate ≤ CHORD_RATE throughout, or an orbit within 0.1 Δs of the
         // predictor (the predictor was good; the iterations only polish).
         let corr: Vec<f64> = x.iter().zip(&pred).map(|(a, b)| a - b).collect();
         let near = wdot(&st.weights, &corr, &corr).sqrt() <= 0.1 * s.abs();
-        let easy = iters <= 3 || near || (st.jac.is_some() && !refreshed && iters <= 5);
+        let easy = iters <= 3 || near || (jac0.is_some() && !refreshed && iters <= 5);
         let o = unpack(o0, &x);
         // The tangent's phase row is the next correction's (against this
         // orbit): the predictor then carries no spurious time shift.
         let phase = PhaseRef::new(&o, &self.scheme);
         let last = LastRow::Arclength { pred: &x, tangent: &st.point.tangent, weights: &st.weights };
         let (t, jac) = tangent_at(self.problem, &self.scheme, &o, &phase, &last, &st.weights)?;
-        let multipliers = if self.settings.detect.floquet { Some(multipliers_condensed(&jac)?) } else { None };
+        let multipliers = if self.settings.detect.floquet { Some(multipliers_condensed(&jac.cond)?) } else { None };
         let stable = multipliers.as_ref().map(|m| m.unstable(self.settings.stability_tol) == 0);
         let tests = tests_of(&t, multipliers.as_ref());
         let point = OrbitPoint {
@@ -759,7 +836,7 @@ where
             stable,
             bifurcations: Vec::new(),
         };
-        Ok((point, phase, tests, jac, easy))
+        Ok((point, phase, tests, jac, easy, chord_next))
     }
 
     /// Locate a zero of test `which` between `st` (s = 0) and `s1`.
@@ -778,7 +855,7 @@ where
             if !s.is_finite() || s <= a.min(b) || s >= a.max(b) {
                 s = 0.5 * (a + b);
             }
-            let (pt, _, tests, _, _) = match self.correct_at(st, s) {
+            let (pt, _, tests, _, _, _) = match self.correct_at(st, s) {
                 Ok(v) => v,
                 Err(_) => break,
             };
@@ -828,7 +905,7 @@ where
                 return Err(ContinuationError::StepCollapsed { p: st.point.orbit.p, ds: self.ds });
             }
             let ds = self.ds;
-            let (mut pt, phase, tests, jac, easy) = match self.correct_at(&st, ds) {
+            let (mut pt, phase, tests, jac, easy, chord) = match self.correct_at(&st, ds) {
                 Ok(v) => v,
                 Err(_) => {
                     self.ds *= 0.5;
@@ -868,6 +945,7 @@ where
             let mut weights = st.weights.clone();
             let mut phase = phase;
             let mut jac = Some(jac);
+            let mut curvature = Some(pt.tangent.iter().zip(&st.point.tangent).map(|(a, b)| (a - b) / ds).collect::<Vec<f64>>());
             if self.settings.adapt_every > 0 && (pt.step % self.settings.adapt_every) == 0 {
                 if let Ok((o, t)) = adapt_mesh(&pt.orbit, &pt.tangent) {
                     base.orbit = o;
@@ -877,9 +955,10 @@ where
                     base.tangent.iter_mut().for_each(|v| *v /= nrm);
                     phase = PhaseRef::new(&base.orbit, &self.scheme);
                     jac = None;
+                    curvature = None;
                 }
             }
-            self.last = Some(State { point: base, phase, weights, tests, jac });
+            self.last = Some(State { point: base, phase, weights, tests, jac, chord, curvature });
             return Ok(pt);
         }
     }
