@@ -18,3 +18,17 @@ impl<T: DualNum<Primitive = f64> + Copy> DualScalar for T {}
 pub(crate) fn c<D: DualScalar>(v: f64) -> D {
     D::from(v)
 }
+
+/// `(x, omega)` as `Dual64` numbers seeded in direction `j` (`x_j` for
+/// `j < 4`, `omega` for `j = 4`): one forward sweep gives the `j`-th column
+/// of the Jacobian of a field `f(x, omega)`.
+pub(crate) fn seeded(x: &nalgebra::Vector4<f64>, omega: f64, j: usize) -> (nalgebra::Vector4<num_dual::Dual64>, num_dual::Dual64) {
+    let mut xd = x.map(num_dual::Dual64::from);
+    let mut od = num_dual::Dual64::from(omega);
+    if j < 4 {
+        xd[j].eps = 1.0;
+    } else {
+        od.eps = 1.0;
+    }
+    (xd, od)
+}

@@ -142,6 +142,7 @@ pub fn regular_to_euler(chart: &ExpChart, x: &Vector4<f64>) -> (EulerAngles, f64
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::model::scalar::seeded;
     use crate::model::{ModelVariant, Params};
 
     /// The chain-rule linearisation equals five `Dual64` sweeps of the field.
@@ -163,13 +164,7 @@ mod tests {
                         assert!((f - f0).amax() <= 1e-14 * f0.amax().max(1.0), "f {f} vs {f0}");
                         let scale = fx.amax().max(fp.amax()).max(1.0);
                         for j in 0..5 {
-                            let mut xd = x.map(Dual64::from_re);
-                            let mut od = Dual64::from_re(om);
-                            if j < 4 {
-                                xd[j].eps = 1.0;
-                            } else {
-                                od.eps = 1.0;
-                            }
+                            let (xd, od) = seeded(&x, om, j);
                             let col = sw.regular_field_at(chart, &xd, od).unwrap().map(|d| d.eps);
                             let ours = if j < 4 { fx.column(j).into_owned() } else { fp };
                             assert!((ours - col).amax() <= 1e-12 * scale, "{variant:?} alpha {alpha} x {x} column {j}: {ours} vs {col}");

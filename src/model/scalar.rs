@@ -1,3 +1,3 @@
 //! The scalar type the physics is written in (see [`crate::scalar`]).
 pub use crate::scalar::DualScalar;
-pub(crate) use crate::scalar::c;
+pub(crate) use crate::scalar::{c, seeded};

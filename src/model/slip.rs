@@ -32,7 +32,7 @@
 use super::chart::{nearest_rotation, rot_x, rot_z, so3_exp, so3_right_jacobian_inv};
 use super::error::ModelError;
 use super::resistance::ReducedResistance;
-use super::scalar::{c, DualScalar};
+use super::scalar::{c, seeded, DualScalar};
 use super::swimmer::{check_finite, Swimmer};
 use nalgebra::{Matrix3, Matrix4, Vector3, Vector4};
 use num_dual::Dual64;
@@ -197,13 +197,7 @@ impl Swimmer {
         let mut fx = Matrix4::zeros();
         let mut fp = Vector4::zeros();
         for j in 0..5 {
-            let mut xd = x.map(Dual64::from);
-            let mut od = Dual64::from(omega);
-            if j < 4 {
-                xd[j].eps = 1.0;
-            } else {
-                od.eps = 1.0;
-            }
+            let (xd, od) = seeded(x, omega, j);
             let col = self.slip_field_with(chart, &xd, od, if j == 3 { &rd } else { &r0 })?;
             if j == 0 {
                 f = col.map(|d| d.re);
@@ -277,13 +271,7 @@ mod tests {
                         assert!((f - f0).amax() <= 1e-14 * f0.amax().max(1.0), "f {f} vs {f0}");
                         let scale = fx.amax().max(fp.amax()).max(1.0);
                         for j in 0..5 {
-                            let mut xd = x.map(Dual64::from);
-                            let mut od = Dual64::from(om);
-                            if j < 4 {
-                                xd[j].eps = 1.0;
-                            } else {
-                                od.eps = 1.0;
-                            }
+                            let (xd, od) = seeded(&x, om, j);
                             let col = sw.slip_field_at(&chart, &xd, od).unwrap().map(|d| d.eps);
                             let ours = if j < 4 { fx.column(j).into_owned() } else { fp };
                             assert!((ours - col).amax() <= 1e-12 * scale, "{variant:?} alpha {alpha} x {x} column {j}: {ours} vs {col}");

@@ -197,24 +197,11 @@ fn interval_values(o: &Orbit, s: &Scheme, j: usize, x: &mut [f64], dx: &mut [f64
     x.iter_mut().for_each(|v| *v = 0.0);
     dx.iter_mut().for_each(|v| *v = 0.0);
     let nodes = o.nodes();
-    let mut wrapped = [0.0; 16];
     for i in 0..=m {
         let idx = j * m + i;
-        // the node's values (the closing node: u_0 plus the rotation)
-        let v: &[f64] = if idx >= nodes {
-            let k = idx - nodes;
-            if n <= wrapped.len() {
-                for a in 0..n {
-                    wrapped[a] = o.u[k * n + a] + o.rotation[a];
-                }
-                &wrapped[..n]
-            } else {
-                // large systems: fall back to a heap copy
-                return interval_values_wide(o, s, j, x, dx);
-            }
-        } else {
-            &o.u[idx * n..(idx + 1) * n]
-        };
+        // the closing node is u_0 plus the rotation
+        let (idx, wrap) = if idx >= nodes { (idx - nodes, true) } else { (idx, false) };
+        let v = &o.u[idx * n..(idx + 1) * n];
         for k in 0..m {
             let l = s.lag[k][i];
             let d = s.dlag[k][i] / h;
@@ -223,25 +210,11 @@ fn interval_values(o: &Orbit, s: &Scheme, j: usize, x: &mut [f64], dx: &mut [f64
                 *xa += l * va;
                 *da += d * va;
             }
-        }
-    }
-}
-
-/// [`interval_values`] for `n > 16` (the closing node copied on the heap).
-#[cold]
-fn interval_values_wide(o: &Orbit, s: &Scheme, j: usize, x: &mut [f64], dx: &mut [f64]) {
-    let n = o.n;
-    let m = s.m;
-    let h = o.mesh[j + 1] - o.mesh[j];
-    x.iter_mut().for_each(|v| *v = 0.0);
-    dx.iter_mut().for_each(|v| *v = 0.0);
-    for i in 0..=m {
-        let v = o.node(j, i);
-        for k in 0..m {
-            let (l, d) = (s.lag[k][i], s.dlag[k][i] / h);
-            for a in 0..n {
-                x[k * n + a] += l * v[a];
-                dx[k * n + a] += d * v[a];
+            if wrap {
+                for ((xa, da), ra) in xk.iter_mut().zip(dxk.iter_mut()).zip(&o.rotation) {
+                    *xa += l * ra;
+                    *da += d * ra;
+                }
             }
         }
     }
