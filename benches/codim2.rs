@@ -1,15 +1,36 @@
 //! Two-parameter continuation on the swimmer: steps of the printed model's
 //! step-out Hopf curve in (ln omega, ln alpha), and the whole omega_0(alpha)
-//! curve over [1e-3, 1e3].
+//! curve over [1e-3, 1e3]; the Jacobian of the augmented Hopf system in
+//! closed form (`CurveSystem`'s `Problem::linearize`) against the nested
+//! dual-number sweeps through its residual, and one engine step with each.
 
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
 use nanoswim::analysis::{bifurcation_diagram, omega0_curve, AlphaProblem, DiagramSettings, SwimmerCurveSettings};
 use nanoswim::continuation::codim2::{CurveContinuation, CurveKind, CurveSettings, CurveStart, CurveSystem};
-use nanoswim::continuation::BifurcationKind;
+use nalgebra::{DefaultAllocator, DVector, Dyn, OVector};
+use nanoswim::continuation::derivatives::linearize_sweeps;
+use nanoswim::continuation::{BifurcationKind, Continuation, ContinuationSettings, Detection, DualScalar, Problem};
 use nanoswim::model::{ModelVariant, Params, Swimmer};
 use std::hint::black_box;
 
 const STEPS: usize = 10;
+
+/// The augmented system with the default Jacobian: nested dual sweeps
+/// through its residual (the comparison for the closed form).
+struct Nested<'s, 'a>(&'s CurveSystem<'a, AlphaProblem>);
+
+impl Problem for Nested<'_, '_> {
+    type N = Dyn;
+    fn dim(&self) -> Dyn {
+        self.0.dim()
+    }
+    fn residual<D: DualScalar>(&self, z: &OVector<D, Dyn>, p: D) -> OVector<D, Dyn>
+    where
+        DefaultAllocator: nalgebra::allocator::Allocator<Dyn>,
+    {
+        self.0.residual(z, p)
+    }
+}
 
 fn bench(c: &mut Criterion) {
     let alpha = 0.4;
@@ -32,6 +53,40 @@ fn bench(c: &mut Criterion) {
     let mut s = CurveSettings::default();
     s.continuation.ds = 0.02;
     s.continuation.ds_max = 0.02;
+    (s.continuation.p_min, s.continuation.p_max) = (0.01f64.ln(), 100f64.ln());
+    let z0: DVector<f64> = sys.pack(&start.x, start.p1, start.omega);
+    sys.init_borders(z0.as_slice(), start.p2);
+    sys.refresh_borders(z0.as_slice(), start.p2);
+    c.bench_function("hopf system Jacobian, closed form (swimmer)", |b| b.iter(|| black_box(sys.linearize(black_box(&z0), start.p2).fx[(4, 0)])));
+    let nested = Nested(&sys);
+    c.bench_function("hopf system Jacobian, nested dual sweeps (swimmer)", |b| b.iter(|| black_box(linearize_sweeps(&nested, black_box(&z0), start.p2).fx[(4, 0)])));
+    // the engine alone on the augmented system (no test functions, no border refresh)
+    let cs = ContinuationSettings {
+        detect: Detection { stability: false, fold: false, branch_point: false, hopf: false },
+        ..s.continuation.clone()
+    };
+    c.bench_function("hopf system, 10 engine steps, closed-form Jacobian", |b| {
+        b.iter_batched(
+            || Continuation::new(&sys, &z0, start.p2, cs.clone()).unwrap(),
+            |mut it| {
+                for _ in 0..=STEPS {
+                    black_box(it.next_point().unwrap().unwrap().p);
+                }
+            },
+            BatchSize::SmallInput,
+        )
+    });
+    c.bench_function("hopf system, 10 engine steps, nested dual Jacobian", |b| {
+        b.iter_batched(
+            || Continuation::new(&nested, &z0, start.p2, cs.clone()).unwrap(),
+            |mut it| {
+                for _ in 0..=STEPS {
+                    black_box(it.next_point().unwrap().unwrap().p);
+                }
+            },
+            BatchSize::SmallInput,
+        )
+    });
     for (name, lyap) in [("hopf curve, 10 steps (swimmer, with l1)", true), ("hopf curve, 10 steps (swimmer, no codim-2 tests)", false)] {
         let mut st = s.clone();
         st.lyapunov = lyap;

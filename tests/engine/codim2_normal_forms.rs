@@ -212,3 +212,57 @@ fn bad_curve_settings_are_typed_errors() {
     assert!(continue_curve(&Bautin, CurveKind::Hopf, &hs, &CurveSettings::default(), false).is_err());
     assert!(CurveSystem::symmetric(&Bautin, vec![0], vec![0]).is_err());
 }
+
+/// A symmetric problem (a -> -a): s' = p2 - s + a^2, a' = a (p1 - s) - a^3;
+/// the invariant subspace a = 0, the tilt block d(a')/da = p1 - s - 3 a^2.
+struct Pitch;
+impl Problem2 for Pitch {
+    type N = Const<2>;
+    fn dim(&self) -> Const<2> {
+        Const::<2>
+    }
+    fn residual2<D: DualScalar>(&self, x: &OVector<D, Const<2>>, p1: D, p2: D) -> OVector<D, Const<2>>
+    where
+        DefaultAllocator: Allocator<Const<2>>,
+    {
+        let (s, a) = (x[0], x[1]);
+        Vector2::new(p2 - s + a * a + (s * p1).sin() * 0.3, a * (p1 - s) - a * a * a)
+    }
+}
+
+/// `G`, `G_z`, `G_{p2}` of the closed-form linearisation (`σ_z = −wᴴ A_z v`)
+/// against the nested dual-number sweeps through the residual (a different
+/// algorithm: `f_x` by `Dual<Dual64>` and the bordered solve in the dual
+/// scalar), at points off the curve with borders from a nearby point.
+fn closed_form_matches_nested<S: nanoswim::continuation::Problem<N = nalgebra::Dyn>>(sys: &S, z: &[f64], p2: f64) {
+    use nanoswim::continuation::derivatives::linearize_sweeps;
+    let z = nalgebra::DVector::from_column_slice(z);
+    let exact = sys.linearize(&z, p2);
+    let nested = linearize_sweeps(sys, &z, p2);
+    let scale = nested.fx.amax().max(nested.fp.amax()).max(nested.f.amax());
+    assert!(scale > 0.1, "degenerate test point");
+    let err = (&exact.f - &nested.f).amax().max((&exact.fx - &nested.fx).amax()).max((&exact.fp - &nested.fp).amax());
+    assert!(err <= 1e-12 * scale, "closed form differs by {err:e} (scale {scale})\n{}\n{}", exact.fx, nested.fx);
+}
+
+#[test]
+fn closed_form_jacobian_of_the_augmented_systems_matches_nested_duals() {
+    let cusp = CurveSystem::new(&Cusp, CurveKind::Fold).unwrap();
+    assert!(cusp.init_borders(&[0.8, -0.2], 1.9 + 0.01));
+    closed_form_matches_nested(&cusp, &[0.7, -0.3], 1.9);
+    let bt = Bt { s: -1.0 };
+    let fold = CurveSystem::new(&bt, CurveKind::Fold).unwrap();
+    assert!(fold.init_borders(&[0.25, 0.1, 0.0], 0.4 + 0.01));
+    closed_form_matches_nested(&fold, &[0.3, 0.2, -0.1], 0.4);
+    let hopf = CurveSystem::new(&Brusselator, CurveKind::Hopf).unwrap();
+    // z = (x, y, omega, B) at A = 1.3, borders from another point
+    assert!(hopf.init_borders(&[1.3, 2.0, 1.3, 2.7], 1.3 + 0.01));
+    closed_form_matches_nested(&hopf, &[1.2, 2.1, 1.1, 2.6], 1.3);
+    let bautin = CurveSystem::new(&Bautin, CurveKind::Hopf).unwrap();
+    assert!(bautin.init_borders(&[0.1, -0.3, 1.0, 0.0], 0.3 + 0.01));
+    closed_form_matches_nested(&bautin, &[0.2, -0.4, 0.9, 0.05], 0.3);
+    let bp = CurveSystem::symmetric(&Pitch, vec![0], vec![1]).unwrap();
+    // z = (s, p1): the state off the invariant subspace is a = 0
+    assert!(bp.init_borders(&[0.5, 0.5], 0.5 + 0.01));
+    closed_form_matches_nested(&bp, &[0.4, 0.8], 0.5);
+}

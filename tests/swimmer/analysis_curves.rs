@@ -412,3 +412,39 @@ fn cli_curve_physical_and_drag_json() {
         assert_eq!(err.trim().lines().count(), 1, "{err}");
     }
 }
+
+/// The closed-form Jacobian of the swimmer's augmented systems (the
+/// printed model's Hopf system in (ln omega, ln alpha), the fold system in
+/// (ln omega, ln eta), the symmetric branch-point system of omega_0) against
+/// the nested dual-number sweeps through their residuals.
+#[test]
+fn swimmer_augmented_jacobian_closed_form_matches_nested_duals() {
+    use nanoswim::analysis::{CurveParam, SwimmerProblem2};
+    use nanoswim::continuation::codim2::{CurveKind, CurveSystem};
+    use nanoswim::continuation::derivatives::linearize_sweeps;
+    use nanoswim::continuation::{BifurcationKind, Problem};
+    let sw = swimmer(0.4, ModelVariant::PaperPrinted);
+    let d = bifurcation_diagram(&sw, &DiagramSettings::default()).unwrap();
+    let bif = d.stable_helical().unwrap().branch.bifurcations.iter().find(|b| b.kind == BifurcationKind::Hopf).unwrap().clone();
+    let w = bif.hopf.unwrap().omega;
+    let x = bif.raw.x;
+    let check = |sys: &CurveSystem<'_, SwimmerProblem2>, z: Vec<f64>, p2: f64| {
+        let z0 = nalgebra::DVector::from_vec(z);
+        assert!(sys.init_borders(z0.as_slice(), p2));
+        // off the curve: perturb every unknown
+        let z = z0.map_with_location(|i, _, v| v + 1e-3 * (1.0 + i as f64));
+        let exact = sys.linearize(&z, p2 + 1e-3);
+        let nested = linearize_sweeps(sys, &z, p2 + 1e-3);
+        let scale = nested.fx.amax().max(nested.fp.amax());
+        let err = (&exact.f - &nested.f).amax().max((&exact.fx - &nested.fx).amax()).max((&exact.fp - &nested.fp).amax());
+        assert!(err <= 1e-10 * scale, "{:?}: {err:e} vs scale {scale}", sys.kind());
+    };
+    let alpha = SwimmerProblem2::new(&sw, bif.chart).unwrap();
+    let hopf = CurveSystem::new(&alpha, CurveKind::Hopf).unwrap();
+    check(&hopf, vec![x[0], x[1], x[2], x[3], w, bif.raw.p.ln()], 0.4f64.ln());
+    let eta = SwimmerProblem2::with_param(&sw, CurveParam::Eta, bif.chart).unwrap();
+    let fold = CurveSystem::new(&eta, CurveKind::Fold).unwrap();
+    check(&fold, vec![x[0], x[1], x[2], x[3], bif.raw.p.ln()], 0.0);
+    let bp = CurveSystem::symmetric(&alpha, vec![2, 3], vec![0, 1]).unwrap();
+    check(&bp, vec![x[2], x[3], bif.raw.p.ln()], 0.4f64.ln());
+}

@@ -150,6 +150,34 @@ pub(crate) fn bordered_sigma_complex<D: DualScalar>(
     Some((yr[..n].to_vec(), yi[..n].to_vec(), yr[n], yi[n]))
 }
 
+/// Left null data of the bordered matrix `M = [[a − iωI, b], [cᴴ, 0]]` (real
+/// `a`, row-major `n × n`): the solution `(w, σ')` of `Mᴴ (w, σ') = (0, 1)`,
+/// i.e. `[[aᵀ + iωI, c], [bᴴ, 0]] (w, σ') = (0, 1)` — the complex bordered
+/// solve of `aᵀ` at `−ω` with the borders exchanged. Returns `(w_re, w_im)`
+/// (not normalised: with `M (v, σ) = (0, 1)` this `w` gives the derivative
+/// `σ' = −wᴴ a' v` of the test function along any perturbation `a'` of `a`).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn bordered_left_complex(a: &[f64], omega: f64, br: &[f64], bi: &[f64], cr: &[f64], ci: &[f64], n: usize) -> Option<(Vec<f64>, Vec<f64>)> {
+    let at = transpose(a, n);
+    let (wr, wi, _, _) = bordered_sigma_complex(&at, -omega, cr, ci, br, bi, n)?;
+    Some((wr, wi))
+}
+
+/// The real case of [`bordered_left_complex`]: `[[aᵀ, c], [bᵀ, 0]] (w, σ') = (0, 1)`.
+pub(crate) fn bordered_left(a: &[f64], b: &[f64], c: &[f64], n: usize) -> Option<Vec<f64>> {
+    bordered_sigma(&transpose(a, n), c, b, n).map(|(w, _)| w)
+}
+
+fn transpose(a: &[f64], n: usize) -> Vec<f64> {
+    let mut t = vec![0.0; n * n];
+    for i in 0..n {
+        for j in 0..n {
+            t[j * n + i] = a[i * n + j];
+        }
+    }
+    t
+}
+
 /// `OVector` of the problem's dimension from the first `n` entries of `z`.
 pub(crate) fn head<N: StateDim, D: DualScalar>(nd: N, z: &[D]) -> OVector<D, N>
 where

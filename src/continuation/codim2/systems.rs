@@ -2,11 +2,13 @@
 //! codimension-one points, as one-parameter [`Problem`]s in `p2`.
 
 use super::super::error::{ContinuationError, Result};
-use super::super::problem::{DualScalar, Problem};
-use super::dense::{bordered_sigma, bordered_sigma_complex, head, solve_complex, value_and_jacobian};
+use super::super::problem::{DimAllocator, DualScalar, Problem};
+use super::super::derivatives::Linearization;
+use super::dense::{bordered_left, bordered_left_complex, bordered_sigma, bordered_sigma_complex, head, value_and_jacobian};
 use super::problem2::Problem2;
 use nalgebra::allocator::Allocator;
-use nalgebra::{DVector, DefaultAllocator, Dim, Dyn, OVector};
+use nalgebra::{DMatrix, DVector, DefaultAllocator, Dim, Dyn, OVector};
+use num_dual::HyperDual64;
 use std::cell::RefCell;
 
 /// Which codimension-one point a curve is made of.
@@ -243,24 +245,8 @@ where
         let omega = if self.kind == CurveKind::Hopf { omega } else { 0.0 };
         // right: [[A − iω, b], [cᴴ, 0]] (v, σ) = (0, 1)
         let (vr, vi, _, _) = bordered_sigma_complex(&a, omega, &b.br, &b.bi, &b.cr, &b.ci, m)?;
-        // left: [[A − iω, b], [cᴴ, 0]]ᴴ (w, σ') = (0, 1), i.e. [[Aᵀ + iω, c], [bᴴ, 0]]
-        let mm = m + 1;
-        let mut mr = vec![0.0; mm * mm];
-        let mut mi = vec![0.0; mm * mm];
-        for i in 0..m {
-            for j in 0..m {
-                mr[i * mm + j] = a[j * m + i];
-            }
-            mi[i * mm + i] = omega;
-            mr[i * mm + m] = b.cr[i];
-            mi[i * mm + m] = b.ci[i];
-            mr[m * mm + i] = b.br[i];
-            mi[m * mm + i] = -b.bi[i];
-        }
-        let mut rr = vec![0.0; mm];
-        rr[m] = 1.0;
-        let (yr, yi) = solve_complex(&mr, &mi, &rr, &vec![0.0; mm], mm)?;
-        let (wr, wi) = (yr[..m].to_vec(), yi[..m].to_vec());
+        // left: [[A − iω, b], [cᴴ, 0]]ᴴ (w, σ') = (0, 1)
+        let (wr, wi) = bordered_left_complex(&a, omega, &b.br, &b.bi, &b.cr, &b.ci, m)?;
         let unit = |re: Vec<f64>, im: Vec<f64>| {
             let s = re.iter().chain(im.iter()).map(|a| a * a).sum::<f64>().sqrt();
             (re.iter().map(|a| a / s).collect::<Vec<_>>(), im.iter().map(|a| a / s).collect::<Vec<_>>())
@@ -271,6 +257,104 @@ where
             return None;
         }
         Some(NullData { vr, vi, wr, wi })
+    }
+
+    /// `G`, `G_z` and `G_{p2}` in closed form (the system's
+    /// [`Problem::linearize`]); `None` where the bordered matrix is singular.
+    ///
+    /// With `M (v, σ) = (0, 1)` and `Mᴴ (w, σ') = (0, 1)` (both solved once
+    /// in `f64`), differentiating `M (v, σ) = (0, 1)` along any unknown `ζ`
+    /// and multiplying by `(w, σ')ᴴ` gives (the borders are constant)
+    ///
+    /// ```text
+    /// σ_ζ = −wᴴ (A_ζ) v,   A = f_x (fold, BP block) or f_x − iωI (Hopf),   σ_ω = i wᴴ v,
+    /// ```
+    ///
+    /// and `(f_x)_ζ v = ∂²f/∂ζ∂x [v]` is the `ε₁ε₂` part of one `HyperDual64`
+    /// pass of `f` with `ε₁` on `ζ` and `ε₂` along `v` (two passes for a
+    /// complex `v`), whose `ε₁` part is the column `f_ζ` of the state rows.
+    /// So the Jacobian costs `n` `Dual64` passes (`f_x`, for `v` and `w`) and
+    /// one (fold, BP) or two (Hopf) `HyperDual64` passes per unknown `ζ` of
+    /// `(x, p1, p2)` entering `f`, instead of the nested sweeps of the
+    /// default ([`crate::continuation::derivatives::linearize_sweeps`]
+    /// through the residual), with which it agrees to round-off.
+    fn closed_form(&self, z: &[f64], p2: f64) -> Option<Linearization<Dyn>>
+    where
+        DefaultAllocator: DimAllocator<Dyn>,
+    {
+        let n = self.n();
+        let len = self.len();
+        let hopf = self.kind == CurveKind::Hopf;
+        let (x, p1, omega) = self.unpack::<f64>(z);
+        let (f, jac) = value_and_jacobian(self.problem, &x, p1, p2);
+        let a = self.block(&jac);
+        let m = self.anti.len();
+        let b = self.borders.borrow();
+        let (vr, vi, sr, si, wr, wi) = if hopf {
+            let (vr, vi, sr, si) = bordered_sigma_complex(&a, omega, &b.br, &b.bi, &b.cr, &b.ci, m)?;
+            let (wr, wi) = bordered_left_complex(&a, omega, &b.br, &b.bi, &b.cr, &b.ci, m)?;
+            (vr, vi, sr, si, wr, wi)
+        } else {
+            let (v, s) = bordered_sigma(&a, &b.br, &b.cr, m)?;
+            let w = bordered_left(&a, &b.br, &b.cr, m)?;
+            (v, vec![0.0; m], s, 0.0, w, vec![0.0; m])
+        };
+        drop(b);
+        // v in the full state (zero off the block's coordinates)
+        let embed = |u: &[f64]| {
+            let mut e = vec![0.0; n];
+            for (r, &i) in self.anti.iter().enumerate() {
+                e[i] = u[r];
+            }
+            e
+        };
+        let (vr_full, vi_full) = (embed(&vr), embed(&vi));
+        // −wᴴ u over the block's rows, u = ur + i ui in the full state
+        let minus_wh = |ur: &[f64], ui: &[f64]| {
+            let (mut re, mut im) = (0.0, 0.0);
+            for (r, &i) in self.anti.iter().enumerate() {
+                re += wr[r] * ur[i] + wi[r] * ui[i];
+                im += wr[r] * ui[i] - wi[r] * ur[i];
+            }
+            (-re, -im)
+        };
+        let sym_rows = self.kind == CurveKind::SymmetricBranchPoint;
+        let rows: Vec<usize> = if sym_rows { self.sym.clone() } else { (0..n).collect() };
+        let p1_col = len - 1;
+        let mut gz = DMatrix::<f64>::zeros(len, len);
+        let mut gp = DVector::<f64>::zeros(len);
+        // the unknowns entering f: the state coordinates of z, p1; then p2
+        let dirs: Vec<(Sweep, Option<usize>)> =
+            rows.iter().enumerate().map(|(k, &i)| (Sweep::X(i), Some(k))).chain([(Sweep::P1, Some(p1_col)), (Sweep::P2, None)]).collect();
+        for (d, col) in dirs {
+            let (fd, bvr) = hyper_sweep(self.problem, &x, p1, p2, d, &vr_full);
+            let bvi = if hopf { hyper_sweep(self.problem, &x, p1, p2, d, &vi_full).1 } else { vec![0.0; n] };
+            let (s_re, s_im) = minus_wh(&bvr, &bvi);
+            let mut column: Vec<f64> = rows.iter().map(|&i| fd[i]).collect();
+            column.push(s_re);
+            if hopf {
+                column.push(s_im);
+            }
+            match col {
+                Some(c) => gz.column_mut(c).copy_from_slice(&column),
+                None => gp.copy_from_slice(&column),
+            }
+        }
+        if hopf {
+            // σ_ω = i wᴴ v
+            let (re, im) = {
+                let (mr, mi) = minus_wh(&vr_full, &vi_full);
+                (-mr, -mi)
+            };
+            gz[(n, n)] = -im;
+            gz[(n + 1, n)] = re;
+        }
+        let mut g: Vec<f64> = rows.iter().map(|&i| f[i]).collect();
+        g.push(sr);
+        if hopf {
+            g.push(si);
+        }
+        Some(Linearization::<Dyn> { f: DVector::from_vec(g), fx: gz, fp: gp })
     }
 
     /// Borders from the singular vectors of the smallest singular value of
@@ -324,6 +408,34 @@ where
     }
 }
 
+/// The perturbed unknown of a [`hyper_sweep`].
+#[derive(Clone, Copy)]
+enum Sweep {
+    X(usize),
+    P1,
+    P2,
+}
+
+/// One `HyperDual64` pass of `f` with `ε₁` on the unknown `d` and `ε₂` along
+/// the state direction `v`: `(f_d, (f_x)_d v)` (the `ε₁` and `ε₁ε₂` parts).
+fn hyper_sweep<P: Problem2>(problem: &P, x: &OVector<f64, P::N>, p1: f64, p2: f64, d: Sweep, v: &[f64]) -> (Vec<f64>, Vec<f64>)
+where
+    DefaultAllocator: Allocator<P::N>,
+{
+    let mut xh: OVector<HyperDual64, P::N> = x.map(HyperDual64::from_re);
+    for (xi, &vi) in xh.iter_mut().zip(v) {
+        xi.eps2 = vi;
+    }
+    let (mut q1, mut q2) = (HyperDual64::from_re(p1), HyperDual64::from_re(p2));
+    match d {
+        Sweep::X(j) => xh[j].eps1 = 1.0,
+        Sweep::P1 => q1.eps1 = 1.0,
+        Sweep::P2 => q2.eps1 = 1.0,
+    }
+    let r = problem.residual2(&xh, q1, q2);
+    (r.iter().map(|h| h.eps1).collect(), r.iter().map(|h| h.eps1eps2).collect())
+}
+
 impl<P: Problem2> Problem for CurveSystem<'_, P>
 where
     DefaultAllocator: Allocator<P::N>,
@@ -343,6 +455,19 @@ where
             Some(v) => DVector::from_vec(v),
             None => DVector::from_element(m, D::from(f64::NAN)),
         }
+    }
+
+    /// The closed-form Jacobian ([`CurveSystem`]'s `σ_z = −wᴴ (A_z) v`),
+    /// non-finite where the bordered matrix is singular.
+    fn linearize(&self, z: &OVector<f64, Dyn>, p: f64) -> Linearization<Dyn>
+    where
+        Self: Sized,
+        DefaultAllocator: DimAllocator<Dyn>,
+    {
+        self.closed_form(z.as_slice(), p).unwrap_or_else(|| {
+            let m = self.len();
+            Linearization { f: DVector::from_element(m, f64::NAN), fx: DMatrix::from_element(m, m, f64::NAN), fp: DVector::from_element(m, f64::NAN) }
+        })
     }
 
     fn validate(&self, z: &OVector<f64, Dyn>, p: f64) -> std::result::Result<(), String>
