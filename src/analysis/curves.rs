@@ -123,10 +123,9 @@ fn check_slender(sw: &Swimmer) -> Result<(), AnalysisError> {
 /// the coordinate of the [`CurveParam`] `q` (`ln alpha`, `ln eta` or `h`).
 ///
 /// * `alpha` and `h` enter the body balance only through its right-hand
-///   side (the elastic torque `-alpha delta`, the field `(1, 0, h)`), and the
-///   rates are linear in that right-hand side, so
-///   `f(x, omega, q) = f_0(x, omega) + q (f_1(x, omega) - f_0(x, omega))`
-///   exactly, with `f_0`, `f_1` the model at `q = 0` and `q = 1`.
+///   side (the elastic torque `-alpha delta`, the field `(1, 0, h)`): the
+///   field is evaluated with them as dual scalars
+///   ([`crate::model::Swimmer::regular_field_of`]).
 /// * `eta` enters the resistance (the tail's length and its slender drag):
 ///   the reduced resistance is built with `eta` as the dual scalar
 ///   ([`crate::model::ReducedResistance::new_of`]).
@@ -137,6 +136,7 @@ fn check_slender(sw: &Swimmer) -> Result<(), AnalysisError> {
 pub struct SwimmerProblem2 {
     param: CurveParam,
     base: Swimmer,
+    /// The drag homotopy's ends `s = 0`, `1` (the base model otherwise).
     zero: Swimmer,
     one: Swimmer,
     /// The orientation chart.
@@ -162,7 +162,7 @@ impl SwimmerProblem2 {
     /// value of `param` are replaced by the parameters) in `chart`.
     pub fn with_param(sw: &Swimmer, param: CurveParam, chart: ExpChart) -> Result<Self, AnalysisError> {
         let (zero, one) = match param {
-            CurveParam::Alpha | CurveParam::H => (param.swimmer_at_unchecked(sw, 0.0)?, param.swimmer_at_unchecked(sw, 1.0)?),
+            CurveParam::Alpha | CurveParam::H => (*sw, *sw),
             CurveParam::Eta => {
                 check_slender(sw)?;
                 (*sw, *sw)
@@ -187,20 +187,6 @@ impl SwimmerProblem2 {
     }
 }
 
-impl CurveParam {
-    /// [`CurveParam::swimmer_at`] for `alpha` and `h` at `0` or `1` (the affine ends).
-    fn swimmer_at_unchecked(self, sw: &Swimmer, v: f64) -> Result<Swimmer, AnalysisError> {
-        let mut p: Params = *sw.params();
-        match self {
-            CurveParam::Alpha => p.alpha = v,
-            CurveParam::H => p.h = v,
-            CurveParam::Eta => p.eta = v,
-            CurveParam::Drag(target) => p.drag = blend_drag(&p.drag, &target, v),
-        }
-        Ok(Swimmer::new(p, sw.variant())?)
-    }
-}
-
 impl Problem2 for SwimmerProblem2 {
     type N = Const<4>;
     fn dim(&self) -> Const<4> {
@@ -214,10 +200,11 @@ impl Problem2 for SwimmerProblem2 {
         let nan = || Vector4::repeat(D::from(f64::NAN));
         let f = match self.param {
             CurveParam::Alpha | CurveParam::H => {
-                let Ok(f0) = self.zero.regular_field_at(&self.chart, x, omega) else { return nan() };
-                let Ok(f1) = self.one.regular_field_at(&self.chart, x, omega) else { return nan() };
-                let q = if self.param == CurveParam::Alpha { p2.exp() } else { p2 };
-                f0 + (f1 - f0) * q
+                let p = self.base.params();
+                let (alpha, h) = if self.param == CurveParam::Alpha { (p2.exp(), D::from(p.h)) } else { (D::from(p.alpha), p2) };
+                let Ok(rr) = self.base.resistance(x[3]) else { return nan() };
+                let Ok(f) = self.base.regular_field_of(&self.chart, x, omega, &rr, alpha, h) else { return nan() };
+                f
             }
             CurveParam::Eta => {
                 let eta = p2.exp();

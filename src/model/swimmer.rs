@@ -76,10 +76,16 @@ impl Swimmer {
 
     /// Generalised forcing `F(Q, delta) = (x' x Q^T b_rot, -alpha delta)`.
     pub fn forcing<D: DualScalar>(&self, q: &Matrix3<D>, delta: D) -> Vector4<D> {
-        let b_rot = Vector3::new(D::one(), D::zero(), c::<D>(self.params.h));
+        self.forcing_of(q, delta, c::<D>(self.params.alpha), c::<D>(self.params.h))
+    }
+
+    /// [`Swimmer::forcing`] with the joint stiffness `alpha` and the axial
+    /// field `h` given as (dual) scalars in place of the model's own.
+    pub fn forcing_of<D: DualScalar>(&self, q: &Matrix3<D>, delta: D, alpha: D, h: D) -> Vector4<D> {
+        let b_rot = Vector3::new(D::one(), D::zero(), h);
         let bb = q.transpose() * b_rot;
         // e_x x bb = (0, -bb_z, bb_y)
-        Vector4::new(D::zero(), -bb[2], bb[1], -delta * c::<D>(self.params.alpha))
+        Vector4::new(D::zero(), -bb[2], bb[1], -delta * alpha)
     }
 
     /// The frame-rotation coupling `R_rot(delta)` (equal to `R'` for first principles).
@@ -102,9 +108,14 @@ impl Swimmer {
     /// [`Swimmer::body_rhs`] at a frequency `omega` given as a (dual) scalar,
     /// so that derivatives with respect to `omega` come out exactly.
     pub fn body_rhs_at<D: DualScalar>(&self, rr: &ReducedResistance<D>, q: &Matrix3<D>, delta: D, omega: D) -> Vector4<D> {
+        self.body_rhs_of(rr, q, delta, omega, c::<D>(self.params.alpha), c::<D>(self.params.h))
+    }
+
+    /// [`Swimmer::body_rhs_at`] with `alpha` and `h` as (dual) scalars ([`Swimmer::forcing_of`]).
+    pub fn body_rhs_of<D: DualScalar>(&self, rr: &ReducedResistance<D>, q: &Matrix3<D>, delta: D, omega: D, alpha: D, h: D) -> Vector4<D> {
         let n = Vector3::new(q[(2, 0)], q[(2, 1)], q[(2, 2)]) * omega;
         let rot = self.rotation_coupling(rr, delta) * Vector4::new(n[0], n[1], n[2], D::zero());
-        self.forcing(q, delta) - rot
+        self.forcing_of(q, delta, alpha, h) - rot
     }
 
     /// Rates at orientation `q` (relative to the rotating frame) and joint
@@ -128,13 +139,20 @@ impl Swimmer {
     /// `delta` (e.g. [`ReducedResistance::new_of`] with the tail length as a
     /// dual number), in place of the model's own.
     pub fn body_rates_with<D: DualScalar>(&self, rr: &ReducedResistance<D>, q: &Matrix3<D>, delta: D, omega: D) -> Result<BodyRates<D>, ModelError> {
+        self.body_rates_of(rr, q, delta, omega, c::<D>(self.params.alpha), c::<D>(self.params.h))
+    }
+
+    /// [`Swimmer::body_rates_with`] with `alpha` and `h` as (dual) scalars
+    /// in place of the model's own (derivatives in them come out exactly).
+    #[allow(clippy::too_many_arguments)]
+    pub fn body_rates_of<D: DualScalar>(&self, rr: &ReducedResistance<D>, q: &Matrix3<D>, delta: D, omega: D, alpha: D, h: D) -> Result<BodyRates<D>, ModelError> {
         check_finite("omega", omega.re())?;
         for v in q.iter() {
             check_finite("orientation", v.re())?;
         }
         check_finite("delta", delta.re())?;
         super::error::check_rotation(&q.map(|v| v.re()))?;
-        let rhs = self.body_rhs_at(rr, q, delta, omega);
+        let rhs = self.body_rhs_of(rr, q, delta, omega, alpha, h);
         let x: SVector<D, 4> = solve_rotational(&rr.rotational, &rhs)
             .ok_or(ModelError::Singular { reason: "rotational resistance R' (aligned links with d_t = 0?)" })?;
         let w_rel = Vector3::new(x[0], x[1], x[2]);
@@ -143,11 +161,10 @@ impl Swimmer {
         let v_body = rr.translation * Vector4::new(w_lab[0], w_lab[1], w_lab[2], x[3]);
         let bad = w_rel.iter().chain(v_body.iter()).chain(std::iter::once(&x[3])).map(|v| v.re()).find(|v| !v.is_finite());
         if let Some(value) = bad {
-            let p = &self.params;
             return Err(ModelError::OutOfRange {
                 quantity: "a body rate",
                 value,
-                inputs: format!("alpha = {:e}, omega = {:e}, h = {:e}, delta = {:e}", p.alpha, omega.re(), p.h, delta.re()),
+                inputs: format!("alpha = {:e}, omega = {:e}, h = {:e}, delta = {:e}", alpha.re(), omega.re(), h.re(), delta.re()),
                 hint: "the parameters are too large for double precision",
             });
         }
