@@ -28,6 +28,11 @@ pub enum CurveParam {
     Eta,
     /// Axial field component `h` (finite), continued in `p2 = h`.
     H,
+    /// Tail-to-head length ratio `eta = l_2 / l_1` of the physical swimmer
+    /// `pp`: the tail a prolate spheroid of length `eta l_1` (its radius, the
+    /// head and the fluid those of `pp`), its drag the spheroid drag in the
+    /// dual scalar ([`PhysicalParams::tail_drag_of`]); continued in `p2 = ln eta`.
+    EtaSpheroid(PhysicalParams),
     /// A homotopy of the drag coefficients: `s ∈ [0, 1]` blends the model's
     /// own drag (`s = 0`) into the given one (`s = 1`),
     /// `drag(s) = (1 - s) drag_0 + s drag_1` coefficient by coefficient
@@ -40,7 +45,7 @@ impl CurveParam {
     pub fn name(self) -> &'static str {
         match self {
             CurveParam::Alpha => "alpha",
-            CurveParam::Eta => "eta",
+            CurveParam::Eta | CurveParam::EtaSpheroid(_) => "eta",
             CurveParam::H => "h",
             CurveParam::Drag(_) => "drag",
         }
@@ -49,7 +54,7 @@ impl CurveParam {
     /// The continuation coordinate `p2` of a parameter value (`ln v` or `v`).
     pub fn to_p2(self, v: f64) -> f64 {
         match self {
-            CurveParam::Alpha | CurveParam::Eta => v.ln(),
+            CurveParam::Alpha | CurveParam::Eta | CurveParam::EtaSpheroid(_) => v.ln(),
             CurveParam::H | CurveParam::Drag(_) => v,
         }
     }
@@ -57,16 +62,18 @@ impl CurveParam {
     /// The parameter value of a continuation coordinate `p2`.
     pub fn from_p2(self, p2: f64) -> f64 {
         match self {
-            CurveParam::Alpha | CurveParam::Eta => p2.exp(),
+            CurveParam::Alpha | CurveParam::Eta | CurveParam::EtaSpheroid(_) => p2.exp(),
             CurveParam::H | CurveParam::Drag(_) => p2,
         }
     }
 
     /// `v` lies in the parameter's domain (`> 0` and finite for `alpha`,
-    /// `eta`; finite for `h`; `[0, 1]` for the drag homotopy).
+    /// `eta`; finite for `h`; `[0, 1]` for the drag homotopy; for the
+    /// spheroid tail also a tail longer than its diameter, `eta l_1 > 2 r_2`).
     pub fn admits(self, v: f64) -> bool {
         match self {
             CurveParam::Alpha | CurveParam::Eta => v.is_finite() && v > 0.0,
+            CurveParam::EtaSpheroid(pp) => v.is_finite() && v > 0.0 && v * pp.l1 > 2.0 * pp.radius2,
             CurveParam::H => v.is_finite(),
             CurveParam::Drag(_) => (0.0..=1.0).contains(&v),
         }
@@ -76,7 +83,9 @@ impl CurveParam {
     ///
     /// Errors: `v` outside the domain, and for [`CurveParam::Eta`] a model
     /// whose drag is not the slender drag of its own `eta` (a tail of another
-    /// shape has no rule for how its drag scales with its length).
+    /// shape has no rule for how its drag scales with its length), and for
+    /// [`CurveParam::EtaSpheroid`] a model whose tail drag is not the
+    /// spheroid drag of `pp` at its own `eta`.
     pub fn swimmer_at(self, sw: &Swimmer, v: f64) -> Result<Swimmer, AnalysisError> {
         if !self.admits(v) {
             return Err(AnalysisError::InvalidSettings { field: "value", reason: "the parameter value is outside its domain" });
@@ -89,10 +98,27 @@ impl CurveParam {
                 check_slender(sw)?;
                 p = Params::slender(p.alpha, p.omega, v, p.h)?;
             }
+            CurveParam::EtaSpheroid(pp) => {
+                check_spheroid(sw, &pp)?;
+                let t = pp.tail_drag_of(v);
+                p.eta = v;
+                p.drag.tail = LinkDrag { c_t: t.c_t, c_n: t.c_n, d_t: t.d_t, d_n: t.d_n };
+            }
             CurveParam::Drag(target) => p.drag = blend_drag(&p.drag, &target, v),
         }
         Ok(Swimmer::new(p, sw.variant())?)
     }
+}
+
+fn check_spheroid(sw: &Swimmer, pp: &PhysicalParams) -> Result<(), AnalysisError> {
+    let p = sw.params();
+    let t = pp.tail_drag_of(p.eta);
+    let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * a.abs().max(b.abs()).max(1e-300);
+    let own = &p.drag.tail;
+    if !(close(own.c_t, t.c_t) && close(own.c_n, t.c_n) && close(own.d_t, t.d_t) && close(own.d_n, t.d_n)) {
+        return Err(AnalysisError::InvalidSettings { field: "eta", reason: "the model's tail drag is not the spheroid drag of these physical parameters at its eta" });
+    }
+    Ok(())
 }
 
 fn blend_link(a: &LinkDrag, b: &LinkDrag, s: f64) -> LinkDrag {
@@ -167,6 +193,10 @@ impl SwimmerProblem2 {
                 check_slender(sw)?;
                 (*sw, *sw)
             }
+            CurveParam::EtaSpheroid(pp) => {
+                check_spheroid(sw, &pp)?;
+                (*sw, *sw)
+            }
             CurveParam::Drag(target) => {
                 let mut p = *sw.params();
                 p.drag = target;
@@ -206,10 +236,13 @@ impl Problem2 for SwimmerProblem2 {
                 let Ok(f) = self.base.regular_field_of(&self.chart, x, omega, &rr, alpha, h) else { return nan() };
                 f
             }
-            CurveParam::Eta => {
+            CurveParam::Eta | CurveParam::EtaSpheroid(_) => {
                 let eta = p2.exp();
                 let head = LinkDragOf::constant(&self.base.params().drag.head);
-                let tail = LinkDragOf::slender(eta, eta);
+                let tail = match self.param {
+                    CurveParam::EtaSpheroid(pp) => pp.tail_drag_of(eta),
+                    _ => LinkDragOf::slender(eta, eta),
+                };
                 let Some(rr) = ReducedResistance::new_of(&head, &tail, eta, x[3]) else { return nan() };
                 let Ok(f) = self.base.regular_field_with(&self.chart, x, omega, &rr) else { return nan() };
                 f
@@ -249,6 +282,7 @@ impl Problem2 for SwimmerProblem2 {
         match self.param {
             CurveParam::Alpha => "two-link swimmer in (ln omega, ln alpha)",
             CurveParam::Eta => "two-link swimmer in (ln omega, ln eta)",
+            CurveParam::EtaSpheroid(_) => "two-link swimmer in (ln omega, ln eta), spheroid tail",
             CurveParam::H => "two-link swimmer in (ln omega, h)",
             CurveParam::Drag(_) => "two-link swimmer in (ln omega, drag homotopy s)",
         }
@@ -602,38 +636,47 @@ pub fn conic_fold_curves(sw: &Swimmer, conic: &super::ConicSettings, settings: &
 }
 
 /// A physical parameter of [`PhysicalParams`] whose step-out curve is
-/// continued: each maps onto `alpha = k / (b m)` at fixed dimensionless
-/// drag, so the curve is the `alpha` curve in physical units.
+/// continued: `k` and `b` map onto `alpha = k / (b m)` at fixed
+/// dimensionless drag, so their curve is the `alpha` curve in physical
+/// units; `eta` changes the tail's spheroid drag ([`CurveParam::EtaSpheroid`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum PhysicalParam {
     /// Joint stiffness `k` (N m): `alpha = k / (b m)`, `t_m` unchanged.
     K,
     /// Field amplitude `b` (T): `alpha = k / (b m)`, `t_m = c_t l_1^2 / (b m)`.
     B,
+    /// Tail-to-head length ratio `eta = l_2 / l_1` (the tail's length
+    /// changes, its radius, the head and `t_m` stay; `alpha` does not change).
+    Eta,
 }
 
 impl PhysicalParam {
-    /// `"k"` or `"b"`.
+    /// `"k"`, `"b"` or `"eta"`.
     pub fn name(self) -> &'static str {
         match self {
             PhysicalParam::K => "k",
             PhysicalParam::B => "b",
+            PhysicalParam::Eta => "eta",
         }
     }
 
-    /// `alpha` at the value `v` of the parameter (the others from `pp`).
+    /// `alpha` at the value `v` of the parameter (the others from `pp`;
+    /// `eta` leaves it at `pp`'s).
     pub fn alpha(self, pp: &PhysicalParams, v: f64) -> f64 {
         match self {
             PhysicalParam::K => v / (pp.b * pp.moment()),
             PhysicalParam::B => pp.k / (v * pp.moment()),
+            PhysicalParam::Eta => pp.alpha(),
         }
     }
 
-    /// The parameter's value at `alpha`.
+    /// The parameter's value at `alpha` (`eta`, which `alpha` does not
+    /// determine: `pp`'s own).
     pub fn value(self, pp: &PhysicalParams, alpha: f64) -> f64 {
         match self {
             PhysicalParam::K => alpha * pp.b * pp.moment(),
             PhysicalParam::B => pp.k / (alpha * pp.moment()),
+            PhysicalParam::Eta => pp.l2 / pp.l1,
         }
     }
 
@@ -643,6 +686,7 @@ impl PhysicalParam {
         match self {
             PhysicalParam::K => q.k = v,
             PhysicalParam::B => q.b = v,
+            PhysicalParam::Eta => q.l2 = v * pp.l1,
         }
         q
     }
@@ -667,10 +711,13 @@ pub struct PhysicalCurve {
 
 /// The step-out of the physical swimmer `pp` (spheroid drag, the model of
 /// `variant`) as a curve `f_s(v)` in Hz over the physical parameter `v` in
-/// `[from, to]` (SI units), with a point exactly at each of `at`: the
-/// dimensionless [`step_out_curve`] in `alpha` started at the nominal `alpha`
-/// of `pp` (whose value of `param` must lie in `[from, to]`), mapped by
-/// `alpha = k / (b m)` and `f = omega / (2 pi t_m)` (`t_m` at each point's `b`).
+/// `[from, to]` (SI units), with a point exactly at each of `at`: for `k`
+/// and `b` the dimensionless [`step_out_curve`] in `alpha` started at the
+/// nominal `alpha` of `pp` (whose value of `param` must lie in `[from, to]`),
+/// mapped by `alpha = k / (b m)` and `f = omega / (2 pi t_m)` (`t_m` at each
+/// point's `b`); for `eta` the [`step_out_curve`] in
+/// [`CurveParam::EtaSpheroid`] started at `pp`'s `eta`, `f = omega / (2 pi t_m)`
+/// with the nominal `t_m` (the tail does not enter it).
 pub fn physical_step_out_curve(pp: &PhysicalParams, variant: crate::model::ModelVariant, param: PhysicalParam, from: f64, to: f64, at: &[f64]) -> Result<PhysicalCurve, AnalysisError> {
     if !(from.is_finite() && to.is_finite() && from > 0.0 && from < to) {
         return Err(AnalysisError::InvalidSettings { field: "from/to", reason: "physical bounds must be finite with 0 < from < to" });
@@ -678,6 +725,7 @@ pub fn physical_step_out_curve(pp: &PhysicalParams, variant: crate::model::Model
     let nominal = match param {
         PhysicalParam::K => pp.k,
         PhysicalParam::B => pp.b,
+        PhysicalParam::Eta => pp.l2 / pp.l1,
     };
     if !(nominal >= from && nominal <= to) {
         return Err(AnalysisError::InvalidSettings { field: "from/to", reason: "the nominal value of the parameter must lie in [from, to]" });
@@ -686,6 +734,16 @@ pub fn physical_step_out_curve(pp: &PhysicalParams, variant: crate::model::Model
         return Err(AnalysisError::InvalidSettings { field: "at", reason: "requested values must lie in [from, to]" });
     }
     let sw = Swimmer::new(pp.to_params(1.0)?, variant)?;
+    if param == PhysicalParam::Eta {
+        let mut s = SwimmerCurveSettings::for_param(CurveParam::EtaSpheroid(*pp), from, to);
+        s.at = at.to_vec();
+        let curve = step_out_curve(&sw, nominal, &s)?;
+        let units = pp.units()?;
+        let f_hz = curve.points.iter().map(|p| units.hz(p.omega)).collect();
+        let at_f_hz = curve.at.iter().map(|p| units.hz(p.omega)).collect();
+        let special_f_hz = curve.special.iter().map(|p| units.hz(p.omega)).collect();
+        return Ok(PhysicalCurve { param, curve, f_hz, at_f_hz, special_f_hz });
+    }
     let (a1, a2) = (param.alpha(pp, from), param.alpha(pp, to));
     let mut s = SwimmerCurveSettings::new(a1.min(a2), a1.max(a2));
     s.at = at.iter().map(|&v| param.alpha(pp, v).clamp(s.from, s.to)).collect();

@@ -341,11 +341,11 @@ fn to_hz(units: &Units, c: &SwimmerCurve, y_of: impl Fn(f64) -> f64) -> Vec<(f64
 /// * `k`: `omega_0(alpha)` and the step-out curve in `alpha` (`alpha = k / (b m)`);
 /// * `h`: the step-out curve in `h` and, for `h > 0`, the conic fold curves
 ///   (which replace `omega_0`), continued from `h = max(y_min, 0.02)`;
-/// * `eta` (tail length, spheroid drag): the tail's drag as a function of
-///   its length is the spheroid formula, which the two-parameter problem
-///   does not carry; the boundaries are the one-parameter `omega_0` of the
-///   closed form ([`crate::branches::omega_0`]) at each of `4 n` values of
-///   `eta` (exact at each, not a grid contour).
+/// * `eta` (tail length, spheroid drag): the step-out curve in `eta` with
+///   the tail's spheroid drag in the dual scalar ([`CurveParam::EtaSpheroid`]),
+///   started at the nominal `eta` (clamped into the range), and `omega_0`
+///   of the closed form ([`crate::branches::omega_0`]) at each of `4 n`
+///   values of `eta` (exact at each, not a grid contour).
 ///
 /// A curve that cannot be started (no step-out in the model, no fold in
 /// range) is left out, with a note saying why.
@@ -426,6 +426,19 @@ pub fn map_boundaries(pp: &PhysicalParams, settings: &MapSettings) -> (Vec<MapBo
                 notes.push("omega0: no junction with tumbling in the eta range".into());
             } else {
                 out.push(MapBoundary { name: "omega0", kind: "pitchfork", points: pts });
+            }
+            let r = (|| -> Result<MapBoundary, AnalysisError> {
+                let start = (pp.l2 / pp.l1).clamp(y0, y1);
+                let sw = swimmer_at(pp, v, MapAxis::Eta, start)?;
+                let mut s = SwimmerCurveSettings::for_param(CurveParam::EtaSpheroid(*pp), y0, y1);
+                s.omega_max = wmax;
+                let c = step_out_curve(&sw, start, &s)?;
+                let kind = c.points.first().map_or("fold", |p| p.kind);
+                Ok(MapBoundary { name: "step-out", kind, points: to_hz(&units, &c, |e| e) })
+            })();
+            match r {
+                Ok(b) => out.push(b),
+                Err(e) => notes.push(format!("step-out: {e}")),
             }
         }
     }

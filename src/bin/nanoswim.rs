@@ -458,6 +458,10 @@ struct CurveArgs {
     /// Axial field component (0: planar field; replaced by the parameter for --param h).
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     h: f64,
+    /// --param eta: the physical swimmer at the paper's nominal SI parameters (spheroid drag, the tail's
+    /// length l2 = eta l1 varied), frequencies also in Hz; without it the simplified swimmer (slender links).
+    #[arg(long)]
+    physical: bool,
     /// Print one JSON object.
     #[arg(long)]
     json: bool,
@@ -510,8 +514,12 @@ fn curve_compute(a: &CurveArgs) -> Result<Vec<CurveOut>, Failure> {
     let physical = match a.param.as_str() {
         "k" => Some(PhysicalParam::K),
         "b" => Some(PhysicalParam::B),
+        "eta" if a.physical => Some(PhysicalParam::Eta),
         _ => None,
     };
+    if a.physical && physical.is_none() {
+        return Err(format!("--physical: only with --param eta (k and b are physical already; got --param {})", a.param).into());
+    }
     if let Some(pp) = physical {
         if a.what == CurveWhat::Omega0 {
             return Err(format!("--param {}: physical curves are step-out curves (use --param alpha or eta for omega0)", a.param).into());

@@ -22,6 +22,8 @@
 
 use super::error::{finite, non_negative, positive, usable, ModelError};
 use super::params::{DragCoefficients, LinkDrag, Params};
+use super::resistance::LinkDragOf;
+use crate::scalar::DualScalar;
 use std::f64::consts::PI;
 
 /// How the head's magnetism is given.
@@ -70,48 +72,62 @@ pub struct SpheroidDrag {
 }
 
 /// `L - 2 e = 2 (e^3/3 + e^5/5 + ...)` for small `e`; `q = 1 - e^2`.
-fn l_minus_2e(e: f64, q: f64) -> f64 {
-    if e < 0.5 {
+fn l_minus_2e<D: DualScalar>(e: D, q: D) -> D {
+    if e.re() < 0.5 {
         let e2 = e * e;
         let mut term = e * e2;
-        let mut sum = 0.0;
+        let stop = 1e-18 * e.re() * e2.re();
+        let mut sum = D::zero();
         let mut k = 3.0;
-        while term > 1e-18 * e * e2 {
+        while term.re() > stop {
             sum += term / k;
             term *= e2;
             k += 2.0;
         }
-        2.0 * sum
+        sum * 2.0
     } else {
         // (1+e)/(1-e) = (1+e)^2 / (1 - e^2): no cancellation for slender links
-        ((1.0 + e).powi(2) / q).ln() - 2.0 * e
+        ((e + 1.0).powi(2) / q).ln() - e * 2.0
     }
 }
 
 /// Stokes drag of a prolate spheroid of length `length = 2a` and minor radius
 /// `radius < a` in a fluid of viscosity `mu` (formulas in the module documentation).
 pub fn spheroid_drag(mu: f64, length: f64, radius: f64) -> SpheroidDrag {
-    let a = 0.5 * length;
+    let d = spheroid_drag_of(mu, length, radius);
+    SpheroidDrag { c_t: d.c_t, c_n: d.c_n, d_t: d.d_t, d_n: d.d_n }
+}
+
+/// [`spheroid_drag`] with the length as a (dual) scalar, so that
+/// derivatives with respect to a link's length come out exactly: the same
+/// formulas (and the same series for small `e`) evaluated in `D`, SI units
+/// (`c_t`, `c_n` in N s/m, `d_t`, `d_n` in N m s).
+pub fn spheroid_drag_of<D: DualScalar>(mu: f64, length: D, radius: f64) -> LinkDragOf<D> {
+    let a = length * 0.5;
     // q = 1 - e^2 = (r/a)^2 kept separately: 1 - e^2 from e loses all digits for slender links
-    let q = (radius / a).powi(2).min(1.0);
-    let e2 = 1.0 - q;
+    let q = (D::from(radius) / a).powi(2);
+    let q = if q.re() > 1.0 { D::one() } else { q };
+    let e2 = -q + 1.0;
+    let e3_re = e2.re() * e2.re().sqrt();
+    if e3_re < 1e-300 {
+        // exact sphere
+        let (t, r) = (a * (6.0 * PI * mu), a.powi(3) * (8.0 * PI * mu));
+        return LinkDragOf { c_t: t, c_n: t, d_t: r, d_n: r };
+    }
     let e = e2.sqrt();
     let lm = l_minus_2e(e, q);
-    let l = lm + 2.0 * e;
+    let l = lm + e * 2.0;
     let e3 = e2 * e;
     // denominators, each O(e^3) as e -> 0, written without cancellation
     let d_ct = lm + e2 * l; //  (1+e^2)L - 2e
-    let d_cn = -lm + 3.0 * e2 * l; // 2e + (3e^2-1)L
-    let d_dt = if e < 0.5 { -lm + e2 * l } else { 2.0 * e - q * l }; // 2e - (1-e^2)L
-    if e3 < 1e-300 {
-        // exact sphere
-        return SpheroidDrag { c_t: 6.0 * PI * mu * a, c_n: 6.0 * PI * mu * a, d_t: 8.0 * PI * mu * a.powi(3), d_n: 8.0 * PI * mu * a.powi(3) };
-    }
-    SpheroidDrag {
-        c_t: 16.0 * PI * mu * a * e3 / d_ct,
-        c_n: 32.0 * PI * mu * a * e3 / d_cn,
-        d_t: 32.0 / 3.0 * PI * mu * a.powi(3) * e3 * q / d_dt,
-        d_n: 32.0 / 3.0 * PI * mu * a.powi(3) * e3 * (2.0 - e2) / d_ct,
+    let d_cn = -lm + e2 * 3.0 * l; // 2e + (3e^2-1)L
+    let d_dt = if e.re() < 0.5 { -lm + e2 * l } else { e * 2.0 - q * l }; // 2e - (1-e^2)L
+    let a3 = a.powi(3);
+    LinkDragOf {
+        c_t: a * (16.0 * PI * mu) * e3 / d_ct,
+        c_n: a * (32.0 * PI * mu) * e3 / d_cn,
+        d_t: a3 * (32.0 / 3.0 * PI * mu) * e3 * q / d_dt,
+        d_n: a3 * (32.0 / 3.0 * PI * mu) * e3 * (-e2 + 2.0) / d_ct,
     }
 }
 
@@ -245,6 +261,17 @@ impl PhysicalParams {
     /// SI drag coefficients of (head, tail).
     pub fn link_drag(&self) -> (SpheroidDrag, SpheroidDrag) {
         (spheroid_drag(self.mu, self.l1, self.radius1), spheroid_drag(self.mu, self.l2, self.radius2))
+    }
+
+    /// The tail's dimensionless drag ([`Params::drag`]'s `tail`) when its
+    /// length is `l_2 = eta l_1` (radius, head and fluid unchanged), with
+    /// `eta` a (dual) scalar: the spheroid drag ([`spheroid_drag_of`]) over
+    /// the head's `c_t¹` (translation) and `c_t¹ l_1²` (rotation).
+    pub fn tail_drag_of<D: DualScalar>(&self, eta: D) -> LinkDragOf<D> {
+        let ct = spheroid_drag(self.mu, self.l1, self.radius1).c_t;
+        let rot = ct * self.l1 * self.l1;
+        let d = spheroid_drag_of(self.mu, eta * self.l1, self.radius2);
+        LinkDragOf { c_t: d.c_t / ct, c_n: d.c_n / ct, d_t: d.d_t / rot, d_n: d.d_n / rot }
     }
 
     /// `alpha = k / (b m)`.

@@ -448,3 +448,81 @@ fn swimmer_augmented_jacobian_closed_form_matches_nested_duals() {
     let bp = CurveSystem::symmetric(&alpha, vec![2, 3], vec![0, 1]).unwrap();
     check(&bp, vec![x[2], x[3], bif.raw.p.ln()], 0.4f64.ln());
 }
+
+/// The physical swimmer's step-out (spheroid drag, a fold at the nominal
+/// parameters) continued over the tail length ratio eta in Hz: each
+/// requested point against the one-parameter diagram of the swimmer with
+/// that tail (`l_2 = eta l_1`, spheroid drag from `PhysicalParams`) to 1e-7.
+#[test]
+fn physical_step_out_over_eta_with_spheroid_drag_matches_one_parameter_runs() {
+    use nanoswim::analysis::{physical_step_out_curve, PhysicalParam};
+    use nanoswim::model::PhysicalParams;
+    let pp = PhysicalParams::paper_nominal();
+    let eta0 = pp.l2 / pp.l1;
+    let etas = [0.5, eta0, 1.6, 2.5];
+    let c = physical_step_out_curve(&pp, ModelVariant::PaperPrinted, PhysicalParam::Eta, 0.4, 3.0, &etas).unwrap();
+    eprintln!("eta curve: {} points, at {:?}, special {:?}, limit {:?}", c.curve.points.len(), c.curve.at.iter().zip(&c.at_f_hz).map(|(p, f)| (p.value, p.omega, *f, p.kind)).collect::<Vec<_>>(), c.curve.special, c.curve.search_limit);
+    assert_eq!(c.curve.at.len(), etas.len());
+    for ((p, f), e) in c.curve.at.iter().zip(&c.at_f_hz).zip(etas) {
+        assert!((p.value - e).abs() <= 1e-9 * e);
+        let q = PhysicalParam::Eta.set(&pp, e);
+        let sw = Swimmer::new(q.to_params(1.0).unwrap(), ModelVariant::PaperPrinted).unwrap();
+        let d = bifurcation_diagram(&sw, &DiagramSettings::default()).unwrap();
+        let (kind, w) = match d.step_out {
+            StepOut::Fold { omega, .. } => ("fold", omega),
+            StepOut::Hopf { omega, .. } => ("hopf", omega),
+            other => panic!("eta {e}: {other:?}"),
+        };
+        assert_eq!(p.kind, kind, "eta {e}");
+        let fz = q.units().unwrap().hz(w);
+        assert!((f - fz).abs() <= 1e-7 * fz, "eta {e}: {f} Hz vs one-parameter {fz} Hz");
+    }
+    // the nominal swimmer steps out by a fold at 14.71 Hz
+    let nominal = &c.at_f_hz[1];
+    assert!((nominal - 14.71).abs() < 0.005, "{nominal}");
+}
+
+/// The spheroid drag in dual numbers: its derivative in the length against
+/// a central difference of the f64 formula (step 1e-5 relative, error
+/// O(h^2) ~ 1e-10), for a slender (e > 0.5) and a nearly spherical link
+/// (e < 0.5, the series branch).
+#[test]
+fn spheroid_drag_of_a_dual_length_matches_differences_of_the_formula() {
+    use nanoswim::model::physical::{spheroid_drag, spheroid_drag_of};
+    use num_dual::Dual64;
+    for (l, r) in [(2e-6, 1e-7), (2e-6, 0.95e-6)] {
+        let d = spheroid_drag_of(1e-3, Dual64::new(l, 1.0), r);
+        let h = 1e-5 * l;
+        let (p, m) = (spheroid_drag(1e-3, l + h, r), spheroid_drag(1e-3, l - h, r));
+        for (dual, fd) in [(d.c_t, (p.c_t - m.c_t) / (2.0 * h)), (d.c_n, (p.c_n - m.c_n) / (2.0 * h)), (d.d_t, (p.d_t - m.d_t) / (2.0 * h)), (d.d_n, (p.d_n - m.d_n) / (2.0 * h))] {
+            assert!((dual.eps - fd).abs() <= 1e-7 * fd.abs(), "l {l} r {r}: {} vs {fd}", dual.eps);
+        }
+        let s = spheroid_drag(1e-3, l, r);
+        for (a, b) in [(d.c_t.re, s.c_t), (d.c_n.re, s.c_n), (d.d_t.re, s.d_t), (d.d_n.re, s.d_n)] {
+            assert!((a - b).abs() <= 1e-14 * b.abs(), "{a} vs {b}");
+        }
+    }
+}
+
+/// `curve step-out --param eta --physical`: the physical swimmer's fold over
+/// the tail length; the point at eta = 1.5 against the one-parameter
+/// diagram of that swimmer, and `--physical` with another parameter refused.
+#[test]
+fn cli_curve_physical_eta_json() {
+    use nanoswim::analysis::PhysicalParam;
+    use nanoswim::model::PhysicalParams;
+    let (code, out, err) = cli::run(&["curve", "step-out", "--param", "eta", "--physical", "--from", "0.5", "--to", "2", "--at", "1.5", "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let at = &v["at"][0];
+    assert_eq!(at["type"], "fold");
+    let q = PhysicalParam::Eta.set(&PhysicalParams::paper_nominal(), 1.5);
+    let d = bifurcation_diagram(&Swimmer::first_principles(q.to_params(1.0).unwrap()).unwrap(), &DiagramSettings::default()).unwrap();
+    let StepOut::Fold { omega, .. } = d.step_out else { panic!("{:?}", d.step_out) };
+    let fz = q.units().unwrap().hz(omega);
+    let f = at["f_hz"].as_f64().unwrap();
+    assert!((f - fz).abs() <= 1e-7 * fz, "{f} Hz vs one-parameter {fz} Hz");
+    let (code, _, err) = cli::run(&["curve", "step-out", "--param", "alpha", "--physical", "--from", "0.5", "--to", "2", "--json"]);
+    assert_ne!(code, 0);
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+}
