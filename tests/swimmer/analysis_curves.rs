@@ -372,6 +372,12 @@ fn docs_codim2_numbers() {
     for (p, f) in c.curve.at.iter().zip(&c.at_f_hz) {
         lines.push_str(&format!("| {:.3e} | {:.4} | {:.3} | {} |\n", p.value, p.omega, f, p.kind));
     }
+    // physical: the step-out over eta (spheroid tail) in Hz
+    let c = physical_step_out_curve(&pp, ModelVariant::FirstPrinciples, PhysicalParam::Eta, 0.4, 3.0, &[0.5, 1.0, 1.6, 2.5]).unwrap();
+    assert!(c.curve.search_limit.is_none() && c.curve.points.iter().all(|p| p.kind == "fold"), "{:?}", c.curve.search_limit);
+    for (p, f) in c.curve.at.iter().zip(&c.at_f_hz) {
+        lines.push_str(&format!("| {:.2} | {:.4} | {:.3} | {} |\n", p.value, p.omega, f, p.kind));
+    }
     // the drag homotopy
     let sph = pp.to_params(1.0).unwrap().drag;
     let sw = Swimmer::new(Params::slender(pp.alpha(), 1.0, 1.0, 0.0).unwrap(), ModelVariant::PaperPrinted).unwrap();

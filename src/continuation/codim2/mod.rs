@@ -19,9 +19,10 @@
 //! `σ` is a smooth scalar (complex for Hopf) that vanishes exactly where the
 //! bordered block is singular; `v` is then its null vector. The system is
 //! continued in `p2` by the one-parameter engine (so the step control, the
-//! chord corrector and the iterator are the engine's), its derivatives by
-//! the engine's dual-number sweeps through the residual, which forms `f_x`
-//! by nested dual numbers and solves the bordered system in the dual scalar.
+//! chord corrector and the iterator are the engine's). Its Jacobian is in
+//! closed form, `σ_z = −wᴴ (A_z) v` with `(f_x)_z v` from hyper-dual
+//! passes along the null vector `v` ([`CurveSystem`]'s
+//! [`crate::continuation::Problem::linearize`]).
 //!
 //! ## Codimension-two points ([`Codim2Kind`])
 //!

@@ -69,10 +69,11 @@ impl Borders {
 ///   bordered test function of the block `(f_x)_{AA}` on the coordinates `anti`.
 ///
 /// `σ` vanishes exactly where the bordered block is singular (Govaerts;
-/// BifurcationKit.jl's minimally augmented formulation). Its derivatives come
-/// from the engine's dual-number sweeps through this residual, which
-/// evaluates `f_x` by nested dual numbers (`Dual<D>`) and the bordered solve
-/// in the dual scalar. The borders are refreshed at each accepted point to
+/// BifurcationKit.jl's minimally augmented formulation). The residual is
+/// generic in the dual scalar (`f_x` by nested dual numbers `Dual<D>`, the
+/// bordered solve in `D`); the engine's Jacobian is the closed form
+/// `σ_z = −wᴴ (A_z) v` ([`Problem::linearize`], see `closed_form`), which
+/// agrees with dual sweeps through the residual to round-off. The borders are refreshed at each accepted point to
 /// the current null vectors ([`CurveSystem::refresh_borders`]); that changes
 /// `σ` but not its zero set.
 pub struct CurveSystem<'a, P: Problem2> {
