@@ -13,7 +13,7 @@ use crate::continuation::codim2::{
 use crate::continuation::{BifurcationKind, ContinuationError, ContinuationSettings, Direction, DualScalar};
 use crate::model::chart::{rot_x, rot_z};
 use crate::model::resistance::LinkDragOf;
-use crate::model::{DragCoefficients, ExpChart, LinkDrag, Params, PhysicalParams, ReducedResistance, Swimmer};
+use crate::model::{DragCoefficients, ExpChart, FieldInputs, LinkDrag, Params, PhysicalParams, ReducedResistance, Swimmer};
 use nalgebra::{allocator::Allocator, Const, DefaultAllocator, OVector, Vector3, Vector4};
 
 /// The second parameter of a swimmer curve (the first is always the field
@@ -33,6 +33,11 @@ pub enum CurveParam {
     /// head and the fluid those of `pp`), its drag the spheroid drag in the
     /// dual scalar ([`PhysicalParams::tail_drag_of`]); continued in `p2 = ln eta`.
     EtaSpheroid(PhysicalParams),
+    /// A homotopy of the frame-rotation coefficient `a_3` between the model
+    /// variants: `t ∈ [0, 1]`, `a_3(t) = (1 - t) a_3^fp + t a_3^printed`
+    /// ([`crate::model::FieldInputs::a3_blend`]; `t = 0` first principles,
+    /// `t = 1` the paper's printed model), the drag kept; continued in `p2 = t`.
+    A3,
     /// A homotopy of the drag coefficients: `s ∈ [0, 1]` blends the model's
     /// own drag (`s = 0`) into the given one (`s = 1`),
     /// `drag(s) = (1 - s) drag_0 + s drag_1` coefficient by coefficient
@@ -48,6 +53,7 @@ impl CurveParam {
             CurveParam::Eta | CurveParam::EtaSpheroid(_) => "eta",
             CurveParam::H => "h",
             CurveParam::Drag(_) => "drag",
+            CurveParam::A3 => "a3",
         }
     }
 
@@ -55,7 +61,7 @@ impl CurveParam {
     pub fn to_p2(self, v: f64) -> f64 {
         match self {
             CurveParam::Alpha | CurveParam::Eta | CurveParam::EtaSpheroid(_) => v.ln(),
-            CurveParam::H | CurveParam::Drag(_) => v,
+            CurveParam::H | CurveParam::Drag(_) | CurveParam::A3 => v,
         }
     }
 
@@ -63,7 +69,7 @@ impl CurveParam {
     pub fn from_p2(self, p2: f64) -> f64 {
         match self {
             CurveParam::Alpha | CurveParam::Eta | CurveParam::EtaSpheroid(_) => p2.exp(),
-            CurveParam::H | CurveParam::Drag(_) => p2,
+            CurveParam::H | CurveParam::Drag(_) | CurveParam::A3 => p2,
         }
     }
 
@@ -75,7 +81,7 @@ impl CurveParam {
             CurveParam::Alpha | CurveParam::Eta => v.is_finite() && v > 0.0,
             CurveParam::EtaSpheroid(pp) => v.is_finite() && v > 0.0 && v * pp.l1 > 2.0 * pp.radius2,
             CurveParam::H => v.is_finite(),
-            CurveParam::Drag(_) => (0.0..=1.0).contains(&v),
+            CurveParam::Drag(_) | CurveParam::A3 => (0.0..=1.0).contains(&v),
         }
     }
 
@@ -105,6 +111,14 @@ impl CurveParam {
                 p.drag.tail = LinkDrag { c_t: t.c_t, c_n: t.c_n, d_t: t.d_t, d_n: t.d_n };
             }
             CurveParam::Drag(target) => p.drag = blend_drag(&p.drag, &target, v),
+            CurveParam::A3 => {
+                let variant = match v {
+                    0.0 => crate::model::ModelVariant::FirstPrinciples,
+                    1.0 => crate::model::ModelVariant::PaperPrinted,
+                    _ => return Err(AnalysisError::InvalidSettings { field: "value", reason: "the a_3 homotopy is a model variant only at t = 0 (first principles) and t = 1 (printed)" }),
+                };
+                return Ok(Swimmer::new(p, variant)?);
+            }
         }
         Ok(Swimmer::new(p, sw.variant())?)
     }
@@ -188,7 +202,7 @@ impl SwimmerProblem2 {
     /// value of `param` are replaced by the parameters) in `chart`.
     pub fn with_param(sw: &Swimmer, param: CurveParam, chart: ExpChart) -> Result<Self, AnalysisError> {
         let (zero, one) = match param {
-            CurveParam::Alpha | CurveParam::H => (*sw, *sw),
+            CurveParam::Alpha | CurveParam::H | CurveParam::A3 => (*sw, *sw),
             CurveParam::Eta => {
                 check_slender(sw)?;
                 (*sw, *sw)
@@ -230,10 +244,16 @@ impl Problem2 for SwimmerProblem2 {
         let nan = || Vector4::repeat(D::from(f64::NAN));
         let f = match self.param {
             CurveParam::Alpha | CurveParam::H => {
-                let p = self.base.params();
-                let (alpha, h) = if self.param == CurveParam::Alpha { (p2.exp(), D::from(p.h)) } else { (D::from(p.alpha), p2) };
+                let own = self.base.inputs();
+                let inp = if self.param == CurveParam::Alpha { FieldInputs { alpha: p2.exp(), ..own } } else { FieldInputs { h: p2, ..own } };
                 let Ok(rr) = self.base.resistance(x[3]) else { return nan() };
-                let Ok(f) = self.base.regular_field_of(&self.chart, x, omega, &rr, alpha, h) else { return nan() };
+                let Ok(f) = self.base.regular_field_of(&self.chart, x, omega, &rr, &inp) else { return nan() };
+                f
+            }
+            CurveParam::A3 => {
+                let inp = FieldInputs { a3_blend: Some(p2), ..self.base.inputs() };
+                let Ok(rr) = self.base.resistance(x[3]) else { return nan() };
+                let Ok(f) = self.base.regular_field_of(&self.chart, x, omega, &rr, &inp) else { return nan() };
                 f
             }
             CurveParam::Eta | CurveParam::EtaSpheroid(_) => {
@@ -269,7 +289,7 @@ impl Problem2 for SwimmerProblem2 {
     {
         // (the homotopy may step just past s = 0 or 1 before the bound stops it)
         let inside = match self.param {
-            CurveParam::Drag(_) => p2.is_finite(),
+            CurveParam::Drag(_) | CurveParam::A3 => p2.is_finite(),
             q => q.admits(q.from_p2(p2)),
         };
         if !inside {
@@ -285,6 +305,7 @@ impl Problem2 for SwimmerProblem2 {
             CurveParam::EtaSpheroid(_) => "two-link swimmer in (ln omega, ln eta), spheroid tail",
             CurveParam::H => "two-link swimmer in (ln omega, h)",
             CurveParam::Drag(_) => "two-link swimmer in (ln omega, drag homotopy s)",
+            CurveParam::A3 => "two-link swimmer in (ln omega, a_3 homotopy t)",
         }
     }
 }
@@ -379,7 +400,7 @@ impl SwimmerCurveSettings {
                 field: "from/to",
                 reason: match self.param {
                     CurveParam::H => "h bounds must be finite",
-                    CurveParam::Drag(_) => "the homotopy parameter s lies in [0, 1]",
+                    CurveParam::Drag(_) | CurveParam::A3 => "the homotopy parameter lies in [0, 1]",
                     _ => "alpha and eta bounds must be finite and > 0",
                 },
             });

@@ -70,3 +70,17 @@ fn turn(c: &SwimmerCurve) -> Option<HopfTurn> {
     let sv = y1 + d01 * (xv - x1) + c2 * (xv - x0) * (xv - x1);
     Some(HopfTurn { s: sv, omega: xv.exp() })
 }
+
+/// The step-out of `sw` (its drag and parameters; the variant is replaced)
+/// continued through the `a_3` homotopy ([`CurveParam::A3`]) from the
+/// printed model (`t = 1`), where the paper's simplified swimmer steps out
+/// by a Hopf point, towards first principles (`t = 0`), with points exactly
+/// at `at` and the curve cut above `omega_max`.
+///
+/// Errors: no step-out of the printed model, bad `at` values, and those of [`step_out_curve`].
+pub fn a3_homotopy(sw: &Swimmer, at: &[f64], omega_max: f64) -> Result<SwimmerCurve, AnalysisError> {
+    let mut s = SwimmerCurveSettings::for_param(CurveParam::A3, 0.0, 1.0);
+    s.at = at.to_vec();
+    s.omega_max = omega_max;
+    step_out_curve(sw, 1.0, &s)
+}

@@ -32,17 +32,18 @@ impl Swimmer {
     /// [`Swimmer::regular_field_at`] with a given reduced resistance `rr` at
     /// the state's `delta = x[3]` ([`Swimmer::body_rates_with`]).
     pub fn regular_field_with<D: DualScalar>(&self, chart: &ExpChart, x: &Vector4<D>, omega: D, rr: &ReducedResistance<D>) -> Result<Vector4<D>, ModelError> {
-        self.regular_field_of(chart, x, omega, rr, c::<D>(self.params().alpha), c::<D>(self.params().h))
+        self.regular_field_of(chart, x, omega, rr, &self.inputs())
     }
 
-    /// [`Swimmer::regular_field_with`] with the joint stiffness `alpha` and
-    /// the axial field `h` as (dual) scalars ([`Swimmer::body_rates_of`]).
-    pub fn regular_field_of<D: DualScalar>(&self, chart: &ExpChart, x: &Vector4<D>, omega: D, rr: &ReducedResistance<D>, alpha: D, h: D) -> Result<Vector4<D>, ModelError> {
+    /// [`Swimmer::regular_field_with`] with the [`super::swimmer::FieldInputs`]
+    /// `inp` (joint stiffness, axial field, `a_3` blend) as (dual) scalars
+    /// ([`Swimmer::body_rates_of`]).
+    pub fn regular_field_of<D: DualScalar>(&self, chart: &ExpChart, x: &Vector4<D>, omega: D, rr: &ReducedResistance<D>, inp: &super::swimmer::FieldInputs<D>) -> Result<Vector4<D>, ModelError> {
         let u = Vector3::new(x[0], x[1], x[2]);
         // Q = Q_0 exp([u]) and J_r^{-1}(u) share their coefficients.
         let (e, jinv) = so3_exp_and_right_jacobian_inv(&u);
         let q = chart.base.map(c::<D>) * e;
-        let r = self.body_rates_of(rr, &q, x[3], omega, alpha, h)?;
+        let r = self.body_rates_of(rr, &q, x[3], omega, inp)?;
         let ud = jinv * r.w_rel;
         Ok(Vector4::new(ud[0], ud[1], ud[2], r.delta_dot))
     }

@@ -41,6 +41,21 @@ pub struct BodyRates<D: DualScalar> {
     pub v_body: Vector3<D>,
 }
 
+/// The inputs of the field that two-parameter problems vary, as (dual)
+/// scalars ([`Swimmer::body_rates_of`], [`Swimmer::regular_field_of`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FieldInputs<D: DualScalar> {
+    /// Joint stiffness `alpha = k / (b m)`.
+    pub alpha: D,
+    /// Axial field component `h`.
+    pub h: D,
+    /// `Some(t)`: the frame-rotation coefficient blended between the
+    /// variants, `a_3(t) = (1 - t) a_3^fp + t a_3^printed` (`a_4 = -a_3/2`
+    /// still; `t = 0` first principles, `t = 1` printed), in place of the
+    /// model's variant; `None`: the variant's own.
+    pub a3_blend: Option<D>,
+}
+
 impl Swimmer {
     /// A model; fails on invalid parameters.
     pub fn new(params: Params, variant: ModelVariant) -> Result<Self, ModelError> {
@@ -74,6 +89,11 @@ impl Swimmer {
             .ok_or(ModelError::Singular { reason: "translational resistance R_vv" })
     }
 
+    /// The model's own [`FieldInputs`] as constants.
+    pub fn inputs<D: DualScalar>(&self) -> FieldInputs<D> {
+        FieldInputs { alpha: c::<D>(self.params.alpha), h: c::<D>(self.params.h), a3_blend: None }
+    }
+
     /// Generalised forcing `F(Q, delta) = (x' x Q^T b_rot, -alpha delta)`.
     pub fn forcing<D: DualScalar>(&self, q: &Matrix3<D>, delta: D) -> Vector4<D> {
         self.forcing_of(q, delta, c::<D>(self.params.alpha), c::<D>(self.params.h))
@@ -90,9 +110,20 @@ impl Swimmer {
 
     /// The frame-rotation coupling `R_rot(delta)` (equal to `R'` for first principles).
     pub fn rotation_coupling<D: DualScalar>(&self, rr: &ReducedResistance<D>, delta: D) -> SMatrix<D, 4, 4> {
+        self.rotation_coupling_of(rr, delta, None)
+    }
+
+    /// [`Swimmer::rotation_coupling`] with `a_3` blended
+    /// ([`FieldInputs::a3_blend`]) in place of the variant's, if given.
+    pub fn rotation_coupling_of<D: DualScalar>(&self, rr: &ReducedResistance<D>, delta: D, a3_blend: Option<D>) -> SMatrix<D, 4, 4> {
         let mut m = rr.rotational;
-        if self.variant != ModelVariant::FirstPrinciples {
-            let s = self.variant.rotation_scale(delta);
+        let s = match a3_blend {
+            // a_3(t) / a_3^fp = 1 + t (a_3^printed / a_3^fp - 1)
+            Some(t) => Some(t * (ModelVariant::PaperPrinted.rotation_scale(delta) - 1.0) + 1.0),
+            None if self.variant != ModelVariant::FirstPrinciples => Some(self.variant.rotation_scale(delta)),
+            None => None,
+        };
+        if let Some(s) = s {
             m[(2, 2)] *= s;
             m[(3, 2)] *= s;
         }
@@ -108,14 +139,14 @@ impl Swimmer {
     /// [`Swimmer::body_rhs`] at a frequency `omega` given as a (dual) scalar,
     /// so that derivatives with respect to `omega` come out exactly.
     pub fn body_rhs_at<D: DualScalar>(&self, rr: &ReducedResistance<D>, q: &Matrix3<D>, delta: D, omega: D) -> Vector4<D> {
-        self.body_rhs_of(rr, q, delta, omega, c::<D>(self.params.alpha), c::<D>(self.params.h))
+        self.body_rhs_of(rr, q, delta, omega, &self.inputs())
     }
 
-    /// [`Swimmer::body_rhs_at`] with `alpha` and `h` as (dual) scalars ([`Swimmer::forcing_of`]).
-    pub fn body_rhs_of<D: DualScalar>(&self, rr: &ReducedResistance<D>, q: &Matrix3<D>, delta: D, omega: D, alpha: D, h: D) -> Vector4<D> {
+    /// [`Swimmer::body_rhs_at`] with the [`FieldInputs`] `inp` in place of the model's own.
+    pub fn body_rhs_of<D: DualScalar>(&self, rr: &ReducedResistance<D>, q: &Matrix3<D>, delta: D, omega: D, inp: &FieldInputs<D>) -> Vector4<D> {
         let n = Vector3::new(q[(2, 0)], q[(2, 1)], q[(2, 2)]) * omega;
-        let rot = self.rotation_coupling(rr, delta) * Vector4::new(n[0], n[1], n[2], D::zero());
-        self.forcing_of(q, delta, alpha, h) - rot
+        let rot = self.rotation_coupling_of(rr, delta, inp.a3_blend) * Vector4::new(n[0], n[1], n[2], D::zero());
+        self.forcing_of(q, delta, inp.alpha, inp.h) - rot
     }
 
     /// Rates at orientation `q` (relative to the rotating frame) and joint
@@ -139,20 +170,19 @@ impl Swimmer {
     /// `delta` (e.g. [`ReducedResistance::new_of`] with the tail length as a
     /// dual number), in place of the model's own.
     pub fn body_rates_with<D: DualScalar>(&self, rr: &ReducedResistance<D>, q: &Matrix3<D>, delta: D, omega: D) -> Result<BodyRates<D>, ModelError> {
-        self.body_rates_of(rr, q, delta, omega, c::<D>(self.params.alpha), c::<D>(self.params.h))
+        self.body_rates_of(rr, q, delta, omega, &self.inputs())
     }
 
-    /// [`Swimmer::body_rates_with`] with `alpha` and `h` as (dual) scalars
-    /// in place of the model's own (derivatives in them come out exactly).
-    #[allow(clippy::too_many_arguments)]
-    pub fn body_rates_of<D: DualScalar>(&self, rr: &ReducedResistance<D>, q: &Matrix3<D>, delta: D, omega: D, alpha: D, h: D) -> Result<BodyRates<D>, ModelError> {
+    /// [`Swimmer::body_rates_with`] with the [`FieldInputs`] `inp` (as dual
+    /// scalars) in place of the model's own: derivatives in them come out exactly.
+    pub fn body_rates_of<D: DualScalar>(&self, rr: &ReducedResistance<D>, q: &Matrix3<D>, delta: D, omega: D, inp: &FieldInputs<D>) -> Result<BodyRates<D>, ModelError> {
         check_finite("omega", omega.re())?;
         for v in q.iter() {
             check_finite("orientation", v.re())?;
         }
         check_finite("delta", delta.re())?;
         super::error::check_rotation(&q.map(|v| v.re()))?;
-        let rhs = self.body_rhs_of(rr, q, delta, omega, alpha, h);
+        let rhs = self.body_rhs_of(rr, q, delta, omega, inp);
         let x: SVector<D, 4> = solve_rotational(&rr.rotational, &rhs)
             .ok_or(ModelError::Singular { reason: "rotational resistance R' (aligned links with d_t = 0?)" })?;
         let w_rel = Vector3::new(x[0], x[1], x[2]);
@@ -164,7 +194,7 @@ impl Swimmer {
             return Err(ModelError::OutOfRange {
                 quantity: "a body rate",
                 value,
-                inputs: format!("alpha = {:e}, omega = {:e}, h = {:e}, delta = {:e}", alpha.re(), omega.re(), h.re(), delta.re()),
+                inputs: format!("alpha = {:e}, omega = {:e}, h = {:e}, delta = {:e}", inp.alpha.re(), omega.re(), inp.h.re(), delta.re()),
                 hint: "the parameters are too large for double precision",
             });
         }

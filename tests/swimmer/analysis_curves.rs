@@ -532,3 +532,51 @@ fn cli_curve_physical_eta_json() {
     assert_ne!(code, 0);
     assert_eq!(err.trim().lines().count(), 1, "{err}");
 }
+
+/// The printed model's Hopf step-out (paper's simplified swimmer, alpha =
+/// 0.4) continued through the a_3 homotopy towards first principles: at
+/// t = 1 it is the printed model's one-parameter step-out; at t = 0.75,
+/// 0.5, 0.25 the one-parameter engine (continuation in ln omega at fixed t
+/// with Hopf detection, each run started at the previous t's Hopf state)
+/// locates the same Hopf points to 1e-7; l1 < 0 all along (no generalised
+/// Hopf point, no codimension-two point at all), and the Hopf point leaves
+/// to omega = infinity as t -> 0 like omega_s(1) / sqrt(t) (within 2 %),
+/// consistent with the first-principles model having no step-out.
+#[test]
+fn a3_homotopy_the_hopf_step_out_arrives_from_infinite_frequency() {
+    use nanoswim::analysis::{a3_homotopy, CurveParam, SwimmerProblem2};
+    use nanoswim::continuation::codim2::Freeze;
+    use nanoswim::continuation::{continuation, BifurcationKind, ContinuationSettings};
+    let sw = swimmer(0.4, ModelVariant::PaperPrinted);
+    let ts = [0.25, 0.5, 0.75, 1.0];
+    let c = a3_homotopy(&sw, &ts, 500.0).unwrap();
+    eprintln!("a3 homotopy: {} points, at {:?}, limit {:?}", c.points.len(), c.at.iter().map(|p| (p.value, p.omega, p.l1)).collect::<Vec<_>>(), c.search_limit);
+    assert!(c.special.is_empty(), "{:?}", c.special);
+    assert!(c.points.iter().all(|p| p.kind == "hopf" && p.l1.unwrap() < 0.0));
+    assert_eq!(c.at.len(), ts.len());
+    let d = bifurcation_diagram(&sw, &DiagramSettings::default()).unwrap();
+    let StepOut::Hopf { omega: w1, .. } = d.step_out else { panic!("{:?}", d.step_out) };
+    let at1 = c.at.iter().find(|p| (p.value - 1.0).abs() < 1e-12).unwrap();
+    assert!((at1.omega - w1).abs() <= 1e-7 * w1, "{} vs {w1}", at1.omega);
+    // one-parameter runs at fixed t, chained down from the printed Hopf point
+    let bif = d.stable_helical().unwrap().branch.bifurcations.iter().filter(|b| b.kind == BifurcationKind::Hopf).min_by(|a, b| (a.point.omega - w1).abs().total_cmp(&(b.point.omega - w1).abs())).unwrap().clone();
+    let problem = SwimmerProblem2::with_param(&sw, CurveParam::A3, bif.chart).unwrap();
+    let (mut x, mut w) = (bif.raw.x, bif.raw.p);
+    for t in [0.75, 0.5, 0.25] {
+        let frozen = Freeze::first(&problem, t);
+        let cs = ContinuationSettings { p_min: w.ln() - 0.01, p_max: w.ln() + 1.0, ds: 0.01, ds_max: 0.05, ..Default::default() };
+        let branch = continuation(&frozen, &x, w.ln(), cs).unwrap();
+        let h = branch.bifurcations.iter().find(|b| b.kind == BifurcationKind::Hopf).unwrap_or_else(|| panic!("t {t}: no Hopf point"));
+        let wh = h.p.exp();
+        let on_curve = c.at.iter().find(|p| (p.value - t).abs() < 1e-12).unwrap();
+        assert!((on_curve.omega - wh).abs() <= 1e-7 * wh, "t {t}: curve {} vs one-parameter {wh}", on_curve.omega);
+        (x, w) = (h.x, wh);
+    }
+    // towards t = 0: omega_s sqrt(t) -> omega_s(1)
+    let last = c.points.iter().min_by(|a, b| a.value.total_cmp(&b.value)).unwrap();
+    assert!(last.omega > 500.0 && c.search_limit.as_ref().is_some_and(|(_, r)| r.contains("omega")), "{last:?} {:?}", c.search_limit);
+    assert!((last.omega * last.value.sqrt() / w1 - 1.0).abs() < 0.02, "{last:?}");
+    // the first-principles model itself has no step-out
+    let fp = bifurcation_diagram(&swimmer(0.4, ModelVariant::FirstPrinciples), &DiagramSettings::default()).unwrap();
+    assert!(matches!(fp.step_out, StepOut::NotFound { .. }), "{:?}", fp.step_out);
+}
