@@ -32,6 +32,22 @@ impl Problem for Nested<'_, '_> {
     }
 }
 
+/// `STEPS` steps of the engine alone on an augmented system (no test
+/// functions, no border refresh).
+fn engine_steps<P: Problem<N = Dyn>>(c: &mut Criterion, name: &str, problem: &P, z0: &DVector<f64>, p2: f64, cs: &ContinuationSettings) {
+    c.bench_function(name, |b| {
+        b.iter_batched(
+            || Continuation::new(problem, z0, p2, cs.clone()).unwrap(),
+            |mut it| {
+                for _ in 0..=STEPS {
+                    black_box(it.next_point().unwrap().unwrap().p);
+                }
+            },
+            BatchSize::SmallInput,
+        )
+    });
+}
+
 fn bench(c: &mut Criterion) {
     let alpha = 0.4;
     let sw = Swimmer::new(Params::paper_simplified(alpha, 1.0).unwrap(), ModelVariant::PaperPrinted).unwrap();
@@ -60,33 +76,12 @@ fn bench(c: &mut Criterion) {
     c.bench_function("hopf system Jacobian, closed form (swimmer)", |b| b.iter(|| black_box(sys.linearize(black_box(&z0), start.p2).fx[(4, 0)])));
     let nested = Nested(&sys);
     c.bench_function("hopf system Jacobian, nested dual sweeps (swimmer)", |b| b.iter(|| black_box(linearize_sweeps(&nested, black_box(&z0), start.p2).fx[(4, 0)])));
-    // the engine alone on the augmented system (no test functions, no border refresh)
     let cs = ContinuationSettings {
         detect: Detection { stability: false, fold: false, branch_point: false, hopf: false },
         ..s.continuation.clone()
     };
-    c.bench_function("hopf system, 10 engine steps, closed-form Jacobian", |b| {
-        b.iter_batched(
-            || Continuation::new(&sys, &z0, start.p2, cs.clone()).unwrap(),
-            |mut it| {
-                for _ in 0..=STEPS {
-                    black_box(it.next_point().unwrap().unwrap().p);
-                }
-            },
-            BatchSize::SmallInput,
-        )
-    });
-    c.bench_function("hopf system, 10 engine steps, nested dual Jacobian", |b| {
-        b.iter_batched(
-            || Continuation::new(&nested, &z0, start.p2, cs.clone()).unwrap(),
-            |mut it| {
-                for _ in 0..=STEPS {
-                    black_box(it.next_point().unwrap().unwrap().p);
-                }
-            },
-            BatchSize::SmallInput,
-        )
-    });
+    engine_steps(c, "hopf system, 10 engine steps, closed-form Jacobian", &sys, &z0, start.p2, &cs);
+    engine_steps(c, "hopf system, 10 engine steps, nested dual Jacobian", &nested, &z0, start.p2, &cs);
     for (name, lyap) in [("hopf curve, 10 steps (swimmer, with l1)", true), ("hopf curve, 10 steps (swimmer, no codim-2 tests)", false)] {
         let mut st = s.clone();
         st.lyapunov = lyap;
