@@ -372,6 +372,12 @@ fn docs_codim2_numbers() {
     for (p, f) in c.curve.at.iter().zip(&c.at_f_hz) {
         lines.push_str(&format!("| {:.3e} | {:.4} | {:.3} | {} |\n", p.value, p.omega, f, p.kind));
     }
+    // physical: the step-out over eta (spheroid tail) in Hz
+    let c = physical_step_out_curve(&pp, ModelVariant::FirstPrinciples, PhysicalParam::Eta, 0.4, 3.0, &[0.5, 1.0, 1.6, 2.5]).unwrap();
+    assert!(c.curve.search_limit.is_none() && c.curve.points.iter().all(|p| p.kind == "fold"), "{:?}", c.curve.search_limit);
+    for (p, f) in c.curve.at.iter().zip(&c.at_f_hz) {
+        lines.push_str(&format!("| {:.2} | {:.4} | {:.3} | {} |\n", p.value, p.omega, f, p.kind));
+    }
     // the drag homotopy
     let sph = pp.to_params(1.0).unwrap().drag;
     let sw = Swimmer::new(Params::slender(pp.alpha(), 1.0, 1.0, 0.0).unwrap(), ModelVariant::PaperPrinted).unwrap();
@@ -383,6 +389,11 @@ fn docs_codim2_numbers() {
     lines.push_str(&format!("* s = 0: Hopf at omega = {:.3} ({:.2} Hz)\n", h0.omega, u.hz(h0.omega)));
     lines.push_str(&format!("* s = 1: fold at omega = {:.3} ({:.2} Hz)\n", f1.omega, u.hz(f1.omega)));
     lines.push_str(&format!("* the Hopf curve turns back at s = {:.4}, omega = {:.2} ({:.2} Hz), where d_t = {:.2e}\n", t.s, t.omega, u.hz(t.omega), t.s * sph.tail.d_t));
+    // the a_3 homotopy of the printed model's Hopf step-out (alpha = 0.4)
+    let c = nanoswim::analysis::a3_homotopy(&swimmer(0.4, ModelVariant::PaperPrinted), &[0.25, 0.5, 0.75, 1.0], 500.0).unwrap();
+    for p in c.at.iter().rev() {
+        lines.push_str(&format!("| {:.2} | {:.3} | {:.3e} |\n", p.value, p.omega, p.l1.unwrap()));
+    }
     eprintln!("{lines}");
     quotes_codim2(&lines);
 }
@@ -411,4 +422,166 @@ fn cli_curve_physical_and_drag_json() {
         assert_ne!(code, 0);
         assert_eq!(err.trim().lines().count(), 1, "{err}");
     }
+}
+
+/// The closed-form Jacobian of the swimmer's augmented systems (the
+/// printed model's Hopf system in (ln omega, ln alpha), the fold system in
+/// (ln omega, ln eta), the symmetric branch-point system of omega_0) against
+/// the nested dual-number sweeps through their residuals.
+#[test]
+fn swimmer_augmented_jacobian_closed_form_matches_nested_duals() {
+    use nanoswim::analysis::{CurveParam, SwimmerProblem2};
+    use nanoswim::continuation::codim2::{CurveKind, CurveSystem};
+    use nanoswim::continuation::derivatives::linearize_sweeps;
+    use nanoswim::continuation::{BifurcationKind, Problem};
+    let sw = swimmer(0.4, ModelVariant::PaperPrinted);
+    let d = bifurcation_diagram(&sw, &DiagramSettings::default()).unwrap();
+    let bif = d.stable_helical().unwrap().branch.bifurcations.iter().find(|b| b.kind == BifurcationKind::Hopf).unwrap().clone();
+    let w = bif.hopf.unwrap().omega;
+    let x = bif.raw.x;
+    let check = |sys: &CurveSystem<'_, SwimmerProblem2>, z: Vec<f64>, p2: f64| {
+        let z0 = nalgebra::DVector::from_vec(z);
+        assert!(sys.init_borders(z0.as_slice(), p2));
+        // off the curve: perturb every unknown
+        let z = z0.map_with_location(|i, _, v| v + 1e-3 * (1.0 + i as f64));
+        let exact = sys.linearize(&z, p2 + 1e-3);
+        let nested = linearize_sweeps(sys, &z, p2 + 1e-3);
+        let scale = nested.fx.amax().max(nested.fp.amax());
+        let err = (&exact.f - &nested.f).amax().max((&exact.fx - &nested.fx).amax()).max((&exact.fp - &nested.fp).amax());
+        assert!(err <= 1e-10 * scale, "{:?}: {err:e} vs scale {scale}", sys.kind());
+    };
+    let alpha = SwimmerProblem2::new(&sw, bif.chart).unwrap();
+    let hopf = CurveSystem::new(&alpha, CurveKind::Hopf).unwrap();
+    check(&hopf, vec![x[0], x[1], x[2], x[3], w, bif.raw.p.ln()], 0.4f64.ln());
+    let eta = SwimmerProblem2::with_param(&sw, CurveParam::Eta, bif.chart).unwrap();
+    let fold = CurveSystem::new(&eta, CurveKind::Fold).unwrap();
+    check(&fold, vec![x[0], x[1], x[2], x[3], bif.raw.p.ln()], 0.0);
+    let bp = CurveSystem::symmetric(&alpha, vec![2, 3], vec![0, 1]).unwrap();
+    check(&bp, vec![x[2], x[3], bif.raw.p.ln()], 0.4f64.ln());
+}
+
+/// The physical swimmer's step-out (spheroid drag, a fold at the nominal
+/// parameters) continued over the tail length ratio eta in Hz: each
+/// requested point against the one-parameter diagram of the swimmer with
+/// that tail (`l_2 = eta l_1`, spheroid drag from `PhysicalParams`) to 1e-7.
+#[test]
+fn physical_step_out_over_eta_with_spheroid_drag_matches_one_parameter_runs() {
+    use nanoswim::analysis::{physical_step_out_curve, PhysicalParam};
+    use nanoswim::model::PhysicalParams;
+    let pp = PhysicalParams::paper_nominal();
+    let eta0 = pp.l2 / pp.l1;
+    let etas = [0.5, eta0, 1.6, 2.5];
+    let c = physical_step_out_curve(&pp, ModelVariant::PaperPrinted, PhysicalParam::Eta, 0.4, 3.0, &etas).unwrap();
+    eprintln!("eta curve: {} points, at {:?}, special {:?}, limit {:?}", c.curve.points.len(), c.curve.at.iter().zip(&c.at_f_hz).map(|(p, f)| (p.value, p.omega, *f, p.kind)).collect::<Vec<_>>(), c.curve.special, c.curve.search_limit);
+    assert_eq!(c.curve.at.len(), etas.len());
+    for ((p, f), e) in c.curve.at.iter().zip(&c.at_f_hz).zip(etas) {
+        assert!((p.value - e).abs() <= 1e-9 * e);
+        let q = PhysicalParam::Eta.set(&pp, e);
+        let sw = Swimmer::new(q.to_params(1.0).unwrap(), ModelVariant::PaperPrinted).unwrap();
+        let d = bifurcation_diagram(&sw, &DiagramSettings::default()).unwrap();
+        let (kind, w) = match d.step_out {
+            StepOut::Fold { omega, .. } => ("fold", omega),
+            StepOut::Hopf { omega, .. } => ("hopf", omega),
+            other => panic!("eta {e}: {other:?}"),
+        };
+        assert_eq!(p.kind, kind, "eta {e}");
+        let fz = q.units().unwrap().hz(w);
+        assert!((f - fz).abs() <= 1e-7 * fz, "eta {e}: {f} Hz vs one-parameter {fz} Hz");
+    }
+    // the nominal swimmer steps out by a fold at 14.71 Hz
+    let nominal = &c.at_f_hz[1];
+    assert!((nominal - 14.71).abs() < 0.005, "{nominal}");
+}
+
+/// The spheroid drag in dual numbers: its derivative in the length against
+/// a central difference of the f64 formula (step 1e-5 relative, error
+/// O(h^2) ~ 1e-10), for a slender (e > 0.5) and a nearly spherical link
+/// (e < 0.5, the series branch).
+#[test]
+fn spheroid_drag_of_a_dual_length_matches_differences_of_the_formula() {
+    use nanoswim::model::physical::{spheroid_drag, spheroid_drag_of};
+    use num_dual::Dual64;
+    for (l, r) in [(2e-6, 1e-7), (2e-6, 0.95e-6)] {
+        let d = spheroid_drag_of(1e-3, Dual64::new(l, 1.0), r);
+        let h = 1e-5 * l;
+        let (p, m) = (spheroid_drag(1e-3, l + h, r), spheroid_drag(1e-3, l - h, r));
+        for (dual, fd) in [(d.c_t, (p.c_t - m.c_t) / (2.0 * h)), (d.c_n, (p.c_n - m.c_n) / (2.0 * h)), (d.d_t, (p.d_t - m.d_t) / (2.0 * h)), (d.d_n, (p.d_n - m.d_n) / (2.0 * h))] {
+            assert!((dual.eps - fd).abs() <= 1e-7 * fd.abs(), "l {l} r {r}: {} vs {fd}", dual.eps);
+        }
+        let s = spheroid_drag(1e-3, l, r);
+        for (a, b) in [(d.c_t.re, s.c_t), (d.c_n.re, s.c_n), (d.d_t.re, s.d_t), (d.d_n.re, s.d_n)] {
+            assert!((a - b).abs() <= 1e-14 * b.abs(), "{a} vs {b}");
+        }
+    }
+}
+
+/// `curve step-out --param eta --physical`: the physical swimmer's fold over
+/// the tail length; the point at eta = 1.5 against the one-parameter
+/// diagram of that swimmer, and `--physical` with another parameter refused.
+#[test]
+fn cli_curve_physical_eta_json() {
+    use nanoswim::analysis::PhysicalParam;
+    use nanoswim::model::PhysicalParams;
+    let (code, out, err) = cli::run(&["curve", "step-out", "--param", "eta", "--physical", "--from", "0.5", "--to", "2", "--at", "1.5", "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let at = &v["at"][0];
+    assert_eq!(at["type"], "fold");
+    let q = PhysicalParam::Eta.set(&PhysicalParams::paper_nominal(), 1.5);
+    let d = bifurcation_diagram(&Swimmer::first_principles(q.to_params(1.0).unwrap()).unwrap(), &DiagramSettings::default()).unwrap();
+    let StepOut::Fold { omega, .. } = d.step_out else { panic!("{:?}", d.step_out) };
+    let fz = q.units().unwrap().hz(omega);
+    let f = at["f_hz"].as_f64().unwrap();
+    assert!((f - fz).abs() <= 1e-7 * fz, "{f} Hz vs one-parameter {fz} Hz");
+    let (code, _, err) = cli::run(&["curve", "step-out", "--param", "alpha", "--physical", "--from", "0.5", "--to", "2", "--json"]);
+    assert_ne!(code, 0);
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+}
+
+/// The printed model's Hopf step-out (paper's simplified swimmer, alpha =
+/// 0.4) continued through the a_3 homotopy towards first principles: at
+/// t = 1 it is the printed model's one-parameter step-out; at t = 0.75,
+/// 0.5, 0.25 the one-parameter engine (continuation in ln omega at fixed t
+/// with Hopf detection, each run started at the previous t's Hopf state)
+/// locates the same Hopf points to 1e-7; l1 < 0 all along (no generalised
+/// Hopf point, no codimension-two point at all), and the Hopf point leaves
+/// to omega = infinity as t -> 0 like omega_s(1) / sqrt(t) (within 2 %),
+/// consistent with the first-principles model having no step-out.
+#[test]
+fn a3_homotopy_the_hopf_step_out_arrives_from_infinite_frequency() {
+    use nanoswim::analysis::{a3_homotopy, CurveParam, SwimmerProblem2};
+    use nanoswim::continuation::codim2::Freeze;
+    use nanoswim::continuation::{continuation, BifurcationKind, ContinuationSettings};
+    let sw = swimmer(0.4, ModelVariant::PaperPrinted);
+    let ts = [0.25, 0.5, 0.75, 1.0];
+    let c = a3_homotopy(&sw, &ts, 500.0).unwrap();
+    eprintln!("a3 homotopy: {} points, at {:?}, limit {:?}", c.points.len(), c.at.iter().map(|p| (p.value, p.omega, p.l1)).collect::<Vec<_>>(), c.search_limit);
+    assert!(c.special.is_empty(), "{:?}", c.special);
+    assert!(c.points.iter().all(|p| p.kind == "hopf" && p.l1.unwrap() < 0.0));
+    assert_eq!(c.at.len(), ts.len());
+    let d = bifurcation_diagram(&sw, &DiagramSettings::default()).unwrap();
+    let StepOut::Hopf { omega: w1, .. } = d.step_out else { panic!("{:?}", d.step_out) };
+    let at1 = c.at.iter().find(|p| (p.value - 1.0).abs() < 1e-12).unwrap();
+    assert!((at1.omega - w1).abs() <= 1e-7 * w1, "{} vs {w1}", at1.omega);
+    // one-parameter runs at fixed t, chained down from the printed Hopf point
+    let bif = d.stable_helical().unwrap().branch.bifurcations.iter().filter(|b| b.kind == BifurcationKind::Hopf).min_by(|a, b| (a.point.omega - w1).abs().total_cmp(&(b.point.omega - w1).abs())).unwrap().clone();
+    let problem = SwimmerProblem2::with_param(&sw, CurveParam::A3, bif.chart).unwrap();
+    let (mut x, mut w) = (bif.raw.x, bif.raw.p);
+    for t in [0.75, 0.5, 0.25] {
+        let frozen = Freeze::first(&problem, t);
+        let cs = ContinuationSettings { p_min: w.ln() - 0.01, p_max: w.ln() + 1.0, ds: 0.01, ds_max: 0.05, ..Default::default() };
+        let branch = continuation(&frozen, &x, w.ln(), cs).unwrap();
+        let h = branch.bifurcations.iter().find(|b| b.kind == BifurcationKind::Hopf).unwrap_or_else(|| panic!("t {t}: no Hopf point"));
+        let wh = h.p.exp();
+        let on_curve = c.at.iter().find(|p| (p.value - t).abs() < 1e-12).unwrap();
+        assert!((on_curve.omega - wh).abs() <= 1e-7 * wh, "t {t}: curve {} vs one-parameter {wh}", on_curve.omega);
+        (x, w) = (h.x, wh);
+    }
+    // towards t = 0: omega_s sqrt(t) -> omega_s(1)
+    let last = c.points.iter().min_by(|a, b| a.value.total_cmp(&b.value)).unwrap();
+    assert!(last.omega > 500.0 && c.search_limit.as_ref().is_some_and(|(_, r)| r.contains("omega")), "{last:?} {:?}", c.search_limit);
+    assert!((last.omega * last.value.sqrt() / w1 - 1.0).abs() < 0.02, "{last:?}");
+    // the first-principles model itself has no step-out
+    let fp = bifurcation_diagram(&swimmer(0.4, ModelVariant::FirstPrinciples), &DiagramSettings::default()).unwrap();
+    assert!(matches!(fp.step_out, StepOut::NotFound { .. }), "{:?}", fp.step_out);
 }
