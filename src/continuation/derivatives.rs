@@ -35,9 +35,7 @@ where
 {
     /// `true` if every entry of `f`, `f_x`, `f_p` is finite.
     pub fn is_finite(&self) -> bool {
-        self.f.iter().all(|v| v.is_finite())
-            && self.fx.iter().all(|v| v.is_finite())
-            && self.fp.iter().all(|v| v.is_finite())
+        self.f.as_slice().iter().chain(self.fx.as_slice()).chain(self.fp.as_slice()).all(|v| v.is_finite())
     }
 }
 

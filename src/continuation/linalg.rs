@@ -17,7 +17,6 @@ where
     lu: OMatrix<f64, D, D>,
     perm: OVector<usize, D>,
     sign: f64,
-    log_abs_det: f64,
 }
 
 impl<D: Dim> Lu<D>
@@ -30,7 +29,7 @@ where
     pub fn new(mut a: OMatrix<f64, D, D>, context: &'static str) -> Result<Self> {
         let n = a.nrows();
         let mut scale = 0.0f64;
-        for v in a.iter() {
+        for v in a.as_slice() {
             if !v.is_finite() {
                 return Err(ContinuationError::NonFinite { context });
             }
@@ -40,17 +39,19 @@ where
         let (rows, _) = a.shape_generic();
         let mut perm = OVector::<usize, D>::from_iterator_generic(rows, U1, 0..n);
         let mut sign = 1.0;
-        let mut log_abs_det = 0.0;
         if scale == 0.0 {
             return Err(ContinuationError::SingularJacobian { context });
         }
+        // column-major storage: entry (i, j) at i + j n
+        let m = a.as_mut_slice();
         for k in 0..n {
+            let (left, right) = m.split_at_mut((k + 1) * n);
+            let colk = &mut left[k * n..];
             let mut piv = k;
-            let mut best = a[(k, k)].abs();
-            for i in k + 1..n {
-                let v = a[(i, k)].abs();
-                if v > best {
-                    best = v;
+            let mut best = colk[k].abs();
+            for (i, v) in colk.iter().enumerate().skip(k + 1) {
+                if v.abs() > best {
+                    best = v.abs();
                     piv = i;
                 }
             }
@@ -58,53 +59,57 @@ where
                 return Err(ContinuationError::SingularJacobian { context });
             }
             if piv != k {
-                a.swap_rows(piv, k);
+                for col in left.chunks_exact_mut(n).chain(right.chunks_exact_mut(n)) {
+                    col.swap(piv, k);
+                }
                 perm.swap_rows(piv, k);
                 sign = -sign;
             }
-            let pivot = a[(k, k)];
+            let colk = &mut left[k * n..];
+            let pivot = colk[k];
             if pivot < 0.0 {
                 sign = -sign;
             }
-            log_abs_det += pivot.abs().ln();
             let inv = 1.0 / pivot;
-            for i in k + 1..n {
-                a[(i, k)] *= inv;
+            for v in colk[k + 1..].iter_mut() {
+                *v *= inv;
             }
-            for j in k + 1..n {
-                let akj = a[(k, j)];
+            let lk = &colk[k + 1..];
+            for colj in right.chunks_exact_mut(n) {
+                let akj = colj[k];
                 if akj != 0.0 {
-                    for i in k + 1..n {
-                        let lik = a[(i, k)];
-                        a[(i, j)] -= lik * akj;
+                    for (v, l) in colj[k + 1..].iter_mut().zip(lk) {
+                        *v -= l * akj;
                     }
                 }
             }
         }
-        Ok(Lu { lu: a, perm, sign, log_abs_det })
+        Ok(Lu { lu: a, perm, sign })
     }
 
     /// Solve `A y = b`.
     pub fn solve(&self, b: &OVector<f64, D>) -> OVector<f64, D> {
         let n = self.lu.nrows();
         let mut y = b.clone();
-        for i in 0..n {
-            y[i] = b[self.perm[i]];
+        let lu = self.lu.as_slice();
+        let ys = y.as_mut_slice();
+        for (yi, &pi) in ys.iter_mut().zip(self.perm.iter()) {
+            *yi = b[pi];
         }
-        for j in 0..n {
-            let yj = y[j];
+        for (j, col) in lu.chunks_exact(n).enumerate() {
+            let yj = ys[j];
             if yj != 0.0 {
-                for i in j + 1..n {
-                    y[i] -= self.lu[(i, j)] * yj;
+                for (v, l) in ys[j + 1..].iter_mut().zip(&col[j + 1..]) {
+                    *v -= l * yj;
                 }
             }
         }
-        for j in (0..n).rev() {
-            y[j] /= self.lu[(j, j)];
-            let yj = y[j];
+        for (j, col) in lu.chunks_exact(n).enumerate().rev() {
+            ys[j] /= col[j];
+            let yj = ys[j];
             if yj != 0.0 {
-                for i in 0..j {
-                    y[i] -= self.lu[(i, j)] * yj;
+                for (v, u) in ys[..j].iter_mut().zip(&col[..j]) {
+                    *v -= u * yj;
                 }
             }
         }
@@ -141,9 +146,9 @@ where
         self.sign
     }
 
-    /// `ln |det A|`.
+    /// `ln |det A|` (`Σ ln |u_kk|` over the pivots, computed on request).
     pub fn log_abs_det(&self) -> f64 {
-        self.log_abs_det
+        (0..self.lu.nrows()).fold(0.0, |s, k| s + self.lu[(k, k)].abs().ln())
     }
 }
 

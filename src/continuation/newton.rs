@@ -357,14 +357,15 @@ where
         x = xn;
         p = pn;
         prev_rel = rel;
-        f = problem.residual(&x, p);
-        if f.iter().any(|v| !v.is_finite()) {
-            return None;
-        }
         if rel <= s.newton_tol {
-            if max_abs(&f) <= s.residual_tol * scale {
-                let lin = solver.linearize(problem, &x, p);
-                if !B::is_finite(&lin) || !residual_ok_with(&*solver, &lin, &x, p, s) {
+            // converged in z: the linearisation there (needed for the
+            // tangent anyway) supplies f, the residual's bit for bit
+            let lin = solver.linearize(problem, &x, p);
+            if !B::is_finite(&lin) {
+                return None;
+            }
+            if max_abs(B::f(&lin)) <= s.residual_tol * scale {
+                if !residual_ok_with(&*solver, &lin, &x, p, s) {
                     return None;
                 }
                 let iterations = (jacobians + (usize::BITS - (updates - 1).leading_zeros()) as usize).max(1);
@@ -374,6 +375,10 @@ where
             }
             // converged in z but not in f (round-off next to a singular
             // bordered matrix): leave it to Newton's stall test
+            return None;
+        }
+        f = problem.residual(&x, p);
+        if f.iter().any(|v| !v.is_finite()) {
             return None;
         }
         g = w.dot(tx, tp, &(&x - x_pred), p - p_pred);

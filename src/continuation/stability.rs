@@ -39,7 +39,7 @@ pub fn stability<N: StateDim>(a: &OMatrix<f64, N, N>, tol: f64) -> Result<Stabil
 where
     DefaultAllocator: DimAllocator<N>,
 {
-    if a.iter().any(|v| !v.is_finite()) {
+    if a.as_slice().iter().any(|v| !v.is_finite()) {
         return Err(ContinuationError::NonFinite { context: "stability Jacobian" });
     }
     let eigenvalues = N::eigenvalues(a)?;
