@@ -1,9 +1,10 @@
 //! The engine on the swimmer (`SwimmerProblem`, alpha = 1, simplified
 //! parameters, first-principles variant): one continuation step with
 //! stability, one stability evaluation, the pieces of a step, and a whole
-//! helical branch from omega_0 to omega = 100 (default settings) and, continued
-//! in ln omega (`ParameterMap::Log`), to 100, 1000 and 1e4, stability and
-//! detection on.
+//! helical branch from omega_0 to omega = 100 continued in omega and, continued
+//! in ln omega (`ParameterMap::Log`), to 100, 1000 and 1e4 (iteration-count
+//! step control) and with the contraction step control to 1000 and 1e4,
+//! stability and detection on.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::{Const, Vector4};
@@ -17,9 +18,15 @@ fn setup() -> (Swimmer, ContinuationSettings, SwimmerBifurcation) {
     let sw = Swimmer::new(Params::paper_simplified(1.0, 0.1).unwrap(), ModelVariant::FirstPrinciples).unwrap();
     let ds = DiagramSettings::default();
     let d = bifurcation_diagram(&sw, &ds).unwrap();
-    let mut cs = ds.continuation.clone();
-    cs.p_min = 0.5 * ds.omega_start;
-    cs.p_max = ds.omega_max;
+    // the default diagram settings, stated: continuation in omega with the
+    // iteration-count step control (the branches below vary both)
+    let cs = ContinuationSettings {
+        p_min: 0.5 * ds.omega_start,
+        p_max: ds.omega_max,
+        parameter_map: ParameterMap::Linear,
+        step_control: StepControl::Iterations,
+        ..ds.continuation.clone()
+    };
     (sw, cs, d.omega_0.expect("omega_0"))
 }
 
@@ -80,7 +87,16 @@ fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("swimmer branch");
     g.sample_size(10).measurement_time(Duration::from_secs(5)).warm_up_time(Duration::from_secs(1));
     let log = ContinuationSettings { parameter_map: ParameterMap::Log, ..cs.clone() };
-    for (name, base, omega_max) in [("omega", &cs, 100.0), ("ln omega", &log, 100.0), ("ln omega", &log, 1000.0), ("ln omega", &log, 1e4)] {
+    let logc = ContinuationSettings { step_control: StepControl::Contraction, ..log.clone() };
+    let runs = [
+        ("omega", &cs, 100.0),
+        ("ln omega", &log, 100.0),
+        ("ln omega", &log, 1000.0),
+        ("ln omega", &log, 1e4),
+        ("ln omega, contraction control", &logc, 1000.0),
+        ("ln omega, contraction control", &logc, 1e4),
+    ];
+    for (name, base, omega_max) in runs {
         let cs = ContinuationSettings { p_max: omega_max, ..base.clone() };
         let n = continue_branch(&sw, bp.chart, start.clone(), &cs).unwrap().points.len();
         g.bench_function(format!("helical branch omega_0 -> {omega_max} in {name} (alpha = 1, {n} points)"), |b| {

@@ -33,7 +33,10 @@ where
             if !v.is_finite() {
                 return Err(ContinuationError::NonFinite { context });
             }
-            scale = scale.max(v.abs());
+            // finite entries: a plain comparison (no NaN handling of f64::max)
+            if v.abs() > scale {
+                scale = v.abs();
+            }
         }
         let threshold = 4.0 * (n as f64) * f64::EPSILON * scale;
         let (rows, _) = a.shape_generic();
