@@ -10,32 +10,12 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::{Const, Vector4};
 use nanoswim::analysis::*;
 use nanoswim::continuation::*;
-use nanoswim::model::*;
 use std::hint::black_box;
 use std::time::Duration;
 
-fn setup() -> (Swimmer, ContinuationSettings, SwimmerBifurcation) {
-    let sw = Swimmer::new(Params::paper_simplified(1.0, 0.1).unwrap(), ModelVariant::FirstPrinciples).unwrap();
-    let ds = DiagramSettings::default();
-    let d = bifurcation_diagram(&sw, &ds).unwrap();
-    // the default diagram settings, stated: continuation in omega with the
-    // iteration-count step control (the branches below vary both)
-    let cs = ContinuationSettings {
-        p_min: 0.5 * ds.omega_start,
-        p_max: ds.omega_max,
-        parameter_map: ParameterMap::Linear,
-        step_control: StepControl::Iterations,
-        ..ds.continuation.clone()
-    };
-    (sw, cs, d.omega_0.expect("omega_0"))
-}
-
-fn helical_start(sw: &Swimmer, cs: &ContinuationSettings, bp: &SwimmerBifurcation) -> (SwimmerProblem, StartPoint<Const<4>>) {
-    let problem = SwimmerProblem::new(*sw, bp.chart);
-    let st = switch_branch(&problem, &bp.raw, cs, Side::Positive).unwrap();
-    let st = if st.tangent_p < 0.0 { StartPoint { tangent_x: -st.tangent_x, tangent_p: -st.tangent_p, ..st } } else { st };
-    (problem, st)
-}
+#[path = "common/swimmer_setup.rs"]
+mod swimmer_setup;
+use swimmer_setup::{helical_start, setup};
 
 fn bench(c: &mut Criterion) {
     let (sw, cs, bp) = setup();

@@ -271,9 +271,11 @@ const CHORD_MAX_UPDATES: usize = 30;
 ///
 /// Accepted with the update and residual tests of the module documentation
 /// (at least one update is always computed, so the predictor itself is never
-/// accepted untested), then linearised afresh at the accepted point (the
-/// tangent, the stability and the test functions need that Jacobian anyway)
-/// and the residual test repeated with that Jacobian. `None` on any
+/// accepted untested): an iterate whose update passes the update test is
+/// linearised (the tangent, the stability and the test functions need that
+/// Jacobian anyway), and the residual test, with the scale of the chord's
+/// Jacobian and again with the new one's, reads `f` from that
+/// linearisation (no separate `f64` residual for the accepted iterate). `None` on any
 /// difficulty (non-finite values, a singular bordered matrix, no
 /// convergence): the caller falls back to full Newton. The reported
 /// `iterations` is the Newton-equivalent count `j + ⌈log₂ m⌉` (`j` new
