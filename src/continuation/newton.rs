@@ -361,7 +361,8 @@ where
         prev_rel = rel;
         if rel <= s.newton_tol {
             // converged in z: the linearisation there (needed for the
-            // tangent anyway) supplies f, the residual's bit for bit
+            // tangent anyway) supplies f (the residual's value; the same bits
+            // for the swimmer's hook, up to rounding for dual-number sweeps)
             let lin = solver.linearize(problem, &x, p);
             if !B::is_finite(&lin) {
                 return None;
