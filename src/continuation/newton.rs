@@ -271,9 +271,11 @@ const CHORD_MAX_UPDATES: usize = 30;
 ///
 /// Accepted with the update and residual tests of the module documentation
 /// (at least one update is always computed, so the predictor itself is never
-/// accepted untested), then linearised afresh at the accepted point (the
-/// tangent, the stability and the test functions need that Jacobian anyway)
-/// and the residual test repeated with that Jacobian. `None` on any
+/// accepted untested): an iterate whose update passes the update test is
+/// linearised (the tangent, the stability and the test functions need that
+/// Jacobian anyway), and the residual test, with the scale of the chord's
+/// Jacobian and again with the new one's, reads `f` from that
+/// linearisation (no separate `f64` residual for the accepted iterate). `None` on any
 /// difficulty (non-finite values, a singular bordered matrix, no
 /// convergence): the caller falls back to full Newton. The reported
 /// `iterations` is the Newton-equivalent count `j + ⌈log₂ m⌉` (`j` new
@@ -357,14 +359,16 @@ where
         x = xn;
         p = pn;
         prev_rel = rel;
-        f = problem.residual(&x, p);
-        if f.iter().any(|v| !v.is_finite()) {
-            return None;
-        }
         if rel <= s.newton_tol {
-            if max_abs(&f) <= s.residual_tol * scale {
-                let lin = solver.linearize(problem, &x, p);
-                if !B::is_finite(&lin) || !residual_ok_with(&*solver, &lin, &x, p, s) {
+            // converged in z: the linearisation there (needed for the
+            // tangent anyway) supplies f (the residual's value; the same bits
+            // for the swimmer's hook, up to rounding for dual-number sweeps)
+            let lin = solver.linearize(problem, &x, p);
+            if !B::is_finite(&lin) {
+                return None;
+            }
+            if max_abs(B::f(&lin)) <= s.residual_tol * scale {
+                if !residual_ok_with(&*solver, &lin, &x, p, s) {
                     return None;
                 }
                 let iterations = (jacobians + (usize::BITS - (updates - 1).leading_zeros()) as usize).max(1);
@@ -374,6 +378,10 @@ where
             }
             // converged in z but not in f (round-off next to a singular
             // bordered matrix): leave it to Newton's stall test
+            return None;
+        }
+        f = problem.residual(&x, p);
+        if f.iter().any(|v| !v.is_finite()) {
             return None;
         }
         g = w.dot(tx, tp, &(&x - x_pred), p - p_pred);
