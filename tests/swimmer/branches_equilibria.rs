@@ -152,3 +152,134 @@ fn helical_meets_tumbling_at_single_omega() {
         }
     }
 }
+
+/// The simplified model's tumbling frequency `omega(delta) = alpha delta / r_dz`
+/// with `r_dz = -a_4 = a_3 / 2` in closed form (eq. SimEquaAiBi): first
+/// principles `a_3 = 2 (3 + cos d) / (3 (3 - cos d))`, printed
+/// `a_3 = (6 + cos d (4 + cos d / 3)) / (9 - cos^2 d)`.
+fn tumbling_omega_closed_form(variant: ModelVariant, alpha: f64, d: f64) -> f64 {
+    let cd = d.cos();
+    match variant {
+        ModelVariant::FirstPrinciples => 3.0 * alpha * d * (3.0 - cd) / (3.0 + cd),
+        ModelVariant::PaperPrinted => 2.0 * alpha * d * (9.0 - cd * cd) / (6.0 + cd * (4.0 + cd / 3.0)),
+    }
+}
+
+#[test]
+fn tumbling_existence_against_closed_form_and_merged_state() {
+    // Simplified model: r_zz = a_3 = 2 r_dz in both variants, so along tumbling
+    // omega r_zz = 2 alpha delta and the states merge (|omega r_zz| = 1) at
+    // delta_max = 1 / (2 alpha) if that is below pi; otherwise tumbling exists
+    // up to omega(pi^-).
+    for variant in ModelVariant::ALL {
+        for &alpha in &[0.2, 0.4, 1.0, 3.0] {
+            let sw = Swimmer::new(Params::paper_simplified(alpha, 1.0).unwrap(), variant).unwrap();
+            let (w, d) = tumbling_existence(&sw).unwrap();
+            let d_cf = 0.5 / alpha;
+            let w_cf = tumbling_omega_closed_form(variant, alpha, d_cf);
+            println!("{variant:?} alpha {alpha}: delta_max {d:.15} (closed form {d_cf}), omega_max {w:.15} ({w_cf:.15})");
+            assert!((d - d_cf).abs() <= 1e-12 * d_cf, "{variant:?} alpha {alpha}: {d} vs {d_cf}");
+            assert!((w - w_cf).abs() <= 1e-12 * w_cf, "{variant:?} alpha {alpha}: {w} vs {w_cf}");
+        }
+        for &alpha in &[0.05, 0.1, 0.15] {
+            // 1 / (2 alpha) > pi: no merger inside (0, pi); the scan ends 1e-3 below pi
+            let sw = Swimmer::new(Params::paper_simplified(alpha, 1.0).unwrap(), variant).unwrap();
+            let (w, d) = tumbling_existence(&sw).unwrap();
+            assert!(d < PI && PI - d <= 1.0001e-3, "{variant:?} alpha {alpha}: {d}");
+            let w_cf = tumbling_omega_closed_form(variant, alpha, d);
+            assert!((w - w_cf).abs() <= 1e-12 * w_cf, "{variant:?} alpha {alpha}: {w} vs {w_cf}");
+        }
+    }
+    // Any tail length: at (omega_max, delta_max) the merged state
+    // q_a = (beta - psi, theta, psi, delta) = (-pi/2, pi, 0, delta_max)
+    // (psi - beta = asin 1) solves the model's g(q_a) = 0 (rows z' and delta
+    // fix omega and delta), and a smaller delta satisfies row z' only with
+    // |sin(psi - beta)| < 1.
+    for &(alpha, eta) in &[(0.4, 0.5), (0.4, 2.0), (1.5, 0.3), (0.8, 5.0)] {
+        let sw = Swimmer::new(Params::slender(alpha, 1.0, eta, 0.0).unwrap(), ModelVariant::FirstPrinciples).unwrap();
+        let (w, d) = tumbling_existence(&sw).unwrap();
+        assert!(d > 1e-3 && d < PI - 1e-3, "alpha {alpha} eta {eta}: no merger found ({d})");
+        let s = sw.with_omega(w).unwrap();
+        let qa = Vector4::new(-PI / 2.0, PI, 0.0, d);
+        let g = s.euler_g(&qa).unwrap();
+        // g is in units b m; its terms are O(1) and O(alpha delta)
+        let scale = 1.0 + alpha * d;
+        println!("alpha {alpha} eta {eta}: delta_max {d:.12} omega_max {w:.12}, |g| {:e}", max_abs(&g));
+        assert!(max_abs(&g) <= 1e-10 * scale, "alpha {alpha} eta {eta}: g = {g:?}");
+        // below delta_max the phase equation has two distinct roots
+        let d_in = 0.9 * d;
+        let w_in = tumbling_omega(&sw, d_in).unwrap();
+        let a = tumbling_phase(&sw, d_in, w_in, TumblingState::A).unwrap();
+        let b = tumbling_phase(&sw, d_in, w_in, TumblingState::B).unwrap();
+        assert!(nanoswim::model::chart::wrap_pi(a - b).abs() > 1e-3, "{a} {b}");
+    }
+}
+
+#[test]
+fn tumbling_phase_against_asin_and_its_domain_edge() {
+    // simplified first-principles model: r_zz = a_3 = 2 (3 + cos d) / (3 (3 - cos d))
+    let sw = Swimmer::new(Params::paper_simplified(0.4, 1.0).unwrap(), ModelVariant::FirstPrinciples).unwrap();
+    for &d in &[0.3, 1.0, 2.5] {
+        let cd = f64::cos(d);
+        let r_zz = 2.0 * (3.0 + cd) / (3.0 * (3.0 - cd));
+        for &s in &[0.2, 0.6, 0.95] {
+            let w = s / r_zz;
+            // sin(psi - beta) = s: A has psi - beta = asin s, B has pi - asin s
+            let a = tumbling_phase(&sw, d, w, TumblingState::A).unwrap();
+            let b = tumbling_phase(&sw, d, w, TumblingState::B).unwrap();
+            assert!((a + s.asin()).abs() <= 1e-12, "d {d} s {s}: A {a} vs {}", -s.asin());
+            assert!((b - (s.asin() - PI)).abs() <= 1e-12, "d {d} s {s}: B {b} vs {}", s.asin() - PI);
+        }
+        // beyond |omega r_zz| = 1 there is no tumbling state
+        for st in TumblingState::BOTH {
+            assert!(matches!(tumbling_phase(&sw, d, 1.01 / r_zz, st), Err(BranchError::OutOfDomain { .. })), "d {d}");
+        }
+    }
+    // |omega r_zz| = 1 exactly is inside the domain (the two states merge at
+    // psi - beta = pi/2): omega = 1 / r_zz with r_zz from the coefficients, at
+    // joint angles where the product rounds to exactly 1
+    let mut edge = 0;
+    for i in 1..40 {
+        let d = 3.0 * i as f64 / 40.0;
+        let r_zz = Coefficients::<f64>::new(&sw, d).unwrap().r_zz;
+        let w = 1.0 / r_zz;
+        if w * r_zz != 1.0 {
+            continue;
+        }
+        edge += 1;
+        for st in TumblingState::BOTH {
+            let ph = tumbling_phase(&sw, d, w, st).unwrap();
+            assert!((ph + PI / 2.0).abs() <= 1e-12, "d {d} {st:?}: {ph}");
+        }
+    }
+    assert!(edge >= 10, "{edge} joint angles with omega r_zz = 1 exactly");
+}
+
+#[test]
+fn tumbling_delta_below_the_scan_limit() {
+    // A stiff joint (alpha = 1000) bends less than the scan's 1e-3 rad:
+    // delta(omega) against the closed form omega = 3 alpha d (3 - cos d)/(3 + cos d)
+    // inverted by bisection here
+    for &alpha in &[1000.0, 5e4] {
+        let sw = Swimmer::new(Params::paper_simplified(alpha, 1.0).unwrap(), ModelVariant::FirstPrinciples).unwrap();
+        for &w in &[0.1, 0.5, 1.2] {
+            let f = |d: f64| tumbling_omega_closed_form(ModelVariant::FirstPrinciples, alpha, d) - w;
+            let (mut lo, mut hi) = (0.0f64, 1e-3f64);
+            assert!(f(hi) > 0.0);
+            for _ in 0..200 {
+                let mid = 0.5 * (lo + hi);
+                if f(mid) > 0.0 {
+                    hi = mid;
+                } else {
+                    lo = mid;
+                }
+            }
+            let d_ref = 0.5 * (lo + hi);
+            let d = tumbling_delta(&sw, w).unwrap();
+            println!("alpha {alpha} omega {w}: delta {d:e} (bisection {d_ref:e})");
+            assert!(d < 1e-3);
+            assert!((d - d_ref).abs() <= 1e-12 * d_ref, "alpha {alpha} omega {w}: {d:e} vs {d_ref:e}");
+            assert_eq!(tumbling_deltas(&sw, w).unwrap().len(), 1);
+        }
+    }
+}
