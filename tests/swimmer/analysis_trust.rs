@@ -317,7 +317,7 @@ fn soft_joint_pitch_optimum_agrees_with_the_continued_branch() {
 #[test]
 fn soft_joint_branch_stays_on_its_component() {
     use nanoswim::branches::helical_components;
-    for alpha in [1e-5, 3e-6] {
+    for alpha in [1e-5, 3e-6, 1e-6] {
         let sw = simplified(alpha, ModelVariant::FirstPrinciples);
         let c1 = helical_components(&sw).unwrap().into_iter().next().unwrap();
         let mut top_max = f64::NEG_INFINITY;
@@ -329,8 +329,18 @@ fn soft_joint_branch_stays_on_its_component() {
             top_max = top_max.max(top / j.norm());
         }
         assert!(top_max < 0.0, "alpha {alpha}: component 1 is stable (largest Re lambda / |J| = {top_max:e})");
+        if alpha < 3e-6 {
+            continue;
+        }
         let s = summary(alpha, 1.0, 0.0, ModelVariant::FirstPrinciples);
         assert!(s.step_out.is_none(), "alpha {alpha}: no step-out, got {:?}", s.step_out);
         assert!(s.search_limit >= 1e4, "alpha {alpha}: searched to {}", s.search_limit);
+    }
+    // softer still, the components nearly touch and a step may still land on
+    // component 2: a step-out read from it must never pass as located
+    let s = summary(1e-6, 1.0, 0.0, ModelVariant::FirstPrinciples);
+    if let Some(so) = &s.step_out {
+        assert!(!so.located, "alpha 1e-6: component 1 is stable, yet a located step-out {so:?}");
+        assert!(s.notes.iter().any(|n| n.contains("not on the closed-form component")), "alpha 1e-6: the note says why: {:?}", s.notes);
     }
 }
