@@ -482,14 +482,12 @@ where
                 Ok((c, t)) => {
                     let cosang = w.dot(&t.tx, t.tp, &prev.tangent_x, prev.tangent_p);
                     // jump guard: on a smooth branch the secant lies between
-                    // the two tangents; a corrector that landed on another
-                    // branch gives a secant oblique to both (its distance from
-                    // the predictor is tan(angle) times the step: another
-                    // branch: parallel tangents, oblique secant); and on a
-                    // smooth branch the secant's angles with the two tangents
-                    // add up to the tangents' angle (exactly, on a circular
-                    // arc), while a landing on a nearly parallel neighbour
-                    // branch adds about twice the angle it turned
+                    // the two tangents, and its angles with them add up to
+                    // the tangents' angle (exactly, on a circular arc). A
+                    // corrector that landed on another branch gives a secant
+                    // oblique to both (its distance from the predictor is
+                    // tan(angle) times the step), or, on a nearly parallel
+                    // neighbour, angles that add up to about twice the turn
                     let (sx, sp) = (&c.x - &prev.x, c.p - prev.p);
                     let sn = w.norm(&sx, sp);
                     let jumped = sn > 0.0 && {
@@ -512,13 +510,11 @@ where
                     let arclength = prev.arclength + ds_used;
                     let mut pt = self.make_point(c, t.tx, t.tp, t.det_sign, arclength, step, ds_used)?;
                     let (mut found, warnings) = detect_between(&self.problem, s, w, prev, &pt)?;
-                    for b in found.iter_mut().filter(|b| b.kind == BifurcationKind::Fold) {
-                        self.refine_fold(b, ds_used);
-                    }
                     // a change of the unstable count that the events do not
                     // account for: a shorter step resolves a smooth stretch,
                     // and after a landing on a neighbouring branch it stays
-                    // on this one
+                    // on this one (checked before the folds are refined: a
+                    // retried step would discard that work)
                     let unresolved = warnings.iter().any(|w| {
                         matches!(w, BranchWarning::UnexplainedStabilityChange { unstable_before, unstable_after, .. } if unstable_before != unstable_after)
                     });
@@ -526,6 +522,9 @@ where
                         refinements += 1;
                         ds *= 0.5;
                         continue;
+                    }
+                    for b in found.iter_mut().filter(|b| b.kind == BifurcationKind::Fold) {
+                        self.refine_fold(b, ds_used);
                     }
                     found.retain(|b| {
                         let p = self.problem.to_p(b.p);
