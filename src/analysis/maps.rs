@@ -29,7 +29,7 @@
 use super::curves::{conic_fold_curves, omega0_curve, step_out_curve, CurveParam, SwimmerCurve, SwimmerCurveSettings};
 use super::error::AnalysisError;
 use super::helical::{characteristic_polynomial, routh_unstable};
-use crate::branches::{golden_section, helical_at, helical_components, helical_optimum, helical_states_in, BranchKind, HelicalComponent, BranchPoint, Quantity, Twin};
+use crate::branches::{golden_section, helical_at, helical_components, helical_optimum, helical_states_in, BranchKind, BranchPoint, Quantity, Twin};
 use crate::model::chart::euler_zxz;
 use crate::model::{ExpChart, ModelVariant, Params, PhysicalParams, Swimmer, Units};
 use nalgebra::Vector4;
@@ -244,13 +244,7 @@ pub fn synchronous_states(sw: &Swimmer) -> Result<Vec<(BranchKind, BranchPoint)>
     if sw.params().h != 0.0 {
         return Ok(helical_at(sw, sw.params().omega)?);
     }
-    states_in(sw, &helical_components(sw)?)
-}
-
-/// [`synchronous_states`] at `h = 0` with the existence components given
-/// (they do not depend on `omega`: one scan serves a whole row of a map).
-fn states_in(sw: &Swimmer, comps: &[HelicalComponent]) -> Result<Vec<(BranchKind, BranchPoint)>, AnalysisError> {
-    Ok(helical_states_in(sw, sw.params().omega, comps)?)
+    Ok(helical_states_in(sw, sw.params().omega, &helical_components(sw)?)?)
 }
 
 /// The stable synchronous state of `sw` at its own `omega`, if any: the
@@ -289,7 +283,7 @@ fn map_row(pp: &PhysicalParams, variant: ModelVariant, axis: MapAxis, y: f64, f_
     f_hz.iter()
         .map(|&f| {
             let sw = Swimmer::new(q.to_params(f)?, variant)?;
-            let states = if planar { states_in(&sw, &comps)? } else { helical_at(&sw, sw.params().omega)? };
+            let states = if planar { helical_states_in(&sw, sw.params().omega, &comps)? } else { helical_at(&sw, sw.params().omega)? };
             Ok(pick_stable(&sw, states)?.map(|(kind, point)| MapCell { kind, point, speed_um_s: units.um_per_s(point.vz.abs()), pitch_um: units.um(point.pitch.abs()) }))
         })
         .collect()
@@ -458,7 +452,7 @@ pub fn dimensionless_map(alpha: f64, variant: ModelVariant, omega_range: (f64, f
             ws.iter()
                 .map(|&w| {
                     let sw = Swimmer::new(Params::slender(alpha, w, e, 0.0)?, variant)?;
-                    Ok(pick_stable(&sw, states_in(&sw, &comps)?)?.map(|(_, p)| (p.vz.abs(), p.pitch.abs())))
+                    Ok(pick_stable(&sw, helical_states_in(&sw, sw.params().omega, &comps)?)?.map(|(_, p)| (p.vz.abs(), p.pitch.abs())))
                 })
                 .collect::<Result<Vec<_>, AnalysisError>>()
         })

@@ -353,8 +353,9 @@ pub fn helical_states_in(sw: &Swimmer, omega: f64, comps: &[HelicalComponent]) -
     for comp in comps {
         let eq = |d: f64| scalar_equation_scaled(sw, d, omega, Twin::Plus);
         let mut roots = find_roots_in_scaled(eq, comp.delta_lo, comp.delta_hi, 256, tol)?;
-        if comp.index == 1 && comp.delta_lo < 2e-3 {
-            let lo = comp.delta_lo.min(1e-3);
+        if comp.index == 1 && comp.delta_lo < 2.0 * DELTA_MIN {
+            // component 1 reaches delta -> 0 (omega ~ 6/delta): below the scan limit
+            let lo = comp.delta_lo.min(DELTA_MIN);
             roots.extend(find_roots_in_scaled(eq, 1e-3 * lo, lo, 64, tol)?);
         }
         roots.sort_by(f64::total_cmp);
