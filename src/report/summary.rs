@@ -276,23 +276,21 @@ pub fn summarize(sw: &Swimmer, res: &Resolution) -> Result<Summary, ReportError>
     // h != 0: the optima are those of the stable family (above); without
     // one, those of the closed-form branch {1 twin}
     // h = 0: the closed-form component whose junction with tumbling is omega_0
-    let component = match (p.h == 0.0, s.delta_at_omega_0) {
-        (true, Some(d0)) => branches::helical_components(sw)
-            .ok()
-            .and_then(|cs| {
-                cs.iter()
-                    .flat_map(|c| c.junctions.iter().map(move |j| (c.index, (j.delta - d0).abs())))
-                    .min_by(|a, b| a.1.total_cmp(&b.1))
-                    .map(|(i, _)| i)
-            })
+    let comps = if p.h == 0.0 { branches::helical_components(sw).ok() } else { None };
+    let component = match (&comps, s.delta_at_omega_0) {
+        (Some(cs), Some(d0)) => cs
+            .iter()
+            .flat_map(|c| c.junctions.iter().map(move |j| (c.index, (j.delta - d0).abs())))
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .map(|(i, _)| i)
             .unwrap_or(1),
         _ => 1,
     };
     // h = 0: the step-out must lie on the closed-form component of the
     // stable branch; a continued branch that left it (two components nearly
     // touching, as for alpha <~ 1e-5) jumped onto another branch
-    if let (true, Some(so)) = (p.h == 0.0, &s.step_out) {
-        if let Some(c) = branches::helical_components(sw).ok().and_then(|cs| cs.into_iter().find(|c| c.index == component)) {
+    if let (Some(cs), Some(so)) = (&comps, &s.step_out) {
+        if let Some(c) = cs.iter().find(|c| c.index == component) {
             let slack = 1e-9 * (1.0 + so.delta.abs());
             let outside = so.delta < c.delta_lo - slack || so.delta > c.delta_hi + slack;
             // and at its own delta the closed form must give its omega
