@@ -45,11 +45,14 @@ pub enum BranchKind {
 }
 
 impl BranchKind {
-    /// `"tumbling A"`, `"{1+}"`, ...
+    /// `"tumbling A"`, `"{1} (s_psi = +1)"`, ...: the closed-form label,
+    /// naming the twin by its internal sign `s_psi`. Outputs name a helical
+    /// branch by the sign of its `V_z` instead (`{1+}` swims towards `+z`,
+    /// see `docs/conventions.md`), which needs the branch's points.
     pub fn name(&self) -> String {
         match self {
             BranchKind::Tumbling { state } => format!("tumbling {:?}", state),
-            BranchKind::Helical { index, twin } => format!("{{{}{}}}", index, twin.symbol()),
+            BranchKind::Helical { index, twin } => format!("{{{}}} (s_psi = {}1)", index, twin.symbol()),
         }
     }
 }

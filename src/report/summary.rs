@@ -176,8 +176,8 @@ pub fn conic_branch_1(
         .find(|b| b.kind == branches::BranchKind::Helical { index: 1, twin })
         .ok_or_else(|| {
             ReportError::Invalid(format!(
-                "no helical branch {{1{}}} in the frequency range",
-                twin.symbol()
+                "no helical branch of index 1 for this twin in the frequency range [{}, {}]",
+                range.0, range.1
             ))
         })
 }
