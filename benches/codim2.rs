@@ -1,11 +1,11 @@
 //! Two-parameter continuation on the swimmer: steps of the printed model's
 //! step-out Hopf curve in (ln omega, ln alpha), and the whole omega_0(alpha)
-//! curve over [1e-3, 1e3]; the Jacobian of the augmented Hopf system in
+//! curve over [1e-3, 1e3] and the a_3 homotopy's Hopf curve to omega = 500; the Jacobian of the augmented Hopf system in
 //! closed form (`CurveSystem`'s `Problem::linearize`) against the nested
 //! dual-number sweeps through its residual, and one engine step with each.
 
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
-use nanoswim::analysis::{bifurcation_diagram, omega0_curve, AlphaProblem, DiagramSettings, SwimmerCurveSettings};
+use nanoswim::analysis::{a3_homotopy, bifurcation_diagram, omega0_curve, AlphaProblem, DiagramSettings, SwimmerCurveSettings};
 use nanoswim::continuation::codim2::{CurveContinuation, CurveKind, CurveSettings, CurveStart, CurveSystem};
 use nalgebra::{DefaultAllocator, DVector, Dyn, OVector};
 use nanoswim::continuation::derivatives::linearize_sweeps;
@@ -108,6 +108,8 @@ fn bench(c: &mut Criterion) {
     g.bench_function("omega_0(alpha) whole curve over [1e-3, 1e3]", |b| {
         b.iter(|| black_box(omega0_curve(&fp, &SwimmerCurveSettings::new(1e-3, 1e3)).unwrap().points.len()))
     });
+    // the printed model's Hopf step-out through the a_3 homotopy, t = 1 down to omega = 500
+    g.bench_function("a3 homotopy whole Hopf curve to omega = 500", |b| b.iter(|| black_box(a3_homotopy(&sw, &[], 500.0).unwrap().points.len())));
     g.finish();
 }
 

@@ -182,9 +182,13 @@ pub struct SwimmerProblem2 {
     /// The orientation chart.
     pub chart: ExpChart,
     /// Return `f / omega` (time in field periods over `2 pi`): the same
-    /// equilibria and branch points with residuals of order one at every
-    /// `omega` (used for `omega_0`, not for Hopf curves, whose crossing
-    /// frequency it would rescale).
+    /// equilibria, folds, branch points and Hopf points with residuals of
+    /// order one at every `omega`. A Hopf point's crossing frequency becomes
+    /// `|Im lambda| / omega`, of order one where `|Im lambda|` grows with
+    /// `omega` (the arclength of a Hopf curve to high frequency then counts
+    /// `ln omega`, not `|Im lambda|`); `l1` (Kuznetsov's normalisation) is
+    /// invariant under this time rescaling. Used for `omega_0` and the Hopf
+    /// step-out curves (whose points report `|Im lambda|` of `f`).
     pub per_omega: bool,
 }
 
@@ -417,19 +421,30 @@ impl SwimmerCurveSettings {
         Ok(())
     }
 
+    /// `v` is `from` or `to` (to round-off).
+    fn is_end(&self, v: f64) -> bool {
+        let tol = 1e-12 * self.from.abs().max(self.to.abs());
+        (v - self.from).abs() <= tol || (v - self.to).abs() <= tol
+    }
+
     fn curve_settings(&self) -> CurveSettings {
         let mut cs = CurveSettings::default();
         cs.continuation = ContinuationSettings { detect: cs.continuation.detect, ..self.continuation.clone() };
         // stop just past the bounds (the requested values are placed exactly)
         (cs.continuation.p_min, cs.continuation.p_max) = self.p2_bounds();
-        cs.at_p2 = self.at.iter().map(|&v| self.param.to_p2(v)).collect();
+        // the requested values and the range's ends (so the curve reaches them exactly)
+        cs.at_p2 = self.at.iter().chain([self.from, self.to].iter()).map(|&v| self.param.to_p2(v)).collect();
         cs.p1_max = self.omega_max.ln();
         cs
     }
 }
 
-fn convert(p: &CurvePoint<Const<4>>, param: CurveParam, kind: &'static str) -> SwimmerCurvePoint {
-    SwimmerCurvePoint { value: param.from_p2(p.p2), omega: p.p1.exp(), delta: p.x[3], kind, imag: p.omega, l1: p.l1 }
+/// The swimmer's point of a curve point of `problem` (a crossing frequency
+/// of `f / omega` scaled back to that of `f`).
+fn convert(p: &CurvePoint<Const<4>>, problem: &SwimmerProblem2, kind: &'static str) -> SwimmerCurvePoint {
+    let omega = p.p1.exp();
+    let imag = p.omega.map(|w| if problem.per_omega { w * omega } else { w });
+    SwimmerCurvePoint { value: problem.param.from_p2(p.p2), omega, delta: p.x[3], kind, imag, l1: p.l1 }
 }
 
 fn stop_reason(stop: &CurveStop) -> Option<String> {
@@ -480,6 +495,14 @@ fn one_way(problem: &SwimmerProblem2, kind: SystemKind, start: &CurveStart<Const
         let left_chart = matches!(&curve.stop, CurveStop::Error(ContinuationError::Domain(m)) if m.contains("orientation chart"));
         let n = curve.points.len();
         if !left_chart || n < 2 {
+            if matches!(curve.stop, CurveStop::P2Bound) && n >= 2 {
+                // the last step crossed the bound: the requested points on it
+                // (the bound itself among them) precede the point past it
+                let (a, b) = (curve.points[n - 2].arclength, curve.points[n - 1].arclength);
+                let past = points.pop();
+                points.extend(curve.at.iter().filter(|p| (p.arclength - a) * (b - p.arclength) > 0.0).cloned());
+                points.extend(past);
+            }
             return Ok((points, at, special, curve.stop));
         }
         // restart from the last point in a chart centred there
@@ -502,11 +525,14 @@ fn both_ways(problem: &SwimmerProblem2, kind: SystemKind, start: &CurveStart<Con
     let mut pts: Vec<CurvePoint<Const<4>>> = bp.into_iter().skip(1).rev().collect();
     pts.extend(fp);
     let param = s.param;
-    let mut points: Vec<SwimmerCurvePoint> = pts.iter().map(|p| convert(p, param, point_kind)).collect();
+    let mut points: Vec<SwimmerCurvePoint> = pts.iter().map(|p| convert(p, problem, point_kind)).collect();
     let tol = 1e-12 * s.from.abs().max(s.to.abs());
     points.retain(|p| p.value >= s.from - tol && p.value <= s.to + tol);
-    let mut at: Vec<SwimmerCurvePoint> = ba.iter().rev().chain(fa.iter()).map(|p| convert(p, param, point_kind)).collect();
+    let mut at: Vec<SwimmerCurvePoint> = ba.iter().rev().chain(fa.iter()).map(|p| convert(p, problem, point_kind)).collect();
     at.dedup_by(|a, b| (a.value - b.value).abs() <= tol && (a.omega - b.omega).abs() <= 1e-9 * a.omega);
+    // the range's ends are placed on the curve (in `points`), requested or not
+    let requested = |v: f64| s.at.iter().any(|&a| (a - v).abs() <= tol);
+    at.retain(|p| requested(p.value) || !s.is_end(p.value));
     let special = bs
         .iter()
         .rev()
@@ -600,8 +626,11 @@ pub fn step_out_curve(sw: &Swimmer, start: f64, settings: &SwimmerCurveSettings)
         .filter(|b| b.kind == kind)
         .min_by(|a, b| (a.point.omega - omega_s).abs().total_cmp(&(b.point.omega - omega_s).abs()))
         .ok_or(AnalysisError::InvalidSettings { field: "start", reason: "step-out point not on the helical branch" })?;
-    let problem = SwimmerProblem2::with_param(sw, param, bif.chart)?;
-    let imag = bif.hopf.map(|h| h.omega).unwrap_or(0.0);
+    // Hopf curves in time units of the field (f / omega): the crossing
+    // frequency, which grows like omega, stays of order one
+    let per_omega = kind == BifurcationKind::Hopf;
+    let problem = SwimmerProblem2 { per_omega, ..SwimmerProblem2::with_param(sw, param, bif.chart)? };
+    let imag = bif.hopf.map(|h| h.omega / bif.raw.p).unwrap_or(0.0);
     let start = CurveStart { x: bif.raw.x, p1: bif.raw.p.ln(), p2: param.to_p2(start), omega: imag };
     let (ck, name) = if kind == BifurcationKind::Hopf { (CurveKind::Hopf, "hopf") } else { (CurveKind::Fold, "fold") };
     both_ways(&problem, SystemKind::Full(ck), &start, settings, "step-out", name)

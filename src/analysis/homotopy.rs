@@ -19,7 +19,9 @@ use crate::model::{DragCoefficients, Swimmer};
 /// The turning point of a Hopf curve in `s` (the largest `s` on it).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HopfTurn {
-    /// `s` there (vertex of the parabola `s(ln omega)` through the three points around the largest `s`).
+    /// `s` there: the maximum of the cubic `s(ln omega)` fitted by least
+    /// squares to the five points around the largest `s` (the vertex of the
+    /// parabola through the three nearest where there are fewer).
     pub s: f64,
     /// The field frequency there.
     pub omega: f64,
@@ -68,7 +70,45 @@ fn turn(c: &SwimmerCurve) -> Option<HopfTurn> {
     }
     let xv = 0.5 * (x0 + x1) - d01 / (2.0 * c2);
     let sv = y1 + d01 * (xv - x1) + c2 * (xv - x0) * (xv - x1);
-    Some(HopfTurn { s: sv, omega: xv.exp() })
+    let parabola = HopfTurn { s: sv, omega: xv.exp() };
+    Some(cubic_turn(c, k, xv).unwrap_or(parabola))
+}
+
+/// The maximum of the least-squares cubic `s(ln omega)` through the points
+/// `k - 2 ..= k + 2` of `c` (`None` with fewer than five, or where Newton on
+/// `s' = 0` from `x_start` does not converge inside their span).
+fn cubic_turn(c: &SwimmerCurve, k: usize, x_start: f64) -> Option<HopfTurn> {
+    use nalgebra::{Matrix4, Vector4};
+    if k < 2 || k + 2 >= c.points.len() {
+        return None;
+    }
+    let x1 = c.points[k].omega.ln();
+    let pts: Vec<(f64, f64)> = c.points[k - 2..=k + 2].iter().map(|p| (p.omega.ln() - x1, p.value)).collect();
+    let (mut m, mut r) = (Matrix4::<f64>::zeros(), Vector4::<f64>::zeros());
+    for &(x, y) in &pts {
+        let phi = Vector4::new(1.0, x, x * x, x * x * x);
+        m += phi * phi.transpose();
+        r += phi * y;
+    }
+    let a = m.lu().solve(&r)?;
+    let mut x = x_start - x1;
+    for _ in 0..50 {
+        let (d1, d2) = (a[1] + 2.0 * a[2] * x + 3.0 * a[3] * x * x, 2.0 * a[2] + 6.0 * a[3] * x);
+        if !(d2 < 0.0) {
+            return None; // not a maximum
+        }
+        let dx = d1 / d2;
+        x -= dx;
+        if dx.abs() <= 1e-14 * (1.0 + x.abs()) {
+            let (lo, hi) = pts.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| (lo.min(p.0), hi.max(p.0)));
+            if !(x >= lo && x <= hi) {
+                return None;
+            }
+            let s = a[0] + x * (a[1] + x * (a[2] + x * a[3]));
+            return Some(HopfTurn { s, omega: (x + x1).exp() });
+        }
+    }
+    None
 }
 
 /// The step-out of `sw` (its drag and parameters; the variant is replaced)
@@ -83,4 +123,59 @@ pub fn a3_homotopy(sw: &Swimmer, at: &[f64], omega_max: f64) -> Result<SwimmerCu
     s.at = at.to_vec();
     s.omega_max = omega_max;
     step_out_curve(sw, 1.0, &s)
+}
+
+/// A Hopf point of the `a_3` homotopy found by the one-parameter engine at fixed `t`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct A3Hopf {
+    /// The homotopy parameter `t`.
+    pub t: f64,
+    /// The field frequency `omega` of the Hopf point.
+    pub omega: f64,
+}
+
+/// Independent of the curve: the Hopf points of the `a_3` homotopy of `sw`
+/// (see [`a3_homotopy`]) at each fixed `t` of `ts` (decreasing, in `(0, 1]`),
+/// each by one-parameter continuation in `ln omega` with Hopf detection,
+/// started at the previous `t`'s Hopf state (the first at the printed
+/// model's step-out, `t = 1`) and searched up to `sqrt(t_prev / t) e^0.5`
+/// times the previous frequency (the step-out rises as `t` falls).
+///
+/// Errors: `ts` not decreasing in `(0, 1]`, no Hopf step-out of the printed
+/// model, no Hopf point in the window at some `t`, and those of the engine.
+pub fn a3_one_parameter_hopf(sw: &Swimmer, ts: &[f64]) -> Result<Vec<A3Hopf>, AnalysisError> {
+    use super::diagram::{bifurcation_diagram, DiagramSettings, StepOut};
+    use super::curves::SwimmerProblem2;
+    use crate::continuation::codim2::Freeze;
+    use crate::continuation::{continuation, BifurcationKind, ContinuationSettings};
+    if ts.iter().any(|t| !(*t > 0.0 && *t <= 1.0)) || ts.windows(2).any(|w| w[1] >= w[0]) {
+        return Err(AnalysisError::InvalidSettings { field: "ts", reason: "the values of t must decrease within (0, 1]" });
+    }
+    let printed = Swimmer::new(*sw.params(), crate::model::ModelVariant::PaperPrinted)?;
+    let d = bifurcation_diagram(&printed, &DiagramSettings::default())?;
+    let StepOut::Hopf { omega: w1, .. } = d.step_out else {
+        return Err(AnalysisError::InvalidSettings { field: "sw", reason: "the printed model has no Hopf step-out" });
+    };
+    let no_hopf = || AnalysisError::InvalidSettings { field: "ts", reason: "no Hopf point in the search window at some t" };
+    let bif = d
+        .stable_helical()
+        .and_then(|h| h.branch.bifurcations.iter().filter(|b| b.kind == BifurcationKind::Hopf).min_by(|a, b| (a.point.omega - w1).abs().total_cmp(&(b.point.omega - w1).abs())))
+        .ok_or_else(no_hopf)?;
+    let problem = SwimmerProblem2::with_param(&printed, CurveParam::A3, bif.chart)?;
+    let (mut x, mut w, mut t_prev) = (bif.raw.x, bif.raw.p, 1.0);
+    let mut out = Vec::with_capacity(ts.len());
+    for &t in ts {
+        if t == 1.0 {
+            out.push(A3Hopf { t, omega: w1 });
+            continue;
+        }
+        let frozen = Freeze::first(&problem, t);
+        let top = w.ln() + 0.5 * (t_prev / t).ln() + 0.5;
+        let cs = ContinuationSettings { p_min: w.ln() - 0.01, p_max: top, ds: 0.01, ds_max: 0.05, ..Default::default() };
+        let branch = continuation(&frozen, &x, w.ln(), cs)?;
+        let h = branch.bifurcations.iter().find(|b| b.kind == BifurcationKind::Hopf).ok_or_else(no_hopf)?;
+        (x, w, t_prev) = (h.x, h.p.exp(), t);
+        out.push(A3Hopf { t, omega: w });
+    }
+    Ok(out)
 }

@@ -28,6 +28,6 @@ pub use conic::{conic_closed_form_at, conic_diagram, point_twin, ConicDiagram, C
 pub use diagram::{bifurcation_diagram, first_loss_of_stability, step_out_search, Diagram, DiagramSettings, HelicalBranch, SearchReason, StepOut};
 pub use error::AnalysisError;
 pub use maps::{design_map, design_optimum, dimensionless_map, is_stable, map_cell, optimum_at, stable_synchronous, DesignMap, DesignOptimum, DimensionlessMap, MapAxis, MapBoundary, MapCell, MapSettings, OptimumPoint};
-pub use homotopy::{a3_homotopy, drag_homotopy, DragHomotopy, HopfTurn};
+pub use homotopy::{a3_homotopy, a3_one_parameter_hopf, drag_homotopy, A3Hopf, DragHomotopy, HopfTurn};
 pub use helical::{locate_hopf, ClosedFormHopf, HelicalLinearization};
 pub use problem::{SlipProblem, SwimmerProblem};

@@ -429,7 +429,9 @@ struct CurveArgs {
     /// length ratio, slender links), h (axial field; omega0 gives the folds of the conic families),
     /// k (joint stiffness in N m) or b (field amplitude in T) of the nominal physical swimmer (step-out, in Hz),
     /// or drag (step-out: s in [0, 1] blends the slender drag into the nominal spheroid drag at fixed alpha,
-    /// default the nominal alpha; both the Hopf curve from s = 0 and the fold curve from s = 1).
+    /// default the nominal alpha; both the Hopf curve from s = 0 and the fold curve from s = 1),
+    /// or a3 (step-out: t in [0, 1] blends the first-principles a_3 (t = 0) into the printed one (t = 1);
+    /// the printed model's Hopf step-out continued from t = 1, slender links, default alpha 0.4).
     #[arg(long, default_value = "alpha")]
     param: String,
     /// Lower end of the parameter range (> 0; h: >= 0, omega0 > 0).
@@ -494,7 +496,7 @@ struct CurveOut {
 }
 
 fn curve_check_range(a: &CurveArgs) -> Result<(), Failure> {
-    let positive = (a.param != "h" || a.what == CurveWhat::Omega0) && a.param != "drag";
+    let positive = (a.param != "h" || a.what == CurveWhat::Omega0) && a.param != "drag" && a.param != "a3";
     if !(a.from.is_finite() && a.to.is_finite()) || (positive && a.from <= 0.0) || a.from < 0.0 {
         let dom = if positive { "> 0" } else { ">= 0" };
         return Err(format!("--from {} --to {}: {} must be finite and {dom}", a.from, a.to, a.param).into());
@@ -539,11 +541,20 @@ fn curve_compute(a: &CurveArgs) -> Result<Vec<CurveOut>, Failure> {
         let h = nanoswim::analysis::drag_homotopy(&sw, &target, &a.at, 500.0).map_err(err)?;
         return Ok(vec![CurveOut { curve: h.hopf, f_hz: None }, CurveOut { curve: h.fold, f_hz: None }]);
     }
+    if a.param == "a3" {
+        if a.what == CurveWhat::Omega0 || a.from != 0.0 || a.to != 1.0 {
+            return Err("--param a3: a step-out homotopy over --from 0 --to 1".to_string().into());
+        }
+        let p = Params::slender(a.alpha.unwrap_or(0.4), 1.0, a.eta, a.h).map_err(|e| format!("invalid parameters: {e}"))?;
+        let sw = Swimmer::new(p, ModelVariant::PaperPrinted).map_err(|e| format!("invalid parameters: {e}"))?;
+        let c = nanoswim::analysis::a3_homotopy(&sw, &a.at, 500.0).map_err(err)?;
+        return Ok(vec![CurveOut { curve: c, f_hz: None }]);
+    }
     let param = match a.param.as_str() {
         "alpha" => CurveParam::Alpha,
         "eta" => CurveParam::Eta,
         "h" => CurveParam::H,
-        other => return Err(format!("--param {other}: expected alpha, eta, h, k, b or drag").into()),
+        other => return Err(format!("--param {other}: expected alpha, eta, h, k, b, drag or a3").into()),
     };
     let fixed_alpha = if param == CurveParam::Alpha { a.from } else { a.alpha.unwrap_or(1.0) };
     let p = Params::slender(fixed_alpha, 1.0, a.eta, a.h).map_err(|e| format!("invalid parameters: {e}"))?;
@@ -571,9 +582,13 @@ fn curve_plot(a: &CurveArgs, curves: &[CurveOut], dir: &std::path::Path) -> Resu
     let what = if a.what == CurveWhat::Omega0 { "omega0" } else { "step-out" };
     let y_label = if hz { "f (Hz)" } else { "ω = Ω t_m" };
     // the drag homotopy's abscissa is s in drag(s) = (1 - s) slender + s spheroid
-    let x_label = if a.param == "drag" { String::from("homotopy parameter s") } else { a.param.clone() };
+    let x_label = match a.param.as_str() {
+        "drag" => String::from("homotopy parameter s"),
+        "a3" => String::from("homotopy parameter t"),
+        _ => a.param.clone(),
+    };
     let mut chart = Chart::new(format!("{what} curve over {} ({})", a.param, a.model.name()), x_label, y_label)
-        .log_x(matches!(a.param.as_str(), "alpha" | "eta" | "k" | "b" | "drag"));
+        .log_x(matches!(a.param.as_str(), "alpha" | "eta" | "k" | "b" | "drag" | "a3"));
     for (k, c) in curves.iter().enumerate() {
         let ys: Vec<f64> = match &c.f_hz {
             Some(f) => f.0.clone(),
@@ -637,7 +652,8 @@ fn run_curve(a: CurveArgs) -> Result<(), Failure> {
         let mut o = serde_json::json!({
             "kind": curves[0].curve.kind,
             "param": a.param,
-            "model": a.model.name(),
+            // the a_3 homotopy starts from the printed model whatever --model says
+            "model": if a.param == "a3" { ModelVariant::PaperPrinted.name() } else { a.model.name() },
             "eta": a.eta,
             "h": a.h,
             "curves": curves.len(),

@@ -18,7 +18,11 @@
 //! | `tumbling_eigen_<v>` | BetaEEigl | `max Re lambda` of both planar tumbling states vs `omega` |
 //!
 //! and, for both variants in one chart, `w_to_del_planar` (Fig. WtoDelPlanar):
-//! `omega / alpha = delta / r_dz(delta)` on planar tumbling; then the
+//! `omega / alpha = delta / r_dz(delta)` on planar tumbling; `a3_homotopy`
+//! (extra, [`a3_homotopy_chart`]): the printed model's Hopf step-out
+//! continued through the `a_3` homotopy towards first principles, `omega`
+//! against `t`, with the one-parameter engine's Hopf points at fixed `t`
+//! and `omega_s(1) / sqrt(t)` overlaid; then the
 //! asynchronous regime's figures at the nominal physical parameters
 //! ([`super::asynchronous`]: `vz_regimes`, `series_4hz`, `series_20hz`,
 //! `series_40hz`, `orbit_20hz`).
@@ -643,6 +647,40 @@ pub fn w_to_del_planar(alpha: f64, n: usize) -> Result<Chart, ReportError> {
     Ok(c)
 }
 
+/// Values of `t` at which [`a3_homotopy_chart`] marks the one-parameter Hopf points.
+pub const A3_CHECKS: [f64; 8] = [1.0, 0.75, 0.5, 0.25, 0.1, 0.05, 0.02, 0.01];
+
+/// The `a_3` homotopy ([`crate::analysis::a3_homotopy`]) of the paper's
+/// simplified swimmer at `alpha`: the Hopf step-out `omega_s(t)` continued
+/// from the printed model (`t = 1`) towards first principles (`t -> 0`, cut
+/// at `omega = 500`), `t` on a log axis; as independent checks the Hopf points
+/// the one-parameter engine finds at each fixed `t` of [`A3_CHECKS`]
+/// ([`crate::analysis::a3_one_parameter_hopf`]) and the limit law
+/// `omega_s(1) / sqrt(t)` (dashed).
+pub fn a3_homotopy_chart(alpha: f64) -> Result<Chart, ReportError> {
+    let sw = simplified_swimmer(alpha, ModelVariant::PaperPrinted)?;
+    let curve = crate::analysis::a3_homotopy(&sw, &[], 500.0)?;
+    let checks = crate::analysis::a3_one_parameter_hopf(&sw, &A3_CHECKS)?;
+    let w1 = checks[0].omega;
+    let pts: Vec<(f64, f64)> = curve.points.iter().map(|p| (p.value, p.omega)).collect();
+    let t_min = pts.iter().map(|p| p.0).fold(1.0, f64::min);
+    let law: Vec<(f64, f64)> = (0..=40).map(|k| t_min.powf(1.0 - k as f64 / 40.0)).map(|t| (t, w1 / t.sqrt())).collect();
+    let mut c = Chart::new(
+        format!("Hopf step-out through the a₃ homotopy (printed → first principles), α = {alpha:.4}"),
+        "homotopy parameter t (a₃ = (1 − t) a₃ᶠᵖ + t a₃ᵖʳⁱⁿᵗᵉᵈ)",
+        "ω of the Hopf point",
+    )
+    .log_x(true)
+    .legend(LegendPosition::UpperRight)
+    .with_series(Series::new("continued Hopf curve", pts).color(Color::Palette(0)).width(3))
+    .with_series(Series::new("ω_s(1) / √t", law).color(Color::Palette(1)).dashed());
+    for h in &checks {
+        let m = Marker::new(h.t, h.omega).shape(MarkerShape::Square).color(Color::Palette(2)).size(6);
+        c = c.with_marker(m.legend("one-parameter engine at fixed t"));
+    }
+    Ok(c)
+}
+
 /// Fig. SolEta: one panel per `eta` of [`ETA_FAMILY`], each the
 /// DeltaStab chart ([`delta_stab`]) of that `eta`: tumbling and helical
 /// branches continued from `omega_0` with stability. `summaries` holds one
@@ -883,7 +921,7 @@ pub const VARIANT_STEMS: [&str; 13] = [
 
 /// Every figure stem [`write_all`] writes (each as `.svg` and `.png`).
 pub fn figure_stems() -> Vec<String> {
-    let mut v = vec!["w_to_del_planar".to_string()];
+    let mut v = vec!["w_to_del_planar".to_string(), "a3_homotopy".to_string()];
     for m in ModelVariant::ALL {
         for s in VARIANT_STEMS {
             v.push(format!("{s}_{}", m.name()));
@@ -951,6 +989,8 @@ pub fn build_all(
         });
     progress("[paper] figure w_to_del_planar");
     out.push(("w_to_del_planar".to_string(), Drawing::Chart(w_to_del_planar(alpha, res.samples)?)));
+    progress("[paper] figure a3_homotopy (the printed model's Hopf step-out through the a_3 homotopy)");
+    out.push(("a3_homotopy".to_string(), Drawing::Chart(a3_homotopy_chart(alpha)?)));
     for (ps, ss) in physical.iter().zip(simplified) {
         let v = ss.summary.model;
         let name = v.name();

@@ -156,6 +156,19 @@ fn figure_data() {
         }
     }
 
+    // a3_homotopy: every one-parameter Hopf point lies on the continued curve
+    // (ln omega interpolated linearly in ln t between the curve's points)
+    let c = get("a3_homotopy").charts()[0].clone();
+    let mut curve: Vec<(f64, f64)> = c.series[0].points.iter().map(|p| (p.0.ln(), p.1.ln())).collect();
+    curve.sort_by(|a, b| a.0.total_cmp(&b.0));
+    assert_eq!(c.markers.len(), nanoswim::report::figures::A3_CHECKS.len());
+    for m in &c.markers {
+        let x = m.x.ln();
+        let w = curve.windows(2).find(|w| w[0].0 <= x && x <= w[1].0).unwrap_or_else(|| panic!("t = {} off the curve", m.x));
+        let y = w[0].1 + (x - w[0].0) * (w[1].1 - w[0].1) / (w[1].0 - w[0].0);
+        assert!((y.exp() - m.y).abs() <= 1e-3 * m.y, "a3_homotopy t = {}: curve {} vs one-parameter {}", m.x, y.exp(), m.y);
+    }
+
     for v in ModelVariant::ALL {
         let name = v.name();
         // DZ01 / DZ00: signed speed, every family; `+` families above zero, `-` below

@@ -585,3 +585,87 @@ fn a3_homotopy_the_hopf_step_out_arrives_from_infinite_frequency() {
     let fp = bifurcation_diagram(&swimmer(0.4, ModelVariant::FirstPrinciples), &DiagramSettings::default()).unwrap();
     assert!(matches!(fp.step_out, StepOut::NotFound { .. }), "{:?}", fp.step_out);
 }
+
+/// The a_3 homotopy deep into high frequency: at t = 0.1, 0.02, 0.01
+/// (omega up to about 365) the curve's requested points agree with the
+/// Hopf points that the one-parameter engine finds at each fixed t
+/// (`a3_one_parameter_hopf`, continuation in ln omega with Hopf detection)
+/// to 1e-7; at t = 1 the curve's crossing frequency |Im lambda| (continued in
+/// the field's time units and scaled back) is the one-parameter diagram's to 1e-7.
+#[test]
+fn a3_homotopy_matches_the_one_parameter_engine_at_high_frequency() {
+    use nanoswim::analysis::{a3_homotopy, a3_one_parameter_hopf};
+    let sw = swimmer(0.4, ModelVariant::PaperPrinted);
+    let ts = [1.0, 0.5, 0.1, 0.02, 0.01];
+    let c = a3_homotopy(&sw, &ts, 500.0).unwrap();
+    let checks = a3_one_parameter_hopf(&sw, &ts).unwrap();
+    assert_eq!(checks.len(), ts.len());
+    for h in &checks {
+        let p = c.at.iter().find(|p| (p.value - h.t).abs() <= 1e-9 * h.t).unwrap_or_else(|| panic!("t {}: no curve point in {:?}", h.t, c.at));
+        assert!((p.omega - h.omega).abs() <= 1e-7 * h.omega, "t {}: curve {} vs one-parameter {}", h.t, p.omega, h.omega);
+    }
+    assert!(checks.last().unwrap().omega > 300.0, "{checks:?}");
+    let d = bifurcation_diagram(&sw, &DiagramSettings::default()).unwrap();
+    let StepOut::Hopf { imag, .. } = d.step_out else { panic!("{:?}", d.step_out) };
+    let at1 = c.at.iter().find(|p| p.value == 1.0).unwrap();
+    let im = at1.imag.unwrap();
+    assert!((im - imag).abs() <= 1e-7 * imag, "|Im lambda| {im} vs one-parameter {imag}");
+    // decreasing t must be given in order
+    assert!(a3_one_parameter_hopf(&sw, &[0.5, 0.75]).is_err());
+    assert!(a3_one_parameter_hopf(&sw, &[1.5]).is_err());
+}
+
+/// The step-out boundary of the physical (f, eta) map reaches both edges of
+/// the map's eta range (0.25 and 3) exactly, where it is the fold that the
+/// one-parameter diagram of the swimmer with that tail finds (to 1e-7).
+#[test]
+fn physical_eta_map_step_out_reaches_the_edges_of_the_map() {
+    use nanoswim::analysis::{design_map, MapAxis, MapSettings};
+    use nanoswim::model::PhysicalParams;
+    let pp = PhysicalParams::paper_nominal();
+    let units = pp.units().unwrap();
+    let v = ModelVariant::PaperPrinted;
+    let s = MapSettings::paper(MapAxis::Eta, 4, v);
+    let m = design_map(&pp, &s).unwrap();
+    let b = m.boundaries.iter().find(|b| b.name == "step-out").unwrap_or_else(|| panic!("{:?}", m.notes));
+    assert_eq!(b.kind, "fold");
+    let (first, last) = (b.points.first().unwrap(), b.points.last().unwrap());
+    for (&(f, eta), edge) in [(first, s.y.0), (last, s.y.1)] {
+        assert!((eta - edge).abs() <= 1e-12 * edge, "the curve ends at eta = {eta}, not at {edge}");
+        let sw = Swimmer::new(MapAxis::Eta.set(&pp, edge).to_params(1.0).unwrap(), v).unwrap();
+        match bifurcation_diagram(&sw, &DiagramSettings::default()).unwrap().step_out {
+            StepOut::Fold { omega, .. } => {
+                let f1 = units.hz(omega);
+                assert!((f - f1).abs() <= 1e-7 * f1, "eta {edge}: curve {f} Hz vs one-parameter {f1} Hz");
+            }
+            other => panic!("eta {edge}: {other:?}"),
+        }
+    }
+}
+
+/// `nanoswim curve step-out --param a3`: the requested point is the Hopf
+/// point the one-parameter engine finds at that t, the keys are those of
+/// the other curves (Hopf points with `l1` and `imag`), the model the
+/// printed one it starts from; a range other than [0, 1] is a one-line error.
+#[test]
+fn cli_curve_a3_json() {
+    use nanoswim::analysis::a3_one_parameter_hopf;
+    let (code, out, err) = cli::run(&["curve", "step-out", "--param", "a3", "--from", "0", "--to", "1", "--at", "0.5", "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["param"], "a3");
+    assert_eq!(v["model"], "paper-printed");
+    assert_eq!(v["curves"], 1);
+    let at = &v["at"][0];
+    assert_eq!(at["type"], "hopf");
+    assert!(at["l1"].as_f64().unwrap() < 0.0 && at["imag"].as_f64().unwrap() > 0.0, "{at}");
+    let h = a3_one_parameter_hopf(&swimmer(0.4, ModelVariant::PaperPrinted), &[0.5]).unwrap()[0];
+    let w = at["omega"].as_f64().unwrap();
+    assert!((w - h.omega).abs() <= 1e-7 * h.omega, "{w} vs {}", h.omega);
+    assert!(v["search_limit"].as_f64().unwrap() < 0.01 && v["reason"].as_str().unwrap().contains("omega"), "{v}");
+    for args in [["curve", "step-out", "--param", "a3", "--from", "0", "--to", "2", "--json"], ["curve", "omega0", "--param", "a3", "--from", "0", "--to", "1", "--json"]] {
+        let (code, _, err) = cli::run(&args);
+        assert_ne!(code, 0);
+        assert_eq!(err.trim().lines().count(), 1, "{err}");
+    }
+}
