@@ -666,7 +666,7 @@ pub fn a3_homotopy_chart(alpha: f64) -> Result<Chart, ReportError> {
     let t_min = pts.iter().map(|p| p.0).fold(1.0, f64::min);
     let law: Vec<(f64, f64)> = (0..=40).map(|k| t_min.powf(1.0 - k as f64 / 40.0)).map(|t| (t, w1 / t.sqrt())).collect();
     let mut c = Chart::new(
-        format!("Hopf step-out through the a₃ homotopy (printed → first principles), α = {alpha:.4}"),
+        format!("Hopf step-out, a₃ printed → first principles, α = {alpha:.4}"),
         "homotopy parameter t (a₃ = (1 − t) a₃ᶠᵖ + t a₃ᵖʳⁱⁿᵗᵉᵈ)",
         "ω of the Hopf point",
     )

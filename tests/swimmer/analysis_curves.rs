@@ -228,11 +228,16 @@ fn physical_step_out_over_k_in_hz_matches_one_parameter_runs() {
     }
 }
 
+/// The JSON object a successful `nanoswim` run prints.
+fn curve_json(args: &[&str]) -> serde_json::Value {
+    let (code, out, err) = cli::run(args);
+    assert_eq!(code, 0, "{err}");
+    serde_json::from_str(&out).unwrap()
+}
+
 #[test]
 fn cli_curve_eta_json() {
-    let (code, out, err) = cli::run(&["curve", "omega0", "--param", "eta", "--from", "0.5", "--to", "2", "--at", "1.5", "--json"]);
-    assert_eq!(code, 0, "{err}");
-    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let v = curve_json(&["curve", "omega0", "--param", "eta", "--from", "0.5", "--to", "2", "--at", "1.5", "--json"]);
     assert_eq!(v["param"], "eta");
     let at = &v["at"][0];
     let j = omega_0(&slender(1.0, 1.5, 0.0, ModelVariant::FirstPrinciples)).unwrap();
@@ -650,9 +655,7 @@ fn physical_eta_map_step_out_reaches_the_edges_of_the_map() {
 #[test]
 fn cli_curve_a3_json() {
     use nanoswim::analysis::a3_one_parameter_hopf;
-    let (code, out, err) = cli::run(&["curve", "step-out", "--param", "a3", "--from", "0", "--to", "1", "--at", "0.5", "--json"]);
-    assert_eq!(code, 0, "{err}");
-    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let v = curve_json(&["curve", "step-out", "--param", "a3", "--from", "0", "--to", "1", "--at", "0.5", "--json"]);
     assert_eq!(v["param"], "a3");
     assert_eq!(v["model"], "paper-printed");
     assert_eq!(v["curves"], 1);
