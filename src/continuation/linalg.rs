@@ -47,6 +47,18 @@ where
         }
         // column-major storage: entry (i, j) at i + j n
         let m = a.as_mut_slice();
+        // the engine's sizes (the swimmer's f_x and its bordered matrix) with
+        // the loop bounds known at compile time: the same operations in the
+        // same order, so the same factors bit for bit
+        let fixed = match n {
+            4 => Some(factor_fixed::<4>(m, perm.as_mut_slice(), threshold)),
+            5 => Some(factor_fixed::<5>(m, perm.as_mut_slice(), threshold)),
+            _ => None,
+        };
+        if let Some(sign) = fixed {
+            let sign = sign.ok_or(ContinuationError::SingularJacobian { context })?;
+            return Ok(Lu { lu: a, perm, sign });
+        }
         for k in 0..n {
             let (left, right) = m.split_at_mut((k + 1) * n);
             let colk = &mut left[k * n..];
@@ -96,6 +108,17 @@ where
         let mut y = b.clone();
         let lu = self.lu.as_slice();
         let ys = y.as_mut_slice();
+        match n {
+            4 => {
+                solve_fixed::<4>(lu, self.perm.as_slice(), b.as_slice(), ys);
+                return y;
+            }
+            5 => {
+                solve_fixed::<5>(lu, self.perm.as_slice(), b.as_slice(), ys);
+                return y;
+            }
+            _ => {}
+        }
         for (yi, &pi) in ys.iter_mut().zip(self.perm.iter()) {
             *yi = b[pi];
         }
@@ -152,6 +175,79 @@ where
     /// `ln |det A|` (`Σ ln |u_kk|` over the pivots, computed on request).
     pub fn log_abs_det(&self) -> f64 {
         (0..self.lu.nrows()).fold(0.0, |s, k| s + self.lu[(k, k)].abs().ln())
+    }
+}
+
+/// [`Lu::new`]'s elimination for a fixed size `N` (`m` column-major `N × N`,
+/// `perm` the identity): `Some(sign(det))`, or `None` at a pivot
+/// `≤ threshold`. The same operations in the same order as the generic loop.
+#[inline(always)]
+fn factor_fixed<const N: usize>(m: &mut [f64], perm: &mut [usize], threshold: f64) -> Option<f64> {
+    let (m, perm) = (&mut m[..N * N], &mut perm[..N]);
+    let mut sign = 1.0;
+    for k in 0..N {
+        let mut piv = k;
+        let mut best = m[k + k * N].abs();
+        for i in k + 1..N {
+            if m[i + k * N].abs() > best {
+                best = m[i + k * N].abs();
+                piv = i;
+            }
+        }
+        if best <= threshold {
+            return None;
+        }
+        if piv != k {
+            for j in 0..N {
+                m.swap(piv + j * N, k + j * N);
+            }
+            perm.swap(piv, k);
+            sign = -sign;
+        }
+        let pivot = m[k + k * N];
+        if pivot < 0.0 {
+            sign = -sign;
+        }
+        let inv = 1.0 / pivot;
+        for i in k + 1..N {
+            m[i + k * N] *= inv;
+        }
+        for j in k + 1..N {
+            let akj = m[k + j * N];
+            if akj != 0.0 {
+                for i in k + 1..N {
+                    m[i + j * N] -= m[i + k * N] * akj;
+                }
+            }
+        }
+    }
+    Some(sign)
+}
+
+/// [`Lu::solve`] for a fixed size `N` (`y` overwritten with `A⁻¹ b`), the
+/// generic loop's operations in the same order.
+#[inline(always)]
+fn solve_fixed<const N: usize>(lu: &[f64], perm: &[usize], b: &[f64], y: &mut [f64]) {
+    let (lu, perm, y) = (&lu[..N * N], &perm[..N], &mut y[..N]);
+    for i in 0..N {
+        y[i] = b[perm[i]];
+    }
+    for j in 0..N {
+        let yj = y[j];
+        if yj != 0.0 {
+            for i in j + 1..N {
+                y[i] -= lu[i + j * N] * yj;
+            }
+        }
+    }
+    for j in (0..N).rev() {
+        y[j] /= lu[j + j * N];
+        let yj = y[j];
+        if yj != 0.0 {
+            for i in 0..j {
+                y[i] -= lu[i + j * N] * yj;
+            }
+        }
     }
 }
 
