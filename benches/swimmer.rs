@@ -3,8 +3,8 @@
 //! stability, one stability evaluation, the pieces of a step, and a whole
 //! helical branch from omega_0 to omega = 100 continued in omega and, continued
 //! in ln omega (`ParameterMap::Log`), to 100, 1000 and 1e4 (iteration-count
-//! step control) and with the contraction step control to 1000 and 1e4,
-//! stability and detection on.
+//! step control) and at the default diagram settings (ln omega, contraction
+//! step control) to 1000 and 1e4, stability and detection on.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::{Const, Vector4};
@@ -67,14 +67,17 @@ fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("swimmer branch");
     g.sample_size(10).measurement_time(Duration::from_secs(5)).warm_up_time(Duration::from_secs(1));
     let log = ContinuationSettings { parameter_map: ParameterMap::Log, ..cs.clone() };
-    let logc = ContinuationSettings { step_control: StepControl::Contraction, ..log.clone() };
+    // the default diagram settings (ln omega, contraction step control), the
+    // bounds of the setup
+    let dflt = ContinuationSettings { p_min: cs.p_min, p_max: cs.p_max, ..DiagramSettings::default().continuation };
+    assert_eq!(dflt, ContinuationSettings { step_control: StepControl::Contraction, ..log.clone() });
     let runs = [
         ("omega", &cs, 100.0),
         ("ln omega", &log, 100.0),
         ("ln omega", &log, 1000.0),
         ("ln omega", &log, 1e4),
-        ("ln omega, contraction control", &logc, 1000.0),
-        ("ln omega, contraction control", &logc, 1e4),
+        ("ln omega, contraction control (default)", &dflt, 1000.0),
+        ("ln omega, contraction control (default)", &dflt, 1e4),
     ];
     for (name, base, omega_max) in runs {
         let cs = ContinuationSettings { p_max: omega_max, ..base.clone() };

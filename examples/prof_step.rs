@@ -9,7 +9,8 @@
 //! `MODE N`: `none 0` (the setup only, to subtract), `step N` (N steps,
 //! restarted at the end of the first chart), `branch100 N` (N whole branches
 //! to omega = 100 in omega), `branch1000 N` / `branch1e4 N` (in ln omega),
-//! `branch1000c N` / `branch1e4c N` (ln omega, contraction step control),
+//! `branch1000c N` / `branch1e4c N` (ln omega, contraction step control: the
+//! default diagram settings),
 //! `branch1000lc N` (omega, contraction step control); a branch mode runs
 //! N + 1 branches. It prints the sum of the step parameters or the end of the
 //! branch, to compare two code versions bit for bit.

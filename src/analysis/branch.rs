@@ -6,7 +6,8 @@ use super::error::AnalysisError;
 use super::problem::SwimmerProblem;
 use crate::branches::observables::observables;
 use crate::continuation::{
-    Bifurcation, BifurcationKind, Continuation, ContinuationError, ContinuationSettings, HopfInfo, StartPoint, StopReason,
+    criticality_of, first_lyapunov_coefficient, Bifurcation, BifurcationKind, Continuation, ContinuationError, ContinuationSettings, HopfInfo,
+    StartPoint, StopReason, Weights,
 };
 use crate::model::chart::{so3_right_jacobian_inv, EulerAngles};
 use crate::model::{ExpChart, Swimmer};
@@ -59,9 +60,16 @@ pub struct SwimmerBifurcation {
     pub unstable_before: Option<usize>,
     /// See `unstable_before`.
     pub unstable_after: Option<usize>,
-    /// Hopf frequency (units `1/t_m`) and first Lyapunov coefficient.
+    /// Hopf frequency (units `1/t_m`) and first Lyapunov coefficient
+    /// (`raw.hopf`). `l1`'s magnitude depends on the coordinates (it scales
+    /// with `1/|q|²`, `⟨q, q⟩ = 1`); a Hopf point is therefore expressed in
+    /// the exponential chart centred at it (`chart`, `u = 0`: the state is the
+    /// body-frame rotation vector and `delta`) and `l1` computed there, so
+    /// that it does not depend on the chart the continuation was in.
     pub hopf: Option<HopfInfo>,
-    /// The engine's record (in the chart `chart`), for branch switching.
+    /// The engine's record (in the chart `chart`), for branch switching; a
+    /// Hopf point's state, tangent (unit in the engine's weighted norm) and
+    /// `l1` in the chart centred at it.
     pub raw: Bifurcation<Const<4>>,
     /// The chart `raw` is expressed in.
     pub chart: ExpChart,
@@ -96,6 +104,31 @@ fn point(sw: &Swimmer, chart: &ExpChart, x: &Vector4<f64>, omega: f64, ev: Optio
     Ok(SwimmerPoint { omega, rotation: q, euler, delta: x[3], eigenvalues, n_unstable, vz: obs.vz, pitch: obs.pitch, gamma1: obs.gamma1, gamma2: obs.gamma2 })
 }
 
+/// The state tangent `(du, d delta)` at `x` (in `problem`'s chart) in the chart
+/// centred at `x`: `du_new = J_r(u) du_old`.
+fn recentred_tangent(x: &Vector4<f64>, tx: &Vector4<f64>) -> Result<Vector4<f64>, AnalysisError> {
+    let u = Vector3::new(x[0], x[1], x[2]);
+    let jr = so3_right_jacobian_inv(&u).try_inverse().ok_or(AnalysisError::Model(crate::model::ModelError::Singular { reason: "chart Jacobian" }))?;
+    let du = jr * Vector3::new(tx[0], tx[1], tx[2]);
+    Ok(Vector4::new(du[0], du[1], du[2], tx[3]))
+}
+
+/// The Hopf point `b` (with `h`) in the chart centred at it: the state
+/// `(0, delta)`, the tangent renormalised in `w`, and `l1` (with its
+/// criticality) recomputed there (see [`SwimmerBifurcation::hopf`]; the
+/// engine's value where that fails).
+fn centred_hopf(problem: &SwimmerProblem, w: &Weights<Const<4>>, b: &Bifurcation<Const<4>>, h: HopfInfo) -> Result<(ExpChart, Bifurcation<Const<4>>), AnalysisError> {
+    let (centred, x) = problem.recentred(&b.x);
+    let tx = recentred_tangent(&b.x, &b.tangent_x)?;
+    let n = w.norm(&tx, b.tangent_p);
+    let hopf = match first_lyapunov_coefficient(&centred, &x, b.p, h.omega) {
+        Ok(l1) => HopfInfo { l1: Some(l1), criticality: Some(criticality_of(l1)), ..h },
+        Err(_) => h,
+    };
+    let raw = Bifurcation { x, tangent_x: tx / n, tangent_p: b.tangent_p / n, hopf: Some(hopf), ..b.clone() };
+    Ok((centred.chart, raw))
+}
+
 /// Continue from `start` (in `chart`) with `settings`, re-centring the chart
 /// whenever the branch leaves the ball `|u| <` [`super::problem::CHART_RADIUS`], until the
 /// parameter bound, `settings.max_steps` points in all, or an error.
@@ -128,14 +161,18 @@ pub fn continue_branch(
             };
             for b in &p.bifurcations {
                 let nu = b.unstable_after.unwrap_or(0);
+                let (chart, raw) = match b.hopf {
+                    Some(h) => centred_hopf(&problem, cont.weights(), b, h)?,
+                    None => (problem.chart, b.clone()),
+                };
                 out.bifurcations.push(SwimmerBifurcation {
                     kind: b.kind,
-                    point: point(sw, &problem.chart, &b.x, b.p, b.eigenvalues.as_ref(), nu)?,
+                    point: point(sw, &chart, &raw.x, raw.p, raw.eigenvalues.as_ref(), nu)?,
                     unstable_before: b.unstable_before,
                     unstable_after: b.unstable_after,
-                    hopf: b.hopf,
-                    raw: b.clone(),
-                    chart: problem.chart,
+                    hopf: raw.hopf,
+                    raw,
+                    chart,
                 });
             }
             // the first point of a continued run repeats the last one
@@ -159,13 +196,10 @@ pub fn continue_branch(
         let left_chart = matches!(&stop, StopReason::Error(ContinuationError::Domain(m)) if m.contains("chart"));
         if let (true, true, Some(last)) = (left_chart, remaining > 0, last.as_ref().filter(|_| taken > 1)) {
             let x = last.x;
-            // tangent in the new chart: du_new = J_r(u) du_old
-            let u = Vector3::new(x[0], x[1], x[2]);
-            let jr = so3_right_jacobian_inv(&u).try_inverse().ok_or(AnalysisError::Model(crate::model::ModelError::Singular { reason: "chart Jacobian" }))?;
-            let du = jr * Vector3::new(last.tangent_x[0], last.tangent_x[1], last.tangent_x[2]);
+            let tx = recentred_tangent(&x, &last.tangent_x)?;
             let (np, nx) = problem.recentred(&x);
             problem = np;
-            start = StartPoint::new(nx, last.p, Vector4::new(du[0], du[1], du[2], last.tangent_x[3]), last.tangent_p);
+            start = StartPoint::new(nx, last.p, tx, last.tangent_p);
             out.charts += 1;
             continue;
         }

@@ -5,7 +5,7 @@
 
 use super::branch::{continue_branch, start_from_guess, state_distance, SwimmerBifurcation, SwimmerBranch};
 use super::error::AnalysisError;
-use crate::continuation::{switch_branch, BifurcationKind, ContinuationSettings, Side, StopReason};
+use crate::continuation::{switch_branch, BifurcationKind, ContinuationSettings, ParameterMap, Side, StepControl, StopReason};
 use crate::branches::{tumbling_delta, tumbling_phase, TumblingState};
 use crate::model::chart::{rot_x, rot_z};
 use crate::model::Swimmer;
@@ -26,11 +26,15 @@ pub struct DiagramSettings {
     /// or up to this bound.
     pub search_max: f64,
     /// Engine settings (`p_min`, `p_max` are set from the two fields above).
-    /// Default: continuation in `omega`, `ds = 0.01`, `ds_max = 0.25`,
-    /// `max_steps = 5000`. With
-    /// [`crate::continuation::ParameterMap::Log`] (continuation in
-    /// `ln omega`) a helical branch from `omega_0` to `omega = 1e5` takes
-    /// about 70 steps.
+    /// Default: continuation in `ln omega`
+    /// ([`crate::continuation::ParameterMap::Log`]; `ds`, `ds_max` are
+    /// arclengths in `(x, ln omega)`), `ds = 0.01`, `ds_max = 0.25`, step
+    /// control from the corrector's contraction and the tangent angle
+    /// ([`crate::continuation::StepControl::Contraction`]),
+    /// `max_steps = 5000`: points spaced about evenly in `ln omega`, so a
+    /// branch over several decades takes a number of steps proportional to
+    /// the number of decades (the stable helical branch at alpha = 1 from
+    /// `omega_0` to `omega = 1e4` about 60).
     pub continuation: ContinuationSettings,
 }
 
@@ -39,7 +43,14 @@ impl Default for DiagramSettings {
         let (omega_start, omega_max) = (0.02, 100.0);
         // the bounds are set from omega_start and omega_max at every run
         let bounds = ContinuationSettings::within(0.5 * omega_start, omega_max);
-        let continuation = ContinuationSettings { ds: 0.01, ds_max: 0.25, max_steps: 5000, ..bounds };
+        let continuation = ContinuationSettings {
+            ds: 0.01,
+            ds_max: 0.25,
+            max_steps: 5000,
+            parameter_map: ParameterMap::Log,
+            step_control: StepControl::Contraction,
+            ..bounds
+        };
         DiagramSettings { omega_start, omega_max, search_max: 1e5, continuation }
     }
 }
@@ -459,8 +470,9 @@ fn second_tumbling(sw: &Swimmer, omega_start: f64, tumbling: &SwimmerBranch, cs:
 /// ([`first_loss_of_stability`]); a Hopf point there is then located on the
 /// closed-form branch ([`super::helical::locate_hopf`], `Delta_3 = 0`). If the
 /// continued branch stays stable, the search goes on along the closed-form
-/// branch from its last `delta` to `omega = search_max` (16 joint angles per
-/// decade, eigenvalues of the exact Jacobian), and stops early once
+/// branch from its last `delta` to `omega = search_max` (at the joint angles
+/// `|delta| = 10^(-k/16)`, integer `k`, below the last continued one: a fixed
+/// grid, 16 per decade; eigenvalues of the exact Jacobian), and stops early once
 /// `omega^2 max Re lambda` has settled to a negative constant (2 % over a
 /// decade) at `omega >= 1e4`: the asymptotic regime, stable beyond. A real
 /// part within the rounding level of the balanced Jacobian
@@ -501,13 +513,15 @@ pub fn step_out_search(sw: &Swimmer, branch: &SwimmerBranch, search_max: f64) ->
             if !last.stable() || last.euler.gimbal_locked {
                 return (StepOut::NotFound { search_limit }, search_limit, SearchReason::Bound);
             }
-            let ratio = 10f64.powf(-1.0 / 16.0);
+            // the joint angles of a fixed grid, |delta_k| = 10^(-k/16), below the
+            // last continued one: the samples (hence the bound reached and the
+            // reason) do not depend on where the continuation put its points
+            let k0 = (-16.0 * last.delta.abs().log10()).floor() as i32 + 1;
             let mut prev: Option<HelicalLinearization> = HelicalLinearization::new(sw, last.delta, twin).ok();
             let mut history: Vec<f64> = Vec::new(); // omega^2 max Re lambda
             let mut reached = search_limit;
-            let mut d = last.delta;
-            for _ in 0..400 {
-                d *= ratio;
+            for k in k0..k0 + 400 {
+                let d = last.delta.signum() * 10f64.powf(-f64::from(k) / 16.0);
                 let Ok(l) = HelicalLinearization::new(sw, d, twin) else { break };
                 if l.omega > search_max {
                     break;

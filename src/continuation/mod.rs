@@ -87,6 +87,7 @@ pub use derivatives::{linearize, Linearization};
 pub use detection::BranchWarning;
 pub use engine::{continuation, Continuation, StartPoint};
 pub use error::{ContinuationError, Result};
+pub(crate) use hopf::criticality_of;
 pub use hopf::{first_lyapunov_coefficient, locate_hopf, HopfPoint, HopfSettings, HOPF_EIGEN_TOL};
 pub use linalg::Weights;
 pub use point::{Accuracy, Bifurcation, BifurcationKind, Branch, Criticality, HopfInfo, Point, StopReason};

@@ -521,7 +521,8 @@ fn physical_quantity_chart(
 
 /// Fig. Cone: cone angles of head and tail on the stable helical branch
 /// `{1-}` (continued, and its closed form: the same twin), and tumbling's
-/// `gamma_1 = gamma_2 = 90 deg` below `omega_0`. The `-` twin is drawn
+/// `gamma_1 = gamma_2 = 90 deg` below `omega_0` (its stable continued points
+/// and the branch point). The `-` twin is drawn
 /// because its cone angles decrease from 90 deg as in the paper's figure
 /// (the paper's `{1+}` is this twin, see docs/conventions.md); the mirror
 /// twin `{1+}` has `180 deg - gamma`.
@@ -573,11 +574,15 @@ pub fn cone(s: &Summary, sw: &Swimmer, res: &Resolution) -> Chart {
     }
     if let Some(d) = &s.diagram {
         let w0 = s.omega_0.unwrap_or(f64::INFINITY);
+        // the stable tumbling points, up to the located branch point omega_0
+        // where the helical branch leaves them (the end of the curve whatever
+        // the continuation's step)
         let t: Vec<(f64, f64, bool)> = d
             .tumbling
             .points
             .iter()
-            .filter(|p| p.omega <= w0 && p.stable())
+            .filter(|p| p.omega < w0 && p.stable())
+            .chain(d.omega_0.as_ref().map(|b| &b.point))
             .map(|p| (p.omega, p.gamma1 * deg, true))
             .collect();
         c = add_stability_series(c, "tumbling, γ₁ = γ₂ = 90°", &t, 2);

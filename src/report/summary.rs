@@ -207,8 +207,37 @@ pub fn summarize(sw: &Swimmer, res: &Resolution) -> Result<Summary, ReportError>
         branch_points: Vec::new(),
         twin: Twin::Plus,
     };
+    // h = 0: the closed-form components of the helical branches
+    let comps = if p.h == 0.0 { branches::helical_components(sw).ok() } else { None };
     if p.h == 0.0 {
-        let d = bifurcation_diagram(sw, &res.diagram)?;
+        let mut settings = res.diagram.clone();
+        let mut d = bifurcation_diagram(sw, &settings)?;
+        // a step-out off the stable branch's closed-form component: a step
+        // jumped onto a neighbouring branch (two components nearly touching,
+        // as for alpha <~ 1e-5). The diagram is redone with steps 4, 16, 64
+        // times shorter; a retry replaces it only if it resolves the jump (no
+        // step-out, or a located one on the component), else the jump is
+        // reported (below)
+        let jumped = |d: &Diagram| {
+            let d0 = d.omega_0.as_ref().map(|b| b.point.delta);
+            match (&comps, d0, step_out_info(&d.step_out)) {
+                (Some(cs), Some(d0), Some(so)) => off_component(sw, cs, component_at(cs, d0), &so, d.stable_helical().map(|h| &h.branch)).is_some(),
+                _ => false,
+            }
+        };
+        if jumped(&d) {
+            for _ in 0..3 {
+                let c = &mut settings.continuation;
+                c.ds_max *= 0.25;
+                c.ds = c.ds.min(c.ds_max);
+                c.ds_min = c.ds_min.min(c.ds);
+                let retry = bifurcation_diagram(sw, &settings)?;
+                if step_out_info(&retry.step_out).is_none_or(|so| so.located && !jumped(&retry)) {
+                    d = retry;
+                    break;
+                }
+            }
+        }
         s.omega_0 = d.omega_0.as_ref().map(|b| b.point.omega);
         s.delta_at_omega_0 = d.omega_0.as_ref().map(|b| b.point.delta);
         s.step_out = step_out_info(&d.step_out);
@@ -276,33 +305,17 @@ pub fn summarize(sw: &Swimmer, res: &Resolution) -> Result<Summary, ReportError>
     // h != 0: the optima are those of the stable family (above); without
     // one, those of the closed-form branch {1 twin}
     // h = 0: the closed-form component whose junction with tumbling is omega_0
-    let comps = if p.h == 0.0 { branches::helical_components(sw).ok() } else { None };
     let component = match (&comps, s.delta_at_omega_0) {
-        (Some(cs), Some(d0)) => cs
-            .iter()
-            .flat_map(|c| c.junctions.iter().map(move |j| (c.index, (j.delta - d0).abs())))
-            .min_by(|a, b| a.1.total_cmp(&b.1))
-            .map(|(i, _)| i)
-            .unwrap_or(1),
+        (Some(cs), Some(d0)) => component_at(cs, d0),
         _ => 1,
     };
     // h = 0: the step-out must lie on the closed-form component of the
     // stable branch; a continued branch that left it (two components nearly
     // touching, as for alpha <~ 1e-5) jumped onto another branch
     if let (Some(cs), Some(so)) = (&comps, &s.step_out) {
-        if let Some(c) = cs.iter().find(|c| c.index == component) {
-            let slack = 1e-9 * (1.0 + so.delta.abs());
-            let outside = so.delta < c.delta_lo - slack || so.delta > c.delta_hi + slack;
-            // and at its own delta the closed form must give its omega
-            let w_closed = branches::helical_point_at_delta(sw, so.delta, Twin::Plus).map(|q| q.omega).unwrap_or(f64::NAN);
-            let off = !((w_closed - so.omega).abs() <= 1e-6 * so.omega);
-            if outside || off {
-                s.notes.push(format!(
-                    "the step-out point (delta = {:.6}, omega = {:.6}) is not on the closed-form component of the stable branch (delta in [{:.3e}, {:.6}], closed-form omega there {:.6}): the continuation jumped onto another branch; the step-out is not trusted",
-                    so.delta, so.omega, c.delta_lo, c.delta_hi, w_closed
-                ));
-                s.step_out = s.step_out.map(|so| StepOutInfo { located: false, ..so });
-            }
+        if let Some(note) = off_component(sw, cs, component, so, s.stable_helical.as_ref()) {
+            s.notes.push(note);
+            s.step_out = s.step_out.map(|so| StepOutInfo { located: false, ..so });
         }
     }
     if p.h == 0.0 || s.stable_helical.is_none() {
@@ -314,6 +327,41 @@ pub fn summarize(sw: &Swimmer, res: &Resolution) -> Result<Summary, ReportError>
         }
     }
     Ok(s)
+}
+
+/// The index of the closed-form component with a junction with tumbling
+/// nearest to `delta_0` (the joint angle at `omega_0`); `1` if none has one.
+fn component_at(comps: &[branches::HelicalComponent], delta_0: f64) -> usize {
+    comps
+        .iter()
+        .flat_map(|c| c.junctions.iter().map(move |j| (c.index, (j.delta - delta_0).abs())))
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .map_or(1, |(i, _)| i)
+}
+
+/// `Some(note)` if the step-out `so`, or the first unstable point of the
+/// continued stable branch `branch` (the step's end that lost stability), does
+/// not lie on the closed-form component `component` (its `delta` outside the
+/// component's range, or the closed form's `omega` at its `delta` more than
+/// `1e-6` relative from its own): the continuation jumped onto another branch.
+fn off_component(sw: &Swimmer, comps: &[branches::HelicalComponent], component: usize, so: &StepOutInfo, branch: Option<&SwimmerBranch>) -> Option<String> {
+    let c = comps.iter().find(|c| c.index == component)?;
+    let first_unstable = branch.and_then(|b| b.points.windows(2).find(|w| w[0].stable() && !w[1].stable()).map(|w| (w[1].delta, w[1].omega)));
+    let candidates = [("the step-out point", Some((so.delta, so.omega))), ("the first unstable continued point", first_unstable)];
+    candidates.into_iter().find_map(|(what, at)| {
+        let (delta, omega) = at?;
+        let slack = 1e-9 * (1.0 + delta.abs());
+        let outside = delta < c.delta_lo - slack || delta > c.delta_hi + slack;
+        // and at its own delta the closed form must give its omega
+        let w_closed = branches::helical_point_at_delta(sw, delta, Twin::Plus).map(|q| q.omega).unwrap_or(f64::NAN);
+        let off = !((w_closed - omega).abs() <= 1e-6 * omega);
+        (outside || off).then(|| {
+            format!(
+                "{what} (delta = {delta:.6}, omega = {omega:.6}) is not on the closed-form component of the stable branch (delta in [{:.3e}, {:.6}], closed-form omega there {w_closed:.6}): the continuation jumped onto another branch; the step-out is not trusted",
+                c.delta_lo, c.delta_hi
+            )
+        })
+    })
 }
 
 /// The branch points of both tumbling states at which a helical branch was

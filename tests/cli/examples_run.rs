@@ -83,17 +83,17 @@ fn simulate_regimes() {
     let units = p.units().unwrap();
     let sw = Swimmer::new(p.to_params(4.0).unwrap(), ModelVariant::FirstPrinciples).unwrap();
     let vz4 = num(&r4, 2);
-    let d = nanoswim::analysis::bifurcation_diagram(&sw, &nanoswim::analysis::DiagramSettings::default()).unwrap();
     let omega = units.omega(4.0);
+    // a continued point at exactly 4 Hz on every branch (a requested value)
+    let mut ds = nanoswim::analysis::DiagramSettings::default();
+    ds.continuation.user_values = vec![omega];
+    let d = nanoswim::analysis::bifurcation_diagram(&sw, &ds).unwrap();
     let best = d
         .helical
         .iter()
-        .flat_map(|h| h.branch.points.windows(2))
-        .filter(|w| (w[0].omega - omega) * (w[1].omega - omega) <= 0.0 && w[0].stable() && w[1].stable())
-        .map(|w| {
-            let s = (omega - w[0].omega) / (w[1].omega - w[0].omega);
-            units.um_per_s(w[0].vz + s * (w[1].vz - w[0].vz))
-        })
+        .flat_map(|h| h.branch.points.iter())
+        .filter(|q| (q.omega - omega).abs() <= 1e-12 * omega && q.stable())
+        .map(|q| units.um_per_s(q.vz))
         .min_by(|a, b| (a - vz4).abs().total_cmp(&(b - vz4).abs()))
         .expect("a stable helical state at 4 Hz");
     assert!((vz4 - best).abs() <= 1e-3 * best.abs(), "helical V_z {} vs continued {best}", r4[2]);

@@ -170,7 +170,8 @@ fn step_out_is_computed_not_assumed() {
     for variant in ModelVariant::ALL {
         let (_, d) = diagram(1.0, variant, 100.0);
         let h = d.stable_helical().expect("a stable helical branch is born at omega_0");
-        assert!(h.branch.points.iter().any(|p| p.omega > 99.0) || !matches!(d.step_out, StepOut::NotFound { .. }));
+        // the stable branch was continued to omega_max (the run ends past the bound), or lost stability before
+        assert!(h.branch.stop == nanoswim::continuation::StopReason::ParameterBound || !matches!(d.step_out, StepOut::NotFound { .. }));
         match d.step_out {
             StepOut::Hopf { omega, imag, .. } => {
                 // the branch is stable before and has an unstable complex pair after
@@ -183,5 +184,71 @@ fn step_out_is_computed_not_assumed() {
             }
         }
         let _ = Vector3::<f64>::zeros();
+    }
+}
+
+/// The diagram settings of an older default: continued in `omega`, the
+/// iteration-count step control; a different step sequence and different
+/// chart centres from the default's (`ln omega`, contraction control).
+fn settings_in_omega(omega_max: f64) -> DiagramSettings {
+    use nanoswim::continuation::{ParameterMap, StepControl};
+    let d = DiagramSettings { omega_max, ..DiagramSettings::default() };
+    let continuation = nanoswim::continuation::ContinuationSettings { parameter_map: ParameterMap::Linear, step_control: StepControl::Iterations, ..d.continuation.clone() };
+    DiagramSettings { continuation, ..d }
+}
+
+/// A located Hopf point's first Lyapunov coefficient does not depend on the
+/// step history: the printed model's step-out Hopf points (alpha = 0.05,
+/// 0.4, 1) continued in `ln omega` with the contraction control and in
+/// `omega` with the iteration control (other points, other chart centres)
+/// give the same `l1` to 1e-6 relative (the Hopf points agree to their
+/// location accuracy, ~1e-9), and the same as `first_lyapunov_coefficient`
+/// evaluated directly in a chart centred at that point. (In the chart the
+/// continuation was in, the engine's own value differs by up to ~1 %.)
+#[test]
+fn hopf_l1_does_not_depend_on_the_step_history() {
+    use nanoswim::analysis::SwimmerProblem;
+    use nanoswim::continuation::first_lyapunov_coefficient;
+    for alpha in [0.05, 0.4, 1.0] {
+        let sw = Swimmer::new(Params::paper_simplified(alpha, 1.0).unwrap(), ModelVariant::PaperPrinted).unwrap();
+        let hopf_of = |s: &DiagramSettings| {
+            let d = bifurcation_diagram(&sw, s).unwrap();
+            let StepOut::Hopf { omega, l1, located, .. } = d.step_out else { panic!("alpha {alpha}: step-out {:?}", d.step_out) };
+            assert!(located, "alpha {alpha}");
+            let b = d.stable_helical().unwrap().branch.bifurcations.iter().find(|b| b.hopf.is_some() && (b.point.omega - omega).abs() < 1e-6 * omega).unwrap().clone();
+            (omega, l1.unwrap(), b)
+        };
+        let (w_log, l1_log, b) = hopf_of(&DiagramSettings { omega_max: 100.0, ..DiagramSettings::default() });
+        let (w_lin, l1_lin, _) = hopf_of(&settings_in_omega(100.0));
+        assert!((w_log - w_lin).abs() <= 1e-8 * w_log, "alpha {alpha}: Hopf at {w_log} vs {w_lin}");
+        assert!((l1_log - l1_lin).abs() <= 1e-6 * l1_log.abs(), "alpha {alpha}: l1 {l1_log:e} vs {l1_lin:e}");
+        // directly, in a chart centred at the state the branch reports
+        let pr = SwimmerProblem::new(sw, ExpChart::new(b.point.rotation));
+        let x = Vector4::new(0.0, 0.0, 0.0, b.point.delta);
+        let direct = first_lyapunov_coefficient(&pr, &x, b.point.omega, b.hopf.unwrap().omega).unwrap();
+        assert!((direct - l1_log).abs() <= 1e-9 * l1_log.abs(), "alpha {alpha}: l1 {l1_log:e} vs direct {direct:e}");
+    }
+}
+
+/// The step-out search bound is a property of the search (the closed-form
+/// branch sampled on a fixed grid of joint angles until the asymptotic
+/// criterion holds), not of where the continuation put its last point: two
+/// different step sequences give the same bound and reason.
+#[test]
+fn step_out_search_bound_does_not_depend_on_the_steps() {
+    // first principles, alpha = 1 and 4: stable to the asymptotic regime
+    for alpha in [1.0, 4.0] {
+        let variant = ModelVariant::FirstPrinciples;
+        let sw = Swimmer::new(Params::paper_simplified(alpha, 1.0).unwrap(), variant).unwrap();
+        let a = bifurcation_diagram(&sw, &DiagramSettings::default()).unwrap();
+        let b = bifurcation_diagram(&sw, &settings_in_omega(100.0)).unwrap();
+        let last = |d: &Diagram| d.stable_helical().unwrap().branch.points.last().unwrap().omega;
+        assert!(last(&a) != last(&b), "alpha {alpha}: the two runs end at different points");
+        if let (StepOut::NotFound { search_limit: la }, StepOut::NotFound { search_limit: lb }) = (&a.step_out, &b.step_out) {
+            assert!(la.to_bits() == lb.to_bits() && a.search_reason == b.search_reason, "alpha {alpha}: {la} ({:?}) vs {lb} ({:?})", a.search_reason, b.search_reason);
+            assert!(*la >= 1e4, "alpha {alpha}: searched to {la}");
+        } else {
+            panic!("alpha {alpha}: step-outs {:?} / {:?}", a.step_out, b.step_out);
+        }
     }
 }

@@ -41,8 +41,11 @@ fn tumbling_branch_point_and_helical_twins() {
             assert_eq!(twins[0].twin, -twins[1].twin);
             for h in twins {
                 assert_eq!(h.branch.stop, StopReason::ParameterBound, "{variant:?} {alpha}");
-                // the run ends at the first step past omega_max; the last point kept lies within a step of it
-                assert!(h.branch.points.last().unwrap().omega > s.omega_max - 1.0);
+                // the run ends at the first step past omega_max; the last point kept lies within a step
+                // of it: continued in ln omega (the default), |d ln omega| <= ds_max / theta
+                let c = &s.continuation;
+                assert_eq!(c.parameter_map, nanoswim::continuation::ParameterMap::Log);
+                assert!(h.branch.points.last().unwrap().omega.ln() >= s.omega_max.ln() - c.ds_max / c.theta);
                 // switched onto the crossing branch: out of the plane at once
                 assert!(h.branch.points[1].vz.abs() > 0.0);
             }
