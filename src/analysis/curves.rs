@@ -10,7 +10,7 @@ use crate::branches::{omega_0, tumbling_phase, TumblingState};
 use crate::continuation::codim2::{
     continue_system, Codim2Kind, Codim2Point, Curve, CurveKind, CurvePoint, CurveSettings, CurveStart, CurveStop, CurveSystem, Freeze, Problem2,
 };
-use crate::continuation::{BifurcationKind, ContinuationError, ContinuationSettings, Direction, DualScalar};
+use crate::continuation::{first_lyapunov_coefficient, BifurcationKind, ContinuationError, ContinuationSettings, Direction, DualScalar};
 use crate::model::chart::{rot_x, rot_z};
 use crate::model::resistance::LinkDragOf;
 use crate::model::{DragCoefficients, ExpChart, FieldInputs, LinkDrag, Params, PhysicalParams, ReducedResistance, Swimmer};
@@ -428,6 +428,20 @@ impl SwimmerCurveSettings {
     }
 }
 
+/// A Hopf curve point's `l1` recomputed in the exponential chart centred at
+/// the point (as [`super::SwimmerBifurcation::hopf`]: `l1`'s magnitude depends
+/// on the coordinates, so it does not depend on where the curve re-centred
+/// its chart); kept where that fails.
+fn centred_l1(problem: &SwimmerProblem2, pt: &mut CurvePoint<Const<4>>) {
+    let (Some(_), Some(omega)) = (pt.l1, pt.omega) else { return };
+    let q = problem.chart.rotation(&Vector3::new(pt.x[0], pt.x[1], pt.x[2]));
+    let centred = problem.in_chart(ExpChart::new(q));
+    let x = Vector4::new(0.0, 0.0, 0.0, pt.x[3]);
+    if let Ok(l1) = first_lyapunov_coefficient(&Freeze::first(&centred, pt.p2), &x, pt.p1, omega) {
+        pt.l1 = Some(l1);
+    }
+}
+
 fn convert(p: &CurvePoint<Const<4>>, param: CurveParam, kind: &'static str) -> SwimmerCurvePoint {
     SwimmerCurvePoint { value: param.from_p2(p.p2), omega: p.p1.exp(), delta: p.x[3], kind, imag: p.omega, l1: p.l1 }
 }
@@ -472,7 +486,10 @@ fn one_way(problem: &SwimmerProblem2, kind: SystemKind, start: &CurveStart<Const
         let sys = make_system(&problem, kind)?;
         let mut s = cs.clone();
         s.continuation.direction = dir;
-        let curve: Curve<Const<4>> = continue_system(&sys, &start, &s, false)?;
+        let mut curve: Curve<Const<4>> = continue_system(&sys, &start, &s, false)?;
+        for pt in curve.points.iter_mut().chain(curve.at.iter_mut()) {
+            centred_l1(&problem, pt);
+        }
         let skip = usize::from(chart_no > 0);
         points.extend(curve.points.iter().skip(skip).cloned());
         at.extend(curve.at.iter().cloned());
