@@ -21,7 +21,9 @@ pub(crate) fn c<D: DualScalar>(v: f64) -> D {
 
 /// `(x, omega)` as `Dual64` numbers seeded in direction `j` (`x_j` for
 /// `j < 4`, `omega` for `j = 4`): one forward sweep gives the `j`-th column
-/// of the Jacobian of a field `f(x, omega)`.
+/// of the Jacobian of a field `f(x, omega)` (the tests' reference for the
+/// closed-form linearisations).
+#[cfg(test)]
 pub(crate) fn seeded(x: &nalgebra::Vector4<f64>, omega: f64, j: usize) -> (nalgebra::Vector4<num_dual::Dual64>, num_dual::Dual64) {
     let mut xd = x.map(num_dual::Dual64::from);
     let mut od = num_dual::Dual64::from(omega);

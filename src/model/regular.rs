@@ -11,9 +11,8 @@ use super::chart::{so3_exp_and_right_jacobian_inv, so3_exp_and_right_jacobian_in
 use super::error::ModelError;
 use super::resistance::ReducedResistance;
 use super::scalar::{c, DualScalar};
-use super::swimmer::{check_finite, solve_rotational, Swimmer};
-use nalgebra::{Matrix3, Matrix4, Vector3, Vector4};
-use num_dual::Dual64;
+use super::swimmer::{check_finite, Swimmer};
+use nalgebra::{Matrix4, Vector3, Vector4};
 
 impl Swimmer {
     /// `x' = f(x)` in exponential coordinates about `chart.base` (units `1/t_m`).
@@ -69,57 +68,26 @@ impl Swimmer {
         x: &Vector4<f64>,
         omega: f64,
     ) -> Result<(Vector4<f64>, Matrix4<f64>, Vector4<f64>), ModelError> {
-        check_finite("omega", omega)?;
         for v in x.iter().take(3) {
             check_finite("orientation", *v)?;
         }
-        let delta = x[3];
-        check_finite("delta", delta)?;
-        // resistance: value and delta-derivative
-        let dd = Dual64::new(delta, 1.0);
-        let rr = self.resistance(dd)?;
-        let rrot_d = self.rotation_coupling(&rr, dd);
-        let rp = rr.rotational.map(|v| v.re);
-        let rp_d = rr.rotational.map(|v| v.eps);
-        let rrot = rrot_d.map(|v| v.re);
-        let rrot_dd = rrot_d.map(|v| v.eps);
         // orientation: value and u-derivatives (closed forms)
         let (e, jinv, de, djinv) = so3_exp_and_right_jacobian_inv_derivatives(&Vector3::new(x[0], x[1], x[2]));
         let q = chart.base * e;
         let dq = de.map(|m| chart.base * m);
-        for v in q.iter() {
-            check_finite("orientation", *v)?;
-        }
-        let h = self.params().h;
-        let alpha = self.params().alpha;
-        let singular = || ModelError::Singular { reason: "rotational resistance R' (aligned links with d_t = 0?)" };
-        let solve = |b: &Vector4<f64>| solve_rotational(&rp, b).ok_or_else(singular);
-        // g = F(Q, delta) - R_rot (omega n, 0), F = (0, -(Q^T b)_z, (Q^T b)_y, -alpha delta)
-        let zrow = |m: &Matrix3<f64>| Vector4::new(m[(2, 0)], m[(2, 1)], m[(2, 2)], 0.0);
-        let bb = |m: &Matrix3<f64>| m.transpose() * Vector3::new(1.0, 0.0, h);
-        let b0 = bb(&q);
-        let n0 = zrow(&q);
-        let g = Vector4::new(0.0, -b0[2], b0[1], -delta * alpha) - rrot * (n0 * omega);
-        let xs = solve(&g)?;
-        let w = Vector3::new(xs[0], xs[1], xs[2]);
-        let fu = jinv * w;
-        let f = Vector4::new(fu[0], fu[1], fu[2], xs[3]);
-        let mut fx = Matrix4::<f64>::zeros();
+        let dx = self.balance_linearization(&q, &dq, x[3], omega)?;
+        let w = dx[0].xyz();
         let column = |dx: &Vector4<f64>, extra: Vector3<f64>| {
-            let d = jinv * Vector3::new(dx[0], dx[1], dx[2]) + extra;
+            let d = jinv * dx.xyz() + extra;
             Vector4::new(d[0], d[1], d[2], dx[3])
         };
+        let f = column(&dx[0], Vector3::zeros());
+        let mut fx = Matrix4::<f64>::zeros();
         for j in 0..3 {
-            let db = bb(&dq[j]);
-            let dg = Vector4::new(0.0, -db[2], db[1], 0.0) - rrot * (zrow(&dq[j]) * omega);
-            let dx = solve(&dg)?;
-            fx.set_column(j, &column(&dx, djinv[j] * w));
+            fx.set_column(j, &column(&dx[1 + j], djinv[j] * w));
         }
-        let dg = Vector4::new(0.0, 0.0, 0.0, -alpha) - rrot_dd * (n0 * omega) - rp_d * xs;
-        let dx = solve(&dg)?;
-        fx.set_column(3, &column(&dx, Vector3::zeros()));
-        let dx = solve(&(-(rrot * n0)))?;
-        let fp = column(&dx, Vector3::zeros());
+        fx.set_column(3, &column(&dx[4], Vector3::zeros()));
+        let fp = column(&dx[5], Vector3::zeros());
         Ok((f, fx, fp))
     }
 

@@ -29,13 +29,12 @@
 //! so `gamma' = y_3 / z_3`, `a' = y_1 - gamma' z_1`, `b' = y_2 - gamma' z_2`,
 //! with `z_3 = (t/2) cot(t/2)`, `t = |v|`: positive for `t < pi`.
 
-use super::chart::{nearest_rotation, rot_x, rot_z, so3_exp, so3_right_jacobian_inv};
+use super::chart::{hat, nearest_rotation, rot_x, rot_z, so3_exp, so3_exp_and_right_jacobian_inv_derivatives, so3_right_jacobian_inv};
 use super::error::ModelError;
 use super::resistance::ReducedResistance;
-use super::scalar::{c, seeded, DualScalar};
+use super::scalar::{c, DualScalar};
 use super::swimmer::{check_finite, Swimmer};
 use nalgebra::{Matrix3, Matrix4, Vector3, Vector4};
-use num_dual::Dual64;
 use std::f64::consts::PI;
 
 /// Swing angles `|v|` at or beyond this are outside the chart (`z_3 <= 0.01`
@@ -180,36 +179,63 @@ impl Swimmer {
     }
 
     /// `f = slip_field_at(chart, x, omega)` with its exact Jacobian `f_x`
-    /// and `f_omega`: the reduced resistance (a function of `delta` only)
-    /// once, in one `Dual64` pass in `delta`, then one `Dual64` sweep of
-    /// [`Swimmer::slip_field_with`] per direction `(gamma, a, b, delta,
-    /// omega)`, with the resistance's derivative in the `delta` sweep only.
+    /// and `f_omega`, by the chain rule (all in `f64`, no dual sweeps of the
+    /// kinematics):
+    ///
+    /// * `Q = R_z(gamma) exp([v]) Q_0`, `v = (a, b, 0)`: `dQ/d gamma = [e_z] Q`,
+    ///   `dQ/d v_j = R_z(gamma) exp([v]) [J_r(v) e_j]_x Q_0` (closed forms of
+    ///   [`super::chart`]);
+    /// * the body balance and its derivatives along those three directions,
+    ///   `delta` and `omega` (`R'`, `R_rot` from one `Dual64` pass in `delta`;
+    ///   the same solve as [`Swimmer::regular_linearization`]);
+    /// * the kinematics `y = J_r^{-1}(v) Q_0 w`, `z = J_r^{-1}(-v) e_z`,
+    ///   `gamma' = y_3 / z_3`, `(a', b') = (y_1, y_2) - gamma' (z_1, z_2)`,
+    ///   differentiated with `d J_r^{-1}(v) / d v_j` and
+    ///   `d J_r^{-1}(-v) / d v_j = d J_r^{-1}(v) / d v_j - [e_j]_x`
+    ///   (`J_r^{-1}(-v) = J_r^{-1}(v) - [v]_x`):
+    ///   `d gamma' = (dy_3 - gamma' dz_3) / z_3`,
+    ///   `d a' = dy_1 - d gamma' z_1 - gamma' dz_1` (and `b'` alike).
+    ///
     /// The same derivatives as five `Dual64` sweeps of the field (up to
     /// rounding). Returns `(f, f_x, f_omega)`.
+    ///
+    /// Errors: those of [`Swimmer::slip_field_at`].
     #[allow(clippy::type_complexity)]
     pub fn slip_linearization(&self, chart: &SlipChart, x: &Vector4<f64>, omega: f64) -> Result<(Vector4<f64>, Matrix4<f64>, Vector4<f64>), ModelError> {
         for v in x.iter() {
             check_finite("slip-chart state", *v)?;
         }
-        let rd = self.resistance(Dual64::new(x[3], 1.0))?;
-        let r0 = ReducedResistance { rotational: rd.rotational.map(|v| Dual64::from(v.re)), translation: rd.translation.map(|v| Dual64::from(v.re)) };
-        let mut f = Vector4::zeros();
-        let mut fx = Matrix4::zeros();
-        let mut fp = Vector4::zeros();
-        for j in 0..5 {
-            let (xd, od) = seeded(x, omega, j);
-            let col = self.slip_field_with(chart, &xd, od, if j == 3 { &rd } else { &r0 })?;
-            if j == 0 {
-                f = col.map(|d| d.re);
-            }
-            let d = col.map(|d| d.eps);
-            if j < 4 {
-                fx.set_column(j, &d);
-            } else {
-                fp = d;
-            }
+        if x[1].hypot(x[2]) >= SLIP_CHART_LIMIT {
+            return Err(ModelError::Singular { reason: "swing angle of the slip chart reached its limit (re-base the chart)" });
         }
-        Ok((f, fx, fp))
+        let v = Vector3::new(x[1], x[2], 0.0);
+        let (e, jinv, de, djinv) = so3_exp_and_right_jacobian_inv_derivatives(&v);
+        let rz = rot_z(x[0]);
+        let q = rz * e * chart.base;
+        let dq = [hat(&Vector3::<f64>::z()) * q, rz * de[0] * chart.base, rz * de[1] * chart.base];
+        let dx = self.balance_linearization(&q, &dq, x[3], omega)?;
+        let w0 = chart.base * dx[0].xyz();
+        let y = jinv * w0;
+        let z = (jinv - hat(&v)).column(2).into_owned();
+        let gd = y[2] / z[2];
+        let f = Vector4::new(gd, y[0] - gd * z[0], y[1] - gd * z[1], dx[0][3]);
+        // column j of (f_x, f_omega): direction 0 gamma, 1 a, 2 b, 3 delta, 4 omega
+        let column = |j: usize| {
+            let d = &dx[1 + j];
+            let mut dy = jinv * (chart.base * d.xyz());
+            let mut dz = Vector3::zeros();
+            if j == 1 || j == 2 {
+                dy += djinv[j - 1] * w0;
+                dz = (djinv[j - 1] - hat(&Vector3::ith(j - 1, 1.0))).column(2).into_owned();
+            }
+            let dgd = (dy[2] - gd * dz[2]) / z[2];
+            Vector4::new(dgd, dy[0] - dgd * z[0] - gd * dz[0], dy[1] - dgd * z[1] - gd * dz[1], d[3])
+        };
+        let mut fx = Matrix4::zeros();
+        for j in 0..4 {
+            fx.set_column(j, &column(j));
+        }
+        Ok((f, fx, column(4)))
     }
 
     /// Head-centre velocity in rotating-frame components (`l_1/t_m`; its
@@ -252,11 +278,14 @@ mod tests {
         }
     }
 
-    /// `slip_linearization` against five independent `Dual64` sweeps of the
-    /// whole field (the resistance recomputed in every direction), both
-    /// variants, at states across the chart and through large `omega`.
+    /// The closed-form `slip_linearization` against five independent
+    /// `Dual64` sweeps of the whole field (the resistance recomputed in every
+    /// direction), both variants, at states across the chart (the series
+    /// branch of the SO(3) coefficients at small swing, near the swing
+    /// limit) and through large `omega`, to 1e-13 relative.
     #[test]
     fn slip_linearization_matches_dual_sweeps() {
+        use crate::model::scalar::seeded;
         for variant in ModelVariant::ALL {
             for alpha in [0.2, 1.0, 3.0] {
                 let sw = Swimmer::new(Params::paper_simplified(alpha, 0.7).unwrap(), variant).unwrap();
@@ -265,6 +294,9 @@ mod tests {
                         (Vector4::new(0.1, -0.2, 0.3, 0.4), 0.7),
                         (Vector4::new(-7.0, 1.5, 2.0, -1.3), 15.0),
                         (Vector4::new(0.0, 0.0, 0.0, 0.05), 2.0),
+                        (Vector4::new(2.5, 1e-9, -2e-9, 0.9), 0.3),
+                        (Vector4::new(-0.4, 0.3, -0.35, -0.2), 5.0),
+                        (Vector4::new(0.7, 2.9, -0.8, 0.3), 1.5),
                     ] {
                         let (f, fx, fp) = sw.slip_linearization(&chart, &x, om).unwrap();
                         let f0 = sw.slip_field_at(&chart, &x, om).unwrap();
@@ -274,7 +306,7 @@ mod tests {
                             let (xd, od) = seeded(&x, om, j);
                             let col = sw.slip_field_at(&chart, &xd, od).unwrap().map(|d| d.eps);
                             let ours = if j < 4 { fx.column(j).into_owned() } else { fp };
-                            assert!((ours - col).amax() <= 1e-12 * scale, "{variant:?} alpha {alpha} x {x} column {j}: {ours} vs {col}");
+                            assert!((ours - col).amax() <= 1e-13 * scale, "{variant:?} alpha {alpha} x {x} column {j}: {ours} vs {col}");
                         }
                     }
                 }

@@ -202,6 +202,60 @@ impl Swimmer {
     }
 }
 
+impl Swimmer {
+    /// The body balance `R'(delta) (w_rel, delta') = g(Q, delta, omega)`,
+    /// `g = F(Q, delta) - R_rot(delta) (omega n, 0)`, `n = Q^T e_z`, solved at
+    /// `(q, delta, omega)` together with its exact derivatives, in `f64`:
+    /// `d(w_rel, delta') = R'^{-1} (dg - dR' (w_rel, delta'))` along the
+    /// three orientation directions `dq[j]` (`dQ` of a chart coordinate),
+    /// `delta` (`R'`, `R_rot` from one `Dual64` pass of the resistance) and
+    /// `omega`. Returns `[x, dx_0, dx_1, dx_2, dx_delta, dx_omega]`,
+    /// `x = (w_rel, delta')` in `1/t_m`.
+    ///
+    /// Errors: non-finite inputs, a singular `R'`, and rates that overflow
+    /// ([`ModelError::OutOfRange`], as [`Swimmer::body_rates_of`]).
+    pub(crate) fn balance_linearization(&self, q: &Matrix3<f64>, dq: &[Matrix3<f64>; 3], delta: f64, omega: f64) -> Result<[Vector4<f64>; 6], ModelError> {
+        check_finite("omega", omega)?;
+        check_finite("delta", delta)?;
+        for v in q.iter() {
+            check_finite("orientation", *v)?;
+        }
+        let dd = num_dual::Dual64::new(delta, 1.0);
+        let rr = self.resistance(dd)?;
+        let rrot_d = self.rotation_coupling(&rr, dd);
+        let rp = rr.rotational.map(|v| v.re);
+        let rp_d = rr.rotational.map(|v| v.eps);
+        let rrot = rrot_d.map(|v| v.re);
+        let rrot_dd = rrot_d.map(|v| v.eps);
+        let (h, alpha) = (self.params.h, self.params.alpha);
+        let singular = || ModelError::Singular { reason: "rotational resistance R' (aligned links with d_t = 0?)" };
+        let solve = |b: &Vector4<f64>| solve_rotational(&rp, b).ok_or_else(singular);
+        // g = F(Q, delta) - R_rot (omega n, 0), F = (0, -(Q^T b)_z, (Q^T b)_y, -alpha delta)
+        let zrow = |m: &Matrix3<f64>| Vector4::new(m[(2, 0)], m[(2, 1)], m[(2, 2)], 0.0);
+        let bb = |m: &Matrix3<f64>| m.transpose() * Vector3::new(1.0, 0.0, h);
+        let b0 = bb(q);
+        let n0 = zrow(q);
+        let g = Vector4::new(0.0, -b0[2], b0[1], -delta * alpha) - rrot * (n0 * omega);
+        let xs = solve(&g)?;
+        let mut out = [xs; 6];
+        for j in 0..3 {
+            let db = bb(&dq[j]);
+            out[1 + j] = solve(&(Vector4::new(0.0, -db[2], db[1], 0.0) - rrot * (zrow(&dq[j]) * omega)))?;
+        }
+        out[4] = solve(&(Vector4::new(0.0, 0.0, 0.0, -alpha) - rrot_dd * (n0 * omega) - rp_d * xs))?;
+        out[5] = solve(&(-(rrot * n0)))?;
+        if let Some(value) = out.iter().flat_map(|v| v.iter()).copied().find(|v| !v.is_finite()) {
+            return Err(ModelError::OutOfRange {
+                quantity: "a body rate",
+                value,
+                inputs: format!("alpha = {alpha:e}, omega = {omega:e}, h = {h:e}, delta = {delta:e}"),
+                hint: "the parameters are too large for double precision",
+            });
+        }
+        Ok(out)
+    }
+}
+
 /// `R' x = b` using the parity structure of `R'`: block diagonal between
 /// `(w_x, w_y)` and `(w_z, delta')` (the off-block entries are exact zeros for
 /// the planar body, see [`ReducedResistance::new`]), i.e. two 2x2 solves
