@@ -29,7 +29,7 @@
 //! so `gamma' = y_3 / z_3`, `a' = y_1 - gamma' z_1`, `b' = y_2 - gamma' z_2`,
 //! with `z_3 = (t/2) cot(t/2)`, `t = |v|`: positive for `t < pi`.
 
-use super::chart::{hat, nearest_rotation, rot_x, rot_z, so3_exp, so3_exp_and_right_jacobian_inv_derivatives, so3_right_jacobian_inv};
+use super::chart::{hat, nearest_rotation, rot_x, rot_z, so3_exp, so3_exp_and_right_jacobian_inv, so3_exp_and_right_jacobian_inv_derivatives};
 use super::error::ModelError;
 use super::resistance::ReducedResistance;
 use super::scalar::{c, DualScalar};
@@ -169,11 +169,15 @@ impl Swimmer {
         if x[1].re().hypot(x[2].re()) >= SLIP_CHART_LIMIT {
             return Err(ModelError::Singular { reason: "swing angle of the slip chart reached its limit (re-base the chart)" });
         }
-        let q = chart.rotation(x[0], x[1], x[2]);
+        // exp([v]) and J_r^{-1}(v) share their coefficients, and
+        // J_r^{-1}(-v) = J_r^{-1}(v) - [v]_x
+        let (e, jinv) = so3_exp_and_right_jacobian_inv(&v);
+        let base = chart.base.map(c::<D>);
+        let q = rot_z(x[0]) * e * base;
         let r = self.body_rates_with(rr, &q, x[3], omega)?;
-        let w0 = chart.base.map(c::<D>) * r.w_rel;
-        let y = so3_right_jacobian_inv(&v) * w0;
-        let z = so3_right_jacobian_inv(&(-v)) * Vector3::new(D::zero(), D::zero(), D::one());
+        let w0 = base * r.w_rel;
+        let y = jinv * w0;
+        let z = (jinv - hat(&v)).column(2).into_owned();
         let gd = y[2] / z[2];
         Ok(Vector4::new(gd, y[0] - gd * z[0], y[1] - gd * z[1], r.delta_dot))
     }

@@ -252,7 +252,14 @@ where
         }
     }
     f[nu] = ph;
-    f[nu + 1] = match last {
+    f[nu + 1] = last_row_value(o, last);
+    Ok(f)
+}
+
+/// The last row's residual: `⟨X − X_pred, t₀⟩_W` or `p − p_fixed`.
+fn last_row_value(o: &Orbit, last: &LastRow<'_>) -> f64 {
+    let nu = o.u.len();
+    match last {
         LastRow::Arclength { pred, tangent, weights } => {
             let mut v = 0.0;
             for i in 0..nu {
@@ -262,8 +269,7 @@ where
             v + weights[nu + 1] * (o.p - pred[nu + 1]) * tangent[nu + 1]
         }
         LastRow::FixedP(p) => o.p - p,
-    };
-    Ok(f)
+    }
 }
 
 /// The two border rows (phase, last) of the Jacobian as dense vectors over `X`.
@@ -306,7 +312,28 @@ impl Condensed {
     where
         DefaultAllocator: DimAllocator<P::N>,
     {
+        Ok(Self::build(problem, o, s, None)?.0)
+    }
+
+    /// [`Condensed::at`] together with the residual [`residual`]`(o, phase,
+    /// last)`, its collocation rows `u' − T f` from the linearisations' `f`
+    /// (one pass of the vector field instead of two where both are needed).
+    pub fn with_residual<P: Problem>(problem: &P, o: &Orbit, s: &Scheme, phase: &PhaseRef, last: &LastRow<'_>) -> Result<(Self, Vec<f64>)>
+    where
+        DefaultAllocator: DimAllocator<P::N>,
+    {
+        let (c, f) = Self::build(problem, o, s, Some((phase, last)))?;
+        Ok((c, f.unwrap_or_default()))
+    }
+
+    fn build<P: Problem>(problem: &P, o: &Orbit, s: &Scheme, res: Option<(&PhaseRef, &LastRow<'_>)>) -> Result<(Self, Option<Vec<f64>>)>
+    where
+        DefaultAllocator: DimAllocator<P::N>,
+    {
         let n = o.n;
+        let nu = o.u.len();
+        let mut f = res.map(|_| vec![0.0; nu + 2]);
+        let mut ph = 0.0;
         let m = s.m;
         let nd = problem.dim();
         let cols = (m + 1) * n + 2;
@@ -355,10 +382,22 @@ impl Condensed {
                     row[(m + 1) * n] = -lin.f[r];
                     row[(m + 1) * n + 1] = -t * lin.fp[r];
                 }
+                if let (Some(f), Some((phase, _))) = (f.as_mut(), res) {
+                    let row = (j * m + k) * n;
+                    let w = h * s.gw[k];
+                    for a in 0..n {
+                        f[row + a] = dx[k * n + a] - t * lin.f[a];
+                        ph += w * (x[k * n + a] - phase.x[row + a]) * phase.dx[row + a];
+                    }
+                }
             }
             blocks.push(PartialLu::new(a, rows, cols, pi, "collocation block (condensation)")?);
         }
-        Ok(Condensed { n, m, ntst: o.ntst, blocks })
+        if let (Some(f), Some((_, last))) = (f.as_mut(), res) {
+            f[nu] = ph;
+            f[nu + 1] = last_row_value(o, last);
+        }
+        Ok((Condensed { n, m, ntst: o.ntst, blocks }, f))
     }
 
     /// `true` if this Jacobian belongs to an orbit with `o`'s discretisation.
@@ -366,17 +405,26 @@ impl Condensed {
         self.n == o.n && self.m == o.ncol && self.ntst == o.ntst
     }
 
-    /// Floquet multipliers' matrix: `M = Y_{NTST−1} ⋯ Y_0`, `Y_j = −C_j⁻¹ A_j`.
+    /// Floquet multipliers' matrix: `M = Y_{NTST−1} ⋯ Y_0`, `Y_j = −C_j⁻¹ A_j`
+    /// (one `n × n` LU per interval; the buffers reused across intervals).
     pub fn monodromy(&self) -> Result<DMatrix<f64>> {
         let n = self.n;
         let r0 = (self.m - 1) * n;
-        let mut mono = DMatrix::<f64>::identity(n, n);
-        let mut y = DMatrix::<f64>::zeros(n, n);
+        // row-major n × n: the product so far, Y_j, and the next product
+        let mut mono = vec![0.0; n * n];
+        (0..n).for_each(|i| mono[i * n + i] = 1.0);
+        let mut y = vec![0.0; n * n];
+        let mut next = vec![0.0; n * n];
+        let mut c = vec![0.0; n * n];
         let mut col = vec![0.0; n];
         let mut out = vec![0.0; n];
         for blk in &self.blocks {
-            let c: Vec<f64> = (0..n).flat_map(|r| (0..n).map(move |q| (r, q))).map(|(r, q)| blk.rest(r0 + r, n + q)).collect();
-            let lu = PartialLu::new(c, n, n, n, "reduced collocation block C_j")?;
+            for r in 0..n {
+                for q in 0..n {
+                    c[r * n + q] = blk.rest(r0 + r, n + q);
+                }
+            }
+            let lu = PartialLu::new(std::mem::take(&mut c), n, n, n, "reduced collocation block C_j")?;
             for b in 0..n {
                 for r in 0..n {
                     col[r] = -blk.rest(r0 + r, b);
@@ -384,12 +432,18 @@ impl Condensed {
                 lu.apply(&mut col);
                 lu.solve_top(&col, &[], &mut out);
                 for r in 0..n {
-                    y[(r, b)] = out[r];
+                    y[r * n + b] = out[r];
                 }
             }
-            mono = &y * mono;
+            c = lu.a;
+            for r in 0..n {
+                for q in 0..n {
+                    next[r * n + q] = (0..n).map(|k| y[r * n + k] * mono[k * n + q]).sum();
+                }
+            }
+            std::mem::swap(&mut mono, &mut next);
         }
-        Ok(mono)
+        Ok(DMatrix::from_row_slice(n, n, &mono))
     }
 }
 

@@ -271,7 +271,11 @@ impl Chord {
 /// either the last update is below `newton_tol` or the error estimate of
 /// the iterate, `θ/(1 − θ)` times the last update (`θ < 1/2` the observed
 /// contraction with the same matrix), is below `newton_tol / 100` (the
-/// accuracy the update criterion reaches one iteration later).
+/// accuracy the update criterion reaches one iteration later). At an
+/// iterate that meets the update criterion the residual is taken from the
+/// linearisation there ([`Condensed::with_residual`]), and that condensed
+/// Jacobian at the converged orbit is returned with it (for the tangent and
+/// the multipliers). Returns `(X, iterations, refactorised, Jacobian)`.
 #[allow(clippy::too_many_arguments)]
 fn newton<P: Problem>(
     problem: &P,
@@ -283,7 +287,7 @@ fn newton<P: Problem>(
     last: &LastRow<'_>,
     w: &[f64],
     jac: Option<&Arc<Solver>>,
-) -> Result<(Vec<f64>, usize, bool)>
+) -> Result<(Vec<f64>, usize, bool, Option<Condensed>)>
 where
     DefaultAllocator: DimAllocator<P::N>,
 {
@@ -325,9 +329,24 @@ where
         }
         o = unpack(template, &x);
         let res_prev = res;
-        let new_f = if o.is_finite() && o.period > 0.0 { condensed::residual(problem, &o, s, phase, last).ok() } else { None };
-        res = new_f.as_ref().map_or(f64::INFINITY, |f| max_abs(f));
         let step = wdot(w, &dx, &dx).sqrt();
+        let scale = 1.0 + wdot(w, &x, &x).sqrt();
+        let theta = step / prev_step;
+        let err = if prev_step.is_finite() && theta < 0.5 { theta / (1.0 - theta) * step } else { f64::INFINITY };
+        let small = step <= set.newton_tol * scale || err <= 0.01 * set.newton_tol * scale;
+        // Where the update says converged (only the residual is left to
+        // check), the residual comes with the linearisation at the iterate:
+        // the tangent and the multipliers at the orbit need that Jacobian.
+        let mut cond_at = None;
+        let new_f = if !(o.is_finite() && o.period > 0.0) {
+            None
+        } else if let Some((c, f)) = small.then(|| Condensed::with_residual(problem, &o, s, phase, last).ok()).flatten() {
+            cond_at = Some(c);
+            Some(f)
+        } else {
+            condensed::residual(problem, &o, s, phase, last).ok()
+        };
+        res = new_f.as_ref().map_or(f64::INFINITY, |f| max_abs(f));
         if it == 1 && !fresh && !(res <= CHORD_RATE * res0 && step <= CHORD_RATE * ds_w) {
             // The previous point's matrix is poor here: the update is not
             // small against the predictor step. Discard it and factorise at
@@ -343,14 +362,20 @@ where
         }
         let Some(nf) = new_f else { break };
         f = nf;
-        let scale = 1.0 + wdot(w, &x, &x).sqrt();
-        let theta = step / prev_step;
-        let err = if prev_step.is_finite() && theta < 0.5 { theta / (1.0 - theta) * step } else { f64::INFINITY };
-        if (step <= set.newton_tol * scale || err <= 0.01 * set.newton_tol * scale) && res <= set.residual_tol * (1.0 + o.period) {
-            return Ok((x, it, refreshed));
+        if small && res <= set.residual_tol * (1.0 + o.period) {
+            return Ok((x, it, refreshed, cond_at));
         }
         if !res.is_finite() || step > 1e6 * scale {
             break;
+        }
+        if let Some(c) = cond_at {
+            // The update is converged but the residual is not yet below its
+            // tolerance (a chord contracting it slowly): polish with the
+            // exact Jacobian just computed at this iterate.
+            chord = Chord::new(Arc::new(Solver::new(Arc::new(c), &border)?), &border)?;
+            fresh = true;
+            prev_step = f64::INFINITY;
+            continue;
         }
         let slow = step > CHORD_RATE * prev_step && step > 10.0 * set.newton_tol * scale;
         if slow || (res > res_prev && res > set.residual_tol * (1.0 + o.period)) {
@@ -373,7 +398,8 @@ where
 
 /// Unit tangent at a corrected orbit (the null direction of the collocation
 /// rows and the phase row, fixed by `⟨t, t_prev⟩_W = 1` before
-/// normalisation), and the condensed Jacobian at the orbit.
+/// normalisation), and the condensed Jacobian at the orbit (`cond` if the
+/// corrector already has it, see [`newton`]).
 fn tangent_at<P: Problem>(
     problem: &P,
     s: &Scheme,
@@ -381,11 +407,15 @@ fn tangent_at<P: Problem>(
     phase: &PhaseRef,
     last: &LastRow<'_>,
     w: &[f64],
+    cond: Option<Condensed>,
 ) -> Result<(Vec<f64>, Arc<Solver>)>
 where
     DefaultAllocator: DimAllocator<P::N>,
 {
-    let cond = Arc::new(Condensed::at(problem, o, s)?);
+    let cond = Arc::new(match cond {
+        Some(c) => c,
+        None => Condensed::at(problem, o, s)?,
+    });
     let solver = Solver::new(cond, &border_rows(o, s, phase, last))?;
     let dim = o.u.len() + 2;
     let mut rhs = vec![0.0; dim];
@@ -602,13 +632,13 @@ where
         let scheme = Scheme::new(o.ncol);
         let phase = PhaseRef::new(&o, &scheme);
         let w = norm_weights(&o, &settings);
-        let (x, iters, _) = newton(problem, &scheme, &settings, &o, &pack(&o), &phase, &LastRow::FixedP(o.p), &w, None).map_err(|e| match e {
+        let (x, iters, _, cond) = newton(problem, &scheme, &settings, &o, &pack(&o), &phase, &LastRow::FixedP(o.p), &w, None).map_err(|e| match e {
             ContinuationError::NewtonFailed { residual, .. } => ContinuationError::StartOffBranch { p: o.p, residual },
             e => e,
         })?;
         let o = unpack(&o, &x);
         let phase = PhaseRef::new(&o, &scheme);
-        let (mut t, jac) = tangent_at(problem, &scheme, &o, &phase, &LastRow::FixedP(o.p), &w)?;
+        let (mut t, jac) = tangent_at(problem, &scheme, &o, &phase, &LastRow::FixedP(o.p), &w, cond)?;
         let sign = settings.direction.sign();
         t.iter_mut().for_each(|v| *v *= sign);
         Self::build(problem, settings, o, t, iters, jac)
@@ -770,14 +800,14 @@ where
         let guess = unpack(&base, &pred);
         let phase = PhaseRef::new(&guess, &scheme);
         let last = LastRow::Arclength { pred: &pred, tangent: &tm, weights: &w };
-        let (x, iters, _) = newton(problem, &scheme, &settings, &base, &pred, &phase, &last, &w, None).map_err(|e| match e {
+        let (x, iters, _, cond) = newton(problem, &scheme, &settings, &base, &pred, &phase, &last, &w, None).map_err(|e| match e {
             ContinuationError::NewtonFailed { residual, .. } => ContinuationError::StartOffBranch { p: base.p, residual },
             e => e,
         })?;
         let o = unpack(&base, &x);
         let xo = pack(&o);
         let phase = PhaseRef::new(&o, &scheme);
-        let (t, jac) = tangent_at(problem, &scheme, &o, &phase, &LastRow::Arclength { pred: &xo, tangent: &tm, weights: &w }, &w)?;
+        let (t, jac) = tangent_at(problem, &scheme, &o, &phase, &LastRow::Arclength { pred: &xo, tangent: &tm, weights: &w }, &w, cond)?;
         Self::build(problem, settings, o, t, iters, jac)
     }
 
@@ -807,7 +837,7 @@ where
         }
         let last = LastRow::Arclength { pred: &pred, tangent: &st.point.tangent, weights: &st.weights };
         let jac0 = st.jac.as_ref().filter(|_| st.chord);
-        let (x, iters, refreshed) = newton(self.problem, &self.scheme, &self.settings, o0, &pred, &st.phase, &last, &st.weights, jac0)?;
+        let (x, iters, refreshed, cond) = newton(self.problem, &self.scheme, &self.settings, o0, &pred, &st.phase, &last, &st.weights, jac0)?;
         let chord_next = if jac0.is_some() { !refreshed } else { (st.point.step + 1) % 4 == 0 };
         // An easy correction (the step may grow): ≤ 3 iterations, or a
         // chord that kept the previous point's matrix and converged at a
@@ -821,7 +851,7 @@ where
         // orbit): the predictor then carries no spurious time shift.
         let phase = PhaseRef::new(&o, &self.scheme);
         let last = LastRow::Arclength { pred: &x, tangent: &st.point.tangent, weights: &st.weights };
-        let (t, jac) = tangent_at(self.problem, &self.scheme, &o, &phase, &last, &st.weights)?;
+        let (t, jac) = tangent_at(self.problem, &self.scheme, &o, &phase, &last, &st.weights, cond)?;
         let multipliers = if self.settings.detect.floquet { Some(multipliers_condensed(&jac.cond)?) } else { None };
         let stable = multipliers.as_ref().map(|m| m.unstable(self.settings.stability_tol) == 0);
         let tests = tests_of(&t, multipliers.as_ref());
