@@ -382,3 +382,71 @@ fn rotation_of_the_adler_equation_from_a_time_series_period_mean_and_multiplier(
         assert!((m.nontrivial[0] - (-t).exp()).norm() < 1e-9, "nu {nu}: {:?} vs {}", m.nontrivial, (-t).exp());
     }
 }
+
+/// A planar limit cycle with a strongly attracting third direction:
+/// `x' = x − y − x r²`, `y' = x + y − y r²` (the unit circle, period `2π`,
+/// transverse multiplier `exp(−2·2π)`), `z' = −k z` (multiplier `exp(−2πk)`),
+/// written in the coordinates `u = S (x, y, z)` with a fixed non-orthogonal
+/// `S`, so that the directions are coupled in the Jacobian (the multipliers
+/// do not depend on the coordinates).
+struct CircleAndSink {
+    k: f64,
+    s: nalgebra::Matrix3<f64>,
+    s_inv: nalgebra::Matrix3<f64>,
+}
+
+impl CircleAndSink {
+    fn new(k: f64) -> Self {
+        let s = nalgebra::Matrix3::new(1.0, 0.3, 0.5, -0.2, 1.0, 0.4, 0.6, -0.7, 1.0);
+        CircleAndSink { k, s, s_inv: s.try_inverse().unwrap() }
+    }
+}
+
+impl Problem for CircleAndSink {
+    type N = Const<3>;
+    fn dim(&self) -> Const<3> {
+        Const::<3>
+    }
+    fn residual<D: DualScalar>(&self, u: &OVector<D, Const<3>>, p: D) -> OVector<D, Const<3>>
+    where
+        DefaultAllocator: Allocator<Const<3>>,
+    {
+        let lin = |m: &nalgebra::Matrix3<f64>, v: [D; 3], i: usize| v[0] * m[(i, 0)] + v[1] * m[(i, 1)] + v[2] * m[(i, 2)];
+        let uv = [u[0], u[1], u[2]];
+        let x = [lin(&self.s_inv, uv, 0), lin(&self.s_inv, uv, 1), lin(&self.s_inv, uv, 2)];
+        let r2 = x[0] * x[0] + x[1] * x[1];
+        let f = [x[0] * p - x[1] - x[0] * r2, x[0] + x[1] * p - x[1] * r2, x[2] * (-self.k)];
+        OVector::<D, Const<3>>::new(lin(&self.s, f, 0), lin(&self.s, f, 1), lin(&self.s, f, 2))
+    }
+}
+
+/// Multipliers spanning 22 decades (`1`, `exp(−4π) = 3.5e-6`,
+/// `exp(−16π) = 1.5e-22`): the periodic QR iteration gives each to 1e-6
+/// relative against the closed forms (the collocation's own error at NTST
+/// 100, NCOL 4 is below 1e-8 for the linear sink: the (4, 4) Padé
+/// approximant of `exp` per interval), and the trivial one to 1e-8; the
+/// eigenvalues of the formed monodromy product do not resolve the smallest
+/// (it is below `ε ‖M‖`).
+#[test]
+fn periodic_qr_multipliers_spanning_many_decades_match_the_closed_forms() {
+    use nanoswim::continuation::periodic::{floquet_multipliers, floquet_multipliers_periodic_qr};
+    let pb = CircleAndSink::new(8.0);
+    let n = 400;
+    let ts: Vec<f64> = (0..=n).map(|i| 2.0 * PI * i as f64 / n as f64).collect();
+    let xs: Vec<Vec<f64>> = ts.iter().map(|t| (pb.s * Vector3::new(t.cos(), t.sin(), 0.0)).iter().copied().collect()).collect();
+    let settings = OrbitSettings { ntst: 100, ncol: 4, max_steps: 1, ..Default::default() };
+    let mut cont = OrbitContinuation::from_time_series(&pb, &ts, &xs, 1.0, settings).unwrap();
+    let orbit = cont.next().unwrap().unwrap().orbit;
+    assert!((orbit.period - 2.0 * PI).abs() < 1e-9 * 2.0 * PI, "period {}", orbit.period);
+    let m = floquet_multipliers_periodic_qr(&pb, &orbit, 50).unwrap();
+    assert!(m.trivial_error() < 1e-8, "trivial {}", m.trivial);
+    let exact = [(-4.0 * PI).exp(), (-16.0 * PI).exp()];
+    assert_eq!(m.nontrivial.len(), 2);
+    for (mu, e) in m.nontrivial.iter().zip(exact) {
+        assert!(mu.im.abs() <= 1e-6 * e && (mu.re - e).abs() <= 1e-6 * e, "{mu} vs {e:e} (all {:?})", m.nontrivial);
+    }
+    // the formed product resolves the larger one only
+    let direct = floquet_multipliers(&pb, &orbit).unwrap();
+    assert!((direct.nontrivial[0].re - exact[0]).abs() <= 1e-6 * exact[0], "{}", direct.nontrivial[0]);
+    assert!((direct.nontrivial[1] - exact[1]).norm() > 1e3 * exact[1], "{} resolved", direct.nontrivial[1]);
+}

@@ -405,37 +405,61 @@ impl Condensed {
         self.n == o.n && self.m == o.ncol && self.ntst == o.ntst
     }
 
-    /// Floquet multipliers' matrix: `M = Y_{NTST−1} ⋯ Y_0`, `Y_j = −C_j⁻¹ A_j`
-    /// (one `n × n` LU per interval; the buffers reused across intervals).
-    pub fn monodromy(&self) -> Result<DMatrix<f64>> {
+    /// `Y_j = −C_j⁻¹ A_j` of interval `j` (the discrete variational
+    /// equation's transfer matrix) into `y` (row-major `n × n`); `c` is a
+    /// scratch buffer of `n²` reused across calls.
+    fn transfer_into(&self, j: usize, c: &mut Vec<f64>, y: &mut [f64]) -> Result<()> {
         let n = self.n;
         let r0 = (self.m - 1) * n;
+        let blk = &self.blocks[j];
+        c.resize(n * n, 0.0);
+        for r in 0..n {
+            for q in 0..n {
+                c[r * n + q] = blk.rest(r0 + r, n + q);
+            }
+        }
+        let lu = PartialLu::new(std::mem::take(c), n, n, n, "reduced collocation block C_j")?;
+        let mut col = vec![0.0; n];
+        let mut out = vec![0.0; n];
+        for b in 0..n {
+            for r in 0..n {
+                col[r] = -blk.rest(r0 + r, b);
+            }
+            lu.apply(&mut col);
+            lu.solve_top(&col, &[], &mut out);
+            for r in 0..n {
+                y[r * n + b] = out[r];
+            }
+        }
+        *c = lu.a;
+        Ok(())
+    }
+
+    /// The transfer matrices `Y_j = −C_j⁻¹ A_j`, `j = 0 … NTST−1`.
+    pub fn transfer_matrices(&self) -> Result<Vec<DMatrix<f64>>> {
+        let n = self.n;
+        let mut c = Vec::new();
+        let mut y = vec![0.0; n * n];
+        (0..self.ntst)
+            .map(|j| {
+                self.transfer_into(j, &mut c, &mut y)?;
+                Ok(DMatrix::from_row_slice(n, n, &y))
+            })
+            .collect()
+    }
+
+    /// Floquet multipliers' matrix: `M = Y_{NTST−1} ⋯ Y_0`, `Y_j = −C_j⁻¹ A_j`
+    /// (the buffers reused across intervals).
+    pub fn monodromy(&self) -> Result<DMatrix<f64>> {
+        let n = self.n;
         // row-major n × n: the product so far, Y_j, and the next product
         let mut mono = vec![0.0; n * n];
         (0..n).for_each(|i| mono[i * n + i] = 1.0);
         let mut y = vec![0.0; n * n];
         let mut next = vec![0.0; n * n];
-        let mut c = vec![0.0; n * n];
-        let mut col = vec![0.0; n];
-        let mut out = vec![0.0; n];
-        for blk in &self.blocks {
-            for r in 0..n {
-                for q in 0..n {
-                    c[r * n + q] = blk.rest(r0 + r, n + q);
-                }
-            }
-            let lu = PartialLu::new(std::mem::take(&mut c), n, n, n, "reduced collocation block C_j")?;
-            for b in 0..n {
-                for r in 0..n {
-                    col[r] = -blk.rest(r0 + r, b);
-                }
-                lu.apply(&mut col);
-                lu.solve_top(&col, &[], &mut out);
-                for r in 0..n {
-                    y[r * n + b] = out[r];
-                }
-            }
-            c = lu.a;
+        let mut c = Vec::new();
+        for j in 0..self.ntst {
+            self.transfer_into(j, &mut c, &mut y)?;
             for r in 0..n {
                 for q in 0..n {
                     next[r * n + q] = (0..n).map(|k| y[r * n + k] * mono[k * n + q]).sum();

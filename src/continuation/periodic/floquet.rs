@@ -74,6 +74,101 @@ pub(crate) fn eigenvalues(a: &DMatrix<f64>) -> Result<Vec<Complex<f64>>> {
     Ok(ev.into_iter().map(|c| Complex::new(c.re, c.im)).collect())
 }
 
+/// Eigenvalues of the product `M = Y_{N−1} ⋯ Y_0` without forming it:
+/// the periodic QR (subspace) iteration. From `Q_0 = I`, each sweep factors
+/// `Y_j Q_j = Q_{j+1} R_j` (Householder QR, `diag R_j ≥ 0`) around the
+/// period, so that `M Q_0 = Q_N P`, `P = R_{N−1} ⋯ R_0` upper triangular,
+/// and `Q_0ᵀ M Q_0 = B P` with the orthogonal `B = Q_0ᵀ Q_N`; the next sweep
+/// starts from `Q_N`. As for the QR algorithm on `M`, `Q_0` converges to
+/// Schur vectors (at the rate of the ratio of consecutive moduli per sweep),
+/// `B` to a block-diagonal matrix of `±1` and `2 × 2` rotations (complex
+/// pairs, or two real multipliers of one modulus), and the eigenvalues are
+/// those of the diagonal blocks `B_kk P_kk`, where the diagonal block of the
+/// product of upper-triangular matrices is the product of their diagonal
+/// blocks. That product is accumulated in normalised form with its scale in
+/// a logarithm, so multipliers spanning hundreds of decades come out with
+/// small relative error each, where the eigenvalues of the formed product
+/// are accurate only to `ε ‖M‖`.
+///
+/// Errors: [`ContinuationError::EigenFailed`] if `B` is not block diagonal
+/// to `1e-13` after `max_sweeps` sweeps (moduli too close to separate in
+/// that many powers of `M`), or on non-finite input.
+pub(crate) fn periodic_qr_eigenvalues(n: usize, ys: &[DMatrix<f64>], max_sweeps: usize) -> Result<Vec<Complex<f64>>> {
+    if ys.iter().any(|y| y.iter().any(|v| !v.is_finite())) {
+        return Err(ContinuationError::NonFinite { context: "transfer matrices" });
+    }
+    const TOL: f64 = 1e-13;
+    let mut q = DMatrix::<f64>::identity(n, n);
+    for _ in 0..max_sweeps.max(1) {
+        let q0 = q.clone();
+        let mut rs = Vec::with_capacity(ys.len());
+        for y in ys {
+            let (qq, mut r) = (y * &q).qr().unpack();
+            q = qq;
+            for c in 0..n {
+                if r[(c, c)] < 0.0 {
+                    q.column_mut(c).neg_mut();
+                    r.row_mut(c).neg_mut();
+                }
+            }
+            rs.push(r);
+        }
+        let b = q0.transpose() * &q;
+        // diagonal blocks: 2 × 2 where the subdiagonal entry of B is not small
+        let mut blocks = Vec::new();
+        let mut i = 0;
+        while i < n {
+            let two = i + 1 < n && b[(i + 1, i)].abs() > TOL;
+            blocks.push((i, if two { 2 } else { 1 }));
+            i += if two { 2 } else { 1 };
+        }
+        let inside = |r: usize, c: usize| blocks.iter().any(|&(s, w)| r >= s && r < s + w && c >= s && c < s + w);
+        let off = (0..n).flat_map(|r| (0..r).map(move |c| (r, c))).filter(|&(r, c)| !inside(r, c)).fold(0.0f64, |m, (r, c)| m.max(b[(r, c)].abs()));
+        if off > TOL {
+            continue;
+        }
+        let mut ev = Vec::with_capacity(n);
+        for &(s, w) in &blocks {
+            // P_kk = Π R_j,kk normalised: W e^{lg}
+            let mut wm = DMatrix::<f64>::identity(w, w);
+            let mut lg = 0.0;
+            for r in &rs {
+                wm = r.view((s, s), (w, w)) * wm;
+                let nrm = wm.amax();
+                if !(nrm > 0.0 && nrm.is_finite()) {
+                    return Err(ContinuationError::EigenFailed { reason: "singular transfer matrix in the periodic QR".into() });
+                }
+                wm /= nrm;
+                lg += nrm.ln();
+            }
+            let blk = b.view((s, s), (w, w)) * &wm;
+            let scale = lg.exp();
+            if w == 1 {
+                ev.push(Complex::new(blk[(0, 0)] * scale, 0.0));
+            } else {
+                // det(B_kk W) = det(B_kk) W_00 W_11 (W upper triangular): no
+                // cancellation; real roots by the stable quadratic formula
+                let bk = b.view((s, s), (2, 2));
+                let det = (bk[(0, 0)] * bk[(1, 1)] - bk[(0, 1)] * bk[(1, 0)]) * wm[(0, 0)] * wm[(1, 1)];
+                let tr = blk[(0, 0)] + blk[(1, 1)];
+                let disc = tr * tr / 4.0 - det;
+                if disc >= 0.0 {
+                    let big = tr / 2.0 + disc.sqrt().copysign(tr);
+                    let small = if big != 0.0 { det / big } else { 0.0 };
+                    ev.push(Complex::new(big * scale, 0.0));
+                    ev.push(Complex::new(small * scale, 0.0));
+                } else {
+                    let im = (-disc).sqrt();
+                    ev.push(Complex::new(tr / 2.0, im) * scale);
+                    ev.push(Complex::new(tr / 2.0, -im) * scale);
+                }
+            }
+        }
+        return Ok(ev);
+    }
+    Err(ContinuationError::EigenFailed { reason: format!("periodic QR: Schur vectors not converged in {max_sweeps} sweeps") })
+}
+
 /// Floquet multipliers of an orbit: the nontrivial ones (sorted by
 /// decreasing modulus) and the trivial one (closest to `1`).
 #[derive(Clone, Debug, PartialEq)]

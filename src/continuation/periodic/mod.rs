@@ -460,6 +460,31 @@ where
     multipliers_condensed(&Condensed::at(problem, orbit, &s)?)
 }
 
+/// Floquet multipliers of a corrected orbit by the periodic QR iteration on
+/// the transfer matrices `Y_j` of the collocation system (see
+/// [`floquet_multipliers`]) instead of the eigenvalues of their product:
+/// each multiplier with small relative error even where they span many
+/// decades (very unstable or strongly attracting orbits), at the cost of
+/// `NTST` QR factorisations of `n × n` matrices per sweep, up to
+/// `max_sweeps` sweeps (one per power of the monodromy matrix; the
+/// iteration separates multipliers by the ratio of their moduli per sweep).
+///
+/// Errors: as [`floquet_multipliers`], and [`ContinuationError::EigenFailed`]
+/// if the iteration has not converged in `max_sweeps` sweeps.
+pub fn floquet_multipliers_periodic_qr<P: Problem>(problem: &P, orbit: &Orbit, max_sweeps: usize) -> Result<Multipliers>
+where
+    DefaultAllocator: DimAllocator<P::N>,
+{
+    check_orbit(problem, orbit)?;
+    let s = Scheme::new(orbit.ncol);
+    let ys = Condensed::at(problem, orbit, &s)?.transfer_matrices()?;
+    let ev = floquet::periodic_qr_eigenvalues(orbit.n, &ys, max_sweeps)?;
+    if ev.iter().any(|c| !c.re.is_finite() || !c.im.is_finite()) {
+        return Err(ContinuationError::EigenFailed { reason: "non-finite Floquet multiplier".into() });
+    }
+    Ok(floquet::split_multipliers(ev))
+}
+
 #[derive(Clone, Copy, Debug)]
 struct Tests {
     fold: f64,
