@@ -449,4 +449,10 @@ fn periodic_qr_multipliers_spanning_many_decades_match_the_closed_forms() {
     let direct = floquet_multipliers(&pb, &orbit).unwrap();
     assert!((direct.nontrivial[0].re - exact[0]).abs() <= 1e-6 * exact[0], "{}", direct.nontrivial[0]);
     assert!((direct.nontrivial[1] - exact[1]).norm() > 1e3 * exact[1], "{} resolved", direct.nontrivial[1]);
+    // docs/periodic.md quotes the computed multipliers
+    let doc = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/periodic.md")).unwrap().replace('\n', " ");
+    for (mu, what) in m.nontrivial.iter().zip(["exp(−4π)", "exp(−16π)"]) {
+        let q = format!("`{what} = {:.1e}`", mu.re);
+        assert!(doc.contains(&q), "docs/periodic.md quotes {q}");
+    }
 }
