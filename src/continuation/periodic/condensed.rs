@@ -406,9 +406,9 @@ impl Condensed {
     }
 
     /// `Y_j = −C_j⁻¹ A_j` of interval `j` (the discrete variational
-    /// equation's transfer matrix) into `y` (row-major `n × n`); `c` is a
-    /// scratch buffer of `n²` reused across calls.
-    fn transfer_into(&self, j: usize, c: &mut Vec<f64>, y: &mut [f64]) -> Result<()> {
+    /// equation's transfer matrix) into `y` (row-major `n × n`); `c` (`n²`),
+    /// `col` and `out` (`n`) are scratch buffers reused across calls.
+    fn transfer_into(&self, j: usize, c: &mut Vec<f64>, col: &mut [f64], out: &mut [f64], y: &mut [f64]) -> Result<()> {
         let n = self.n;
         let r0 = (self.m - 1) * n;
         let blk = &self.blocks[j];
@@ -419,14 +419,12 @@ impl Condensed {
             }
         }
         let lu = PartialLu::new(std::mem::take(c), n, n, n, "reduced collocation block C_j")?;
-        let mut col = vec![0.0; n];
-        let mut out = vec![0.0; n];
         for b in 0..n {
             for r in 0..n {
                 col[r] = -blk.rest(r0 + r, b);
             }
-            lu.apply(&mut col);
-            lu.solve_top(&col, &[], &mut out);
+            lu.apply(col);
+            lu.solve_top(col, &[], out);
             for r in 0..n {
                 y[r * n + b] = out[r];
             }
@@ -438,11 +436,11 @@ impl Condensed {
     /// The transfer matrices `Y_j = −C_j⁻¹ A_j`, `j = 0 … NTST−1`.
     pub fn transfer_matrices(&self) -> Result<Vec<DMatrix<f64>>> {
         let n = self.n;
-        let mut c = Vec::new();
+        let (mut c, mut col, mut out) = (Vec::new(), vec![0.0; n], vec![0.0; n]);
         let mut y = vec![0.0; n * n];
         (0..self.ntst)
             .map(|j| {
-                self.transfer_into(j, &mut c, &mut y)?;
+                self.transfer_into(j, &mut c, &mut col, &mut out, &mut y)?;
                 Ok(DMatrix::from_row_slice(n, n, &y))
             })
             .collect()
@@ -457,9 +455,9 @@ impl Condensed {
         (0..n).for_each(|i| mono[i * n + i] = 1.0);
         let mut y = vec![0.0; n * n];
         let mut next = vec![0.0; n * n];
-        let mut c = Vec::new();
+        let (mut c, mut col, mut out) = (Vec::new(), vec![0.0; n], vec![0.0; n]);
         for j in 0..self.ntst {
-            self.transfer_into(j, &mut c, &mut y)?;
+            self.transfer_into(j, &mut c, &mut col, &mut out, &mut y)?;
             for r in 0..n {
                 for q in 0..n {
                     next[r * n + q] = (0..n).map(|k| y[r * n + k] * mono[k * n + q]).sum();
