@@ -6,7 +6,7 @@ use super::error::AnalysisError;
 use super::problem::SwimmerProblem;
 use crate::branches::observables::observables;
 use crate::continuation::{
-    Bifurcation, BifurcationKind, Continuation, ContinuationError, ContinuationSettings, HopfInfo, StartPoint, StopReason,
+    Bifurcation, BifurcationKind, BranchWarning, Continuation, ContinuationError, ContinuationSettings, HopfInfo, StartPoint, StopReason,
 };
 use crate::model::chart::{so3_right_jacobian_inv, EulerAngles};
 use crate::model::{ExpChart, Swimmer};
@@ -74,6 +74,9 @@ pub struct SwimmerBranch {
     pub points: Vec<SwimmerPoint>,
     /// Located bifurcations in order.
     pub bifurcations: Vec<SwimmerBifurcation>,
+    /// What the engine could not verify along the branch, in order
+    /// ([`crate::continuation::BranchWarning`]; parameter values in `omega`).
+    pub warnings: Vec<BranchWarning>,
     /// Why the continuation ended.
     pub stop: StopReason,
     /// Number of orientation charts used.
@@ -108,7 +111,7 @@ pub fn continue_branch(
     settings.validate()?;
     let mut problem = SwimmerProblem::new(*sw, chart);
     let mut start = start;
-    let mut out = SwimmerBranch { points: Vec::new(), bifurcations: Vec::new(), stop: StopReason::MaxSteps, charts: 1, closed: false };
+    let mut out = SwimmerBranch { points: Vec::new(), bifurcations: Vec::new(), warnings: Vec::new(), stop: StopReason::MaxSteps, charts: 1, closed: false };
     let mut remaining = settings.max_steps;
     let mut farthest = 0.0f64;
     loop {
@@ -126,6 +129,7 @@ pub fn continue_branch(
                     break;
                 }
             };
+            out.warnings.extend(p.warnings.iter().cloned());
             for b in &p.bifurcations {
                 let nu = b.unstable_after.unwrap_or(0);
                 out.bifurcations.push(SwimmerBifurcation {

@@ -340,7 +340,7 @@ fn cut_into_families(sw: &Swimmer, curve: Curve) -> Vec<ConicFamily> {
             bifs = bifs.into_iter().rev().map(reversed_bif).collect();
         }
         let stop = curve.stops.1.clone();
-        let branch = SwimmerBranch { points, bifurcations: bifs, stop, charts: curve.charts, closed: false };
+        let branch = SwimmerBranch { points, bifurcations: bifs, warnings: Vec::new(), stop, charts: curve.charts, closed: false };
         out.push(family(branch, twin, curve.stops.clone()));
     }
     out

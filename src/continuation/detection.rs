@@ -45,7 +45,7 @@ use super::newton::{correct_arclength_from, tangent, Corrected, TangentInfo};
 use super::point::{Accuracy, Bifurcation, BifurcationKind, HopfInfo, Point};
 use super::problem::{DimAllocator, Problem};
 use super::settings::ContinuationSettings;
-use super::stability::{is_complex, stability, Stability};
+use super::stability::{is_complex, stability_for, Stability};
 use nalgebra::{Complex, DefaultAllocator, OVector};
 
 /// Outcome of [`illinois`].
@@ -162,6 +162,90 @@ pub enum BranchWarning {
         /// The correction error.
         reason: String,
     },
+    /// A test function changed sign over an interval, but at both ends its
+    /// critical factor lies within the rounding level of the computed
+    /// eigenvalues, so the sign change is not resolved and no bifurcation is
+    /// reported there (for the Hopf test: the smallest `|λᵢ + λⱼ|`, e.g.
+    /// `2 |Re λ|` of the weakest complex pair, against `2 · threshold`, the
+    /// stability threshold `max(stability_tol, stability_rounding · ε ‖f_x,bal‖_F)`;
+    /// see [`crate::continuation::ContinuationSettings::stability_rounding`]).
+    /// Whether a bifurcation lies there is not decided in double precision.
+    /// The floor is the larger of that threshold and the measured rounding
+    /// of the factor: eight times its spread over eight re-evaluations of
+    /// `f_x` at points a few `1e-9` of the state along the tangent (a new
+    /// rounding pattern of `f_x`, not a move along the branch), which
+    /// covers a Jacobian evaluated with more than `ε` relative error.
+    Precision {
+        /// Index of the point after which the interval lies.
+        step: usize,
+        /// Which test function changed sign.
+        kind: BifurcationKind,
+        /// Arclength at the start of the interval.
+        arclength: f64,
+        /// Arclength width of the interval.
+        width: f64,
+        /// Parameter at the start of the interval.
+        p_from: f64,
+        /// Parameter at the end of the interval.
+        p_to: f64,
+        /// The larger of the critical factor's magnitudes at the two ends
+        /// (units of `f_x`, 1/time).
+        value: f64,
+        /// The rounding level it was compared with (same units).
+        floor: f64,
+    },
+    /// A fold or branch-point test function changed sign across a jump,
+    /// not a zero: either located to `location_tol` with its value there
+    /// still of the size of its values at the ends (more than 100 times its
+    /// average slope times the bracket; no bifurcation is reported for it),
+    /// or its search stopped (a sample between the ends could not be
+    /// corrected) with the best value still at least half the smaller end
+    /// value (the bifurcation is reported with `located = false`). The
+    /// branch is discontinuous there: the corrector landed on another
+    /// branch. The engine retries the step with half the arclength (up to
+    /// 6 times); a warning left on a [`crate::continuation::Branch`] means
+    /// that did not resolve it.
+    BranchJump {
+        /// Index of the point after which the jump lies.
+        step: usize,
+        /// Which test function jumped.
+        kind: BifurcationKind,
+        /// Arclength of the jump.
+        arclength: f64,
+        /// Parameter at the start of the step.
+        p_from: f64,
+        /// Parameter at the end of the step.
+        p_to: f64,
+    },
+}
+
+/// A located sign change is a jump (see [`BranchWarning::BranchJump`]) when
+/// its value exceeds this many times the average slope over the interval
+/// times the bracket width.
+const JUMP_SLOPE_FACTOR: f64 = 100.0;
+
+/// The measured rounding level of the Hopf test's critical factor is this
+/// many times its spread over [`NOISE_SAMPLES`] re-evaluations (see [`BranchWarning::Precision`]).
+const NOISE_FACTOR: f64 = 8.0;
+/// Re-evaluations of `f_x` for the measured rounding level of the Hopf test.
+const NOISE_SAMPLES: usize = 8;
+
+/// How a sign change of a test function with values `ga`, `gb` at the ends
+/// of `[sa, sb]`, searched to `loc`, looks: `Some(true)` a jump (located to
+/// the tolerance, its value has not come down: more than
+/// [`JUMP_SLOPE_FACTOR`] times the average slope times the bracket),
+/// `Some(false)` a search that stopped (a sample between the ends could not
+/// be corrected) with its best value still at least half the smaller end
+/// value (no progress towards a zero: the samples fall off the branch), `None` a zero.
+fn jump_kind<T>(loc: &Located<T>, (sa, ga): (f64, f64), (sb, gb): (f64, f64), tol: f64) -> Option<bool> {
+    let slope = (gb - ga).abs() / (sb - sa).abs();
+    if loc.located && loc.width > 0.0 && loc.value.abs() > JUMP_SLOPE_FACTOR * slope * loc.width.max(tol) {
+        Some(true)
+    } else if !loc.located && loc.value.abs() >= 0.5 * ga.abs().min(gb.abs()) {
+        Some(false)
+    } else {
+        None
+    }
 }
 
 /// Depth of the bisection of a step in the accounting (`2^-10` of the step).
@@ -209,10 +293,11 @@ where
     du.abs() <= r + 2 * h as i64 && (du - r).rem_euclid(2) == 0
 }
 
-/// The eigenvalue with `Im λ > 0` of the critical pair at a zero of the
-/// Hopf test function, or `None` if the zero is a real pair `μ, −μ`
-/// (neutral saddle).
-fn hopf_pair<N: super::problem::StateDim>(ev: &OVector<Complex<f64>, N>) -> Option<Complex<f64>>
+/// The critical factor of the Hopf test function `Π_{i<j} (λᵢ + λⱼ)`: the
+/// smallest `|λᵢ + λⱼ|` (`2 |Re λ|` for a complex pair, `|μᵢ + μⱼ|` for two
+/// real eigenvalues), with the eigenvalue (`Im λ > 0`) of the pair when it is
+/// complex, `None` when it is a real pair.
+fn critical_factor<N: super::problem::StateDim>(ev: &OVector<Complex<f64>, N>) -> (f64, Option<Complex<f64>>)
 where
     DefaultAllocator: DimAllocator<N>,
 {
@@ -237,9 +322,19 @@ where
         }
     }
     match best_c {
-        Some((k, l)) if k <= best_r => Some(l),
-        _ => None,
+        Some((k, l)) if k <= best_r => (k, Some(l)),
+        _ => (best_r, None),
     }
+}
+
+/// The eigenvalue with `Im λ > 0` of the critical pair at a zero of the
+/// Hopf test function, or `None` if the zero is a real pair `μ, −μ`
+/// (neutral saddle).
+fn hopf_pair<N: super::problem::StateDim>(ev: &OVector<Complex<f64>, N>) -> Option<Complex<f64>>
+where
+    DefaultAllocator: DimAllocator<N>,
+{
+    critical_factor(ev).1
 }
 
 /// Located bifurcations and warnings of one step.
@@ -284,7 +379,7 @@ where
             },
             Err(e) => return Err(e),
         };
-        let stab = if s.detect.stability { Some(stability(&c.lin.fx, s.stability_tol)?) } else { None };
+        let stab = if s.detect.stability { Some(stability_for(&c.lin.fx, s)?) } else { None };
         let hs = stab.as_ref().map(|st| hopf_test_sign(&st.eigenvalues)).unwrap_or(0.0);
         Ok(Sample { c, t, stab, hs })
     };
@@ -424,11 +519,24 @@ where
     for ((sa, a), (sb, b)) in leaves {
         let (f, bp, h) = changes(&a, &b);
         let counts = (a.count(), b.count());
+        let jump = |kind: BifurcationKind, sigma: f64| BranchWarning::BranchJump {
+            step: prev.step,
+            kind,
+            arclength: prev.arclength + sigma,
+            p_from: prev.p,
+            p_to: new.p,
+        };
         if f && s.detect.fold {
             fold_seen = true;
             let g = |sg: f64, x: (f64, &Sample<P::N>), y: (f64, &Sample<P::N>)| sample(sg, x, y).map(|sm| (sm.t.tp, sm));
             let loc = illinois(g, sa, a.t.tp, a.clone(), sb, b.t.tp, b.clone(), tol);
-            out.push(finish(BifurcationKind::Fold, loc, None, counts));
+            let kind = jump_kind(&loc, (sa, a.t.tp), (sb, b.t.tp), tol);
+            if kind.is_some() {
+                warnings.push(jump(BifurcationKind::Fold, loc.sigma));
+            }
+            if kind != Some(true) {
+                out.push(finish(BifurcationKind::Fold, loc, None, counts));
+            }
         }
         if bp && s.detect.branch_point {
             bp_seen = true;
@@ -442,9 +550,54 @@ where
                 let (sg, gv, d) = if g0 == 0.0 { (sa, g0, a.clone()) } else { (sb, g1, b.clone()) };
                 Located { sigma: sg, value: gv, data: d, width: 0.0, located: true }
             };
-            out.push(finish(BifurcationKind::BranchPoint, loc, None, counts));
+            let kind = jump_kind(&loc, (sa, g0), (sb, g1), tol);
+            if kind.is_some() {
+                warnings.push(jump(BifurcationKind::BranchPoint, loc.sigma));
+            }
+            if kind != Some(true) {
+                out.push(finish(BifurcationKind::BranchPoint, loc, None, counts));
+            }
         }
-        if h && s.detect.hopf {
+        // a Hopf sign change whose critical factor is within its rounding
+        // level at both ends is not resolved: a warning, not a bifurcation.
+        // The level: twice the stability threshold, or the factor's spread
+        // over re-evaluations of f_x some 1e-9 of the state along the
+        // tangent (a new rounding pattern, not a move along the branch)
+        let factor_floor = |sm: &Sample<P::N>| -> Option<(f64, f64)> {
+            let st = sm.stab.as_ref()?;
+            let g0 = critical_factor(&st.eigenvalues).0;
+            let mut floor = 2.0 * st.threshold;
+            let h0 = (1e-9 * (1.0 + w.norm(&sm.c.x, sm.c.p))).min(1e-4 * (sb - sa));
+            for k in 1..=NOISE_SAMPLES {
+                let h = k as f64 * h0;
+                let (x, p) = (&sm.c.x + &prev.tangent_x * h, sm.c.p + prev.tangent_p * h);
+                let lin = linearize(problem, &x, p);
+                if let Ok(sk) = stability_for(&lin.fx, s) {
+                    floor = floor.max(NOISE_FACTOR * (critical_factor(&sk.eigenvalues).0 - g0).abs());
+                }
+            }
+            Some((g0, floor))
+        };
+        let unresolved = if h && s.detect.hopf {
+            match (factor_floor(&a), factor_floor(&b)) {
+                (Some((va, fa)), Some((vb, fb))) if va <= fa && vb <= fb => Some((va.max(vb), fa.max(fb))),
+                _ => None,
+            }
+        } else {
+            None
+        };
+        if let Some((value, floor)) = unresolved {
+            warnings.push(BranchWarning::Precision {
+                step: prev.step,
+                kind: BifurcationKind::Hopf,
+                arclength: prev.arclength + sa,
+                width: sb - sa,
+                p_from: a.c.p,
+                p_to: b.c.p,
+                value,
+                floor,
+            });
+        } else if h && s.detect.hopf {
             // φ_H with the sign from the eigenvalues (robust) and the
             // magnitude of det(2 f_x ⊙ I), relative to the step's start.
             let hlog = |sm: &Sample<P::N>| {
@@ -514,7 +667,7 @@ where
         let lin = linearize(problem, &h.x, h.p);
         if sigma >= sa - margin && sigma <= sb + margin && lin.is_finite() {
             let t = tangent(&lin, &prev.tangent_x, prev.tangent_p, w).ok();
-            let stab = stability(&lin.fx, s.stability_tol).ok();
+            let stab = stability_for(&lin.fx, s).ok();
             if let (Some(t), Some(stab)) = (t, stab) {
                 let hs = hopf_test_sign(&stab.eigenvalues);
                 loc = Located {

@@ -11,7 +11,7 @@ use super::solver::DenseSolver;
 use super::point::{Bifurcation, BifurcationKind, Branch, Point, StopReason};
 use super::problem::{DimAllocator, Problem, StateDim};
 use super::settings::{ContinuationSettings, ParameterMap, StepControl};
-use super::stability::stability;
+use super::stability::stability_for;
 use super::derivatives::Linearization;
 use nalgebra::{allocator::Allocator, DefaultAllocator, OVector};
 
@@ -337,7 +337,7 @@ where
     ) -> Result<Point<P::N>> {
         self.problem.validate(&c.x, c.p).map_err(ContinuationError::Domain)?;
         let stab = if self.settings.detect.stability {
-            Some(stability(&c.lin.fx, self.settings.stability_tol)?)
+            Some(stability_for(&c.lin.fx, &self.settings)?)
         } else {
             None
         };
@@ -363,7 +363,7 @@ where
         let (s, w) = (&self.settings, &self.weights);
         if let Some(lin) = refine_fold_with(&mut DenseSolver::new(), &self.problem, b, ds, s, w) {
             if b.eigenvalues.is_some() {
-                b.eigenvalues = stability(&lin.fx, s.stability_tol).ok().map(|st| st.eigenvalues);
+                b.eigenvalues = stability_for(&lin.fx, s).ok().map(|st| st.eigenvalues);
             }
         }
     }
@@ -430,6 +430,17 @@ where
         pt.p = self.external_p(q);
         pt.tangent_x = tx;
         pt.tangent_p = tp;
+        for w in pt.warnings.iter_mut() {
+            match w {
+                BranchWarning::UnexplainedStabilityChange { p_from, p_to, .. }
+                | BranchWarning::Precision { p_from, p_to, .. }
+                | BranchWarning::BranchJump { p_from, p_to, .. } => {
+                    *p_from = self.problem.to_p(*p_from);
+                    *p_to = self.problem.to_p(*p_to);
+                }
+                BranchWarning::UnverifiedInterval { .. } => {}
+            }
+        }
         for b in pt.bifurcations.iter_mut() {
             let q = b.p;
             let (tx, tp) = self.external_tangent(q, std::mem::replace(&mut b.tangent_x, pt.tangent_x.clone()), b.tangent_p);
@@ -511,12 +522,15 @@ where
                     let mut pt = self.make_point(c, t.tx, t.tp, t.det_sign, arclength, step, ds_used)?;
                     let (mut found, warnings) = detect_between(&self.problem, s, w, prev, &pt)?;
                     // a change of the unstable count that the events do not
-                    // account for: a shorter step resolves a smooth stretch,
-                    // and after a landing on a neighbouring branch it stays
-                    // on this one (checked before the folds are refined: a
-                    // retried step would discard that work)
-                    let unresolved = warnings.iter().any(|w| {
-                        matches!(w, BranchWarning::UnexplainedStabilityChange { unstable_before, unstable_after, .. } if unstable_before != unstable_after)
+                    // account for, or a test function that jumps instead of
+                    // crossing zero: a shorter step resolves a smooth
+                    // stretch, and after a landing on a neighbouring branch
+                    // it stays on this one (checked before the folds are
+                    // refined: a retried step would discard that work)
+                    let unresolved = warnings.iter().any(|w| match w {
+                        BranchWarning::UnexplainedStabilityChange { unstable_before, unstable_after, .. } => unstable_before != unstable_after,
+                        BranchWarning::BranchJump { .. } => true,
+                        _ => false,
                     });
                     if unresolved && refinements < MAX_EVENT_REFINEMENTS && 0.5 * ds >= s.ds_min {
                         refinements += 1;

@@ -42,6 +42,20 @@ pub trait StateDim: Dim {
     where
         DefaultAllocator: Allocator<Self, Self> + Allocator<Self>;
 
+    /// The eigenvalues of `a` ([`StateDim::eigenvalues`]) and the diagonal
+    /// `d` of its Parlett–Reinsch balancing (powers of 2): the eigenvalues
+    /// are those of `a_bal = D⁻¹ a D`, `(a_bal)ᵢⱼ = aᵢⱼ dⱼ / dᵢ`, whose
+    /// rounding level sets the stability threshold
+    /// ([`crate::continuation::stability::stability_scaled`]).
+    fn eigenvalues_balanced(a: &OMatrix<f64, Self, Self>) -> Result<(OVector<Complex<f64>, Self>, OVector<f64, Self>)>
+    where
+        DefaultAllocator: Allocator<Self, Self> + Allocator<Self>,
+    {
+        let mut b = a.clone();
+        let d = nalgebra::linalg::balancing::balance_parlett_reinsch(&mut b);
+        Ok((Self::eigenvalues(a)?, d))
+    }
+
     /// `f`, `f_x`, `f_p` at `(x, p)`: `n + 1` `Dual64` sweeps
     /// ([`crate::continuation::derivatives::linearize_sweeps`]), measured
     /// faster than one `DualSVec64<n + 1>` pass ([`StateDim::linearize_vector_dual`]).
@@ -71,6 +85,10 @@ macro_rules! impl_state_dim {
             }
             #[inline]
             fn eigenvalues(a: &OMatrix<f64, Self, Self>) -> Result<OVector<Complex<f64>, Self>> {
+                Self::eigenvalues_balanced(a).map(|(ev, _)| ev)
+            }
+            #[inline]
+            fn eigenvalues_balanced(a: &OMatrix<f64, Self, Self>) -> Result<(OVector<Complex<f64>, Self>, OVector<f64, Self>)> {
                 // Eigenvalues-only Hessenberg + Francis QR (no Q): ~4x faster
                 // than nalgebra's Schur on 4x4; nalgebra as the fallback.
                 // Parlett–Reinsch balancing by powers of 2 (an exact
@@ -79,16 +97,16 @@ macro_rules! impl_state_dim {
                 // order omega^2 and 1 in transposed places) otherwise puts
                 // the rounding error eps ||f_x|| above a weak real part.
                 let mut b = *a;
-                nalgebra::linalg::balancing::balance_parlett_reinsch(&mut b);
+                let d = nalgebra::linalg::balancing::balance_parlett_reinsch(&mut b);
                 if let Some(ev) = super::linalg::eigenvalues_hqr(&b) {
-                    return Ok(ev);
+                    return Ok((ev, d));
                 }
                 let schur = nalgebra::Schur::try_new(b, f64::EPSILON, 200 * $n).ok_or_else(|| {
                     ContinuationError::EigenFailed {
                         reason: "real Schur (Francis QR) iteration did not converge".into(),
                     }
                 })?;
-                Ok(schur.complex_eigenvalues())
+                Ok((schur.complex_eigenvalues(), d))
             }
             #[inline]
             fn linearize<P: Problem<N = Self>>(problem: &P, x: &OVector<f64, Self>, p: f64) -> Linearization<Self> {

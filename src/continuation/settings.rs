@@ -147,8 +147,21 @@ pub struct ContinuationSettings {
     pub detect: Detection,
     /// Absolute arclength tolerance of the bifurcation location.
     pub location_tol: f64,
-    /// An eigenvalue counts as unstable when `Re λ > stability_tol` (≥ 0).
+    /// Absolute floor of the stability threshold (≥ 0, units of `f_x`,
+    /// 1/time): an eigenvalue counts as unstable when
+    /// `Re λ > max(stability_tol, stability_rounding · ε · ‖f_x,bal‖_F)`
+    /// ([`crate::continuation::stability::stability_scaled`]). Default `0`:
+    /// the threshold is the relative one alone, so the unstable counts do not
+    /// depend on the scale of `f`.
     pub stability_tol: f64,
+    /// Relative stability threshold, in units of the rounding level
+    /// `ε ‖f_x,bal‖_F` of the computed eigenvalues (`f_x,bal` the
+    /// Parlett–Reinsch balanced Jacobian, `ε` the machine epsilon), `≥ 0`;
+    /// default `64`. A real part within it is not resolved: it counts as
+    /// stable, and a Hopf test function whose critical factor is within twice
+    /// it at both ends of a step is not read as a sign change (a
+    /// [`crate::continuation::BranchWarning::Precision`] instead).
+    pub stability_rounding: f64,
     /// Initial direction in `p`.
     pub direction: Direction,
     /// Maximum allowed weighted distance between the user's start point and
@@ -177,7 +190,8 @@ impl Default for ContinuationSettings {
             theta: 1.0,
             detect: Detection::default(),
             location_tol: 1e-11,
-            stability_tol: 1e-11,
+            stability_tol: 0.0,
+            stability_rounding: 64.0,
             direction: Direction::Forward,
             max_start_correction: f64::INFINITY,
         }
@@ -212,7 +226,7 @@ impl ContinuationSettings {
     /// `p_min < p_max` (not NaN, at most one of them infinite), tolerances finite and `> 0`,
     /// `newton_max_iter ≥ 1`, `0 < max_angle ≤ π`, `step_growth ≥ 1`, `theta > 0`,
     /// `0 < contraction_target < 1`,
-    /// `stability_tol ≥ 0`, `max_start_correction > 0` (may be infinite),
+    /// `stability_tol ≥ 0`, `stability_rounding ≥ 0`, `max_start_correction > 0` (may be infinite),
     /// `detect.hopf ⇒ detect.stability`, and with [`ParameterMap::Log`]
     /// `p_min ≥ 0`.
     pub fn validate(&self) -> Result<()> {
@@ -268,6 +282,9 @@ impl ContinuationSettings {
         positive_finite("location_tol", self.location_tol)?;
         if !self.stability_tol.is_finite() || self.stability_tol < 0.0 {
             return Err(bad("stability_tol", "must be finite and >= 0"));
+        }
+        if !self.stability_rounding.is_finite() || self.stability_rounding < 0.0 {
+            return Err(bad("stability_rounding", "must be finite and >= 0"));
         }
         if self.max_start_correction.is_nan() || self.max_start_correction <= 0.0 {
             return Err(bad("max_start_correction", "must be > 0"));

@@ -9,7 +9,7 @@ use super::linalg::Weights;
 use super::newton::{correct_arclength, tangent};
 use super::point::{Bifurcation, BifurcationKind, Point};
 use super::problem::{DimAllocator, Problem};
-use super::stability::stability;
+use super::stability::stability_for;
 use nalgebra::Dim;
 use super::settings::ContinuationSettings;
 use nalgebra::{DMatrix, DVector, DefaultAllocator, OVector, U1};
@@ -235,7 +235,7 @@ where
         let (bifurcations, warnings) = match at(sigma0) {
             Ok((c0, t0)) => {
                 let point = |c: super::newton::Corrected<P::N>, t: super::newton::TangentInfo<P::N>, arclength: f64, step_ds: f64| -> Result<Point<P::N>> {
-                    let stab = if settings.detect.stability { Some(stability(&c.lin.fx, settings.stability_tol)?) } else { None };
+                    let stab = if settings.detect.stability { Some(stability_for(&c.lin.fx, settings)?) } else { None };
                     Ok(Point {
                         x: c.x,
                         p: c.p,

@@ -435,3 +435,78 @@ fn hopf_test_is_the_product_of_pair_sums() {
         }
     }
 }
+
+/// `x' = T B(p) T⁻¹ x` with `B = diag([[a(p), −1], [1, a(p)]], [[−1, −W], [W, −1]])`
+/// and a fixed mixing matrix `T`: eigenvalues `a(p) ± i` and `−1 ± iW`
+/// exactly, on the trivial branch `x = 0`. With `W` large the rounding of
+/// `f_x` (about `ε W`) hides a weak pair's real part.
+struct MixedPairs {
+    w: f64,
+    /// `a(p) = a0 + a1 p + a2 sin(5p)`.
+    a: (f64, f64, f64),
+    t: nalgebra::Matrix4<f64>,
+    ti: nalgebra::Matrix4<f64>,
+}
+
+impl MixedPairs {
+    fn new(w: f64, a: (f64, f64, f64)) -> Self {
+        let t = nalgebra::Matrix4::new(1.0, 0.3, -0.2, 0.5, 0.1, 1.0, 0.4, -0.3, -0.6, 0.2, 1.0, 0.1, 0.2, -0.5, 0.3, 1.0);
+        MixedPairs { w, a, t, ti: t.try_inverse().unwrap() }
+    }
+}
+
+impl Problem for MixedPairs {
+    type N = nalgebra::Const<4>;
+    fn dim(&self) -> nalgebra::Const<4> {
+        nalgebra::Const::<4>
+    }
+    fn residual<D: DualScalar>(&self, x: &nalgebra::OVector<D, nalgebra::Const<4>>, p: D) -> nalgebra::OVector<D, nalgebra::Const<4>>
+    where
+        DefaultAllocator: nalgebra::allocator::Allocator<nalgebra::Const<4>>,
+    {
+        let mix = |m: &nalgebra::Matrix4<f64>, v: &[D; 4]| -> [D; 4] {
+            std::array::from_fn(|i| (0..4).fold(D::from(0.0), |s, j| s + v[j] * m[(i, j)]))
+        };
+        let y = mix(&self.ti, &[x[0], x[1], x[2], x[3]]);
+        let a = p * self.a.1 + (p * 5.0).sin() * self.a.2 + self.a.0;
+        let z = [y[0] * a - y[1], y[0] + y[1] * a, -y[2] - y[3] * self.w, y[2] * self.w - y[3]];
+        let f = mix(&self.t, &z);
+        nalgebra::OVector::<D, nalgebra::Const<4>>::from_fn(|i, _| f[i])
+    }
+}
+
+#[test]
+fn hopf_test_at_the_rounding_level_is_a_precision_warning_not_a_point() {
+    let s = ContinuationSettings { p_min: -1.0, p_max: 1.0, ds: 0.01, ds_max: 0.05, ..Default::default() };
+    // Re of the weak pair: -5e-6 + 4e-6 sin 5p < 0 everywhere (exact): no
+    // Hopf point exists; the rounding of f_x (eps W ~ 2e-6) flips the sign
+    // of its computed real part
+    let pr = MixedPairs::new(1e10, (-5e-6, 0.0, 4e-6));
+    let b = continuation(&pr, &nalgebra::Vector4::zeros(), -1.0, s.clone()).unwrap();
+    assert_eq!(b.stop_reason, StopReason::ParameterBound);
+    let flips = b.points.windows(2).filter(|w| {
+        let sign = |pt: &Point<nalgebra::Const<4>>| nanoswim::continuation::bialternate::hopf_test_sign(&pt.stability.as_ref().unwrap().eigenvalues);
+        sign(&w[0]) != sign(&w[1])
+    });
+    let flips = flips.count();
+    for pt in b.points.iter().step_by(10) {
+        let ev = &pt.stability.as_ref().unwrap().eigenvalues;
+        println!("p {:.3} ev {:?}", pt.p, ev.iter().map(|l| (l.re, l.im)).collect::<Vec<_>>());
+    }
+    println!("W = 1e10: {} points, {flips} sign flips of the Hopf test, {} warnings", b.points.len(), b.warnings.len());
+    assert!(flips > 0, "the computed sign never flipped: the problem does not test the rounding level");
+    assert!(b.bifurcations.iter().all(|f| f.kind != BifurcationKind::Hopf), "invented Hopf: {:?}", b.bifurcations.iter().map(|f| f.p).collect::<Vec<_>>());
+    // every flip is said: a precision warning on the step
+    let precision = b.warnings.iter().filter(|w| matches!(w, BranchWarning::Precision { kind: BifurcationKind::Hopf, .. })).count();
+    assert!(precision >= 1 && b.warnings.iter().all(|w| matches!(w, BranchWarning::Precision { .. })), "{:?}", b.warnings);
+    assert!(b.points.iter().all(|pt| pt.stability.as_ref().unwrap().n_unstable == 0));
+    // a resolvable pair, Re = 1e-2 p: the Hopf at p = 0 with frequency 1 is
+    // located by its defining system
+    let pr = MixedPairs::new(1e3, (0.0, 1e-2, 0.0));
+    let b = continuation(&pr, &nalgebra::Vector4::zeros(), -1.0, s).unwrap();
+    let hopf: Vec<_> = b.bifurcations.iter().filter(|f| f.kind == BifurcationKind::Hopf).collect();
+    assert_eq!(hopf.len(), 1, "{:?} {:?}", b.bifurcations, b.warnings);
+    assert!(hopf[0].located && hopf[0].p.abs() <= 1e-6, "{:?}", hopf[0].p);
+    assert!((hopf[0].hopf.unwrap().omega - 1.0).abs() <= 1e-6);
+    assert!(b.warnings.is_empty(), "{:?}", b.warnings);
+}

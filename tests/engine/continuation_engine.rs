@@ -41,10 +41,17 @@ fn scaled_problem_gives_the_same_points() {
             assert!((a.p + a.x[0] - a.x[0].powi(3)).abs() <= 1e-12 * (1.0 + a.x[0].abs().powi(3)), "s = {s:e}: {a:?}");
             assert!((a.x[0] - r.x[0]).abs() <= 1e-10 * (1.0 + r.x[0].abs()), "s = {s:e}");
             assert!((a.p - r.p).abs() <= 1e-10 * (1.0 + r.p.abs()), "s = {s:e}");
+            // f_x = s (1 − 3x²): unstable exactly for |x| < 1/√3
+            let unstable = usize::from(a.x[0].abs() < 1.0 / 3f64.sqrt());
+            assert_eq!(a.stability.as_ref().unwrap().n_unstable, unstable, "s = {s:e}: {a:?}");
         }
+        assert!(b.warnings.is_empty(), "s = {s:e}: {:?}", b.warnings);
         let folds: Vec<_> = b.bifurcations.iter().filter(|f| f.kind == BifurcationKind::Fold).collect();
         assert_eq!(folds.len(), 2, "s = {s:e}");
         assert!((folds[0].p - pf).abs() < 1e-10 && (folds[1].p + pf).abs() < 1e-10, "s = {s:e}");
+        // stable lower sheet -> unstable middle -> stable upper sheet
+        let counts: Vec<_> = folds.iter().map(|f| (f.unstable_before, f.unstable_after)).collect();
+        assert_eq!(counts, [(Some(0), Some(1)), (Some(1), Some(0))], "s = {s:e}");
     }
 }
 
@@ -220,5 +227,43 @@ fn large_steps_do_not_jump_to_a_nearby_branch() {
             assert!((pt.x[0] - pt.p.sin()).abs() < 1e-9, "ds = {ds}: jumped to x - sin p = {}", pt.x[0] - pt.p.sin());
         }
         assert!(b.bifurcations.is_empty(), "ds = {ds}: {:?}", b.bifurcations);
+    }
+}
+
+/// `(x − sin p)(x − sin p − 0.01)`: two parallel branches `x = sin p` and
+/// `x = sin p + 0.01`, 0.01 apart (`f_x = ∓0.01` on them).
+struct TwinSines;
+impl Problem for TwinSines {
+    type N = Const<1>;
+    fn dim(&self) -> Const<1> {
+        Const::<1>
+    }
+    fn residual<D: DualScalar>(&self, x: &OVector<D, Const<1>>, p: D) -> OVector<D, Const<1>>
+    where
+        DefaultAllocator: Allocator<Const<1>>,
+    {
+        let a = x[0] - p.sin();
+        OVector::<D, Const<1>>::new(a * (a - 0.01))
+    }
+}
+
+#[test]
+fn jump_onto_a_nearly_parallel_neighbour_is_rejected() {
+    // the predictor's distance from the branch is about kappa ds²/2 (0.045 at
+    // ds = 0.3 where sin p is most curved), more than half the gap: a corrector
+    // from there lands on the neighbour x = sin p + 0.01 (gap/step 0.03)
+    for ds in [0.3, 0.2, 0.1] {
+        let set = ContinuationSettings { p_min: -0.1, p_max: 6.4, ds, ds_max: ds, max_steps: 400, ..Default::default() };
+        let b = continuation(&TwinSines, &Vector1::new(0.0), 0.0, set).unwrap();
+        for pt in b.points.iter().take(4) {
+            println!("ds {ds} p {:.4} x - sin p {:e} n_unst {:?} bp {} ", pt.p, pt.x[0] - pt.p.sin(), pt.stability.as_ref().map(|s| s.n_unstable), pt.bp_test);
+        }
+        println!("bifs {:?}\nwarnings {:?}", b.bifurcations.iter().map(|f| (f.kind, f.p, f.located, f.test_value)).collect::<Vec<_>>(), b.warnings);
+        assert_eq!(b.stop_reason, StopReason::ParameterBound, "ds = {ds}");
+        for pt in &b.points {
+            // on x = sin p (closed form), to the corrector's tolerance
+            assert!((pt.x[0] - pt.p.sin()).abs() <= 1e-9, "ds = {ds}: at p = {} x - sin p = {:e}", pt.p, pt.x[0] - pt.p.sin());
+        }
+        assert!(b.bifurcations.is_empty() && b.warnings.is_empty(), "ds = {ds}: {:?} {:?}", b.bifurcations, b.warnings);
     }
 }

@@ -344,3 +344,43 @@ fn soft_joint_branch_stays_on_its_component() {
         assert!(s.notes.iter().any(|n| n.contains("not on the closed-form component")), "alpha 1e-6: the note says why: {:?}", s.notes);
     }
 }
+
+/// The stable helical branch continued in `ln omega` to `omega = 1e5`: the
+/// first-principles model has no Hopf point on it (the closed-form branch's
+/// weak pair stays at `-C/omega^2 < 0`, resolved by the balanced exact
+/// Jacobian, [`first_principles_search_reaches_asymptotic_regime`]), but the
+/// continued Jacobian's rounding reaches that real part near `omega ~ 1e4`:
+/// no Hopf event is reported there, the unresolved sign changes are
+/// precision warnings. The printed model's genuine Hopf points on the same
+/// kind of run are located against [`independent_hopf`].
+#[test]
+fn no_hopf_event_at_the_rounding_level_of_the_continued_jacobian() {
+    use nanoswim::analysis::{bifurcation_diagram, DiagramSettings};
+    use nanoswim::continuation::{BifurcationKind, BranchWarning, ContinuationSettings, ParameterMap, StopReason};
+    let run = |sw: &Swimmer, omega_max: f64| {
+        let base = DiagramSettings::default();
+        let continuation = ContinuationSettings { parameter_map: ParameterMap::Log, max_steps: 1000, ..base.continuation.clone() };
+        let s = DiagramSettings { omega_max, search_max: omega_max, continuation, ..base };
+        let d = bifurcation_diagram(sw, &s).unwrap();
+        d.stable_helical().expect("a stable helical branch").branch.clone()
+    };
+    for alpha in [0.05, 0.4, 1.0] {
+        let b = run(&simplified(alpha, ModelVariant::FirstPrinciples), 1e5);
+        assert_eq!(b.stop, StopReason::ParameterBound, "alpha {alpha}");
+        let hopf: Vec<f64> = b.bifurcations.iter().filter(|x| x.kind == BifurcationKind::Hopf).map(|x| x.point.omega).collect();
+        let precision: Vec<f64> = b.warnings.iter().filter_map(|w| if let BranchWarning::Precision { p_to, .. } = w { Some(*p_to) } else { None }).collect();
+        println!("alpha {alpha}: {} points, Hopf events {hopf:?}, precision warnings at omega {precision:?}", b.points.len());
+        assert!(hopf.iter().all(|&w| w <= 1e4), "alpha {alpha}: Hopf events past omega 1e4: {hopf:?}");
+    }
+    // genuine Hopf points of the printed model (alpha 0.4: 36.4657, alpha 2: 169.13)
+    for alpha in [0.4, 2.0] {
+        let sw = simplified(alpha, ModelVariant::PaperPrinted);
+        let (w_ref, im_ref) = independent_hopf(&sw).unwrap();
+        let b = run(&sw, 1e3);
+        let h = b.bifurcations.iter().filter(|x| x.kind == BifurcationKind::Hopf).min_by(|x, y| (x.point.omega - w_ref).abs().total_cmp(&(y.point.omega - w_ref).abs())).expect("a Hopf event");
+        println!("printed alpha {alpha}: Hopf at {} (independent {w_ref}), located {}", h.point.omega, h.raw.located);
+        assert!(h.raw.located, "alpha {alpha}");
+        assert!((h.point.omega - w_ref).abs() <= 1e-7 * w_ref, "alpha {alpha}: {} vs {w_ref}", h.point.omega);
+        assert!((h.hopf.unwrap().omega - im_ref).abs() <= 1e-6 * im_ref, "alpha {alpha}");
+    }
+}

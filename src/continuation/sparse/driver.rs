@@ -457,6 +457,7 @@ impl<'a, P: SparseProblem> SparseContinuation<'a, P> {
             max_restarts: self.sparse.max_restarts,
             krylov_dim: self.sparse.krylov_dim,
             stability_tol: self.settings.stability_tol,
+            stability_rounding: self.settings.stability_rounding,
             seed,
         };
         let mut w = self.work.borrow_mut();
@@ -472,7 +473,7 @@ impl<'a, P: SparseProblem> SparseContinuation<'a, P> {
 
     fn stability_of(spec: &Spectrum) -> Stability<Dyn> {
         let ev = DVector::from_vec(spec.eigenvalues.clone());
-        Stability { eigenvalues: ev, n_unstable: spec.n_unstable, n_unstable_complex: spec.n_unstable_complex, stable: spec.n_unstable == 0 }
+        Stability { eigenvalues: ev, n_unstable: spec.n_unstable, n_unstable_complex: spec.n_unstable_complex, stable: spec.n_unstable == 0, threshold: spec.threshold }
     }
 
     fn make_point(&self, smp: &Sample, arclength: f64, step: usize, ds: f64) -> Result<Point<Dyn>> {
@@ -597,10 +598,9 @@ impl<'a, P: SparseProblem> SparseContinuation<'a, P> {
             if s.detect.hopf && dc.abs() == 2 && du == dc {
                 // the crossing pair: the stable pair with the largest real part
                 // on one side, the unstable pair with the smallest on the other
-                let tol = s.stability_tol;
                 let (before, after) = if dc > 0 { (s0, s1) } else { (s1, s0) };
-                let stable = crossing_pair(&before.eigenvalues, |l| l.re <= tol, true);
-                let unstable = crossing_pair(&after.eigenvalues, |l| l.re > tol, false);
+                let stable = crossing_pair(&before.eigenvalues, |l| l.re <= before.threshold, true);
+                let unstable = crossing_pair(&after.eigenvalues, |l| l.re > after.threshold, false);
                 if let (Some(l0), Some(l1)) = (stable, unstable) {
                     hopf_ref = Some(0.5 * (l0.im + l1.im));
                 }

@@ -14,7 +14,7 @@ use nalgebra::Complex;
 /// They are the eigenvalues nearest the shift `σ` ([`super::SparseSettings::shift`]):
 /// all eigenvalues inside the disc `|λ − σ| < radius` (as far as the Krylov
 /// space sees them), sorted by decreasing real part. An eigenvalue counts as
-/// unstable when `Re λ > stability_tol`.
+/// unstable when `Re λ >` [`Spectrum::threshold`].
 #[derive(Clone, Debug)]
 pub struct Spectrum {
     /// Tracked eigenvalues, by decreasing real part; each satisfies
@@ -22,15 +22,19 @@ pub struct Spectrum {
     pub eigenvalues: Vec<Complex<f64>>,
     /// Radius of the disc around `σ` inside which every eigenvalue is tracked.
     pub radius: f64,
-    /// Number of tracked eigenvalues with `Re λ > stability_tol`.
+    /// Number of tracked eigenvalues with `Re λ > threshold`.
     pub n_unstable: usize,
     /// Number of those that are non-real.
     pub n_unstable_complex: usize,
     /// `true` if Gershgorin's theorem (row or column discs of `f_x`; real
     /// intervals when `f_x` is symmetric) confines every eigenvalue with
-    /// `Re λ > stability_tol` to the tracked disc, so that `n_unstable` is
+    /// `Re λ > threshold` to the tracked disc, so that `n_unstable` is
     /// the exact count of unstable eigenvalues of the full matrix.
     pub certified: bool,
+    /// The stability threshold on `Re λ`: the larger of `stability_tol` and
+    /// `stability_rounding · ε · ‖f_x‖_F` (the settings of
+    /// [`crate::continuation::ContinuationSettings`]).
+    pub threshold: f64,
 }
 
 /// The operator `y = (f_x − σ I)⁻¹ b` of the shift-invert transform.
@@ -298,6 +302,7 @@ pub(crate) struct EigenRequest {
     pub max_restarts: usize,
     pub krylov_dim: usize,
     pub stability_tol: f64,
+    pub stability_rounding: f64,
     pub seed: u64,
 }
 
@@ -440,12 +445,13 @@ fn attempt(
         return Err(ContinuationError::EigenFailed { reason: "no eigenvalue with its conjugate".into() });
     }
     let radius = lams.iter().map(|l| (l - sigma).norm()).fold(0.0f64, f64::max);
-    let tol = req.stability_tol;
+    let fx_norm = lin.fx.iter().map(|v| v * v).sum::<f64>().sqrt();
+    let tol = req.stability_tol.max(req.stability_rounding * f64::EPSILON * fx_norm);
     let n_unstable = lams.iter().filter(|l| l.re > tol).count();
     let n_unstable_complex = lams.iter().filter(|l| l.re > tol && is_complex(l)).count();
     let certified = gershgorin_inside(pattern, &lin.fx, sigma, radius, tol);
     lams.sort_by(|a, b| b.re.total_cmp(&a.re).then(b.im.total_cmp(&a.im)));
-    Ok((sigma, Spectrum { eigenvalues: lams, radius, n_unstable, n_unstable_complex, certified }))
+    Ok((sigma, Spectrum { eigenvalues: lams, radius, n_unstable, n_unstable_complex, certified, threshold: tol }))
 }
 
 /// Whether Gershgorin's theorem puts every eigenvalue with `Re λ > tol`
