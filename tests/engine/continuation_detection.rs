@@ -489,10 +489,6 @@ fn hopf_test_at_the_rounding_level_is_a_precision_warning_not_a_point() {
         sign(&w[0]) != sign(&w[1])
     });
     let flips = flips.count();
-    for pt in b.points.iter().step_by(10) {
-        let ev = &pt.stability.as_ref().unwrap().eigenvalues;
-        println!("p {:.3} ev {:?}", pt.p, ev.iter().map(|l| (l.re, l.im)).collect::<Vec<_>>());
-    }
     println!("W = 1e10: {} points, {flips} sign flips of the Hopf test, {} warnings", b.points.len(), b.warnings.len());
     assert!(flips > 0, "the computed sign never flipped: the problem does not test the rounding level");
     assert!(b.bifurcations.iter().all(|f| f.kind != BifurcationKind::Hopf), "invented Hopf: {:?}", b.bifurcations.iter().map(|f| f.p).collect::<Vec<_>>());

@@ -255,10 +255,7 @@ fn jump_onto_a_nearly_parallel_neighbour_is_rejected() {
     for ds in [0.3, 0.2, 0.1] {
         let set = ContinuationSettings { p_min: -0.1, p_max: 6.4, ds, ds_max: ds, max_steps: 400, ..Default::default() };
         let b = continuation(&TwinSines, &Vector1::new(0.0), 0.0, set).unwrap();
-        for pt in b.points.iter().take(4) {
-            println!("ds {ds} p {:.4} x - sin p {:e} n_unst {:?} bp {} ", pt.p, pt.x[0] - pt.p.sin(), pt.stability.as_ref().map(|s| s.n_unstable), pt.bp_test);
-        }
-        println!("bifs {:?}\nwarnings {:?}", b.bifurcations.iter().map(|f| (f.kind, f.p, f.located, f.test_value)).collect::<Vec<_>>(), b.warnings);
+        println!("ds {ds}: {} points", b.points.len());
         assert_eq!(b.stop_reason, StopReason::ParameterBound, "ds = {ds}");
         for pt in &b.points {
             // on x = sin p (closed form), to the corrector's tolerance
