@@ -46,7 +46,7 @@ pub trait StateDim: Dim {
     /// `d` of its Parlett–Reinsch balancing (powers of 2): the eigenvalues
     /// are those of `a_bal = D⁻¹ a D`, `(a_bal)ᵢⱼ = aᵢⱼ dⱼ / dᵢ`, whose
     /// rounding level sets the stability threshold
-    /// ([`crate::continuation::stability::stability_scaled`]).
+    /// ([`crate::continuation::stability_scaled`]).
     fn eigenvalues_balanced(a: &OMatrix<f64, Self, Self>) -> Result<(OVector<Complex<f64>, Self>, OVector<f64, Self>)>
     where
         DefaultAllocator: Allocator<Self, Self> + Allocator<Self>,

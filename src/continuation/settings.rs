@@ -150,7 +150,7 @@ pub struct ContinuationSettings {
     /// Absolute floor of the stability threshold (≥ 0, units of `f_x`,
     /// 1/time): an eigenvalue counts as unstable when
     /// `Re λ > max(stability_tol, stability_rounding · ε · ‖f_x,bal‖_F)`
-    /// ([`crate::continuation::stability::stability_scaled`]). Default `0`:
+    /// ([`crate::continuation::stability_scaled`]). Default `0`:
     /// the threshold is the relative one alone, so the unstable counts do not
     /// depend on the scale of `f`.
     pub stability_tol: f64,

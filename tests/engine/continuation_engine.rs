@@ -199,10 +199,10 @@ fn nothing_is_reported_outside_the_parameter_bounds() {
     }
 }
 
-/// Two parallel branches `x = sin p` and `x = sin p + 0.3`:
-/// `f = (x − sin p)(x − sin p − 0.3)`, regular on both (`f_x = ∓0.3`), with
+/// Two parallel branches `x = sin p` and `x = sin p + g` (`g` the field):
+/// `f = (x − sin p)(x − sin p − g)`, regular on both (`f_x = ∓g`), with
 /// the same tangent at every `p`, so the tangent-angle test cannot tell them apart.
-struct ParallelBranches;
+struct ParallelBranches(f64);
 impl Problem for ParallelBranches {
     type N = Const<1>;
     fn dim(&self) -> Const<1> {
@@ -213,7 +213,7 @@ impl Problem for ParallelBranches {
         DefaultAllocator: Allocator<Const<1>>,
     {
         let d = x[0] - p.sin();
-        OVector::<D, Const<1>>::new(d * (d - 0.3))
+        OVector::<D, Const<1>>::new(d * (d - self.0))
     }
 }
 
@@ -221,7 +221,7 @@ impl Problem for ParallelBranches {
 fn large_steps_do_not_jump_to_a_nearby_branch() {
     for ds in [0.3, 0.6, 1.0, 1.5] {
         let s = ContinuationSettings { p_min: -10.0, p_max: 10.0, ds, ds_max: ds, max_steps: 400, detect: Detection { stability: false, fold: true, branch_point: true, hopf: false }, ..Default::default() };
-        let b = continuation(&ParallelBranches, &Vector1::new(0.0), 0.0, s).unwrap();
+        let b = continuation(&ParallelBranches(0.3), &Vector1::new(0.0), 0.0, s).unwrap();
         assert_eq!(b.stop_reason, StopReason::ParameterBound, "ds = {ds}");
         for pt in &b.points {
             assert!((pt.x[0] - pt.p.sin()).abs() < 1e-9, "ds = {ds}: jumped to x - sin p = {}", pt.x[0] - pt.p.sin());
@@ -230,31 +230,16 @@ fn large_steps_do_not_jump_to_a_nearby_branch() {
     }
 }
 
-/// `(x − sin p)(x − sin p − 0.01)`: two parallel branches `x = sin p` and
-/// `x = sin p + 0.01`, 0.01 apart (`f_x = ∓0.01` on them).
-struct TwinSines;
-impl Problem for TwinSines {
-    type N = Const<1>;
-    fn dim(&self) -> Const<1> {
-        Const::<1>
-    }
-    fn residual<D: DualScalar>(&self, x: &OVector<D, Const<1>>, p: D) -> OVector<D, Const<1>>
-    where
-        DefaultAllocator: Allocator<Const<1>>,
-    {
-        let a = x[0] - p.sin();
-        OVector::<D, Const<1>>::new(a * (a - 0.01))
-    }
-}
-
 #[test]
 fn jump_onto_a_nearly_parallel_neighbour_is_rejected() {
-    // the predictor's distance from the branch is about kappa ds²/2 (0.045 at
-    // ds = 0.3 where sin p is most curved), more than half the gap: a corrector
-    // from there lands on the neighbour x = sin p + 0.01 (gap/step 0.03)
+    // branches x = sin p and x = sin p + 0.01 (gap/step 0.03 at ds = 0.3):
+    // the predictor's distance from the branch (kappa ds²/2) reaches half the
+    // gap, and a corrector from there lands on the neighbour; the secant still
+    // lies between the tangents (the angle guard passes it), but the
+    // branch-point test jumps instead of crossing zero
     for ds in [0.3, 0.2, 0.1] {
         let set = ContinuationSettings { p_min: -0.1, p_max: 6.4, ds, ds_max: ds, max_steps: 400, ..Default::default() };
-        let b = continuation(&TwinSines, &Vector1::new(0.0), 0.0, set).unwrap();
+        let b = continuation(&ParallelBranches(0.01), &Vector1::new(0.0), 0.0, set).unwrap();
         println!("ds {ds}: {} points", b.points.len());
         assert_eq!(b.stop_reason, StopReason::ParameterBound, "ds = {ds}");
         for pt in &b.points {
