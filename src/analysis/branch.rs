@@ -6,8 +6,8 @@ use super::error::AnalysisError;
 use super::problem::SwimmerProblem;
 use crate::branches::observables::observables;
 use crate::continuation::{
-    criticality_of, first_lyapunov_coefficient, Bifurcation, BifurcationKind, Continuation, ContinuationError, ContinuationSettings, HopfInfo,
-    StartPoint, StopReason, Weights,
+    criticality_of, first_lyapunov_coefficient, Bifurcation, BifurcationKind, BranchWarning, Continuation, ContinuationError, ContinuationSettings,
+    HopfInfo, StartPoint, StopReason, Weights,
 };
 use crate::model::chart::{so3_right_jacobian_inv, EulerAngles};
 use crate::model::{ExpChart, Swimmer};
@@ -82,6 +82,9 @@ pub struct SwimmerBranch {
     pub points: Vec<SwimmerPoint>,
     /// Located bifurcations in order.
     pub bifurcations: Vec<SwimmerBifurcation>,
+    /// What the engine could not verify along the branch, in order
+    /// ([`crate::continuation::BranchWarning`]; parameter values in `omega`).
+    pub warnings: Vec<BranchWarning>,
     /// Why the continuation ended.
     pub stop: StopReason,
     /// Number of orientation charts used.
@@ -141,7 +144,7 @@ pub fn continue_branch(
     settings.validate()?;
     let mut problem = SwimmerProblem::new(*sw, chart);
     let mut start = start;
-    let mut out = SwimmerBranch { points: Vec::new(), bifurcations: Vec::new(), stop: StopReason::MaxSteps, charts: 1, closed: false };
+    let mut out = SwimmerBranch { points: Vec::new(), bifurcations: Vec::new(), warnings: Vec::new(), stop: StopReason::MaxSteps, charts: 1, closed: false };
     let mut remaining = settings.max_steps;
     let mut farthest = 0.0f64;
     loop {
@@ -159,6 +162,7 @@ pub fn continue_branch(
                     break;
                 }
             };
+            out.warnings.extend(p.warnings.iter().cloned());
             for b in &p.bifurcations {
                 let nu = b.unstable_after.unwrap_or(0);
                 let (chart, raw) = match b.hopf {

@@ -41,10 +41,17 @@ fn scaled_problem_gives_the_same_points() {
             assert!((a.p + a.x[0] - a.x[0].powi(3)).abs() <= 1e-12 * (1.0 + a.x[0].abs().powi(3)), "s = {s:e}: {a:?}");
             assert!((a.x[0] - r.x[0]).abs() <= 1e-10 * (1.0 + r.x[0].abs()), "s = {s:e}");
             assert!((a.p - r.p).abs() <= 1e-10 * (1.0 + r.p.abs()), "s = {s:e}");
+            // f_x = s (1 − 3x²): unstable exactly for |x| < 1/√3
+            let unstable = usize::from(a.x[0].abs() < 1.0 / 3f64.sqrt());
+            assert_eq!(a.stability.as_ref().unwrap().n_unstable, unstable, "s = {s:e}: {a:?}");
         }
+        assert!(b.warnings.is_empty(), "s = {s:e}: {:?}", b.warnings);
         let folds: Vec<_> = b.bifurcations.iter().filter(|f| f.kind == BifurcationKind::Fold).collect();
         assert_eq!(folds.len(), 2, "s = {s:e}");
         assert!((folds[0].p - pf).abs() < 1e-10 && (folds[1].p + pf).abs() < 1e-10, "s = {s:e}");
+        // stable lower sheet -> unstable middle -> stable upper sheet
+        let counts: Vec<_> = folds.iter().map(|f| (f.unstable_before, f.unstable_after)).collect();
+        assert_eq!(counts, [(Some(0), Some(1)), (Some(1), Some(0))], "s = {s:e}");
     }
 }
 
@@ -192,10 +199,10 @@ fn nothing_is_reported_outside_the_parameter_bounds() {
     }
 }
 
-/// Two parallel branches `x = sin p` and `x = sin p + 0.3`:
-/// `f = (x − sin p)(x − sin p − 0.3)`, regular on both (`f_x = ∓0.3`), with
+/// Two parallel branches `x = sin p` and `x = sin p + g` (`g` the field):
+/// `f = (x − sin p)(x − sin p − g)`, regular on both (`f_x = ∓g`), with
 /// the same tangent at every `p`, so the tangent-angle test cannot tell them apart.
-struct ParallelBranches;
+struct ParallelBranches(f64);
 impl Problem for ParallelBranches {
     type N = Const<1>;
     fn dim(&self) -> Const<1> {
@@ -206,7 +213,7 @@ impl Problem for ParallelBranches {
         DefaultAllocator: Allocator<Const<1>>,
     {
         let d = x[0] - p.sin();
-        OVector::<D, Const<1>>::new(d * (d - 0.3))
+        OVector::<D, Const<1>>::new(d * (d - self.0))
     }
 }
 
@@ -214,11 +221,31 @@ impl Problem for ParallelBranches {
 fn large_steps_do_not_jump_to_a_nearby_branch() {
     for ds in [0.3, 0.6, 1.0, 1.5] {
         let s = ContinuationSettings { p_min: -10.0, p_max: 10.0, ds, ds_max: ds, max_steps: 400, detect: Detection { stability: false, fold: true, branch_point: true, hopf: false }, ..Default::default() };
-        let b = continuation(&ParallelBranches, &Vector1::new(0.0), 0.0, s).unwrap();
+        let b = continuation(&ParallelBranches(0.3), &Vector1::new(0.0), 0.0, s).unwrap();
         assert_eq!(b.stop_reason, StopReason::ParameterBound, "ds = {ds}");
         for pt in &b.points {
             assert!((pt.x[0] - pt.p.sin()).abs() < 1e-9, "ds = {ds}: jumped to x - sin p = {}", pt.x[0] - pt.p.sin());
         }
         assert!(b.bifurcations.is_empty(), "ds = {ds}: {:?}", b.bifurcations);
+    }
+}
+
+#[test]
+fn jump_onto_a_nearly_parallel_neighbour_is_rejected() {
+    // branches x = sin p and x = sin p + 0.01 (gap/step 0.03 at ds = 0.3):
+    // the predictor's distance from the branch (kappa ds²/2) reaches half the
+    // gap, and a corrector from there lands on the neighbour; the secant still
+    // lies between the tangents (the angle guard passes it), but the
+    // branch-point test jumps instead of crossing zero
+    for ds in [0.3, 0.2, 0.1] {
+        let set = ContinuationSettings { p_min: -0.1, p_max: 6.4, ds, ds_max: ds, max_steps: 400, ..Default::default() };
+        let b = continuation(&ParallelBranches(0.01), &Vector1::new(0.0), 0.0, set).unwrap();
+        println!("ds {ds}: {} points", b.points.len());
+        assert_eq!(b.stop_reason, StopReason::ParameterBound, "ds = {ds}");
+        for pt in &b.points {
+            // on x = sin p (closed form), to the corrector's tolerance
+            assert!((pt.x[0] - pt.p.sin()).abs() <= 1e-9, "ds = {ds}: at p = {} x - sin p = {:e}", pt.p, pt.x[0] - pt.p.sin());
+        }
+        assert!(b.bifurcations.is_empty() && b.warnings.is_empty(), "ds = {ds}: {:?} {:?}", b.bifurcations, b.warnings);
     }
 }
