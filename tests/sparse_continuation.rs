@@ -42,7 +42,7 @@ static GLOBAL: Tracking = Tracking;
 // ---- problems ------------------------------------------------------------
 
 mod sparse_common;
-use sparse_common::{Bratu2, Bruss};
+use sparse_common::{Bratu2, Bruss, Pitchfork1};
 
 fn fold_of(branch: &Branch<Dyn>) -> &Bifurcation<Dyn> {
     branch.bifurcations.iter().find(|b| b.kind == BifurcationKind::Fold).expect("a fold")
@@ -198,15 +198,43 @@ fn brusselator_turing_first_n1000() {
     assert!(bifs.len() >= 2, "{:?}", bifs.iter().map(|b| (b.kind, b.p)).collect::<Vec<_>>());
     for (b, (bref, after)) in bifs.iter().zip([(b1, 1), (b2, 2)]) {
         assert_eq!(b.kind, BifurcationKind::BranchPoint);
-        assert!(b.located);
-        assert!((b.p - bref).abs() <= 1e-8 * bref, "{} vs {bref}", b.p);
+        // located by Newton on the minimally augmented branch point system
+        assert!(b.located && b.test_value == 0.0);
+        assert!((b.p - bref).abs() <= 1e-10 * bref, "{} vs {bref}", b.p);
         assert_eq!(b.unstable_after, Some(after));
+        // on the homogeneous branch, with a zero eigenvalue among the tracked ones
+        let want = pr.state(b.p);
+        assert!((&b.x - &want).amax() <= 1e-10 * want.amax());
+        let ev = b.eigenvalues.as_ref().unwrap();
+        let scale = 4.0 * pr.dv * (pr.n as f64 / pr.len).powi(2);
+        assert!(ev.iter().map(|l| l.norm()).fold(f64::INFINITY, f64::min) <= 1e-9 * scale, "{ev:?}");
     }
     assert_eq!(branch.points.last().unwrap().stability.as_ref().unwrap().n_unstable, 2);
     // the trivial state stays on the branch: u = A, v = B/A
     for pt in &branch.points {
         let want = pr.state(pt.p);
         assert!((&pt.x - &want).amax() <= 1e-9 * want.amax());
+    }
+}
+
+/// The symmetric pitchforks of `u'' + λu − u³ = 0` (Dirichlet, `n = 400`)
+/// on the trivial branch, at the discrete Laplacian's eigenvalues
+/// `λ = μ_k = (4/h²) sin²(kπh/2)`, `k = 1, 2`: located by the branch point
+/// system, with 0 → 1 → 2 unstable eigenvalues.
+#[test]
+fn pitchfork_branch_points_solve_their_defining_system() {
+    let pr = Pitchfork1 { n: 400 };
+    let s = ContinuationSettings { ds: 1.0, ds_max: 4.0, p_min: -1.0, p_max: 0.5 * (pr.mu(2) + pr.mu(3)), max_steps: 200, ..Default::default() };
+    let branch = SparseContinuation::new(&pr, &DVector::zeros(pr.n), 0.0, s, SparseSettings::default()).unwrap().run();
+    let bifs = &branch.bifurcations;
+    assert_eq!(bifs.len(), 2, "{:?}", bifs.iter().map(|b| (b.kind, b.p)).collect::<Vec<_>>());
+    for (k, b) in (1..).zip(bifs) {
+        assert_eq!(b.kind, BifurcationKind::BranchPoint);
+        assert!(b.located && b.test_value == 0.0);
+        assert!((b.p - pr.mu(k)).abs() <= 1e-10 * pr.mu(k), "k = {k}: {} vs {}", b.p, pr.mu(k));
+        assert_eq!((b.unstable_before, b.unstable_after), (Some(k - 1), Some(k)));
+        // on the trivial branch: |u| at the round-off of the u³ scale (u ~ 1)
+        assert!(b.x.amax() <= 1e-10, "{}", b.x.amax());
     }
 }
 

@@ -93,20 +93,7 @@ where
         solver.factor(&lin, &b, &c, 0.0, (&c, 0.0), "bordered f_x at a fold")?;
         let (v, g) = solver.solve(&zero, 1.0)?;
         let (wl, _) = solver.solve_transpose(&zero, 1.0)?;
-        // With contraction rate ρ = rel / prev_rel the remaining error is about
-        // ρ/(1 − ρ) times the last update: negligible once Newton converges
-        // quadratically, about the update itself at a degenerate fold (linear
-        // convergence, ρ ≈ 1/2).
-        let rate = if k >= 2 { rel / prev_rel } else { 0.0 };
-        // updates that no longer shrink but pass the update test are at the
-        // round-off floor of the system: the error is about the update
-        let factor = if rate < 1.0 {
-            (rate / (1.0 - rate)).max(1.0)
-        } else if rel <= s.newton_tol {
-            1.0
-        } else {
-            f64::INFINITY
-        };
+        let factor = error_factor(k, rel, prev_rel, s.newton_tol);
         let converged = k >= 1 && rel * factor <= s.newton_tol && residual_ok_with(&*solver, &lin, &x, p, s);
         if converged || k == max_iter {
             let v = unit(&v)?;
@@ -114,7 +101,7 @@ where
             return Ok(FoldPoint { x, p, lin, v, converged, err_x, err_p });
         }
         // g_z = −wᵀ B((v, 0), e_j), j = 0..n (e_n the p-direction)
-        let (gx, gp) = solver.contracted_hessian(problem, &x, p, &wl, &v);
+        let (gx, gp) = solver.contracted_hessian(problem, &x, p, &wl, (&v, 0.0));
         let (gx, gp) = (-gx, -gp);
         solver.factor(&lin, B::fp(&lin), &gx, gp, (&v, 0.0), "Jacobian of the fold system")?;
         let (dx, dp) = solver.solve(&(-B::f(&lin)), -g)?;
@@ -131,6 +118,25 @@ where
         c = unit(&v)?;
     }
     Err(ContinuationError::NewtonFailed { iterations: max_iter, residual: f64::NAN })
+}
+
+/// The remaining error of a Newton iteration on a defining system in units
+/// of its last update `rel` (the one before: `prev_rel`), after `k`
+/// iterations: with contraction rate `ρ = rel / prev_rel` it is about
+/// `ρ/(1 − ρ)` times the last update, negligible once Newton converges
+/// quadratically, about the update itself at a degenerate point (linear
+/// convergence, `ρ ≈ 1/2`); updates that no longer shrink but pass the
+/// update test `tol` are at the round-off floor of the system (the error is
+/// about the update); otherwise infinite.
+pub(crate) fn error_factor(k: usize, rel: f64, prev_rel: f64, tol: f64) -> f64 {
+    let rate = if k >= 2 { rel / prev_rel } else { 0.0 };
+    if rate < 1.0 {
+        (rate / (1.0 - rate)).max(1.0)
+    } else if rel <= tol {
+        1.0
+    } else {
+        f64::INFINITY
+    }
 }
 
 /// Replace a fold located by bracketing with the solution of the

@@ -208,6 +208,23 @@ where
     }
 }
 
+/// The next number in `[0, 1)` of a 64-bit linear congruential generator
+/// (Knuth's MMIX constants): fixed, reproducible start vectors and
+/// perturbations.
+pub(crate) fn uniform(seed: &mut u64) -> f64 {
+    *seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+    (*seed >> 11) as f64 / (1u64 << 53) as f64
+}
+
+/// A fixed pseudo-random vector with entries in `[-1/2, 1/2)` (from
+/// [`uniform`]): a start vector with a component along every direction.
+pub(crate) fn uniform_vector<N: StateDim>(nd: N, mut seed: u64) -> OVector<f64, N>
+where
+    DefaultAllocator: DimAllocator<N>,
+{
+    OVector::<f64, N>::from_fn_generic(nd, U1, |_, _| uniform(&mut seed) - 0.5)
+}
+
 /// `[[a, b], [cᵀ, d]]` of size `n + 1`.
 pub(crate) fn border<N: StateDim>(
     a: &OMatrix<f64, N, N>,

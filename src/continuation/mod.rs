@@ -71,6 +71,7 @@ pub mod detection;
 mod engine;
 mod error;
 mod fold;
+mod branch_point;
 mod hopf;
 pub mod linalg;
 pub mod periodic;

@@ -68,7 +68,8 @@ where
     /// `M⁻ᵀ (r_x, r_p)` with the last factorisation.
     fn solve_transpose(&self, rx: &OVector<f64, N>, rp: f64) -> Result<(OVector<f64, N>, f64)>;
 
-    /// `(wᵀ f_xx[v, ·], wᵀ f_xp v)`: the gradient in `(x, p)` of `wᵀ f_x(x, p) v`
+    /// `wᵀ F_zz[(v, v_p), ·]`, `F = f(x, p)`, `z = (x, p)`: the gradient in
+    /// `(x, p)` of `wᵀ (f_x(x, p) v + f_p(x, p) v_p)` as `(x`-part, `p`-part`)`
     /// (exact, hyper-dual numbers).
     fn contracted_hessian<P: Problem<N = N>>(
         &self,
@@ -76,7 +77,7 @@ where
         x: &OVector<f64, N>,
         p: f64,
         w: &OVector<f64, N>,
-        v: &OVector<f64, N>,
+        v: (&OVector<f64, N>, f64),
     ) -> (OVector<f64, N>, f64);
 }
 
@@ -158,20 +159,20 @@ where
         x: &OVector<f64, N>,
         p: f64,
         w: &OVector<f64, N>,
-        v: &OVector<f64, N>,
+        v: (&OVector<f64, N>, f64),
     ) -> (OVector<f64, N>, f64) {
         dense_contracted_hessian(problem, x, p, w, v)
     }
 }
 
-/// `(wᵀ f_xx[v, ·], wᵀ f_xp v)` from `n + 1` hyper-dual sweeps (one per
-/// unit direction `e_j` and one for `p`), for solvers without a pattern.
+/// `wᵀ F_zz[(v, v_p), ·]` from `n + 1` hyper-dual sweeps (one per unit
+/// direction `e_j` and one for `p`), for solvers without a pattern.
 pub(crate) fn dense_contracted_hessian<N: StateDim, P: Problem<N = N>>(
     problem: &P,
     x: &OVector<f64, N>,
     p: f64,
     w: &OVector<f64, N>,
-    v: &OVector<f64, N>,
+    v: (&OVector<f64, N>, f64),
 ) -> (OVector<f64, N>, f64)
 where
     DefaultAllocator: DimAllocator<N>,
@@ -182,9 +183,9 @@ where
     let mut gx = zero.clone();
     for j in 0..nd.value() {
         ej[j] = 1.0;
-        gx[j] = w.dot(&second_derivative(problem, x, p, (v, 0.0), (&ej, 0.0)));
+        gx[j] = w.dot(&second_derivative(problem, x, p, v, (&ej, 0.0)));
         ej[j] = 0.0;
     }
-    let gp = w.dot(&second_derivative(problem, x, p, (v, 0.0), (&zero, 1.0)));
+    let gp = w.dot(&second_derivative(problem, x, p, v, (&zero, 1.0)));
     (gx, gp)
 }

@@ -128,3 +128,63 @@ impl Problem for Bratu1 {
     }
 }
 impl SparseProblem for Bratu1 {}
+
+/// [`Bratu1`] with its tridiagonal pattern declared (no detection sweeps).
+pub struct Bratu1Banded {
+    pub n: usize,
+}
+impl Problem for Bratu1Banded {
+    type N = Dyn;
+    fn dim(&self) -> Dyn {
+        Dyn(self.n)
+    }
+    fn residual<D: DualScalar>(&self, u: &OVector<D, Dyn>, lam: D) -> OVector<D, Dyn>
+    where
+        DefaultAllocator: Allocator<Dyn>,
+    {
+        Bratu1 { n: self.n }.residual(u, lam)
+    }
+}
+impl SparseProblem for Bratu1Banded {
+    fn jacobian_pattern(&self) -> Option<SparsityPattern> {
+        SparsityPattern::banded(self.n, 1, 1).ok()
+    }
+}
+
+/// The pitchfork problem `u'' + λu − u³ = 0` on `(0, 1)`, zero Dirichlet
+/// data, `n` interior points (`h = 1/(n+1)`), tridiagonal pattern declared.
+/// On the trivial branch `u = 0`, `f_x = L + λI` has the simple eigenvalues
+/// `λ − μ_k`, `μ_k = (4/h²) sin²(kπh/2)`: a symmetric (`u → −u`) pitchfork
+/// branch point at each `λ = μ_k`.
+pub struct Pitchfork1 {
+    pub n: usize,
+}
+impl Pitchfork1 {
+    pub fn mu(&self, k: usize) -> f64 {
+        let h = 1.0 / (self.n + 1) as f64;
+        4.0 / (h * h) * (k as f64 * std::f64::consts::PI * h / 2.0).sin().powi(2)
+    }
+}
+impl Problem for Pitchfork1 {
+    type N = Dyn;
+    fn dim(&self) -> Dyn {
+        Dyn(self.n)
+    }
+    fn residual<D: DualScalar>(&self, u: &OVector<D, Dyn>, lam: D) -> OVector<D, Dyn>
+    where
+        DefaultAllocator: Allocator<Dyn>,
+    {
+        let h2 = ((self.n + 1) as f64).powi(2);
+        let zero = D::from(0.0);
+        OVector::<D, Dyn>::from_fn(self.n, |i, _| {
+            let l = if i > 0 { u[i - 1] } else { zero };
+            let r = if i + 1 < self.n { u[i + 1] } else { zero };
+            (l - u[i] * 2.0 + r) * h2 + lam * u[i] - u[i] * u[i] * u[i]
+        })
+    }
+}
+impl SparseProblem for Pitchfork1 {
+    fn jacobian_pattern(&self) -> Option<SparsityPattern> {
+        SparsityPattern::banded(self.n, 1, 1).ok()
+    }
+}

@@ -8,6 +8,7 @@ use super::lu::{ComplexShiftedLu, ShiftedLu};
 use super::pattern::{SparseLinearization, SparsityPattern};
 use super::solver::SparseSolver;
 use super::{SparseProblem, SparseSettings};
+use crate::continuation::branch_point::refine_branch_point_with;
 use crate::continuation::detection::illinois;
 use crate::continuation::error::{ContinuationError, Result};
 use crate::continuation::fold::refine_fold_with;
@@ -125,7 +126,7 @@ impl<P: Problem<N = Dyn>> BorderedSolver<Dyn> for Backend<'_, P> {
         }
     }
 
-    fn contracted_hessian<Q: Problem<N = Dyn>>(&self, problem: &Q, x: &DVector<f64>, p: f64, w: &DVector<f64>, v: &DVector<f64>) -> (DVector<f64>, f64) {
+    fn contracted_hessian<Q: Problem<N = Dyn>>(&self, problem: &Q, x: &DVector<f64>, p: f64, w: &DVector<f64>, v: (&DVector<f64>, f64)) -> (DVector<f64>, f64) {
         match self {
             Backend::Lu(s) => s.contracted_hessian(problem, x, p, w, v),
             Backend::Free(s) => s.contracted_hessian(problem, x, p, w, v),
@@ -183,8 +184,11 @@ struct Work<'a, P: Problem<N = Dyn>> {
 ///   Newton on the Hopf defining system (`f = 0`, `f_x q = iω q`, `q_k = 1`;
 ///   sparse Jacobian and LU): `located` means it converged inside the step;
 ///   branch point = a real tracked eigenvalue crosses zero without a fold
-///   (bracketed on that eigenvalue, `located` = the bracket reached
-///   `location_tol`), so branch points need `detect.stability`.
+///   (bracketed on that eigenvalue, so branch points need
+///   `detect.stability`), then Newton on the minimally augmented branch
+///   point system (`f + β b = 0`, `g₁ = g₂ = 0`, the rank defect of
+///   `[f_x, f_p]`; `f_x` doubly bordered, solved through one sparse LU of a
+///   once-bordered `f_x` per iteration): `located` means it converged.
 ///   [`Point::bp_test`] is `±1`, starting at `+1` and changing sign at every
 ///   detected branch point. Hopf points carry `ω` and the first Lyapunov
 ///   coefficient `l1` (Kuznetsov's formula as in the dense engine, the
@@ -672,7 +676,20 @@ impl<'a, P: SparseProblem> SparseContinuation<'a, P> {
                 let tp = e0.tp * (1.0 - lam) + e1.tp * lam;
                 let nrm = self.weights.norm(&tx, tp);
                 let smp = if nrm.is_finite() && nrm > 0.0 { Sample { tx: tx / nrm, tp: tp / nrm, ..smp } } else { smp };
-                out.push(finish(BifurcationKind::BranchPoint, loc.sigma, loc.value, loc.located, loc.width, smp, None));
+                let mut b = finish(BifurcationKind::BranchPoint, loc.sigma, loc.value, loc.located, loc.width, smp, None);
+                // the defining system: Newton on the minimally augmented
+                // branch point system (sparse LU backend)
+                let mut w = self.work.borrow_mut();
+                let refined = match &mut w.solver {
+                    Backend::Lu(_) => refine_branch_point_with(&mut w.solver, self.problem, &mut b, ds, s, &self.weights),
+                    Backend::Free(_) => None,
+                };
+                drop(w);
+                if let Some(bp) = refined {
+                    let spec = self.spectrum(&bp.lin, self.sparse.nev, 1, None)?;
+                    b.eigenvalues = Some(DVector::from_vec(spec.eigenvalues));
+                }
+                out.push(b);
             }
         }
         if let Some(wref) = hopf_ref {

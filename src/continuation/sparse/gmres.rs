@@ -382,7 +382,7 @@ impl<P: Problem<N = Dyn>> BorderedSolver<Dyn> for MatrixFreeSolver<'_, P> {
     }
 
     /// `n + 1` hyper-dual sweeps (no pattern in this mode).
-    fn contracted_hessian<Q: Problem<N = Dyn>>(&self, problem: &Q, x: &DVector<f64>, p: f64, w: &DVector<f64>, v: &DVector<f64>) -> (DVector<f64>, f64) {
+    fn contracted_hessian<Q: Problem<N = Dyn>>(&self, problem: &Q, x: &DVector<f64>, p: f64, w: &DVector<f64>, v: (&DVector<f64>, f64)) -> (DVector<f64>, f64) {
         dense_contracted_hessian(problem, x, p, w, v)
     }
 }

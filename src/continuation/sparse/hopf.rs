@@ -159,8 +159,8 @@ pub(crate) fn sparse_locate_hopf<P: Problem<N = Dyn>>(
     let mut prev_update = f64::INFINITY;
     for it in 1..=settings.max_iter {
         let lin = linearize_coloured(problem, pattern, colouring, &x, p);
-        let (hu, fxp_u) = directional_hessian(problem, pattern, colouring, &x, p, &u);
-        let (hv, fxp_v) = directional_hessian(problem, pattern, colouring, &x, p, &v);
+        let (hu, fxp_u) = directional_hessian(problem, pattern, colouring, &x, p, (&u, 0.0));
+        let (hv, fxp_v) = directional_hessian(problem, pattern, colouring, &x, p, (&v, 0.0));
         let (au, av) = (lin.fx_mul(pattern, &u), lin.fx_mul(pattern, &v));
         let mut g = vec![0.0; m];
         for i in 0..n {

@@ -6,13 +6,7 @@ use crate::continuation::problem::Problem;
 use nalgebra::{DVector, Dyn};
 use num_dual::{Dual64, HyperDual64};
 
-/// The next number in `[0, 1)` of a 64-bit linear congruential generator
-/// (Knuth's MMIX constants): fixed, reproducible start vectors and
-/// perturbations.
-pub(crate) fn uniform(seed: &mut u64) -> f64 {
-    *seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-    (*seed >> 11) as f64 / (1u64 << 53) as f64
-}
+pub(crate) use crate::continuation::linalg::uniform;
 
 fn bad(reason: String) -> ContinuationError {
     ContinuationError::InvalidSettings { field: "sparsity pattern", reason }
@@ -59,6 +53,14 @@ impl SparsityPattern {
             col_ptr.push(row_idx.len());
         }
         Ok(SparsityPattern { n, col_ptr, row_idx })
+    }
+
+    /// The band `{(i, j) : −upper ≤ i − j ≤ lower}` of an `n × n` matrix:
+    /// `lower` sub- and `upper` super-diagonals (`banded(n, 1, 1)` is
+    /// tridiagonal, the pattern of 3-point differences in 1-D). Errors as
+    /// [`SparsityPattern::from_entries`] (`n = 0`).
+    pub fn banded(n: usize, lower: usize, upper: usize) -> Result<Self> {
+        Self::from_entries(n, (0..n).flat_map(|j| (j.saturating_sub(upper)..n.min(j + lower + 1)).map(move |i| (i, j))))
     }
 
     /// The pattern found from the derivatives of the residual: one `Dual64`
@@ -274,20 +276,21 @@ pub fn linearize_coloured<P: Problem<N = Dyn>>(
     SparseLinearization { f, fx, fp }
 }
 
-/// The derivatives of `f_x(x, p) v` for a fixed `v`: the matrix
-/// `H = ∂(f_x v)/∂x` (values on the pattern of `f_x`, which holds it) and the
-/// vector `∂(f_x v)/∂p`, exact, from one `HyperDual64` sweep per colour
-/// (`ε₁` along `v`, `ε₂` on the colour's columns) plus one for `p`.
+/// The derivatives of `f_x(x, p) v + f_p(x, p) v_p` for a fixed `(v, v_p)`:
+/// the matrix `H = ∂(f_x v + f_p v_p)/∂x` (values on the pattern of `f_x`,
+/// which holds it) and the vector `∂(f_x v + f_p v_p)/∂p`, exact, from one
+/// `HyperDual64` sweep per colour (`ε₁` along `(v, v_p)`, `ε₂` on the
+/// colour's columns) plus one for `p`.
 pub(crate) fn directional_hessian<P: Problem<N = Dyn>>(
     problem: &P,
     pattern: &SparsityPattern,
     colouring: &Colouring,
     x: &DVector<f64>,
     p: f64,
-    v: &DVector<f64>,
+    (v, vp): (&DVector<f64>, f64),
 ) -> (Vec<f64>, DVector<f64>) {
     let mut xd: DVector<HyperDual64> = x.zip_map(v, |xi, vi| HyperDual64::new(xi, vi, 0.0, 0.0));
-    let pd = HyperDual64::from_re(p);
+    let pd = HyperDual64::new(p, vp, 0.0, 0.0);
     let mut h = vec![0.0; pattern.nnz()];
     for c in 0..colouring.n_colours() {
         for &j in colouring.members(c) {
@@ -301,7 +304,7 @@ pub(crate) fn directional_hessian<P: Problem<N = Dyn>>(
             }
         }
     }
-    let r = problem.residual(&xd, HyperDual64::new(p, 0.0, 1.0, 0.0));
+    let r = problem.residual(&xd, HyperDual64::new(p, vp, 1.0, 0.0));
     (h, r.map(|d| d.eps1eps2))
 }
 

@@ -111,19 +111,19 @@ impl BorderedSolver<Dyn> for SparseSolver {
         self.solve_with(rx, rp, true)
     }
 
-    /// `(Hᵀ w, wᵀ ∂(f_x v)/∂p)` with `H = ∂(f_x v)/∂x` from
-    /// [`directional_hessian`] (one `HyperDual64` sweep per colour plus one
-    /// for `p`: `H` has the pattern of `f_x`, so the colouring separates its
-    /// columns too).
+    /// `(Hᵀ w, wᵀ ∂(F_z v̂)/∂p)` with `H = ∂(F_z v̂)/∂x`, `v̂ = (v, v_p)`,
+    /// from [`directional_hessian`] (one `HyperDual64` sweep per colour plus
+    /// one for `p`: `H` has the pattern of `f_x`, so the colouring separates
+    /// its columns too).
     fn contracted_hessian<P: Problem<N = Dyn>>(
         &self,
         problem: &P,
         x: &DVector<f64>,
         p: f64,
         w: &DVector<f64>,
-        v: &DVector<f64>,
+        (v, vp): (&DVector<f64>, f64),
     ) -> (DVector<f64>, f64) {
-        let (h, fxp_v) = directional_hessian(problem, &self.pattern, &self.colouring, x, p, v);
+        let (h, fxp_v) = directional_hessian(problem, &self.pattern, &self.colouring, x, p, (v, vp));
         let gx = DVector::from_fn(self.pattern.n(), |j, _| self.pattern.col(j).iter().zip(&h[self.pattern.col_ptr()[j]..]).map(|(&i, hk)| w[i] * hk).sum());
         let gp = fxp_v.dot(w);
         (gx, gp)
