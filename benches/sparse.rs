@@ -1,6 +1,7 @@
 //! The sparse continuation path on discretised PDEs: one step (predictor,
 //! chord corrector, tangent, shift-invert eigenvalues, test functions) on
-//! 2-D Bratu at N = 40 and N = 100 and on 1-D Bratu at n = 400, and the
+//! 2-D Bratu at N = 40 and N = 100 and on 1-D Bratu at n = 400 (its
+//! tridiagonal pattern declared, and once detected at every restart), and the
 //! whole 2-D Bratu branch at N = 40 from λ = 0 to its fold.
 
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -12,7 +13,7 @@ use std::time::Duration;
 
 #[path = "../tests/sparse_common/mod.rs"]
 mod sparse_common;
-use sparse_common::{Bratu1, Bratu2};
+use sparse_common::{Bratu1, Bratu1Banded, Bratu2};
 
 fn settings() -> ContinuationSettings {
     ContinuationSettings { ds: 0.1, ds_max: 0.5, p_min: -1.0, p_max: 8.0, max_steps: usize::MAX, ..Default::default() }
@@ -43,7 +44,8 @@ fn steps_with<'a, P: SparseProblem + 'a>(c: &mut Criterion, name: &str, start: i
 }
 
 fn bench(c: &mut Criterion) {
-    steps(c, "sparse step 1-D Bratu n=400 (with stability)", &Bratu1 { n: 400 }, 400);
+    steps(c, "sparse step 1-D Bratu n=400 (with stability)", &Bratu1Banded { n: 400 }, 400);
+    steps(c, "sparse step 1-D Bratu n=400 (with stability, pattern detected)", &Bratu1 { n: 400 }, 400);
     steps(c, "sparse step 2-D Bratu N=40 (with stability)", &Bratu2 { m: 40 }, 1600);
     let pr = Bratu2 { m: 40 };
     c.bench_function("sparse 2-D Bratu N=40 from 0 to the fold", |b| {

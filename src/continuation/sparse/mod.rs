@@ -62,7 +62,10 @@
 //!         })
 //!     }
 //! }
-//! impl SparseProblem for Bratu1 {} // pattern detected at the start
+//! impl SparseProblem for Bratu1 {
+//!     // tridiagonal (without it, the pattern is detected by n dual sweeps)
+//!     fn jacobian_pattern(&self) -> Option<SparsityPattern> { SparsityPattern::banded(self.n, 1, 1).ok() }
+//! }
 //!
 //! let pr = Bratu1 { n: 200 };
 //! let settings = ContinuationSettings { ds: 0.1, ds_max: 0.5, p_max: 4.0, max_steps: 200, ..Default::default() };

@@ -345,6 +345,15 @@ mod tests {
                 }
             }
         }
+        // the band constructor: the same tridiagonal pattern, and a lower band
+        assert_eq!(SparsityPattern::banded(n, 1, 1).unwrap(), tri);
+        let low = SparsityPattern::banded(7, 2, 0).unwrap();
+        for i in 0..7 {
+            for j in 0..7 {
+                assert_eq!(low.position(i, j).is_some(), i >= j && i - j <= 2, "({i}, {j})");
+            }
+        }
+        assert!(SparsityPattern::banded(0, 1, 1).is_err());
         assert!(SparsityPattern::from_entries(3, [(0, 3)]).is_err());
         assert!(SparsityPattern::from_entries(0, []).is_err());
     }
