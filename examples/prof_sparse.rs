@@ -24,7 +24,8 @@ fn settings() -> ContinuationSettings {
 
 /// The sum of the parameters of `steps` points, restarting after the fold.
 fn steps<P: SparseProblem>(pr: &P, n: usize, steps: usize) -> f64 {
-    let start = || SparseContinuation::new(pr, &DVector::zeros(n), 0.0, settings(), SparseSettings::default()).unwrap();
+    let krylov_dim = std::env::var("KRYLOV").ok().and_then(|s| s.parse().ok()).unwrap_or(0);
+    let start = || SparseContinuation::new(pr, &DVector::zeros(n), 0.0, settings(), SparseSettings { krylov_dim, ..Default::default() }).unwrap();
     let mut cont = start();
     let mut sum = 0.0;
     for _ in 0..steps {

@@ -66,24 +66,23 @@ impl ShiftInvert<'_> {
 
 /// Solve `(H − μ I) s = r` for an upper Hessenberg `H` (`m × m`, column
 /// major) by Gaussian elimination with partial pivoting between adjacent
-/// rows (`O(m²)`); a zero pivot is replaced by `ε ‖H‖` (inverse iteration
-/// at an eigenvalue).
-fn hessenberg_solve(h: &[f64], m: usize, mu: Complex<f64>, rhs: &mut [Complex<f64>], work: &mut Vec<Complex<f64>>) {
-    let hn = h.iter().map(|v| v.abs()).fold(0.0f64, f64::max).max(f64::MIN_POSITIVE);
+/// rows (`O(m²)`); a zero pivot is replaced by `ε hn` (`hn = max |H_ij|`;
+/// inverse iteration at an eigenvalue).
+fn hessenberg_solve(h: &[f64], hn: f64, m: usize, mu: Complex<f64>, rhs: &mut [Complex<f64>], work: &mut Vec<Complex<f64>>) {
     work.clear();
-    work.extend((0..m * m).map(|k| {
-        let (i, j) = (k % m, k / m);
-        Complex::new(h[k], 0.0) - if i == j { mu } else { Complex::new(0.0, 0.0) }
-    }));
+    work.extend(h[..m * m].iter().map(|&v| Complex::new(v, 0.0)));
     let a = work;
+    for i in 0..m {
+        a[i + i * m] -= mu;
+    }
     for k in 0..m {
-        if k + 1 < m && a[k + 1 + k * m].norm() > a[k + k * m].norm() {
+        if k + 1 < m && a[k + 1 + k * m].norm_sqr() > a[k + k * m].norm_sqr() {
             for j in k..m {
                 a.swap(k + j * m, k + 1 + j * m);
             }
             rhs.swap(k, k + 1);
         }
-        if a[k + k * m].norm() == 0.0 {
+        if a[k + k * m].norm_sqr() == 0.0 {
             a[k + k * m] = Complex::new(f64::EPSILON * hn, 0.0);
         }
         if k + 1 < m {
@@ -206,6 +205,7 @@ fn arnoldi(op: &ShiftInvert, n: usize, nev: usize, v0: &[f64], m: usize, tol: f6
         let mut order: Vec<usize> = (0..size).collect();
         order.sort_by(|&a, &b| s[b].norm().total_cmp(&s[a].norm()));
         let k = nev.min(size);
+        let hn = h.iter().map(|v| v.abs()).fold(0.0f64, f64::max).max(f64::MIN_POSITIVE);
         let mut vals = Vec::with_capacity(k);
         let mut ys: Vec<Vec<Complex<f64>>> = Vec::with_capacity(k);
         let mut ok = true;
@@ -213,7 +213,7 @@ fn arnoldi(op: &ShiftInvert, n: usize, nev: usize, v0: &[f64], m: usize, tol: f6
             let mu = s[i];
             let mut y = vec![Complex::new(1.0, 0.0); size];
             for _ in 0..2 {
-                hessenberg_solve(&h, size, mu, &mut y, &mut cw);
+                hessenberg_solve(&h, hn, size, mu, &mut y, &mut cw);
                 let yn = y.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
                 if !(yn.is_finite() && yn > 0.0) {
                     return None;
