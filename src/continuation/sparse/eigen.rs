@@ -7,6 +7,8 @@ use super::lu::{BorderedLu, ShiftedLu};
 use super::pattern::{uniform, SparseLinearization, SparsityPattern};
 use crate::continuation::error::{ContinuationError, Result};
 use crate::continuation::linalg::eigenvalues_hqr;
+use faer::linalg::matmul::matmul;
+use faer::{Accum, MatMut, MatRef, Par};
 use nalgebra::Complex;
 
 /// The tracked eigenvalues of `f_x` at one point.
@@ -104,7 +106,7 @@ fn hessenberg_solve(h: &[f64], hn: f64, m: usize, mu: Complex<f64>, rhs: &mut [C
     }
 }
 
-/// `aᵀ b` with four partial sums (vectorisable).
+/// `aᵀ b` with four partial sums.
 fn dot(a: &[f64], b: &[f64]) -> f64 {
     let mut acc = [0.0; 4];
     let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
@@ -166,11 +168,15 @@ fn arnoldi(op: &ShiftInvert, n: usize, nev: usize, v0: &[f64], m: usize, tol: f6
             // more than 1/√2 of the norm (Daniel–Gragg–Kaufman–Stewart)
             let mut before = wn0;
             for pass in 0..2 {
+                // c = Vᵀ w, w ← w − V c as two matrix–vector products (faer's
+                // SIMD kernels)
+                let basis = MatRef::from_column_major_slice(&v[..(j + 1) * n], n, j + 1);
                 c.clear();
-                c.extend((0..=j).map(|i| dot(&v[i * n..(i + 1) * n], &w)));
-                for (i, ci) in c.iter().enumerate() {
-                    w.iter_mut().zip(&v[i * n..(i + 1) * n]).for_each(|(wk, vk)| *wk -= ci * vk);
-                    hc[i] += ci;
+                c.resize(j + 1, 0.0);
+                matmul(MatMut::from_column_major_slice_mut(&mut c, j + 1, 1), Accum::Replace, basis.transpose(), MatRef::from_column_major_slice(&w, n, 1), 1.0, Par::Seq);
+                matmul(MatMut::from_column_major_slice_mut(&mut w, n, 1), Accum::Add, basis, MatRef::from_column_major_slice(&c, j + 1, 1), -1.0, Par::Seq);
+                for (h, ci) in hc.iter_mut().zip(&c) {
+                    *h += ci;
                 }
                 beta = dot(&w, &w).sqrt();
                 if pass == 0 && beta > std::f64::consts::FRAC_1_SQRT_2 * before {
@@ -236,17 +242,21 @@ fn arnoldi(op: &ShiftInvert, n: usize, nev: usize, v0: &[f64], m: usize, tol: f6
         let stalled = at_eigenvalue || (worst <= STALL_RESIDUAL && worst > 0.1 * prev_worst);
         prev_worst = worst;
         if ok || stalled || restart == max_restarts || invariant || size == n {
-            // V y in real arithmetic (the imaginary part only for a complex y)
+            // V y in real arithmetic (the imaginary part only for a complex y),
+            // matrix–vector products
+            let basis = MatRef::from_column_major_slice(&v[..size * n], n, size);
+            let times = |part: &dyn Fn(&Complex<f64>) -> f64, y: &[Complex<f64>]| {
+                let yp: Vec<f64> = y.iter().map(part).collect();
+                let mut x = vec![0.0; n];
+                matmul(MatMut::from_column_major_slice_mut(&mut x, n, 1), Accum::Replace, basis, MatRef::from_column_major_slice(&yp, size, 1), 1.0, Par::Seq);
+                x
+            };
             let vecs = ys
                 .iter()
                 .map(|y| {
                     let complex = y.iter().any(|z| z.im != 0.0);
-                    let (mut xr, mut xi) = (vec![0.0; n], vec![0.0; if complex { n } else { 0 }]);
-                    for (j, yj) in y.iter().enumerate() {
-                        let vj = &v[j * n..(j + 1) * n];
-                        xr.iter_mut().zip(vj).for_each(|(a, b)| *a += yj.re * b);
-                        xi.iter_mut().zip(vj).for_each(|(a, b)| *a += yj.im * b);
-                    }
+                    let xr = times(&|z| z.re, y);
+                    let xi = if complex { times(&|z| z.im, y) } else { Vec::new() };
                     if complex {
                         xr.into_iter().zip(xi).map(|(a, b)| Complex::new(a, b)).collect()
                     } else {
