@@ -104,6 +104,17 @@ impl Problem for Bruss {
 }
 impl SparseProblem for Bruss {} // pattern detected
 
+/// `(u_{i−1} − 2u_i + u_{i+1})/h²` on `(0, 1)` with zero Dirichlet data,
+/// `n = u.len()` interior points, `h = 1/(n+1)`.
+fn second_difference<D: DualScalar>(u: &OVector<D, Dyn>, i: usize) -> D {
+    let n = u.len();
+    let h2 = ((n + 1) as f64).powi(2);
+    let zero = D::from(0.0);
+    let l = if i > 0 { u[i - 1] } else { zero };
+    let r = if i + 1 < n { u[i + 1] } else { zero };
+    (l - u[i] * 2.0 + r) * h2
+}
+
 /// 1-D Bratu `u'' + λ eᵘ = 0` on `(0, 1)`, zero Dirichlet data, `n`
 /// interior points (`h = 1/(n+1)`), pattern detected (tridiagonal).
 pub struct Bratu1 {
@@ -118,13 +129,7 @@ impl Problem for Bratu1 {
     where
         DefaultAllocator: Allocator<Dyn>,
     {
-        let h2 = ((self.n + 1) as f64).powi(2);
-        let zero = D::from(0.0);
-        OVector::<D, Dyn>::from_fn(self.n, |i, _| {
-            let l = if i > 0 { u[i - 1] } else { zero };
-            let r = if i + 1 < self.n { u[i + 1] } else { zero };
-            (l - u[i] * 2.0 + r) * h2 + lam * u[i].exp()
-        })
+        OVector::<D, Dyn>::from_fn(self.n, |i, _| second_difference(u, i) + lam * u[i].exp())
     }
 }
 impl SparseProblem for Bratu1 {}
@@ -174,13 +179,7 @@ impl Problem for Pitchfork1 {
     where
         DefaultAllocator: Allocator<Dyn>,
     {
-        let h2 = ((self.n + 1) as f64).powi(2);
-        let zero = D::from(0.0);
-        OVector::<D, Dyn>::from_fn(self.n, |i, _| {
-            let l = if i > 0 { u[i - 1] } else { zero };
-            let r = if i + 1 < self.n { u[i + 1] } else { zero };
-            (l - u[i] * 2.0 + r) * h2 + lam * u[i] - u[i] * u[i] * u[i]
-        })
+        OVector::<D, Dyn>::from_fn(self.n, |i, _| second_difference(u, i) + lam * u[i] - u[i] * u[i] * u[i])
     }
 }
 impl SparseProblem for Pitchfork1 {
