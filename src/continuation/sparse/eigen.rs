@@ -7,6 +7,8 @@ use super::lu::{BorderedLu, ShiftedLu};
 use super::pattern::{uniform, SparseLinearization, SparsityPattern};
 use crate::continuation::error::{ContinuationError, Result};
 use crate::continuation::linalg::eigenvalues_hqr;
+use faer::linalg::matmul::matmul;
+use faer::{Accum, MatMut, MatRef, Par};
 use nalgebra::Complex;
 
 /// The tracked eigenvalues of `f_x` at one point.
@@ -70,24 +72,23 @@ impl ShiftInvert<'_> {
 
 /// Solve `(H − μ I) s = r` for an upper Hessenberg `H` (`m × m`, column
 /// major) by Gaussian elimination with partial pivoting between adjacent
-/// rows (`O(m²)`); a zero pivot is replaced by `ε ‖H‖` (inverse iteration
-/// at an eigenvalue).
-fn hessenberg_solve(h: &[f64], m: usize, mu: Complex<f64>, rhs: &mut [Complex<f64>], work: &mut Vec<Complex<f64>>) {
-    let hn = h.iter().map(|v| v.abs()).fold(0.0f64, f64::max).max(f64::MIN_POSITIVE);
+/// rows (`O(m²)`); a zero pivot is replaced by `ε hn` (`hn = max |H_ij|`;
+/// inverse iteration at an eigenvalue).
+fn hessenberg_solve(h: &[f64], hn: f64, m: usize, mu: Complex<f64>, rhs: &mut [Complex<f64>], work: &mut Vec<Complex<f64>>) {
     work.clear();
-    work.extend((0..m * m).map(|k| {
-        let (i, j) = (k % m, k / m);
-        Complex::new(h[k], 0.0) - if i == j { mu } else { Complex::new(0.0, 0.0) }
-    }));
+    work.extend(h[..m * m].iter().map(|&v| Complex::new(v, 0.0)));
     let a = work;
+    for i in 0..m {
+        a[i + i * m] -= mu;
+    }
     for k in 0..m {
-        if k + 1 < m && a[k + 1 + k * m].norm() > a[k + k * m].norm() {
+        if k + 1 < m && a[k + 1 + k * m].norm_sqr() > a[k + k * m].norm_sqr() {
             for j in k..m {
                 a.swap(k + j * m, k + 1 + j * m);
             }
             rhs.swap(k, k + 1);
         }
-        if a[k + k * m].norm() == 0.0 {
+        if a[k + k * m].norm_sqr() == 0.0 {
             a[k + k * m] = Complex::new(f64::EPSILON * hn, 0.0);
         }
         if k + 1 < m {
@@ -109,7 +110,7 @@ fn hessenberg_solve(h: &[f64], m: usize, mu: Complex<f64>, rhs: &mut [Complex<f6
     }
 }
 
-/// `aᵀ b` with four partial sums (vectorisable).
+/// `aᵀ b` with four partial sums.
 fn dot(a: &[f64], b: &[f64]) -> f64 {
     let mut acc = [0.0; 4];
     let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
@@ -171,11 +172,15 @@ fn arnoldi(op: &ShiftInvert, n: usize, nev: usize, v0: &[f64], m: usize, tol: f6
             // more than 1/√2 of the norm (Daniel–Gragg–Kaufman–Stewart)
             let mut before = wn0;
             for pass in 0..2 {
+                // c = Vᵀ w, w ← w − V c as two matrix–vector products (faer's
+                // SIMD kernels)
+                let basis = MatRef::from_column_major_slice(&v[..(j + 1) * n], n, j + 1);
                 c.clear();
-                c.extend((0..=j).map(|i| dot(&v[i * n..(i + 1) * n], &w)));
-                for (i, ci) in c.iter().enumerate() {
-                    w.iter_mut().zip(&v[i * n..(i + 1) * n]).for_each(|(wk, vk)| *wk -= ci * vk);
-                    hc[i] += ci;
+                c.resize(j + 1, 0.0);
+                matmul(MatMut::from_column_major_slice_mut(&mut c, j + 1, 1), Accum::Replace, basis.transpose(), MatRef::from_column_major_slice(&w, n, 1), 1.0, Par::Seq);
+                matmul(MatMut::from_column_major_slice_mut(&mut w, n, 1), Accum::Add, basis, MatRef::from_column_major_slice(&c, j + 1, 1), -1.0, Par::Seq);
+                for (h, ci) in hc.iter_mut().zip(&c) {
+                    *h += ci;
                 }
                 beta = dot(&w, &w).sqrt();
                 if pass == 0 && beta > std::f64::consts::FRAC_1_SQRT_2 * before {
@@ -210,6 +215,7 @@ fn arnoldi(op: &ShiftInvert, n: usize, nev: usize, v0: &[f64], m: usize, tol: f6
         let mut order: Vec<usize> = (0..size).collect();
         order.sort_by(|&a, &b| s[b].norm().total_cmp(&s[a].norm()));
         let k = nev.min(size);
+        let hn = h.iter().map(|v| v.abs()).fold(0.0f64, f64::max).max(f64::MIN_POSITIVE);
         let mut vals = Vec::with_capacity(k);
         let mut ys: Vec<Vec<Complex<f64>>> = Vec::with_capacity(k);
         let mut ok = true;
@@ -217,7 +223,7 @@ fn arnoldi(op: &ShiftInvert, n: usize, nev: usize, v0: &[f64], m: usize, tol: f6
             let mu = s[i];
             let mut y = vec![Complex::new(1.0, 0.0); size];
             for _ in 0..2 {
-                hessenberg_solve(&h, size, mu, &mut y, &mut cw);
+                hessenberg_solve(&h, hn, size, mu, &mut y, &mut cw);
                 let yn = y.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
                 if !(yn.is_finite() && yn > 0.0) {
                     return None;
@@ -240,17 +246,21 @@ fn arnoldi(op: &ShiftInvert, n: usize, nev: usize, v0: &[f64], m: usize, tol: f6
         let stalled = at_eigenvalue || (worst <= STALL_RESIDUAL && worst > 0.1 * prev_worst);
         prev_worst = worst;
         if ok || stalled || restart == max_restarts || invariant || size == n {
-            // V y in real arithmetic (the imaginary part only for a complex y)
+            // V y in real arithmetic (the imaginary part only for a complex y),
+            // matrix–vector products
+            let basis = MatRef::from_column_major_slice(&v[..size * n], n, size);
+            let times = |part: &dyn Fn(&Complex<f64>) -> f64, y: &[Complex<f64>]| {
+                let yp: Vec<f64> = y.iter().map(part).collect();
+                let mut x = vec![0.0; n];
+                matmul(MatMut::from_column_major_slice_mut(&mut x, n, 1), Accum::Replace, basis, MatRef::from_column_major_slice(&yp, size, 1), 1.0, Par::Seq);
+                x
+            };
             let vecs = ys
                 .iter()
                 .map(|y| {
                     let complex = y.iter().any(|z| z.im != 0.0);
-                    let (mut xr, mut xi) = (vec![0.0; n], vec![0.0; if complex { n } else { 0 }]);
-                    for (j, yj) in y.iter().enumerate() {
-                        let vj = &v[j * n..(j + 1) * n];
-                        xr.iter_mut().zip(vj).for_each(|(a, b)| *a += yj.re * b);
-                        xi.iter_mut().zip(vj).for_each(|(a, b)| *a += yj.im * b);
-                    }
+                    let xr = times(&|z| z.re, y);
+                    let xi = if complex { times(&|z| z.im, y) } else { Vec::new() };
                     if complex {
                         xr.into_iter().zip(xi).map(|(a, b)| Complex::new(a, b)).collect()
                     } else {
