@@ -174,6 +174,50 @@ fn degenerate_fold_is_located_or_says_how_well() {
     }
 }
 
+/// `x' = p + x − x³` with state weight 4: folds at `x = ∓1/√3`,
+/// `p = ±2/(3√3)`, where the unit tangent (norm `‖(x, p)‖² = 4 x² + θ² p²`)
+/// is `(1/2, 0)` along increasing `x`.
+struct WeightedCusp;
+impl Problem for WeightedCusp {
+    type N = Const<1>;
+    fn dim(&self) -> Const<1> {
+        Const::<1>
+    }
+    fn residual<D: DualScalar>(&self, x: &OVector<D, Const<1>>, p: D) -> OVector<D, Const<1>>
+    where
+        DefaultAllocator: Allocator<Const<1>>,
+    {
+        OVector::<D, Const<1>>::new(p + x[0] - x[0] * x[0] * x[0])
+    }
+    fn state_weights(&self) -> Option<OVector<f64, Const<1>>> {
+        Some(Vector1::new(4.0))
+    }
+}
+
+#[test]
+fn fold_newton_locates_from_a_coarse_bracket() {
+    // a coarse bracket (location_tol 1e-3 in arclength): the fold is located
+    // by Newton on the fold system, not by the bracket
+    let (xf, pf) = (1.0 / 3f64.sqrt(), 2.0 / (3.0 * 3f64.sqrt()));
+    for ds in [0.05, 0.1, 0.2] {
+        let s = ContinuationSettings { p_min: -2.0, p_max: 1.0, ds, ds_max: ds, location_tol: 1e-3, ..Default::default() };
+        let b = continuation(&WeightedCusp, &Vector1::new(-1.5), -1.875, s).unwrap();
+        let folds: Vec<_> = b.bifurcations.iter().filter(|f| f.kind == BifurcationKind::Fold).collect();
+        assert_eq!(folds.len(), 2, "ds = {ds}: {:?}", b.bifurcations);
+        for (f, (x, p)) in folds.iter().zip([(-xf, pf), (xf, -pf)]) {
+            println!("ds = {ds}: fold at x = {:e}, p = {:e}, located {}, accuracy {:?}, location_error {:e}", f.x[0] - x, f.p - p, f.located, f.accuracy, f.location_error);
+            assert!(f.located, "ds = {ds}: {f:?}");
+            assert!((f.p - p).abs() <= 1e-14 && (f.x[0] - x).abs() <= 1e-10, "ds = {ds}: {f:?}");
+            // the error bound it reports holds (to the rounding of x and p)
+            let ulp = 4.0 * f64::EPSILON;
+            assert!((f.x[0] - x).abs() <= f.accuracy.x + ulp * x.abs() && (f.p - p).abs() <= f.accuracy.p + ulp * p.abs(), "ds = {ds}: {f:?}");
+            // the tangent there: the null vector of f_x, unit in the weighted
+            // norm, along the direction of travel (x increasing)
+            assert!((f.tangent_x[0] - 0.5).abs() <= 1e-12 && f.tangent_p == 0.0, "ds = {ds}: {f:?}");
+        }
+    }
+}
+
 #[test]
 fn nothing_is_reported_outside_the_parameter_bounds() {
     // the cusp's fold at p = 2/(3√3) = 0.3849 lies past p_max = 0.38: the
