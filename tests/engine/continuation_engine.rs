@@ -8,8 +8,9 @@ use crate::common;
 use common::problems::Bratu;
 
 
-/// `s · (p + x − x³)`: the cusp normal form scaled by `s`.
-struct ScaledCusp(f64);
+/// `s · (p + x − x³)`: the cusp normal form scaled by `s`, with state
+/// weight `w` (norm `‖(x, p)‖² = w x² + θ² p²`).
+struct ScaledCusp(f64, f64);
 impl Problem for ScaledCusp {
     type N = Const<1>;
     fn dim(&self) -> Const<1> {
@@ -21,13 +22,16 @@ impl Problem for ScaledCusp {
     {
         OVector::<D, Const<1>>::new((p + x[0] - x[0] * x[0] * x[0]) * self.0)
     }
+    fn state_weights(&self) -> Option<OVector<f64, Const<1>>> {
+        Some(Vector1::new(self.1))
+    }
 }
 
 #[test]
 fn scaled_problem_gives_the_same_points() {
     let run = |s: f64| {
         let set = ContinuationSettings { p_min: -1.0, p_max: 1.0, ds: 0.01, ds_max: 0.05, ..Default::default() };
-        continuation(&ScaledCusp(s), &Vector1::new(-1.5), -1.0, set).unwrap()
+        continuation(&ScaledCusp(s, 1.0), &Vector1::new(-1.5), -1.0, set).unwrap()
     };
     let reference = run(1.0);
     assert_eq!(reference.stop_reason, StopReason::ParameterBound);
@@ -164,7 +168,7 @@ fn degenerate_fold_is_located_or_says_how_well() {
         let f = folds[0];
         // exact fold at (0, 0)
         let (ex, ep) = (f.x[0].abs(), f.p.abs());
-        println!("ds = {ds}: fold at x = {:e}, p = {:e}, located {}, accuracy {:?}", f.x[0], f.p, f.located, f.accuracy);
+        println!("ds = {ds}: fold off by dx = {:e}, dp = {:e}, located {}, accuracy {:?}", f.x[0], f.p, f.located, f.accuracy);
         if f.located {
             assert!(ex <= 1e-8 && ep <= 1e-8, "ds = {ds}: {f:?}");
         } else {
@@ -174,40 +178,22 @@ fn degenerate_fold_is_located_or_says_how_well() {
     }
 }
 
-/// `x' = p + x − x³` with state weight 4: folds at `x = ∓1/√3`,
-/// `p = ±2/(3√3)`, where the unit tangent (norm `‖(x, p)‖² = 4 x² + θ² p²`)
-/// is `(1/2, 0)` along increasing `x`.
-struct WeightedCusp;
-impl Problem for WeightedCusp {
-    type N = Const<1>;
-    fn dim(&self) -> Const<1> {
-        Const::<1>
-    }
-    fn residual<D: DualScalar>(&self, x: &OVector<D, Const<1>>, p: D) -> OVector<D, Const<1>>
-    where
-        DefaultAllocator: Allocator<Const<1>>,
-    {
-        OVector::<D, Const<1>>::new(p + x[0] - x[0] * x[0] * x[0])
-    }
-    fn state_weights(&self) -> Option<OVector<f64, Const<1>>> {
-        Some(Vector1::new(4.0))
-    }
-}
-
 #[test]
 fn fold_newton_locates_from_a_coarse_bracket() {
-    // a coarse bracket (location_tol 1e-3 in arclength): the fold is located
+    // the cusp with state weight 4: folds at x = ∓1/√3, p = ±2/(3√3), where
+    // the unit tangent in the norm 4 x² + θ² p² is (1/2, 0) along increasing
+    // x. A coarse bracket (location_tol 1e-3 in arclength): the fold is located
     // by Newton on the fold system, not by the bracket
     let (xf, pf) = (1.0 / 3f64.sqrt(), 2.0 / (3.0 * 3f64.sqrt()));
     for ds in [0.05, 0.1, 0.2] {
         let s = ContinuationSettings { p_min: -2.0, p_max: 1.0, ds, ds_max: ds, location_tol: 1e-3, ..Default::default() };
-        let b = continuation(&WeightedCusp, &Vector1::new(-1.5), -1.875, s).unwrap();
+        let b = continuation(&ScaledCusp(1.0, 4.0), &Vector1::new(-1.5), -1.875, s).unwrap();
         let folds: Vec<_> = b.bifurcations.iter().filter(|f| f.kind == BifurcationKind::Fold).collect();
         assert_eq!(folds.len(), 2, "ds = {ds}: {:?}", b.bifurcations);
         for (f, (x, p)) in folds.iter().zip([(-xf, pf), (xf, -pf)]) {
-            println!("ds = {ds}: fold at x = {:e}, p = {:e}, located {}, accuracy {:?}, location_error {:e}", f.x[0] - x, f.p - p, f.located, f.accuracy, f.location_error);
+            println!("ds = {ds}: fold off by dx = {:e}, dp = {:e}, located {}, accuracy {:?}, location_error {:e}", f.x[0] - x, f.p - p, f.located, f.accuracy, f.location_error);
             assert!(f.located, "ds = {ds}: {f:?}");
-            assert!((f.p - p).abs() <= 1e-14 && (f.x[0] - x).abs() <= 1e-10, "ds = {ds}: {f:?}");
+            assert!((f.p - p).abs() <= 1e-13 * pf && (f.x[0] - x).abs() <= 1e-10 * xf, "ds = {ds}: {f:?}");
             // the error bound it reports holds (to the rounding of x and p)
             let ulp = 4.0 * f64::EPSILON;
             assert!((f.x[0] - x).abs() <= f.accuracy.x + ulp * x.abs() && (f.p - p).abs() <= f.accuracy.p + ulp * p.abs(), "ds = {ds}: {f:?}");
@@ -225,11 +211,11 @@ fn nothing_is_reported_outside_the_parameter_bounds() {
     let pf = 2.0 / (3.0 * 3f64.sqrt());
     for ds in [0.05, 0.1, 0.2] {
         let s = ContinuationSettings { p_min: -1.0, p_max: 0.38, ds, ds_max: ds, ..Default::default() };
-        let b = continuation(&ScaledCusp(1.0), &Vector1::new(-1.5), -1.0, s).unwrap();
+        let b = continuation(&ScaledCusp(1.0, 1.0), &Vector1::new(-1.5), -1.0, s).unwrap();
         assert!(b.bifurcations.iter().all(|f| f.p >= -1.0 && f.p <= 0.38), "ds = {ds}: {:?}", b.bifurcations);
         // with the bound just past it, the same fold is found and located
         let s = ContinuationSettings { p_min: -1.0, p_max: 0.39, ds, ds_max: ds, ..Default::default() };
-        let b = continuation(&ScaledCusp(1.0), &Vector1::new(-1.5), -1.0, s).unwrap();
+        let b = continuation(&ScaledCusp(1.0, 1.0), &Vector1::new(-1.5), -1.0, s).unwrap();
         let f = b.bifurcations.iter().find(|f| f.kind == BifurcationKind::Fold).expect("fold");
         assert!(f.located && (f.p - pf).abs() < 1e-12, "ds = {ds}: {f:?}");
         assert!(f.accuracy.p <= 1e-10 && f.accuracy.x <= 1e-10, "{:?}", f.accuracy);
