@@ -173,9 +173,11 @@ pub struct Diagram {
 pub enum SearchReason {
     /// The stable branch lost stability (the step-out was found).
     Found,
-    /// The weak eigenvalue pair follows its asymptotic law
-    /// `omega^2 Re lambda -> -C < 0` (to 2 % over a decade, at `omega >= 1e4`):
-    /// the branch stays stable beyond.
+    /// The weak eigenvalue pair follows its derived asymptotic law
+    /// `Re lambda = -C / omega^2`, `C > 0` ([`crate::branches::weak_pair`]), to
+    /// the accuracy of its next order over a decade at `omega >= 1e4` (where
+    /// the expansion is not available: `omega^2 Re lambda` constant to 2 %
+    /// over a decade): the branch stays stable beyond.
     Asymptotic,
     /// The bound `search_max` (or `omega_max`) was reached first.
     Bound,
@@ -460,9 +462,14 @@ fn second_tumbling(sw: &Swimmer, omega_start: f64, tumbling: &SwimmerBranch, cs:
 /// closed-form branch ([`super::helical::locate_hopf`], `Delta_3 = 0`). If the
 /// continued branch stays stable, the search goes on along the closed-form
 /// branch from its last `delta` to `omega = search_max` (16 joint angles per
-/// decade, eigenvalues of the exact Jacobian), and stops early once
-/// `omega^2 max Re lambda` has settled to a negative constant (2 % over a
-/// decade) at `omega >= 1e4`: the asymptotic regime, stable beyond. A real
+/// decade, eigenvalues of the exact Jacobian), and stops early at
+/// `omega >= 1e4` once, over the last decade, the largest real part follows
+/// the derived law `-C/omega^2` of [`crate::branches::weak_pair`] (`C > 0`)
+/// to the accuracy of its next order ([`crate::branches::WeakPairExpansion::follows`])
+/// with the rounding level below half of it: the asymptotic regime, stable
+/// beyond. Where the expansion is not available (`eta != 1`, other drag) the
+/// rule is that `omega^2 max Re lambda` has settled to a negative constant
+/// (2 % over a decade). A real
 /// part within the rounding level of the balanced Jacobian
 /// (`64 eps ||f_x||_F`) ends the search as [`SearchReason::Precision`]
 /// (no sign, hence no step-out, is read from it).
@@ -504,6 +511,8 @@ pub fn step_out_search(sw: &Swimmer, branch: &SwimmerBranch, search_max: f64) ->
             let ratio = 10f64.powf(-1.0 / 16.0);
             let mut prev: Option<HelicalLinearization> = HelicalLinearization::new(sw, last.delta, twin).ok();
             let mut history: Vec<f64> = Vec::new(); // omega^2 max Re lambda
+            let expansion = crate::branches::weak_pair(sw).ok();
+            let mut follows: Vec<bool> = Vec::new();
             let mut reached = search_limit;
             let mut d = last.delta;
             for _ in 0..400 {
@@ -533,10 +542,19 @@ pub fn step_out_search(sw: &Swimmer, branch: &SwimmerBranch, search_max: f64) ->
                 }
                 reached = reached.max(l.omega);
                 history.push(l.omega * l.omega * top);
+                // the derived law (C > 0: stable): the computed real part agrees
+                // with -C/omega^2 to its next order, above the rounding level
+                follows.push(expansion.is_some_and(|e| e.c > 0.0 && floor < 0.5 * e.re(l.omega).abs() && e.follows(l.omega, top, floor)));
                 let n = history.len();
                 if l.omega >= 1e4 && n > 16 {
-                    let (c_now, c_then) = (history[n - 1], history[n - 17]);
-                    if c_now < 0.0 && ((c_now - c_then) / c_then).abs() < 0.02 {
+                    let settled = match expansion {
+                        Some(_) => follows[n - 17..].iter().all(|&f| f),
+                        None => {
+                            let (c_now, c_then) = (history[n - 1], history[n - 17]);
+                            c_now < 0.0 && ((c_now - c_then) / c_then).abs() < 0.02
+                        }
+                    };
+                    if settled {
                         return (StepOut::NotFound { search_limit: reached }, reached, SearchReason::Asymptotic);
                     }
                 }

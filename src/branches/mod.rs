@@ -3,6 +3,7 @@
 //!
 //! See `docs/branches.md` for the formulas, domains and branch naming.
 //!
+//! * [`asymptotic`]: the large-`omega` expansion of the weak eigenvalue pair of branch 1.
 //! * [`coefficients`]: the equilibrium coefficients read off the model's `R_rot(delta)`.
 //! * [`tumbling`]: planar tumbling (`theta = pi`, `h = 0`).
 //! * [`helical`]: spatial helical solutions in closed form (`h = 0`).
@@ -13,6 +14,7 @@
 //! * [`solve`]: the bracketed root finder with relative tolerance.
 //! * [`error`]: the error type, [`BranchError`].
 
+pub mod asymptotic;
 pub mod branch;
 pub mod coefficients;
 pub mod conic;
@@ -23,6 +25,7 @@ pub mod optimum;
 pub mod solve;
 pub mod tumbling;
 
+pub use asymptotic::{weak_pair, WeakPairExpansion};
 pub use branch::{
     helical_at, helical_branch_by_delta, helical_branches, helical_components, helical_point, helical_point_at_delta, helical_states_in, omega_0,
     tumbling_branch, tumbling_point, Branch, BranchKind, BranchPoint, HelicalComponent, Junction,

@@ -12,6 +12,7 @@ mod analysis_curves;
 mod analysis_orbit;
 mod analysis_swimmer;
 mod analysis_trust;
+mod branches_asymptotic;
 mod branches_equilibria;
 mod branches_observables;
 mod branches_optima_independent;
