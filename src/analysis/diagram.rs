@@ -467,7 +467,7 @@ fn second_tumbling(sw: &Swimmer, omega_start: f64, tumbling: &SwimmerBranch, cs:
 /// the derived law `-C/omega^2` of [`crate::branches::weak_pair`] (`C > 0`)
 /// to the accuracy of its next order ([`crate::branches::WeakPairExpansion::follows`])
 /// with the rounding level below half of it: the asymptotic regime, stable
-/// beyond. Where the expansion is not available (`eta != 1`, other drag) the
+/// beyond. Where the expansion is not available (other drag, printed at `eta != 1`) the
 /// rule is that `omega^2 max Re lambda` has settled to a negative constant
 /// (2 % over a decade). A real
 /// part within the rounding level of the balanced Jacobian

@@ -88,9 +88,12 @@ impl WeakPairExpansion {
 
 /// The large-`omega` expansion of the weak pair of helical branch 1 of `sw`.
 ///
-/// Available for `h = 0`, `d_t = 0` on both links, and the paper's slender
-/// links at `eta = 1` (`DragCoefficients::slender(1)`), for both variants;
-/// otherwise [`BranchError::NotAvailable`]. `alpha` must be positive.
+/// Available for `h = 0`, `d_t = 0` on both links and the paper's slender
+/// links (`DragCoefficients::slender(eta)`): first principles at any `eta`,
+/// `W = 3 (eta + 3) / (2 eta)`,
+/// `C = 9 (eta + 3)^2 (24 alpha^2 (eta + 1)^8 + eta^4 (21 eta^4 + 132 eta^3 + 165 eta^2 - 126 eta - 72)) / (32 alpha eta^2 (eta + 1)^11)`,
+/// `Im lambda = omega - 9 (eta + 4) / (2 (eta + 1)^4 omega)`; the printed model at `eta = 1`.
+/// Otherwise [`BranchError::NotAvailable`]. `alpha` must be positive.
 pub fn weak_pair(sw: &Swimmer) -> Result<WeakPairExpansion, BranchError> {
     let p = sw.params();
     let alpha = check_positive("alpha", p.alpha)?;
@@ -100,19 +103,31 @@ pub fn weak_pair(sw: &Swimmer) -> Result<WeakPairExpansion, BranchError> {
     if p.drag.head.d_t != 0.0 || p.drag.tail.d_t != 0.0 {
         return Err(BranchError::NotAvailable { reason: "d_t > 0: branch 1 does not reach omega -> infinity (no large-omega expansion)" });
     }
-    if !(p.eta == 1.0 && p.drag == DragCoefficients::slender(1.0)) {
-        return Err(BranchError::NotAvailable { reason: "the weak-pair expansion is derived for slender links at eta = 1" });
+    let eta = p.eta;
+    if p.drag != DragCoefficients::slender(eta) {
+        return Err(BranchError::NotAvailable { reason: "the weak-pair expansion is derived for the paper's slender links (DragCoefficients::slender)" });
     }
-    let w = 6.0;
+    if sw.variant() == ModelVariant::PaperPrinted && eta != 1.0 {
+        return Err(BranchError::NotAvailable { reason: "the printed model's weak-pair expansion is derived at eta = 1" });
+    }
+    let w = 3.0 * (eta + 3.0) / (2.0 * eta);
     Ok(match sw.variant() {
-        ModelVariant::FirstPrinciples => WeakPairExpansion {
-            c: 135.0 / (512.0 * alpha) + 13.5 * alpha,
-            kappa: 1.0,
-            im_1: -15.0 / 64.0 * w,
-            omega_delta: w,
-            next_order: 2.0 / (alpha * alpha) + 300.0 * alpha * alpha,
-            omega_valid: (10.0 * (2.0 / (alpha * alpha) + 300.0 * alpha * alpha)).sqrt(),
-        },
+        ModelVariant::FirstPrinciples => {
+            // C = -mu_2 W^2, mu_2 = -(24 alpha^2 (eta+1)^8 + eta^4 q(eta)) / (8 alpha (eta+1)^11)
+            let q = eta.powi(4) * ((((21.0 * eta + 132.0) * eta + 165.0) * eta - 126.0) * eta - 72.0);
+            let mu_2 = -(24.0 * alpha * alpha * (eta + 1.0).powi(8) + q) / (8.0 * alpha * (eta + 1.0).powi(11));
+            // measured at eta = 1; elsewhere scaled by (W/6)^4 (at least 1) with a factor 4
+            let k1 = 2.0 / (alpha * alpha) + 300.0 * alpha * alpha;
+            let k = if eta == 1.0 { k1 } else { 4.0 * k1 * (w / 6.0).powi(4).max(1.0) };
+            WeakPairExpansion {
+                c: -mu_2 * w * w,
+                kappa: 1.0,
+                im_1: -9.0 * (eta + 4.0) / (2.0 * (eta + 1.0).powi(4)),
+                omega_delta: w,
+                next_order: k,
+                omega_valid: (10.0 * k).sqrt(),
+            }
+        }
         ModelVariant::PaperPrinted => {
             let s0: f64 = 31.0 / 32.0;
             WeakPairExpansion {

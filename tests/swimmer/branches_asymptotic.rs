@@ -93,9 +93,10 @@ fn printed_weak_pair_follows_the_expansion() {
     }
 }
 
-/// eta = 0.3 and 3: `weak_pair` refuses (derived for eta = 1 only), and the
-/// engine's eigenvalues follow the perturbation theory's values for those
-/// `eta` (the same derivation with the slender coefficients at that `eta`,
+/// eta = 0.3 and 3: `weak_pair`'s general-eta closed form equals the
+/// derivation run at those rational `eta` (the same perturbation theory with
+/// the slender coefficients at that `eta`), and the engine's eigenvalues follow it
+/// (
 /// `docs/branches.md`): `W = 3 (eta + 3) / (2 eta)`, `C = -mu_2 W^2` with
 /// eta = 3: `mu_2 = -(393216 alpha^2 + 127575) / (8388608 alpha)`,
 /// eta = 0.3: `mu_2 = (9235609875 - 2447192163000 alpha^2) / (1792160394037 alpha)`
@@ -108,9 +109,12 @@ fn other_eta_weak_pair_follows_the_derived_values() {
     ] {
         for alpha in ALPHAS {
             let sw = slender(alpha, eta, ModelVariant::FirstPrinciples);
-            assert!(matches!(weak_pair(&sw), Err(BranchError::NotAvailable { .. })));
             let w0 = 3.0 * (eta + 3.0) / (2.0 * eta);
             let c = -mu2(alpha) * w0 * w0;
+            // the general-eta closed form of weak_pair against the derivation at this eta
+            let e = weak_pair(&sw).unwrap();
+            assert!((e.c - c).abs() <= 1e-12 * c.abs() && (e.omega_delta - w0).abs() <= 1e-15 * w0, "eta {eta} alpha {alpha}: {} vs {c}", e.c);
+            assert!(matches!(weak_pair(&slender(alpha, eta, ModelVariant::PaperPrinted)), Err(BranchError::NotAvailable { .. })));
             // the neglected term is O(delta^2) relative, as at eta = 1; its coefficient is
             // not derived here: eta = 1's bound K scaled by (W/6)^4 (delta^2 at given
             // omega, squared for the alpha^2 term of omega delta), at least K, times 4
