@@ -393,7 +393,7 @@ fn docs_codim2_numbers() {
     let f1 = h.fold.at.iter().find(|p| p.value == 1.0).unwrap();
     lines.push_str(&format!("* s = 0: Hopf at omega = {:.3} ({:.2} Hz)\n", h0.omega, u.hz(h0.omega)));
     lines.push_str(&format!("* s = 1: fold at omega = {:.3} ({:.2} Hz)\n", f1.omega, u.hz(f1.omega)));
-    lines.push_str(&format!("* the Hopf curve turns back at s = {:.4}, omega = {:.2} ({:.2} Hz), where d_t = {:.2e}\n", t.s, t.omega, u.hz(t.omega), t.s * sph.tail.d_t));
+    lines.push_str(&format!("* the Hopf curve turns back at s = {:.4}, omega ≈ {:.0} ({:.0} Hz), where d_t = {:.1e}\n", t.s, t.omega, u.hz(t.omega), t.s * sph.tail.d_t));
     // the a_3 homotopy of the printed model's Hopf step-out (alpha = 0.4)
     let c = nanoswim::analysis::a3_homotopy(&swimmer(0.4, ModelVariant::PaperPrinted), &[0.25, 0.5, 0.75, 1.0], 500.0).unwrap();
     for p in c.at.iter().rev() {
