@@ -31,7 +31,7 @@
 
 use super::error::{ContinuationError, Result};
 use super::linalg::{uniform_vector, Weights};
-use super::newton::{max_abs, relative_update, residual_ok_with};
+use super::newton::residual_ok_with;
 use super::point::{Accuracy, Bifurcation};
 use super::problem::{DimAllocator, Problem, StateDim};
 use super::settings::ContinuationSettings;
@@ -186,8 +186,7 @@ where
         b = unit(&wl)?;
     }
     let mut c = orthonormal((&k, 0.0), t0)?;
-    let (mut rel, mut prev_rel) = (f64::INFINITY, f64::INFINITY);
-    let (mut err_x, mut err_p) = (f64::INFINITY, f64::INFINITY);
+    let mut record = super::fold::NewtonRecord::new();
     let max_iter = 5 * s.newton_max_iter;
     for it in 0..=max_iter {
         let lin = if it == 0 { lin0.clone() } else { solver.linearize(problem, &x, p) };
@@ -203,10 +202,9 @@ where
         let (v2x, [v2p, g2]) = cols.solve(&*solver, rows, d, None, [0.0, 1.0])?;
         let left = Elimination::new(&*solver, true, rows)?;
         let (wl, _) = left.solve(&*solver, [fp, &b], [[d[0][0], d[1][0]], [d[0][1], d[1][1]]], None, [0.0, 1.0])?;
-        let factor = super::fold::error_factor(it, rel, prev_rel, s.newton_tol);
-        let converged = it >= 1 && rel * factor <= s.newton_tol && residual_ok_with(&*solver, &lin, &x, p, s);
+        let (converged, err_x, err_p) = record.converged(it, s.newton_tol);
+        let converged = converged && residual_ok_with(&*solver, &lin, &x, p, s);
         if converged || it == max_iter {
-            let (err_x, err_p) = (err_x * factor, err_p * factor);
             return Ok(BranchPointSolution { x, p, lin, converged, err_x, err_p });
         }
         // ∇g_i = −wᵀ F_zz[(v_i, v_ip), ·]
@@ -218,13 +216,7 @@ where
         x += &dx;
         p += dp;
         beta += db;
-        prev_rel = rel;
-        rel = relative_update(w, &dx, dp, &x, p);
-        err_x = max_abs(&dx);
-        err_p = dp.abs();
-        if !rel.is_finite() {
-            return Err(ContinuationError::NonFinite { context: "Newton update at a branch point" });
-        }
+        record.update(w, &dx, dp, &x, p, "Newton update at a branch point")?;
         // new borders: ψ, the kernel, and its direction with no p-part
         // (the null vector of f_x)
         b = unit(&wl)?;

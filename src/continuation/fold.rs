@@ -81,8 +81,7 @@ where
     let mut c = b.clone();
     let mut x = x0.clone();
     let mut p = p0;
-    let (mut rel, mut prev_rel) = (f64::INFINITY, f64::INFINITY);
-    let (mut err_x, mut err_p) = (f64::INFINITY, f64::INFINITY);
+    let mut record = NewtonRecord::new();
     // a degenerate fold converges only linearly: a larger budget
     let max_iter = 5 * s.newton_max_iter;
     for k in 0..=max_iter {
@@ -93,11 +92,10 @@ where
         solver.factor(&lin, &b, &c, 0.0, (&c, 0.0), "bordered f_x at a fold")?;
         let (v, g) = solver.solve(&zero, 1.0)?;
         let (wl, _) = solver.solve_transpose(&zero, 1.0)?;
-        let factor = error_factor(k, rel, prev_rel, s.newton_tol);
-        let converged = k >= 1 && rel * factor <= s.newton_tol && residual_ok_with(&*solver, &lin, &x, p, s);
+        let (converged, err_x, err_p) = record.converged(k, s.newton_tol);
+        let converged = converged && residual_ok_with(&*solver, &lin, &x, p, s);
         if converged || k == max_iter {
             let v = unit(&v)?;
-            let (err_x, err_p) = (err_x * factor, err_p * factor);
             return Ok(FoldPoint { x, p, lin, v, converged, err_x, err_p });
         }
         // g_z = −wᵀ B((v, 0), e_j), j = 0..n (e_n the p-direction)
@@ -107,17 +105,52 @@ where
         let (dx, dp) = solver.solve(&(-B::f(&lin)), -g)?;
         x += &dx;
         p += dp;
-        prev_rel = rel;
-        rel = relative_update(w, &dx, dp, &x, p);
-        err_x = max_abs(&dx);
-        err_p = dp.abs();
-        if !rel.is_finite() {
-            return Err(ContinuationError::NonFinite { context: "Newton update at a fold" });
-        }
+        record.update(w, &dx, dp, &x, p, "Newton update at a fold")?;
         b = unit(&wl)?;
         c = unit(&v)?;
     }
     Err(ContinuationError::NewtonFailed { iterations: max_iter, residual: f64::NAN })
+}
+
+/// The convergence record of Newton on a defining system (fold, branch
+/// point): the last two relative updates (`relative_update`, weighted norm)
+/// and the size of the last update in `x` (max norm) and `p`.
+pub(crate) struct NewtonRecord {
+    rel: f64,
+    prev_rel: f64,
+    err_x: f64,
+    err_p: f64,
+}
+
+impl NewtonRecord {
+    pub(crate) fn new() -> Self {
+        NewtonRecord { rel: f64::INFINITY, prev_rel: f64::INFINITY, err_x: f64::INFINITY, err_p: f64::INFINITY }
+    }
+
+    /// After `k` iterations: whether the update test `rel · factor <= tol`
+    /// holds (never at `k = 0`), and the error estimates in `x` and `p`
+    /// (the last update times [`error_factor`]).
+    pub(crate) fn converged(&self, k: usize, tol: f64) -> (bool, f64, f64) {
+        let factor = error_factor(k, self.rel, self.prev_rel, tol);
+        (k >= 1 && self.rel * factor <= tol, self.err_x * factor, self.err_p * factor)
+    }
+
+    /// Record the update `(dx, dp)` that moved the iterate to `(x, p)`;
+    /// `NonFinite { context }` if its relative size is not finite.
+    pub(crate) fn update<N: StateDim>(&mut self, w: &Weights<N>, dx: &OVector<f64, N>, dp: f64, x: &OVector<f64, N>, p: f64, context: &'static str) -> Result<()>
+    where
+        DefaultAllocator: DimAllocator<N>,
+    {
+        self.prev_rel = self.rel;
+        self.rel = relative_update(w, dx, dp, x, p);
+        self.err_x = max_abs(dx);
+        self.err_p = dp.abs();
+        if self.rel.is_finite() {
+            Ok(())
+        } else {
+            Err(ContinuationError::NonFinite { context })
+        }
+    }
 }
 
 /// The remaining error of a Newton iteration on a defining system in units
@@ -128,7 +161,7 @@ where
 /// convergence, `ρ ≈ 1/2`); updates that no longer shrink but pass the
 /// update test `tol` are at the round-off floor of the system (the error is
 /// about the update); otherwise infinite.
-pub(crate) fn error_factor(k: usize, rel: f64, prev_rel: f64, tol: f64) -> f64 {
+fn error_factor(k: usize, rel: f64, prev_rel: f64, tol: f64) -> f64 {
     let rate = if k >= 2 { rel / prev_rel } else { 0.0 };
     if rate < 1.0 {
         (rate / (1.0 - rate)).max(1.0)
