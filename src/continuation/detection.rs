@@ -124,8 +124,10 @@ where
 
 /// Something along a branch that the engine could not verify (attached to
 /// the [`Point`] after which it happened and collected in
-/// [`crate::continuation::Branch::warnings`]).
+/// [`crate::continuation::Branch::warnings`]). Non-exhaustive: new checks
+/// add variants, so a `match` outside the crate needs a `_` arm.
 #[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
 pub enum BranchWarning {
     /// The number of unstable eigenvalues changed over an arclength interval
     /// by an amount that the sign changes of the test functions there cannot
