@@ -98,7 +98,7 @@ fn bratu2d_discrete_folds_n20_n40() {
         let h = 1.0 / (m + 1) as f64;
         let l0 = -8.0 / (h * h) * (std::f64::consts::PI * h / 2.0).sin().powi(2);
         let st = branch.points[0].stability.as_ref().unwrap();
-        assert!((st.eigenvalues[0].re - l0).abs() <= 1e-9 * l0.abs(), "{} vs {l0}", st.eigenvalues[0]);
+        assert!((st.eigenvalues().unwrap()[0].re - l0).abs() <= 1e-9 * l0.abs(), "{} vs {l0}", st.eigenvalues().unwrap()[0]);
         assert!(st.stable);
     }
 }
@@ -298,8 +298,8 @@ fn sparse_and_dense_agree_point_by_point() {
     // the automatic switch: dense below `dense_below` (all 20 eigenvalues), sparse above
     let auto_dense = continuation_auto(&br, &x0, 4.5, fixed_steps(5.6, 0.02), SparseSettings { dense_below: 21, ..sp.clone() }).unwrap();
     let auto_sparse = continuation_auto(&br, &x0, 4.5, fixed_steps(5.6, 0.02), SparseSettings { dense_below: 20, ..sp }).unwrap();
-    assert_eq!(auto_dense.points[0].stability.as_ref().unwrap().eigenvalues.len(), 20);
-    assert_eq!(auto_sparse.points[0].stability.as_ref().unwrap().eigenvalues.len(), nev);
+    assert_eq!(auto_dense.points[0].stability.as_ref().unwrap().eigenvalues().unwrap().len(), 20);
+    assert_eq!(auto_sparse.points[0].stability.as_ref().unwrap().eigenvalues().unwrap().len(), nev);
 }
 
 // ---- memory, colouring, errors ---------------------------------------------
@@ -613,8 +613,8 @@ fn a_double_eigenvalue_crossing_is_counted_twice() {
         // between the double and the next crossing, λ − μ_12 is tracked twice
         if pt.p > m12 * (1.0 + 1e-6) && pt.p < m22 {
             let want = pt.p - m12;
-            let copies = st.eigenvalues.iter().filter(|l| (*l - want).norm() <= 1e-9 * m12).count();
-            assert_eq!(copies, 2, "λ = {}: {:?}", pt.p, st.eigenvalues);
+            let copies = st.eigenvalues().unwrap().iter().filter(|l| (*l - want).norm() <= 1e-9 * m12).count();
+            assert_eq!(copies, 2, "λ = {}: {:?}", pt.p, st.eigenvalues());
         }
         if seen.last() != Some(&st.n_unstable) {
             seen.push(st.n_unstable);

@@ -182,7 +182,7 @@ pub fn continue_branch(
             // the first point of a continued run repeats the last one
             if taken > 0 || out.points.is_empty() {
                 let (ev, nu) = match &p.stability {
-                    Some(st) => (Some(&st.eigenvalues), st.n_unstable),
+                    Some(st) => (Some(st.eigenvalues()?), st.n_unstable),
                     None => (None, 0),
                 };
                 out.points.push(point(sw, &problem.chart, &p.x, p.p, ev, nu)?);

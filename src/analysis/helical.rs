@@ -101,20 +101,7 @@ pub fn characteristic_polynomial(m: &Matrix4<f64>) -> [f64; 4] {
     a
 }
 
-/// `Delta_3 = a_1 a_2 a_3 - a_3^2 - a_1^2 a_4` and the sum of the magnitudes of its terms.
-pub fn hurwitz_3(a: &[f64; 4]) -> (f64, f64) {
-    let t = [a[0] * a[1] * a[2], a[2] * a[2], a[0] * a[0] * a[3]];
-    (t[0] - t[1] - t[2], t.iter().map(|x| x.abs()).sum())
-}
-
-/// Number of roots with positive real part of `lambda^4 + a_1 lambda^3 + ...`
-/// from the sign changes of the first column of the Routh array (no zero pivots assumed).
-pub fn routh_unstable(a: &[f64; 4]) -> usize {
-    let d2 = a[0] * a[1] - a[2];
-    let (d3, _) = hurwitz_3(a);
-    let col = [1.0, a[0], d2 / a[0], d3 / d2, a[3]];
-    col.windows(2).filter(|w| w[0].signum() != w[1].signum()).count()
-}
+pub use crate::continuation::{hurwitz_3, routh_unstable};
 
 /// A Hopf point of the closed-form helical branch.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -14,7 +14,8 @@
 //!   pair crosses the imaginary axis whatever happens to the pairing within
 //!   the step (a pair that crosses and then collides into two real
 //!   eigenvalues is still seen). Its sign comes from the eigenvalues at
-//!   every point; a zero whose critical pair is real (`λ, −λ`, a neutral
+//!   every point (for `n = 4` from the characteristic polynomial where that
+//!   is unambiguous, [`crate::continuation::Stability::hopf_test_sign`]); a zero whose critical pair is real (`λ, −λ`, a neutral
 //!   saddle) is not reported. A Hopf point is then located by Newton on its
 //!   defining system ([`crate::continuation::locate_hopf`]) and is `located`
 //!   only if that converged, inside the step.
@@ -37,7 +38,7 @@
 //! reported with `located = false` instead of failing the run.
 
 use super::error::{ContinuationError, Result};
-use super::bialternate::{hopf_test, hopf_test_sign};
+use super::bialternate::hopf_test;
 use super::hopf::{criticality_of, first_lyapunov_coefficient, locate_hopf, HopfSettings};
 use super::linalg::Weights;
 use super::derivatives::linearize;
@@ -261,7 +262,7 @@ where
     c: Corrected<N>,
     t: TangentInfo<N>,
     stab: Option<Stability<N>>,
-    /// Sign of the Hopf test function (from the eigenvalues).
+    /// Sign of the Hopf test function ([`Stability::hopf_test_sign`]).
     hs: f64,
 }
 
@@ -357,7 +358,7 @@ where
     let mut out = Vec::new();
     let mut warnings = Vec::new();
     let stab_on = prev.stability.is_some() && new.stability.is_some();
-    let hs_of = |st: &Option<Stability<P::N>>| st.as_ref().map(|st| hopf_test_sign(&st.eigenvalues)).unwrap_or(0.0);
+    let hs_of = |st: &Option<Stability<P::N>>| st.as_ref().map(Stability::hopf_test_sign).unwrap_or(0.0);
     let top_fold = prev.tangent_p * new.tangent_p < 0.0;
     let top_bp = prev.bp_test != new.bp_test;
     let top_hopf = stab_on && hs_of(&prev.stability) != hs_of(&new.stability);
@@ -382,7 +383,7 @@ where
             Err(e) => return Err(e),
         };
         let stab = if s.detect.stability { Some(stability_for(&c.lin.fx, s)?) } else { None };
-        let hs = stab.as_ref().map(|st| hopf_test_sign(&st.eigenvalues)).unwrap_or(0.0);
+        let hs = stab.as_ref().map(Stability::hopf_test_sign).unwrap_or(0.0);
         Ok(Sample { c, t, stab, hs })
     };
     let at_point = |pt: &Point<P::N>| -> Result<Sample<P::N>> {
@@ -441,7 +442,7 @@ where
         tangent_p: tp,
         arclength: prev.arclength + sigma,
         step: prev.step,
-        eigenvalues: smp.stab.map(|st| st.eigenvalues),
+        eigenvalues: smp.stab.and_then(|st| st.into_eigenvalues().ok()),
         unstable_before: counts.0,
         unstable_after: counts.1,
         test_value: value,
@@ -567,7 +568,7 @@ where
         // tangent (a new rounding pattern, not a move along the branch)
         let factor_floor = |sm: &Sample<P::N>| -> Option<(f64, f64)> {
             let st = sm.stab.as_ref()?;
-            let g0 = critical_factor(&st.eigenvalues).0;
+            let g0 = critical_factor(st.eigenvalues().ok()?).0;
             let mut floor = 2.0 * st.threshold;
             let h0 = (1e-9 * (1.0 + w.norm(&sm.c.x, sm.c.p))).min(1e-4 * (sb - sa));
             for k in 1..=NOISE_SAMPLES {
@@ -575,7 +576,9 @@ where
                 let (x, p) = (&sm.c.x + &prev.tangent_x * h, sm.c.p + prev.tangent_p * h);
                 let lin = linearize(problem, &x, p);
                 if let Ok(sk) = stability_for(&lin.fx, s) {
-                    floor = floor.max(NOISE_FACTOR * (critical_factor(&sk.eigenvalues).0 - g0).abs());
+                    if let Ok(ev) = sk.eigenvalues() {
+                        floor = floor.max(NOISE_FACTOR * (critical_factor(ev).0 - g0).abs());
+                    }
                 }
             }
             Some((g0, floor))
@@ -603,7 +606,7 @@ where
             // φ_H with the sign from the eigenvalues (robust) and the
             // magnitude of det(2 f_x ⊙ I), relative to the step's start.
             let hlog = |sm: &Sample<P::N>| {
-                sm.stab.as_ref().map(|st| hopf_test(&sm.c.lin.fx, &st.eigenvalues).1).unwrap_or(f64::NEG_INFINITY)
+                sm.stab.as_ref().and_then(|st| st.eigenvalues().ok()).map(|ev| hopf_test(&sm.c.lin.fx, ev).1).unwrap_or(f64::NEG_INFINITY)
             };
             let ref_log = hlog(&a);
             let val = |sm: &Sample<P::N>| {
@@ -660,7 +663,7 @@ fn locate_hopf_in<P: Problem>(
 where
     DefaultAllocator: DimAllocator<P::N>,
 {
-    let lam = loc.data.stab.as_ref().and_then(|st| hopf_pair(&st.eigenvalues))?;
+    let lam = loc.data.stab.as_ref().and_then(|st| hopf_pair(st.eigenvalues().ok()?))?;
     let mut omega = lam.im.abs();
     loc.located = false;
     if let Ok(h) = locate_hopf(problem, &loc.data.c.x, loc.data.c.p, omega, &HopfSettings::default()) {
@@ -671,7 +674,7 @@ where
             let t = tangent(&lin, &prev.tangent_x, prev.tangent_p, w).ok();
             let stab = stability_for(&lin.fx, s).ok();
             if let (Some(t), Some(stab)) = (t, stab) {
-                let hs = hopf_test_sign(&stab.eigenvalues);
+                let hs = stab.hopf_test_sign();
                 loc = Located {
                     sigma,
                     value: 0.0,

@@ -363,7 +363,7 @@ where
         let (s, w) = (&self.settings, &self.weights);
         if let Some(lin) = refine_fold_with(&mut DenseSolver::new(), &self.problem, b, ds, s, w) {
             if b.eigenvalues.is_some() {
-                b.eigenvalues = stability_for(&lin.fx, s).ok().map(|st| st.eigenvalues);
+                b.eigenvalues = stability_for(&lin.fx, s).ok().and_then(|st| st.into_eigenvalues().ok());
             }
         }
     }

@@ -94,5 +94,5 @@ pub use linalg::Weights;
 pub use point::{Accuracy, Bifurcation, BifurcationKind, Branch, Criticality, HopfInfo, Point, StopReason};
 pub use problem::{DimAllocator, DualScalar, Problem, StateDim};
 pub use settings::{ContinuationSettings, Detection, Direction, ParameterMap, StepControl};
-pub use stability::{stability, stability_scaled, Stability};
+pub use stability::{hurwitz_3, routh_unstable, stability, stability_scaled, Stability};
 pub use switching::{crossing_tangent, switch_branch, switch_branch_where, Side};

@@ -36,7 +36,7 @@ pub fn tumbling_max_re(sw: &Swimmer, p: &BranchPoint) -> Option<f64> {
     let problem = SwimmerProblem::new(*sw, ExpChart::planar());
     let lin = linearize(&problem, &p.regular, p.omega);
     let st = stability(&lin.fx, 0.0).ok()?;
-    st.eigenvalues.iter().map(|l| l.re).reduce(f64::max)
+    st.eigenvalues().ok()?.iter().map(|l| l.re).reduce(f64::max)
 }
 
 /// Both tumbling states sampled at `n` frequencies from `0.02` to where

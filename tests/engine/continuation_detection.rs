@@ -485,7 +485,7 @@ fn hopf_test_at_the_rounding_level_is_a_precision_warning_not_a_point() {
     let b = continuation(&pr, &nalgebra::Vector4::zeros(), -1.0, s.clone()).unwrap();
     assert_eq!(b.stop_reason, StopReason::ParameterBound);
     let flips = b.points.windows(2).filter(|w| {
-        let sign = |pt: &Point<nalgebra::Const<4>>| nanoswim::continuation::bialternate::hopf_test_sign(&pt.stability.as_ref().unwrap().eigenvalues);
+        let sign = |pt: &Point<nalgebra::Const<4>>| nanoswim::continuation::bialternate::hopf_test_sign(pt.stability.as_ref().unwrap().eigenvalues().unwrap());
         sign(&w[0]) != sign(&w[1])
     });
     let flips = flips.count();

@@ -13,3 +13,4 @@ mod continuation_robustness;
 mod continuation_steps;
 mod continuation_textbook;
 mod periodic_textbook;
+mod stability_routh;

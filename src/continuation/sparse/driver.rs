@@ -477,7 +477,7 @@ impl<'a, P: SparseProblem> SparseContinuation<'a, P> {
 
     fn stability_of(spec: &Spectrum) -> Stability<Dyn> {
         let ev = DVector::from_vec(spec.eigenvalues.clone());
-        Stability { eigenvalues: ev, n_unstable: spec.n_unstable, n_unstable_complex: spec.n_unstable_complex, stable: spec.n_unstable == 0, threshold: spec.threshold }
+        Stability::with_counts(ev, spec.n_unstable, spec.n_unstable_complex, spec.threshold)
     }
 
     fn make_point(&self, smp: &Sample, arclength: f64, step: usize, ds: f64) -> Result<Point<Dyn>> {
