@@ -75,7 +75,7 @@ fn bench(c: &mut Criterion) {
         })
     });
     let lin = linearize(&pr, &Vector4::new(0.3, 0.0, 0.05, 0.0), 0.29);
-    c.bench_function("stability (n=4 eigenvalues)", |b| b.iter(|| black_box(stability(black_box(&lin.fx), 0.0).unwrap().n_unstable)));
+    c.bench_function("stability (n=4, counts)", |b| b.iter(|| black_box(stability(black_box(&lin.fx), 0.0).unwrap().n_unstable)));
     c.bench_function("linearize (n=4, 5 Dual64 sweeps)", |b| {
         b.iter(|| black_box(linearize(&pr, black_box(&Vector4::new(0.3, 0.0, 0.05, 0.0)), 0.29).fx[(1, 0)]))
     });

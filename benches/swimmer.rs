@@ -39,7 +39,7 @@ fn bench(c: &mut Criterion) {
     let run = Continuation::from_start(&problem, &start, ContinuationSettings { max_steps: 10, ..cs.clone() }).unwrap().run();
     let pt = run.points.last().unwrap();
     let (x, p): (Vector4<f64>, f64) = (pt.x, pt.p);
-    g.bench_function("stability (linearize + eigenvalues)", |b| {
+    g.bench_function("stability (linearize + counts)", |b| {
         b.iter(|| {
             let lin = linearize(&problem, black_box(&x), black_box(p));
             black_box(stability(&lin.fx, 1e-11).unwrap().n_unstable)
@@ -50,7 +50,8 @@ fn bench(c: &mut Criterion) {
     g.bench_function("linearize by one DualSVec64<5> pass", |b| b.iter(|| black_box(<Const<4> as StateDim>::linearize_vector_dual(&problem, black_box(&x), black_box(p)).fx[(1, 0)])));
     g.bench_function("residual (f64)", |b| b.iter(|| black_box(problem.residual(black_box(&x), black_box(p))[0])));
     let lin = linearize(&problem, &x, p);
-    g.bench_function("eigenvalues (4x4)", |b| b.iter(|| black_box(stability(black_box(&lin.fx), 1e-11).unwrap().n_unstable)));
+    g.bench_function("stability counts (4x4, Routh-Hurwitz path)", |b| b.iter(|| black_box(stability(black_box(&lin.fx), 1e-11).unwrap().n_unstable)));
+    g.bench_function("eigenvalues (4x4)", |b| b.iter(|| black_box(stability(black_box(&lin.fx), 1e-11).unwrap().eigenvalues().unwrap()[0])));
     let dm = nalgebra::DMatrix::from_fn(4, 4, |i, j| lin.fx[(i, j)]);
     g.bench_function("balance (4x4, nalgebra Parlett-Reinsch)", |b| {
         b.iter(|| {
