@@ -256,11 +256,11 @@ fn agree(dense: &Branch<Dyn>, sparse: &Branch<Dyn>, nev: usize) {
         assert_eq!(ds.n_unstable, ss.n_unstable);
         assert_eq!(ds.n_unstable_complex, ss.n_unstable_complex);
         // the tracked eigenvalues are the nev dense ones nearest 0
-        let mut all: Vec<_> = ds.eigenvalues.iter().copied().collect();
+        let mut all: Vec<_> = ds.eigenvalues().unwrap().iter().copied().collect();
         all.sort_by(|a, b| a.norm().total_cmp(&b.norm()));
         let scale = all.last().unwrap().norm();
-        for l in &all[..nev.min(ss.eigenvalues.len()) - 1] {
-            assert!(ss.eigenvalues.iter().any(|m| (m - l).norm() <= 1e-8 * scale), "{l} not in {:?}", ss.eigenvalues);
+        for l in &all[..nev.min(ss.eigenvalues().unwrap().len()) - 1] {
+            assert!(ss.eigenvalues().unwrap().iter().any(|m| (m - l).norm() <= 1e-8 * scale), "{l} not in {:?}", ss.eigenvalues());
         }
     }
     let kinds = |b: &Branch<Dyn>| b.bifurcations.iter().map(|x| x.kind).collect::<Vec<_>>();
