@@ -85,6 +85,7 @@ fn routh_hurwitz_count_equals_the_eigenvalue_count_on_random_and_graded_matrices
         total += 1;
     }
     // the polynomial path carries most of them (else this test shows nothing)
+    eprintln!("polynomial path taken {fast} of {total}");
     assert!(fast * 2 > total, "polynomial path taken {fast} of {total}");
 }
 
@@ -119,5 +120,6 @@ fn routh_hurwitz_count_at_and_near_the_threshold() {
             }
         }
     }
+    eprintln!("polynomial path taken {fast} of 1040");
     assert!(fast > 100, "polynomial path taken {fast} times");
 }
