@@ -46,36 +46,38 @@ pub(crate) struct PartialLu {
     perm: Vec<usize>,
 }
 
-/// Call `$f(cols, args…)` with `cols` a literal for the block widths of the
-/// common systems (`n ≤ 4` with `NCOL = 4`: interval blocks `(NCOL + 1) n + 2`,
-/// mesh-point steps `3n + 2`, the final `n + 2`), so that the inlined loops
-/// have compile-time strides and bounds; any other width runs the same code.
+/// Call `$fixed::<cols>(args…)` with `cols` a constant for the block widths
+/// of the common systems (`n ≤ 4` with `NCOL = 4`: interval blocks
+/// `(NCOL + 1) n + 2`, mesh-point steps `3n + 2`, the final `n + 2`), so that
+/// the rows are fixed-size arrays (compile-time strides and bounds, no bounds
+/// checks in the inner loops); any other width runs `$dynamic(cols, args…)`,
+/// the same arithmetic on a flat row-major slice.
 macro_rules! by_cols {
-    ($cols:expr, $f:ident($($arg:expr),*)) => {
+    ($cols:expr, $fixed:ident, $dynamic:ident($($arg:expr),*)) => {
         match $cols {
-            4 => $f(4, $($arg),*),
-            5 => $f(5, $($arg),*),
-            6 => $f(6, $($arg),*),
-            8 => $f(8, $($arg),*),
-            11 => $f(11, $($arg),*),
-            12 => $f(12, $($arg),*),
-            14 => $f(14, $($arg),*),
-            17 => $f(17, $($arg),*),
-            22 => $f(22, $($arg),*),
-            c => $f(c, $($arg),*),
+            4 => $fixed::<4>($($arg),*),
+            5 => $fixed::<5>($($arg),*),
+            6 => $fixed::<6>($($arg),*),
+            8 => $fixed::<8>($($arg),*),
+            11 => $fixed::<11>($($arg),*),
+            12 => $fixed::<12>($($arg),*),
+            14 => $fixed::<14>($($arg),*),
+            17 => $fixed::<17>($($arg),*),
+            22 => $fixed::<22>($($arg),*),
+            c => $dynamic(c, $($arg),*),
         }
     };
 }
 
-/// Row-pivoted elimination of the first `p` columns (see [`PartialLu::new`]);
-/// `false` on a zero or non-finite pivot.
+/// Row-pivoted elimination of the first `p` columns of the rows `a` (see
+/// [`PartialLu::new`]); `false` on a zero or non-finite pivot.
 #[inline(always)]
-fn eliminate(cols: usize, a: &mut [f64], rows: usize, p: usize, perm: &mut Vec<usize>) -> bool {
+fn eliminate_rows<R: AsRef<[f64]> + AsMut<[f64]>>(a: &mut [R], p: usize, perm: &mut Vec<usize>) -> bool {
     for c in 0..p {
         let mut rb = c;
-        let mut best = a[c * cols + c].abs();
-        for r in c + 1..rows {
-            let v = a[r * cols + c].abs();
+        let mut best = a[c].as_ref()[c].abs();
+        for (r, row) in a.iter().enumerate().skip(c + 1) {
+            let v = row.as_ref()[c].abs();
             if v > best {
                 best = v;
                 rb = r;
@@ -84,19 +86,17 @@ fn eliminate(cols: usize, a: &mut [f64], rows: usize, p: usize, perm: &mut Vec<u
         if !(best > 0.0) || !best.is_finite() {
             return false;
         }
-        if rb != c {
-            let (top, bot) = a.split_at_mut(rb * cols);
-            top[c * cols..(c + 1) * cols].swap_with_slice(&mut bot[..cols]);
-        }
+        a.swap(c, rb);
         perm.push(rb);
-        let (top, bot) = a.split_at_mut((c + 1) * cols);
-        let prow = &top[c * cols..(c + 1) * cols];
-        let piv = prow[c];
-        for row in bot.chunks_exact_mut(cols) {
-            let l = row[c] / piv;
-            row[c] = l;
+        let (top, bot) = a.split_at_mut(c + 1);
+        let prow = &top[c].as_ref()[c..];
+        let piv = prow[0];
+        for row in bot.iter_mut() {
+            let row = &mut row.as_mut()[c..];
+            let l = row[0] / piv;
+            row[0] = l;
             if l != 0.0 {
-                for (x, y) in row[c + 1..].iter_mut().zip(&prow[c + 1..]) {
+                for (x, y) in row[1..].iter_mut().zip(&prow[1..]) {
                     *x -= l * y;
                 }
             }
@@ -106,25 +106,48 @@ fn eliminate(cols: usize, a: &mut [f64], rows: usize, p: usize, perm: &mut Vec<u
 }
 
 #[inline(always)]
-fn apply_lower(cols: usize, lu: &PartialLu, b: &mut [f64]) {
-    for (c, &r) in lu.perm.iter().enumerate() {
+fn eliminate<const C: usize>(a: &mut [f64], p: usize, perm: &mut Vec<usize>) -> bool {
+    eliminate_rows(a.as_chunks_mut::<C>().0, p, perm)
+}
+
+fn eliminate_dyn(cols: usize, a: &mut [f64], p: usize, perm: &mut Vec<usize>) -> bool {
+    // owned rows, so that the row swaps move the data
+    let mut rows: Vec<Vec<f64>> = a.chunks_exact(cols).map(<[f64]>::to_vec).collect();
+    let ok = eliminate_rows(&mut rows, p, perm);
+    for (dst, src) in a.chunks_exact_mut(cols).zip(&rows) {
+        dst.copy_from_slice(src);
+    }
+    ok
+}
+
+/// `b ← L⁻¹ P b`: the swaps, then the unit lower factor row by row
+/// (`b_r −= Σ_{c < min(r, p)} L_rc b_c`, contiguous in the row).
+#[inline(always)]
+fn apply_lower_rows<R: AsRef<[f64]>>(a: &[R], perm: &[usize], p: usize, b: &mut [f64]) {
+    for (c, &r) in perm.iter().enumerate() {
         b.swap(c, r);
     }
-    for c in 0..lu.p {
-        let bc = b[c];
-        if bc != 0.0 {
-            for (r, br) in b.iter_mut().enumerate().take(lu.rows).skip(c + 1) {
-                *br -= lu.a[r * cols + c] * bc;
-            }
-        }
+    for (r, row) in a.iter().enumerate().skip(1) {
+        let k = r.min(p);
+        let s: f64 = row.as_ref()[..k].iter().zip(&b[..k]).map(|(l, x)| l * x).sum();
+        b[r] -= s;
     }
 }
 
 #[inline(always)]
-fn upper_solve(cols: usize, lu: &PartialLu, b: &[f64], x_rest: &[f64], out: &mut [f64]) {
-    let p = lu.p;
+fn apply_lower<const C: usize>(lu: &PartialLu, b: &mut [f64]) {
+    apply_lower_rows(lu.a.as_chunks::<C>().0, &lu.perm, lu.p, b)
+}
+
+fn apply_lower_dyn(cols: usize, lu: &PartialLu, b: &mut [f64]) {
+    let rows: Vec<&[f64]> = lu.a.chunks_exact(cols).collect();
+    apply_lower_rows(&rows, &lu.perm, lu.p, b)
+}
+
+#[inline(always)]
+fn upper_solve_rows<R: AsRef<[f64]>>(a: &[R], p: usize, b: &[f64], x_rest: &[f64], out: &mut [f64]) {
     for c in (0..p).rev() {
-        let row = &lu.a[c * cols..(c + 1) * cols];
+        let row = a[c].as_ref();
         let mut v = b[c];
         for q in c + 1..p {
             v -= row[q] * out[q];
@@ -136,11 +159,21 @@ fn upper_solve(cols: usize, lu: &PartialLu, b: &[f64], x_rest: &[f64], out: &mut
     }
 }
 
+#[inline(always)]
+fn upper_solve<const C: usize>(lu: &PartialLu, b: &[f64], x_rest: &[f64], out: &mut [f64]) {
+    upper_solve_rows(lu.a.as_chunks::<C>().0, lu.p, b, x_rest, out)
+}
+
+fn upper_solve_dyn(cols: usize, lu: &PartialLu, b: &[f64], x_rest: &[f64], out: &mut [f64]) {
+    let rows: Vec<&[f64]> = lu.a.chunks_exact(cols).collect();
+    upper_solve_rows(&rows, lu.p, b, x_rest, out)
+}
+
 impl PartialLu {
     pub fn new(mut a: Vec<f64>, rows: usize, cols: usize, p: usize, context: &'static str) -> Result<Self> {
         debug_assert!(a.len() == rows * cols && p <= rows && p <= cols);
         let mut perm = Vec::with_capacity(p);
-        if !by_cols!(cols, eliminate(&mut a, rows, p, &mut perm)) {
+        if !by_cols!(cols, eliminate, eliminate_dyn(&mut a, p, &mut perm)) {
             return Err(singular(context));
         }
         Ok(PartialLu { rows, cols, p, a, perm })
@@ -149,7 +182,8 @@ impl PartialLu {
     /// `b ← L⁻¹ P b` (length `rows`): all row swaps first, then the unit
     /// lower factor (the multipliers moved with their rows).
     pub fn apply(&self, b: &mut [f64]) {
-        by_cols!(self.cols, apply_lower(self, b))
+        debug_assert_eq!(b.len(), self.rows);
+        by_cols!(self.cols, apply_lower, apply_lower_dyn(self, b))
     }
 
     /// Entry of the eliminated block in row `r`, column `p + q`.
@@ -162,18 +196,36 @@ impl PartialLu {
     /// [`PartialLu::apply`]) and the remaining unknowns `x_rest`:
     /// `U x = b_top − B x_rest`.
     pub fn solve_top(&self, b: &[f64], x_rest: &[f64], out: &mut [f64]) {
-        by_cols!(self.cols, upper_solve(self, b, x_rest, out))
+        by_cols!(self.cols, upper_solve, upper_solve_dyn(self, b, x_rest, out))
     }
 
-    /// `y` with `y U = c` (a row vector against the upper factor).
+    /// `y` with `y U = c` (a row vector against the upper factor), by rows
+    /// of `U`: `y_k = v_k / U_kk`, then `v_q −= y_k U_kq` for `q > k`.
     pub fn left_solve(&self, c: &[f64], y: &mut [f64]) {
         let cols = self.cols;
-        for k in 0..self.p {
-            let mut v = c[k];
-            for r in 0..k {
-                v -= y[r] * self.a[r * cols + k];
+        let p = self.p;
+        y[..p].copy_from_slice(&c[..p]);
+        for k in 0..p {
+            let row = &self.a[k * cols..k * cols + p];
+            let yk = y[k] / row[k];
+            y[k] = yk;
+            for (yq, u) in y[k + 1..p].iter_mut().zip(&row[k + 1..]) {
+                *yq -= yk * u;
             }
-            y[k] = v / self.a[k * cols + k];
+        }
+    }
+
+    /// `out_q = Σ_r y_r B_rq` over the first `y.len()` rows of the
+    /// eliminated block `B` (columns `p …`), by rows.
+    pub fn left_times_rest(&self, y: &[f64], out: &mut [f64]) {
+        let cols = self.cols;
+        let p = self.p;
+        out.iter_mut().for_each(|v| *v = 0.0);
+        for (r, yr) in y.iter().enumerate() {
+            let row = &self.a[r * cols + p..(r + 1) * cols];
+            for (o, b) in out.iter_mut().zip(row) {
+                *o += yr * b;
+            }
         }
     }
 }
@@ -498,6 +550,8 @@ impl Solver {
         // 1. border rows over the reduced unknowns (u_0..u_{N-1}, T, p)
         let mut ys = [vec![0.0; nt * pi], vec![0.0; nt * pi]];
         let mut red = [vec![0.0; nr], vec![0.0; nr]];
+        // a border row against the eliminated columns of one block
+        let mut yb = vec![0.0; 2 * n + 2];
         for (b, c) in rows.iter().enumerate() {
             let rb = &mut red[b];
             rb[nt * n] = c[nu];
@@ -513,12 +567,9 @@ impl Solver {
                 let blk = &cond.blocks[j];
                 let y = &mut ys[b][j * pi..(j + 1) * pi];
                 blk.left_solve(&c[x0 + n..x0 + m * n], y);
+                blk.left_times_rest(y, &mut yb);
                 let j1 = (j + 1) % nt;
-                for q in 0..2 * n + 2 {
-                    let mut v = 0.0;
-                    for (r, yr) in y.iter().enumerate() {
-                        v += yr * blk.rest(r, q);
-                    }
+                for (q, &v) in yb.iter().enumerate() {
                     let idx = if q < n {
                         j * n + q
                     } else if q < 2 * n {
@@ -577,12 +628,9 @@ impl Solver {
             for b in 0..2 {
                 let z = &mut zs[b][k * n..(k + 1) * n];
                 lu.left_solve(&red[b][k * n..(k + 1) * n], z);
+                lu.left_times_rest(z, &mut yb);
                 let rb = &mut red[b];
-                for q in 0..2 * n + 2 {
-                    let mut v = 0.0;
-                    for (r, zr) in z.iter().enumerate() {
-                        v += zr * lu.rest(r, q);
-                    }
+                for (q, &v) in yb.iter().enumerate() {
                     if q < n {
                         if k + 1 < nt {
                             rb[(k + 1) * n + q] -= v;
@@ -739,7 +787,9 @@ mod tests {
     #[test]
     fn condensed_solve_matches_the_collocation_matrix() {
         let n = 3;
-        for (ntst, m) in [(5usize, 4usize), (4, 1), (3, 3)] {
+        // NCOL 4, 1, 3: block widths 17, 8, 14 (fixed-size rows); NCOL 5: 20
+        // (the flat-slice path of `by_cols!`)
+        for (ntst, m) in [(5usize, 4usize), (4, 1), (3, 3), (3, 5)] {
             let s = Scheme::new(m);
             let nu = ntst * m * n;
             let mut seed = 7u64;

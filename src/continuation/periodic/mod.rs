@@ -296,11 +296,15 @@ where
     let mut x = x0.to_vec();
     let mut o = unpack(template, &x);
     let factor = |o: &Orbit| -> Result<Chord> { Chord::new(Arc::new(Solver::new(Arc::new(Condensed::at(problem, o, s)?), &border)?), &border) };
-    let (mut chord, mut fresh) = match jac.filter(|c| c.cond.fits(template)) {
-        Some(c) => (Chord::new(c.clone(), &border)?, false),
-        None => (factor(&o)?, true),
+    // Without a usable matrix the first one is the Jacobian at `x0`, and the
+    // residual there comes with its linearisation.
+    let (mut chord, mut fresh, mut f) = match jac.filter(|c| c.cond.fits(template)) {
+        Some(c) => (Chord::new(c.clone(), &border)?, false, condensed::residual(problem, &o, s, phase, last)?),
+        None => {
+            let (c, f) = Condensed::with_residual(problem, &o, s, phase, last)?;
+            (Chord::new(Arc::new(Solver::new(Arc::new(c), &border)?), &border)?, true, f)
+        }
     };
-    let mut f = condensed::residual(problem, &o, s, phase, last)?;
     let f0 = if fresh { Vec::new() } else { f.clone() };
     let res0 = max_abs(&f);
     // The predictor step `‖x0 − X(template)‖_W`.
