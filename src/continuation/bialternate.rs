@@ -21,7 +21,7 @@
 
 use super::linalg::Lu;
 use super::problem::{DimAllocator, StateDim};
-use super::stability::is_complex;
+use super::stability::{im_floor, is_complex};
 use nalgebra::{Complex, DMatrix, DefaultAllocator, OMatrix, OVector};
 
 /// Largest state dimension for which the bialternate matrix is formed
@@ -77,8 +77,9 @@ where
 {
     let mut sign = 1.0;
     let mut real: Vec<f64> = Vec::with_capacity(ev.len());
+    let floor = im_floor(ev);
     for l in ev.iter() {
-        if is_complex(l) {
+        if is_complex(l, floor) {
             if l.im > 0.0 {
                 if l.re < 0.0 {
                     sign = -sign;

@@ -43,9 +43,10 @@ use super::linalg::Weights;
 use super::derivatives::linearize;
 use super::newton::{correct_arclength_from, tangent, Corrected, TangentInfo};
 use super::point::{Accuracy, Bifurcation, BifurcationKind, HopfInfo, Point};
+use super::precision::{resampled_spectra, NOISE_FACTOR};
 use super::problem::{DimAllocator, Problem};
 use super::settings::ContinuationSettings;
-use super::stability::{is_complex, stability_for, Stability};
+use super::stability::{im_floor, is_complex, stability_for, Stability};
 use nalgebra::{Complex, DefaultAllocator, OVector};
 
 /// Outcome of [`illinois`].
@@ -177,6 +178,13 @@ pub enum BranchWarning {
     /// `f_x` at points a few `1e-9` of the state along the tangent (a new
     /// rounding pattern of `f_x`, not a move along the branch), which
     /// covers a Jacobian evaluated with more than `ε` relative error.
+    ///
+    /// Also for the unstable count at a point whose spectrum has a real
+    /// part within its measured noise (`kind` Hopf for a non-real such
+    /// eigenvalue, Fold for a real one; `value` the largest such `|Re λ|`,
+    /// `floor` the noise; the interval is the step ending at the point):
+    /// the count keeps the previous point's classification of those
+    /// eigenvalues (see [`crate::continuation::Stability::n_unstable`]).
     Precision {
         /// Index of the point after which the interval lies.
         step: usize,
@@ -226,11 +234,6 @@ pub enum BranchWarning {
 /// times the bracket width.
 const JUMP_SLOPE_FACTOR: f64 = 100.0;
 
-/// The measured rounding level of the Hopf test's critical factor is this
-/// many times its spread over [`NOISE_SAMPLES`] re-evaluations (see [`BranchWarning::Precision`]).
-const NOISE_FACTOR: f64 = 8.0;
-/// Re-evaluations of `f_x` for the measured rounding level of the Hopf test.
-const NOISE_SAMPLES: usize = 8;
 
 /// How a sign change of a test function with values `ga`, `gb` at the ends
 /// of `[sa, sb]`, searched to `loc`, looks: `Some(true)` a jump (located to
@@ -305,8 +308,9 @@ where
 {
     let mut best_c: Option<(f64, Complex<f64>)> = None;
     let mut reals = Vec::new();
+    let floor = im_floor(ev);
     for l in ev.iter() {
-        if is_complex(l) {
+        if is_complex(l, floor) {
             if l.im > 0.0 {
                 let key = 2.0 * l.re.abs();
                 if best_c.is_none_or(|(k, _)| key < k) {
@@ -568,16 +572,8 @@ where
         let factor_floor = |sm: &Sample<P::N>| -> Option<(f64, f64)> {
             let st = sm.stab.as_ref()?;
             let g0 = critical_factor(&st.eigenvalues).0;
-            let mut floor = 2.0 * st.threshold;
-            let h0 = (1e-9 * (1.0 + w.norm(&sm.c.x, sm.c.p))).min(1e-4 * (sb - sa));
-            for k in 1..=NOISE_SAMPLES {
-                let h = k as f64 * h0;
-                let (x, p) = (&sm.c.x + &prev.tangent_x * h, sm.c.p + prev.tangent_p * h);
-                let lin = linearize(problem, &x, p);
-                if let Ok(sk) = stability_for(&lin.fx, s) {
-                    floor = floor.max(NOISE_FACTOR * (critical_factor(&sk.eigenvalues).0 - g0).abs());
-                }
-            }
+            let spectra = resampled_spectra(problem, s, w, (&sm.c.x, sm.c.p), (&prev.tangent_x, prev.tangent_p), 1e-4 * (sb - sa));
+            let floor = spectra.iter().fold(2.0 * st.threshold, |f, ev| f.max(NOISE_FACTOR * (critical_factor(ev).0 - g0).abs()));
             Some((g0, floor))
         };
         let unresolved = if h && s.detect.hopf {

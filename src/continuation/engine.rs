@@ -3,6 +3,7 @@
 
 use super::derivatives::linearize;
 use super::detection::{detect_between, BranchWarning};
+use super::precision::count_at_noise_level;
 use super::error::{ContinuationError, Result};
 use super::linalg::Weights;
 use super::newton::{correct_arclength, correct_fixed_p, residual_ok, tangent, Corrected, TangentInfo};
@@ -520,7 +521,8 @@ where
                     let step = prev.step + 1;
                     let arclength = prev.arclength + ds_used;
                     let mut pt = self.make_point(c, t.tx, t.tp, t.det_sign, arclength, step, ds_used)?;
-                    let (mut found, warnings) = detect_between(&self.problem, s, w, prev, &pt)?;
+                    let noisy = count_at_noise_level(&self.problem, s, w, prev, &mut pt);
+                    let (mut found, mut warnings) = detect_between(&self.problem, s, w, prev, &pt)?;
                     // a change of the unstable count that the events do not
                     // account for, or a test function that jumps instead of
                     // crossing zero: a shorter step resolves a smooth
@@ -545,6 +547,7 @@ where
                         p >= s.p_min && p <= s.p_max
                     });
                     pt.bifurcations = found;
+                    warnings.extend(noisy);
                     pt.warnings = warnings;
                     self.ds = next;
                     return Ok(pt);

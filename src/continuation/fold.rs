@@ -113,26 +113,35 @@ where
 }
 
 /// The convergence record of Newton on a defining system (fold, branch
-/// point): the last two relative updates (`relative_update`, weighted norm)
-/// and the size of the last update in `x` (max norm) and `p`.
+/// point): the last three relative updates (`relative_update`, weighted
+/// norm) and the sizes of the last two updates in `x` (max norm) and `p`.
 pub(crate) struct NewtonRecord {
     rel: f64,
     prev_rel: f64,
+    prev2_rel: f64,
     err_x: f64,
     err_p: f64,
+    prev_err_x: f64,
+    prev_err_p: f64,
 }
 
 impl NewtonRecord {
     pub(crate) fn new() -> Self {
-        NewtonRecord { rel: f64::INFINITY, prev_rel: f64::INFINITY, err_x: f64::INFINITY, err_p: f64::INFINITY }
+        let inf = f64::INFINITY;
+        NewtonRecord { rel: inf, prev_rel: inf, prev2_rel: inf, err_x: inf, err_p: inf, prev_err_x: inf, prev_err_p: inf }
     }
 
-    /// After `k` iterations: whether the update test `rel · factor <= tol`
-    /// holds (never at `k = 0`), and the error estimates in `x` and `p`
-    /// (the last update times [`error_factor`]).
+    /// After `k` iterations: whether the update test holds for the
+    /// estimated remaining error (`error · rel <= tol`, never at `k = 0`),
+    /// and the error estimates in `x` and `p` (see [`remaining_error`]).
     pub(crate) fn converged(&self, k: usize, tol: f64) -> (bool, f64, f64) {
-        let factor = error_factor(k, self.rel, self.prev_rel, tol);
-        (k >= 1 && self.rel * factor <= tol, self.err_x * factor, self.err_p * factor)
+        let e = remaining_error(k, [self.rel, self.prev_rel, self.prev2_rel], tol);
+        let (ex, ep) = if e.linear {
+            (e.factor * self.err_x.max(self.prev_err_x), e.factor * self.err_p.max(self.prev_err_p))
+        } else {
+            (e.factor * self.err_x, e.factor * self.err_p)
+        };
+        (k >= 1 && e.rel <= tol, ex, ep)
     }
 
     /// Record the update `(dx, dp)` that moved the iterate to `(x, p)`;
@@ -141,8 +150,11 @@ impl NewtonRecord {
     where
         DefaultAllocator: DimAllocator<N>,
     {
+        self.prev2_rel = self.prev_rel;
         self.prev_rel = self.rel;
         self.rel = relative_update(w, dx, dp, x, p);
+        self.prev_err_x = self.err_x;
+        self.prev_err_p = self.err_p;
         self.err_x = max_abs(dx);
         self.err_p = dp.abs();
         if self.rel.is_finite() {
@@ -153,23 +165,58 @@ impl NewtonRecord {
     }
 }
 
-/// The remaining error of a Newton iteration on a defining system in units
-/// of its last update `rel` (the one before: `prev_rel`), after `k`
-/// iterations: with contraction rate `ρ = rel / prev_rel` it is about
-/// `ρ/(1 − ρ)` times the last update, negligible once Newton converges
-/// quadratically, about the update itself at a degenerate point (linear
-/// convergence, `ρ ≈ 1/2`); updates that no longer shrink but pass the
-/// update test `tol` are at the round-off floor of the system (the error is
-/// about the update); otherwise infinite.
-fn error_factor(k: usize, rel: f64, prev_rel: f64, tol: f64) -> f64 {
+/// Contraction rate from which an iteration counts as linearly convergent
+/// (Newton at a regular root contracts far faster near convergence).
+const LINEAR_RATE: f64 = 0.1;
+/// Largest contraction rate assumed for a linearly convergent iteration
+/// (the error bound is then `3x` the larger of the last two updates).
+const LINEAR_RATE_CAP: f64 = 0.75;
+
+/// The remaining error of a Newton iteration, in units of its updates.
+struct RemainingError {
+    /// Multiplier of the update size (the last one, or for a linear
+    /// iteration the larger of the last two).
+    factor: f64,
+    /// The iteration converges linearly (see [`remaining_error`]).
+    linear: bool,
+    /// The estimated remaining error, relative (the convergence test's value).
+    rel: f64,
+}
+
+/// The remaining error of a Newton iteration on a defining system after `k`
+/// iterations, from its last three relative updates `[rel, prev_rel,
+/// prev2_rel]` (contraction rates `ρ = rel / prev_rel`, `ρ' = prev_rel /
+/// prev2_rel`):
+///
+/// * quadratic convergence (`ρ, ρ' < 0.1`): about `ρ/(1 − ρ)` times the last
+///   update, at least the update itself;
+/// * linear convergence (at a degenerate point, e.g. a fold that is also a
+///   branch point: `ρ` or `ρ' ≥ 0.1`): the iterates approach the root along
+///   a curve and now and then overshoot it, so that a single update can be
+///   much smaller than the error (an update of `1.4e-10` at a distance of
+///   `5.6e-9`); the error is bounded by `ρ̂/(1 − ρ̂)` times the larger of the
+///   last two updates, `ρ̂ = max(ρ, ρ')` clamped to `[1/2, 3/4]`
+///   (`1` to `3` times the update);
+/// * updates that no longer shrink but pass the update test `tol` are at the
+///   round-off floor of the system (the error is about the update);
+///   otherwise infinite.
+fn remaining_error(k: usize, [rel, prev_rel, prev2_rel]: [f64; 3], tol: f64) -> RemainingError {
     let rate = if k >= 2 { rel / prev_rel } else { 0.0 };
-    if rate < 1.0 {
+    let rate1 = if k >= 3 { prev_rel / prev2_rel } else { 0.0 };
+    let linear = rate >= LINEAR_RATE || rate1 >= LINEAR_RATE;
+    if linear && k >= 2 {
+        let rho = rate.max(rate1).clamp(0.5, LINEAR_RATE_CAP);
+        let factor = rho / (1.0 - rho);
+        return RemainingError { factor, linear: true, rel: factor * rel.max(prev_rel) };
+    }
+    let factor = if rate < 1.0 {
         (rate / (1.0 - rate)).max(1.0)
     } else if rel <= tol {
         1.0
     } else {
         f64::INFINITY
-    }
+    };
+    RemainingError { factor, linear: false, rel: factor * rel }
 }
 
 /// Replace a fold located by bracketing with the solution of the

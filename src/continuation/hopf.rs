@@ -13,6 +13,14 @@ use nalgebra::{Complex, DMatrix, DVector, DefaultAllocator, Dim, OVector, U1};
 /// `σ_min(f_x − iωI) ≤ HOPF_EIGEN_TOL · (‖f_x‖_F + ω)`.
 pub const HOPF_EIGEN_TOL: f64 = 1e-6;
 
+/// The rounding allowance of the Hopf eigenvector equations' residual in
+/// units of `ε (‖f_x‖_F + ω) ‖q‖_∞` (see [`locate_hopf`]'s convergence test).
+const HOPF_FLOOR_ROUNDING: f64 = 64.0;
+
+/// Largest relative update accepted as the round-off floor of the Hopf
+/// defining system when its eigenvector equations are at their rounding level.
+const HOPF_FLOOR_UPDATE_MAX: f64 = 1e-6;
+
 /// `A − iωI` as a complex matrix.
 fn shifted<N: StateDim>(a: &nalgebra::OMatrix<f64, N, N>, omega: f64) -> DMatrix<Complex<f64>>
 where
@@ -192,6 +200,14 @@ impl HopfStep<'_> {
     /// ([`ContinuationError::HopfLocationFailed`]) on a non-finite update or
     /// when `ω` leaves `(0, ∞)`.
     pub(crate) fn apply(self, settings: &HopfSettings, k: usize, dy: &[f64], prev_update: &mut f64) -> Result<Option<f64>> {
+        self.apply_with_floor(settings, k, dy, prev_update, false)
+    }
+
+    /// [`HopfStep::apply`], with `at_floor`: the residual of the defining
+    /// system's eigenvector equations is at its rounding level (then a
+    /// stalled iteration counts as converged at any update size: see
+    /// [`hopf_newton_converged`]).
+    pub(crate) fn apply_with_floor(self, settings: &HopfSettings, k: usize, dy: &[f64], prev_update: &mut f64, at_floor: bool) -> Result<Option<f64>> {
         let fail = |reason: &str| ContinuationError::HopfLocationFailed { reason: reason.to_string() };
         let n = self.x.len();
         if dy.iter().any(|t| !t.is_finite()) {
@@ -211,7 +227,15 @@ impl HopfStep<'_> {
             return Err(fail("the frequency left (0, inf) (a Bogdanov-Takens point or no Hopf point nearby)"));
         }
         let size = amax(self.x).max(self.p.abs());
-        Ok(hopf_newton_converged(settings, k, (dxp, dw, dq), size, omega, prev_update).then_some(dxp))
+        // the previous update's size in (x, p), bounded by its relative size
+        let prev_dxp = *prev_update * (1.0 + size);
+        Ok(match hopf_newton_converged(settings, k, (dxp, dw, dq), size, omega, prev_update, at_floor) {
+            Converged::No => None,
+            Converged::Tolerance => Some(dxp),
+            // at the floor the updates are the rounding's jitter, the error
+            // several times it (measured up to 5x beside a fast pair)
+            Converged::Floor => Some(HOPF_FLOOR_FACTOR * dxp.max(prev_dxp)),
+        })
     }
 }
 
@@ -219,15 +243,44 @@ impl HopfStep<'_> {
 /// sparse): with the last updates `(‖Δ(x, p)‖_∞, |Δω|, ‖Δq‖_∞)`, `size =
 /// ‖(x, p)‖_∞` and `scale = 1 + size`, converged when `‖Δ(x, p)‖_∞ ≤ tol scale`,
 /// `|Δω| ≤ tol ω`, `‖Δq‖_∞ ≤ tol`, or when the relative update stopped
-/// shrinking (by 2x) below `10³ tol` from iteration 3 on (the round-off floor).
-fn hopf_newton_converged(settings: &HopfSettings, k: usize, (dxp, dw, dq): (f64, f64, f64), size: f64, omega: f64, prev_update: &mut f64) -> bool {
+/// shrinking (by 2x) from iteration 3 on at the round-off floor: below
+/// `10³ tol`, or at any size when `at_floor` (the eigenvector equations'
+/// residual is at its rounding level, `64 ε (‖f_x‖_F + ω) ‖q‖_∞`: with a
+/// fast pair of size `W` beside the Hopf pair, the rounding of `f_x q` is
+/// `ε W` and the updates of `ω` and `p` stay at `ε W` over the pair's own
+/// sensitivities, far above `tol`),
+/// as long as that relative update is below [`HOPF_FLOOR_UPDATE_MAX`]; the
+/// accuracy is then [`HOPF_FLOOR_FACTOR`] times the larger of the last two updates.
+#[allow(clippy::too_many_arguments)]
+fn hopf_newton_converged(settings: &HopfSettings, k: usize, (dxp, dw, dq): (f64, f64, f64), size: f64, omega: f64, prev_update: &mut f64, at_floor: bool) -> Converged {
     let scale = 1.0 + size;
     let update = (dxp / scale).max(dw / omega).max(dq);
     let done = dxp <= settings.tol * scale && dw <= settings.tol * omega && dq <= settings.tol;
-    let stalled = k >= 3 && update > 0.5 * *prev_update && update <= 1e3 * settings.tol;
+    let stalled = k >= 3 && update > 0.5 * *prev_update;
     *prev_update = update;
-    done || stalled
+    if done || (stalled && update <= 1e3 * settings.tol) {
+        Converged::Tolerance
+    } else if stalled && at_floor && update <= HOPF_FLOOR_UPDATE_MAX {
+        Converged::Floor
+    } else {
+        Converged::No
+    }
 }
+
+/// Outcome of [`hopf_newton_converged`].
+enum Converged {
+    /// Not yet.
+    No,
+    /// The update tests, or a stall below `10³ tol`: the last update is the accuracy.
+    Tolerance,
+    /// A stall at the eigenvector equations' rounding level: the accuracy is
+    /// [`HOPF_FLOOR_FACTOR`] times the larger of the last two updates.
+    Floor,
+}
+
+/// The accuracy of a Hopf point located at the round-off floor, in units
+/// of the larger of the last two updates.
+const HOPF_FLOOR_FACTOR: f64 = 8.0;
 
 /// Settings of [`locate_hopf`] (plain struct + `Default` + `validate()`).
 #[derive(Clone, Debug, PartialEq)]
@@ -277,7 +330,9 @@ where
     /// Newton iterations used.
     pub iterations: usize,
     /// `‖Δ(x, p)‖_∞` of the last Newton update (quadratic convergence: the
-    /// error of `(x, p)` is far below it).
+    /// error of `(x, p)` is far below it); at the round-off floor of the
+    /// system (eigenvector equations at their rounding level, updates no
+    /// longer shrinking), 8 times the larger of the last two updates.
     pub accuracy: f64,
 }
 
@@ -367,6 +422,10 @@ where
         }
         g[3 * n] = cr.dot(&u) + ci.dot(&v) - 1.0;
         g[3 * n + 1] = cr.dot(&v) - ci.dot(&u);
+        // the eigenvector equations at their rounding level (see hopf_newton_converged)
+        let q_size = u.amax().max(v.amax());
+        let eig_residual = g.rows(n, 2 * n).amax();
+        let at_floor = eig_residual <= HOPF_FLOOR_ROUNDING * f64::EPSILON * (a.norm() + omega) * q_size;
         // d(f_x u)/dz_k = B(u, e_k) in the extended space z = (x, p).
         let mut e = OVector::<f64, P::N>::zeros_generic(nd, U1);
         for kk in 0..=n {
@@ -391,7 +450,7 @@ where
         }
         let dy = jm.lu().solve(&(-g)).ok_or_else(|| fail("singular Jacobian of the defining system"))?;
         let step = HopfStep { x: x.as_mut_slice(), p: &mut p, omega: &mut omega, u: u.as_mut_slice(), v: v.as_mut_slice() };
-        if let Some(dxp) = step.apply(settings, k, dy.as_slice(), &mut prev_update)? {
+        if let Some(dxp) = step.apply_with_floor(settings, k, dy.as_slice(), &mut prev_update, at_floor)? {
             let q = OVector::<Complex<f64>, P::N>::from_iterator_generic(nd, U1, (0..n).map(|i| Complex::new(u[i], v[i])));
             return Ok(HopfPoint { x, p, omega, eigenvector: q, iterations: k, accuracy: dxp });
         }

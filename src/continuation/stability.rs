@@ -9,7 +9,10 @@ use nalgebra::{Complex, DefaultAllocator, OMatrix, OVector};
 ///
 /// An eigenvalue `λ` is *unstable* if `Re λ >` [`Stability::threshold`]
 /// (from the `stability_tol` and `stability_rounding` settings, see
-/// [`stability_scaled`]); it is *complex* if `|Im λ| > 1e-9 (1 + |λ|)`.
+/// [`stability_scaled`]); it is *complex* (non-real) if
+/// `|Im λ| > 1e-9 |λ| + 64 ε ρ`, `ρ = maxᵢ |λᵢ|` the spectral radius (a test
+/// relative to the Jacobian's own scale, invariant under `f → s f`; see
+/// [`COMPLEX_ROUNDING`]).
 #[derive(Clone, Debug)]
 pub struct Stability<N: StateDim>
 where
@@ -17,7 +20,13 @@ where
 {
     /// All eigenvalues of `f_x` (unordered).
     pub eigenvalues: OVector<Complex<f64>, N>,
-    /// Number of eigenvalues with `Re λ > threshold`.
+    /// Number of eigenvalues with `Re λ > threshold`. At a continued point
+    /// whose spectrum has an eigenvalue within its measured noise (`|Re λ|`
+    /// at most [`crate::continuation::NEAR_FLOOR`] times the spectral radius
+    /// and within the noise of re-evaluations; the step then carries a
+    /// [`crate::continuation::BranchWarning::Precision`] with the noise as
+    /// its `floor`), those eigenvalues keep the previous point's
+    /// classification instead, so that noise does not flip the count.
     pub n_unstable: usize,
     /// Number of those unstable eigenvalues that are non-real.
     pub n_unstable_complex: usize,
@@ -28,10 +37,26 @@ where
     pub threshold: f64,
 }
 
-/// `true` if `λ` is counted as a non-real eigenvalue.
+/// The non-real test's rounding allowance in units of `ε ρ` (`ρ` the
+/// spectral radius of `f_x`): an imaginary part below `64 ε ρ` is not
+/// distinguished from the rounding of a real eigenvalue. Relative to the
+/// Jacobian's scale, as the stability threshold's `stability_rounding` is.
+pub const COMPLEX_ROUNDING: f64 = 64.0;
+
+/// The absolute part `COMPLEX_ROUNDING · ε · maxᵢ |λᵢ|` of the non-real
+/// test [`is_complex`] for the spectrum `ev` (units of `f_x`, 1/time).
+pub(crate) fn im_floor<N: StateDim>(ev: &OVector<Complex<f64>, N>) -> f64
+where
+    DefaultAllocator: DimAllocator<N>,
+{
+    COMPLEX_ROUNDING * f64::EPSILON * ev.iter().fold(0.0f64, |m, l| m.max(l.norm()))
+}
+
+/// `true` if `λ` is counted as a non-real eigenvalue:
+/// `|Im λ| > 1e-9 |λ| + floor`, `floor` the spectrum's [`im_floor`].
 #[inline]
-pub(crate) fn is_complex(l: &Complex<f64>) -> bool {
-    l.im.abs() > 1e-9 * (1.0 + l.norm())
+pub(crate) fn is_complex(l: &Complex<f64>, floor: f64) -> bool {
+    l.im.abs() > 1e-9 * l.norm() + floor
 }
 
 /// Eigenvalues of `a` and stability counts, with the absolute threshold
@@ -88,10 +113,11 @@ where
 {
     let mut n_unstable = 0;
     let mut n_unstable_complex = 0;
+    let floor = im_floor(&eigenvalues);
     for l in eigenvalues.iter() {
         if l.re > threshold {
             n_unstable += 1;
-            if is_complex(l) {
+            if is_complex(l, floor) {
                 n_unstable_complex += 1;
             }
         }

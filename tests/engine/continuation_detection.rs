@@ -506,3 +506,38 @@ fn hopf_test_at_the_rounding_level_is_a_precision_warning_not_a_point() {
     assert!((hopf[0].hopf.unwrap().omega - 1.0).abs() <= 1e-6);
     assert!(b.warnings.is_empty(), "{:?}", b.warnings);
 }
+
+#[test]
+fn hopf_newton_converges_beside_a_fast_pair() {
+    // W = 1e6: the rounding of f_x q is eps W, so the updates of omega and p
+    // stall at eps W over the pair's sensitivities (about 1e-10 and 1e-8),
+    // far above the update tolerance 1e-12: Newton on the defining system
+    // did not converge and the engine reported the Hopf point unlocated.
+    // The exact Hopf point: p = 0, x = 0, omega = 1; the limit set by the
+    // rounding of f_x is eps W / (dRe/dp) in p and eps W in omega, times the
+    // mixing's condition number
+    for (w, a1) in [(1e6, 1e-2), (1e6, 1.0), (1e8, 1.0)] {
+        let pr = MixedPairs::new(w, (0.0, a1, 0.0));
+        // the rounding floor: eps W in omega, eps W / a1 in p (measured: up
+        // to 5 and 7 times that)
+        let (floor_w, floor_p) = (16.0 * f64::EPSILON * w, 16.0 * f64::EPSILON * w / a1);
+        let h = locate_hopf(&pr, &nalgebra::Vector4::new(1e-3, -1e-3, 0.0, 0.0), 0.01, 0.99, &HopfSettings::default()).unwrap();
+        println!("W {w:e}, a1 {a1}: p {:e}, omega - 1 = {:e}, {} iterations, accuracy {:e}", h.p, h.omega - 1.0, h.iterations, h.accuracy);
+        assert!((h.omega - 1.0).abs() <= floor_w, "W {w:e}: {}", h.omega);
+        // the accuracy it states bounds the error and is of the floor's size
+        assert!(h.p.abs() <= h.accuracy && h.accuracy <= 8.0 * floor_p, "W {w:e}: {h:?}");
+        assert!(h.x.amax() <= floor_w, "W {w:e}: {h:?}");
+        // and the engine's Hopf point is located, with an accuracy that bounds its error
+        let s = ContinuationSettings { p_min: -1.0, p_max: 1.0, ds: 0.01, ds_max: 0.05, ..Default::default() };
+        let b = continuation(&pr, &nalgebra::Vector4::zeros(), -1.0, s).unwrap();
+        let hopf: Vec<_> = b.bifurcations.iter().filter(|f| f.kind == BifurcationKind::Hopf).collect();
+        assert_eq!(hopf.len(), 1, "W {w:e}: {:?} {:?}", b.bifurcations, b.warnings);
+        let f = hopf[0];
+        println!("  engine: p {:e}, omega - 1 = {:e}, accuracy {:?}", f.p, f.hopf.unwrap().omega - 1.0, f.accuracy);
+        assert!(f.located, "W {w:e}: {f:?}");
+        assert!(f.p.abs() <= f.accuracy.p && f.accuracy.p <= 8.0 * floor_p, "W {w:e}: {f:?}");
+        assert!((f.hopf.unwrap().omega - 1.0).abs() <= floor_w, "W {w:e}: {f:?}");
+        assert_eq!((f.unstable_before, f.unstable_after), (Some(0), Some(2)));
+    }
+}
+

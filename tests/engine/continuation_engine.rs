@@ -279,3 +279,72 @@ fn jump_onto_a_nearly_parallel_neighbour_is_rejected() {
         assert!(b.bifurcations.is_empty() && b.warnings.is_empty(), "ds = {ds}: {:?} {:?}", b.bifurcations, b.warnings);
     }
 }
+
+/// `s · f` for any problem `f`: the same equilibria, eigenvalues `s λ`.
+struct Scaled<P>(f64, P);
+impl<P: Problem<N = Const<2>>> Problem for Scaled<P> {
+    type N = Const<2>;
+    fn dim(&self) -> Const<2> {
+        Const::<2>
+    }
+    fn residual<D: DualScalar>(&self, x: &OVector<D, Const<2>>, p: D) -> OVector<D, Const<2>>
+    where
+        DefaultAllocator: Allocator<Const<2>>,
+    {
+        self.1.residual(x, p).map(|v| v * self.0)
+    }
+}
+
+#[test]
+fn hopf_points_of_a_scaled_problem_are_found_at_every_scale() {
+    use common::problems::{Brusselator, HopfNormal};
+    // the non-real test is relative to the spectrum's own scale: with an
+    // absolute 1e-9 the pair s (±i) of s = 1e-12 counted as real, and no
+    // Hopf point was reported
+    for k in -12..=12 {
+        let s = 10f64.powi(k);
+        // Brusselator A = 1: equilibrium (1, B), Hopf at B = 2 with frequency s
+        let set = ContinuationSettings { p_min: 1.5, p_max: 2.5, ds: 0.01, ds_max: 0.05, ..Default::default() };
+        let b = continuation(&Scaled(s, Brusselator { a: 1.0 }), &nalgebra::Vector2::new(1.0, 1.5), 1.5, set).unwrap();
+        let hopf: Vec<_> = b.bifurcations.iter().filter(|f| f.kind == BifurcationKind::Hopf).collect();
+        assert_eq!(hopf.len(), 1, "s = {s:e}: {:?} {:?}", b.bifurcations, b.warnings);
+        let h = hopf[0];
+        assert!(h.located && (h.p - 2.0).abs() <= 1e-10 * 2.0 && (h.x[0] - 1.0).abs() <= 1e-10 && (h.x[1] - 2.0).abs() <= 1e-10 * 2.0, "s = {s:e}: {h:?}");
+        assert!((h.hopf.unwrap().omega / s - 1.0).abs() <= 1e-10, "s = {s:e}: {:?}", h.hopf);
+        assert_eq!((h.unstable_before, h.unstable_after), (Some(0), Some(2)), "s = {s:e}");
+        assert!(b.warnings.is_empty(), "s = {s:e}: {:?}", b.warnings);
+        // normal form with frequency 2 and sigma = -0.5: l1 = 2 sigma / w = -0.5
+        // for every s (Kuznetsov's l1 is invariant under a rescaling of time)
+        let set = ContinuationSettings { p_min: -0.5, p_max: 0.5, ds: 0.01, ds_max: 0.05, ..Default::default() };
+        let b = continuation(&Scaled(s, HopfNormal { omega: 2.0, sigma: -0.5 }), &nalgebra::Vector2::zeros(), -0.5, set).unwrap();
+        let hopf: Vec<_> = b.bifurcations.iter().filter(|f| f.kind == BifurcationKind::Hopf).collect();
+        assert_eq!(hopf.len(), 1, "s = {s:e}: {:?} {:?}", b.bifurcations, b.warnings);
+        let h = hopf[0];
+        let info = h.hopf.unwrap();
+        assert!(h.located && h.p.abs() <= 1e-10, "s = {s:e}: {h:?}");
+        assert!((info.omega / (2.0 * s) - 1.0).abs() <= 1e-10, "s = {s:e}: {info:?}");
+        assert!((info.l1.unwrap() + 0.5).abs() <= 1e-9, "s = {s:e}: {info:?}");
+        assert!(b.warnings.is_empty(), "s = {s:e}: {:?}", b.warnings);
+    }
+}
+
+#[test]
+fn degenerate_fold_accuracy_bounds_its_error() {
+    // x' = −x³ − p x: the fold of x² = −p at (0, 0) is also a branch point,
+    // so Newton on the fold system converges only linearly and overshoots
+    // now and then; a single small update once reported x = −6.0e-11 with
+    // accuracy 5.0e-13. The exact point is (0, 0): the reported accuracy
+    // must bound the actual error (to the rounding of x and p) at every ds.
+    for ds in [0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0] {
+        let s = ContinuationSettings { p_min: -1.5, p_max: 1.0, ds, ds_max: ds.max(0.5), ..Default::default() };
+        let b = continuation(&PitchforkFold, &Vector1::new(1.0), -1.0, s).unwrap();
+        let folds: Vec<_> = b.bifurcations.iter().filter(|f| f.kind == BifurcationKind::Fold).collect();
+        assert_eq!(folds.len(), 1, "ds = {ds}: {:?}", b.bifurcations);
+        let f = folds[0];
+        println!("ds = {ds}: fold at x = {:e}, p = {:e}, located {}, accuracy {:?}", f.x[0], f.p, f.located, f.accuracy);
+        let ulp = 4.0 * f64::MIN_POSITIVE;
+        assert!(f.x[0].abs() <= f.accuracy.x + ulp && f.p.abs() <= f.accuracy.p + ulp, "ds = {ds}: {f:?}");
+        // and the point is close: the error bound is not vacuous
+        assert!(f.accuracy.x <= 1e-8 && f.accuracy.p <= 1e-12, "ds = {ds}: {f:?}");
+    }
+}

@@ -384,3 +384,54 @@ fn no_hopf_event_at_the_rounding_level_of_the_continued_jacobian() {
         assert!((h.hopf.unwrap().omega - im_ref).abs() <= 1e-6 * im_ref, "alpha {alpha}");
     }
 }
+
+#[test]
+fn unstable_counts_past_omega_1e4_follow_the_weak_pair_or_say_why_not() {
+    use nanoswim::analysis::{bifurcation_diagram, DiagramSettings};
+    use nanoswim::branches::weak_pair;
+    use nanoswim::continuation::{BranchWarning, ContinuationSettings, ParameterMap, StopReason};
+    // past omega ~ 1e4 the computed real part of the weak pair (-C/omega^2,
+    // closed form) is below the noise of the continued Jacobian: the count
+    // flipped to 2 at omega = 13241 (alpha = 1). Every point's count must be
+    // the closed form's (C > 0: 0 unstable on the stable helical branch),
+    // except where a Precision warning states a noise covering the real part
+    for alpha in [1.0, 0.4, 0.05] {
+        let sw = simplified(alpha, ModelVariant::FirstPrinciples);
+        let wp = weak_pair(&sw).unwrap();
+        assert!(wp.c > 0.0);
+        let base = DiagramSettings::default();
+        let continuation = ContinuationSettings { parameter_map: ParameterMap::Log, max_steps: 1000, ..base.continuation.clone() };
+        let s = DiagramSettings { omega_max: 1e5, search_max: 1e5, continuation, ..base };
+        let d = bifurcation_diagram(&sw, &s).unwrap();
+        let b = &d.stable_helical().expect("a stable helical branch").branch;
+        assert_eq!(b.stop, StopReason::ParameterBound, "alpha {alpha}");
+        let flags: Vec<(f64, f64, f64)> = b
+            .warnings
+            .iter()
+            .filter_map(|w| if let BranchWarning::Precision { p_from, p_to, floor, .. } = w { Some((p_from.min(*p_to), p_from.max(*p_to), *floor)) } else { None })
+            .collect();
+        let flag_at = |omega: f64| flags.iter().filter(|f| f.0 <= omega && omega <= f.1).map(|f| f.2).fold(None, |m: Option<f64>, f| Some(m.map_or(f, |m| m.max(f))));
+        let (mut flagged, mut noisy, mut past) = (0, 0, 0);
+        for pt in b.points.iter().filter(|p| p.omega >= wp.omega_valid.max(1e3)) {
+            past += 1;
+            let re = wp.re(pt.omega);
+            // the engine's own spectrum: its largest real part
+            let raw = pt.eigenvalues.iter().map(|l| l.re).fold(f64::NEG_INFINITY, f64::max);
+            match flag_at(pt.omega) {
+                Some(floor) => {
+                    flagged += 1;
+                    // the stated noise covers what the spectrum showed when it is wrong in sign
+                    if raw > 0.0 {
+                        noisy += 1;
+                        assert!(floor >= raw, "alpha {alpha}, omega {}: raw Re {raw:e} above the stated noise {floor:e}", pt.omega);
+                    }
+                }
+                None => assert!(raw < 0.0 && pt.n_unstable == 0, "alpha {alpha}, omega {}: count {} (closed form 0, Re {re:e}, computed {raw:e}) and no Precision warning", pt.omega, pt.n_unstable),
+            }
+            assert_eq!(pt.n_unstable, 0, "alpha {alpha}, omega {}: the count flipped (Re {re:e}, computed {raw:e})", pt.omega);
+        }
+        println!("alpha {alpha}: {past} points past omega {:.0}, {flagged} flagged, {noisy} with a computed Re > 0", wp.omega_valid.max(1e3));
+        assert!(past >= 10, "alpha {alpha}: {past} points");
+    }
+}
+

@@ -12,7 +12,7 @@ use super::super::newton::correct_arclength;
 use super::super::point::{Bifurcation, BifurcationKind, Point, StopReason};
 use super::super::problem::{DimAllocator, StateDim};
 use super::super::settings::{ContinuationSettings, Detection, Direction};
-use super::super::stability::is_complex;
+use super::super::stability::{im_floor, is_complex};
 use super::problem2::{Freeze, Problem2};
 use super::systems::{CurveKind, CurveSystem};
 use nalgebra::{Complex, DVector, DefaultAllocator, Dyn, OVector};
@@ -344,7 +344,8 @@ where
                         tests.bogdanov_takens = Some(nd.wr.iter().zip(nd.vr.iter()).map(|(a, b)| a * b).sum());
                     }
                     // the eigenvalue nearest 0 is the fold's; the complex pairs of the rest
-                    let pairs: Vec<f64> = ev.iter().filter(|l| l.im > 0.0 && is_complex(l)).map(|l| l.re).collect();
+                    let floor = im_floor(&ev);
+                    let pairs: Vec<f64> = ev.iter().filter(|l| l.im > 0.0 && is_complex(l, floor)).map(|l| l.re).collect();
                     if !pairs.is_empty() {
                         tests.fold_hopf = Some(pairs.iter().product());
                     }
@@ -352,17 +353,18 @@ where
                 CurveKind::Hopf => {
                     tests.bogdanov_takens = Some(omega);
                     // drop the eigenvalue nearest +iω and the one nearest −iω
+                    let floor = im_floor(&ev);
                     let mut rest: Vec<Complex<f64>> = ev.iter().copied().collect();
                     for target in [Complex::new(0.0, omega), Complex::new(0.0, -omega)] {
                         if let Some(k) = (0..rest.len()).min_by(|&a, &b| (rest[a] - target).norm().total_cmp(&(rest[b] - target).norm())) {
                             rest.remove(k);
                         }
                     }
-                    let reals: Vec<f64> = rest.iter().filter(|l| !is_complex(l)).map(|l| l.re).collect();
+                    let reals: Vec<f64> = rest.iter().filter(|l| !is_complex(l, floor)).map(|l| l.re).collect();
                     if !reals.is_empty() {
                         tests.fold_hopf = Some(reals.iter().product());
                     }
-                    let pairs: Vec<f64> = rest.iter().filter(|l| l.im > 0.0 && is_complex(l)).map(|l| l.re).collect();
+                    let pairs: Vec<f64> = rest.iter().filter(|l| l.im > 0.0 && is_complex(l, floor)).map(|l| l.re).collect();
                     if !pairs.is_empty() {
                         tests.double_hopf = Some(pairs.iter().product());
                     }
