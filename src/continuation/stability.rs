@@ -13,7 +13,10 @@ use std::sync::OnceLock;
 ///
 /// An eigenvalue `λ` is *unstable* if `Re λ >` [`Stability::threshold`]
 /// (from the `stability_tol` and `stability_rounding` settings, see
-/// [`stability_scaled`]); it is *complex* if `|Im λ| > 1e-9 (1 + |λ|)`.
+/// [`stability_scaled`]); it is *complex* (non-real) if
+/// `|Im λ| > 1e-9 |λ| + 64 ε ρ`, `ρ = maxᵢ |λᵢ|` the spectral radius (a test
+/// relative to the Jacobian's own scale, invariant under `f → s f`; see
+/// [`COMPLEX_ROUNDING`]).
 ///
 /// The eigenvalues are read with [`Stability::eigenvalues`]. For a fixed-size
 /// `4 x 4` Jacobian the counts and the Hopf test sign may come from the
@@ -33,7 +36,13 @@ where
     balanced: Option<OMatrix<f64, N, N>>,
     /// Sign of the Hopf test function `Π_{i<j} (λᵢ + λⱼ)`.
     hopf_sign: f64,
-    /// Number of eigenvalues with `Re λ > threshold`.
+    /// Number of eigenvalues with `Re λ > threshold`. At a continued point
+    /// whose spectrum has an eigenvalue within its measured noise (`|Re λ|`
+    /// at most [`crate::continuation::NEAR_FLOOR`] times the spectral radius
+    /// and within the noise of re-evaluations; the step then carries a
+    /// [`crate::continuation::BranchWarning::Precision`] with the noise as
+    /// its `floor`), those eigenvalues keep the previous point's
+    /// classification instead, so that noise does not flip the count.
     pub n_unstable: usize,
     /// Number of those unstable eigenvalues that are non-real.
     pub n_unstable_complex: usize,
@@ -52,10 +61,11 @@ where
     pub(crate) fn counted(ev: OVector<Complex<f64>, N>, threshold: f64) -> Self {
         let mut n_unstable = 0;
         let mut n_unstable_complex = 0;
+        let floor = im_floor(&ev);
         for l in ev.iter() {
             if l.re > threshold {
                 n_unstable += 1;
-                if is_complex(l) {
+                if is_complex(l, floor) {
                     n_unstable_complex += 1;
                 }
             }
@@ -109,10 +119,26 @@ where
     }
 }
 
-/// `true` if `λ` is counted as a non-real eigenvalue.
+/// The non-real test's rounding allowance in units of `ε ρ` (`ρ` the
+/// spectral radius of `f_x`): an imaginary part below `64 ε ρ` is not
+/// distinguished from the rounding of a real eigenvalue. Relative to the
+/// Jacobian's scale, as the stability threshold's `stability_rounding` is.
+pub const COMPLEX_ROUNDING: f64 = 64.0;
+
+/// The absolute part `COMPLEX_ROUNDING · ε · maxᵢ |λᵢ|` of the non-real
+/// test [`is_complex`] for the spectrum `ev` (units of `f_x`, 1/time).
+pub(crate) fn im_floor<N: StateDim>(ev: &OVector<Complex<f64>, N>) -> f64
+where
+    DefaultAllocator: DimAllocator<N>,
+{
+    COMPLEX_ROUNDING * f64::EPSILON * ev.iter().fold(0.0f64, |m, l| m.max(l.norm()))
+}
+
+/// `true` if `λ` is counted as a non-real eigenvalue:
+/// `|Im λ| > 1e-9 |λ| + floor`, `floor` the spectrum's [`im_floor`].
 #[inline]
-pub(crate) fn is_complex(l: &Complex<f64>) -> bool {
-    l.im.abs() > 1e-9 * (1.0 + l.norm())
+pub(crate) fn is_complex(l: &Complex<f64>, floor: f64) -> bool {
+    l.im.abs() > 1e-9 * l.norm() + floor
 }
 
 /// Eigenvalues of `a` and stability counts, with the absolute threshold
