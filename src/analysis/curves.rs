@@ -13,7 +13,7 @@ use crate::continuation::codim2::{
 use crate::continuation::{first_lyapunov_coefficient, BifurcationKind, ContinuationError, ContinuationSettings, Direction, DualScalar};
 use crate::model::chart::{rot_x, rot_z};
 use crate::model::resistance::LinkDragOf;
-use crate::model::{DragCoefficients, ExpChart, FieldInputs, LinkDrag, Params, PhysicalParams, ReducedResistance, Swimmer};
+use crate::model::{DragCoefficients, ExpChart, FieldInput, FieldInputs, LinkDrag, Params, PhysicalParams, ReducedResistance, Swimmer};
 use nalgebra::{allocator::Allocator, Const, DefaultAllocator, OVector, Vector3, Vector4};
 
 /// The second parameter of a swimmer curve (the first is always the field
@@ -287,6 +287,46 @@ impl Problem2 for SwimmerProblem2 {
             f
         }
     }
+    /// For `alpha` and `h` (inputs of the balance's right-hand side only):
+    /// the chain rule through the body balance
+    /// ([`Swimmer::regular_linearization_of`] in the dual scalar, with the
+    /// derivative in the input), `f_{ln omega} = omega f_omega`,
+    /// `f_{ln alpha} = alpha f_alpha`, and for `per_omega`
+    /// `(f / omega)_{ln omega} = f_omega - f / omega`. `None` for the other
+    /// parameters (they enter the resistance).
+    fn jacobian2<D: DualScalar>(&self, x: &OVector<D, Const<4>>, ln_omega: D, p2: D) -> Option<(OVector<D, Const<4>>, Vec<D>)>
+    where
+        DefaultAllocator: Allocator<Const<4>>,
+    {
+        let own = self.base.inputs();
+        let (inp, input, dq) = match self.param {
+            CurveParam::Alpha => {
+                let alpha = p2.exp();
+                (FieldInputs { alpha, ..own }, FieldInput::Alpha, alpha)
+            }
+            CurveParam::H => (FieldInputs { h: p2, ..own }, FieldInput::H, D::one()),
+            _ => return None,
+        };
+        let omega = ln_omega.exp();
+        let Ok((mut f, mut fx, fo, fq)) = self.base.regular_linearization_of(&self.chart, x, omega, &inp, Some(input)) else {
+            return Some((Vector4::repeat(D::from(f64::NAN)), vec![D::from(f64::NAN); 24]));
+        };
+        let (mut fl, mut fp2) = (fo * omega, fq * dq);
+        if self.per_omega {
+            let r = omega.recip();
+            f *= r;
+            fx *= r;
+            fl = fo - f;
+            fp2 *= r;
+        }
+        let mut j = Vec::with_capacity(24);
+        for i in 0..4 {
+            j.extend((0..4).map(|k| fx[(i, k)]));
+            j.push(fl[i]);
+            j.push(fp2[i]);
+        }
+        Some((f, j))
+    }
     fn validate2(&self, x: &OVector<f64, Const<4>>, ln_omega: f64, p2: f64) -> Result<(), String>
     where
         DefaultAllocator: Allocator<Const<4>>,
@@ -359,6 +399,11 @@ pub struct SwimmerCurve {
     pub special: Vec<SwimmerSpecialPoint>,
     /// Where the curve ended short of the range, and why.
     pub search_limit: Option<(f64, String)>,
+    /// Where the curve turns back in its parameter (`d value / d arclength
+    /// = 0`), located as folds of the curve's augmented system
+    /// ([`SwimmerCurveSettings::locate_turns`]; empty otherwise), in order
+    /// along the curve.
+    pub turns: Vec<SwimmerCurvePoint>,
 }
 
 /// Settings of the swimmer curves.
@@ -377,6 +422,9 @@ pub struct SwimmerCurveSettings {
     pub continuation: ContinuationSettings,
     /// The curve ends after its first point above this frequency (default: no bound).
     pub omega_max: f64,
+    /// Locate the curve's turning points in the parameter
+    /// ([`crate::continuation::codim2::CurveSettings::locate_turns`]; default `false`).
+    pub locate_turns: bool,
 }
 
 impl SwimmerCurveSettings {
@@ -390,7 +438,7 @@ impl SwimmerCurveSettings {
         let (lo, hi) = (param.to_p2(from), param.to_p2(to));
         let bounds = if lo.is_finite() && hi.is_finite() && lo < hi { ContinuationSettings::within(lo, hi) } else { ContinuationSettings::within(0.0, 1.0) };
         let continuation = ContinuationSettings { ds: 0.02, ds_max: 0.3, ds_min: 1e-9, max_steps: 2000, ..bounds };
-        SwimmerCurveSettings { param, from, to, at: Vec::new(), continuation, omega_max: f64::INFINITY }
+        SwimmerCurveSettings { param, from, to, at: Vec::new(), continuation, omega_max: f64::INFINITY, locate_turns: false }
     }
 
     fn p2_bounds(&self) -> (f64, f64) {
@@ -435,6 +483,7 @@ impl SwimmerCurveSettings {
         // the requested values and the range's ends (so the curve reaches them exactly)
         cs.at_p2 = self.at.iter().chain([self.from, self.to].iter()).map(|&v| self.param.to_p2(v)).collect();
         cs.p1_max = self.omega_max.ln();
+        cs.locate_turns = self.locate_turns;
         cs
     }
 }
@@ -488,7 +537,7 @@ fn make_system(problem: &SwimmerProblem2, kind: SystemKind) -> Result<CurveSyste
 /// Most chart re-centrings in one direction of a curve.
 const MAX_CHARTS: usize = 40;
 
-type Half = (Vec<CurvePoint<Const<4>>>, Vec<CurvePoint<Const<4>>>, Vec<Codim2Point<Const<4>>>, CurveStop);
+type Half = (Vec<CurvePoint<Const<4>>>, Vec<CurvePoint<Const<4>>>, Vec<Codim2Point<Const<4>>>, Vec<CurvePoint<Const<4>>>, CurveStop);
 
 /// One sense of the curve from `start`, re-centring the orientation chart at
 /// the last point (and continuing from there) whenever the curve leaves it.
@@ -496,7 +545,7 @@ fn one_way(problem: &SwimmerProblem2, kind: SystemKind, start: &CurveStart<Const
     let mut problem = *problem;
     let mut start = start.clone();
     let mut dir = dir;
-    let (mut points, mut at, mut special) = (Vec::new(), Vec::new(), Vec::new());
+    let (mut points, mut at, mut special, mut turns) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     for chart_no in 0..MAX_CHARTS {
         let sys = make_system(&problem, kind)?;
         let mut s = cs.clone();
@@ -509,6 +558,7 @@ fn one_way(problem: &SwimmerProblem2, kind: SystemKind, start: &CurveStart<Const
         points.extend(curve.points.iter().skip(skip).cloned());
         at.extend(curve.at.iter().cloned());
         special.extend(curve.special.iter().cloned());
+        turns.extend(curve.turns.iter().cloned());
         let left_chart = matches!(&curve.stop, CurveStop::Error(ContinuationError::Domain(m)) if m.contains("orientation chart"));
         let n = curve.points.len();
         if !left_chart || n < 2 {
@@ -520,7 +570,7 @@ fn one_way(problem: &SwimmerProblem2, kind: SystemKind, start: &CurveStart<Const
                 points.extend(curve.at.iter().filter(|p| (p.arclength - a) * (b - p.arclength) > 0.0).cloned());
                 points.extend(past);
             }
-            return Ok((points, at, special, curve.stop));
+            return Ok((points, at, special, turns, curve.stop));
         }
         // restart from the last point in a chart centred there
         let last = &curve.points[n - 1];
@@ -537,8 +587,8 @@ fn one_way(problem: &SwimmerProblem2, kind: SystemKind, start: &CurveStart<Const
 /// Continue from the start both ways (down to `from`, up to `to`) and merge.
 fn both_ways(problem: &SwimmerProblem2, kind: SystemKind, start: &CurveStart<Const<4>>, s: &SwimmerCurveSettings, name: &'static str, point_kind: &'static str) -> Result<SwimmerCurve, AnalysisError> {
     let cs = s.curve_settings();
-    let (fp, fa, fs, fstop) = one_way(problem, kind, start, &cs, Direction::Forward)?;
-    let (bp, ba, bs, bstop) = one_way(problem, kind, start, &cs, Direction::Backward)?;
+    let (fp, fa, fs, ft, fstop) = one_way(problem, kind, start, &cs, Direction::Forward)?;
+    let (bp, ba, bs, bt, bstop) = one_way(problem, kind, start, &cs, Direction::Backward)?;
     let mut pts: Vec<CurvePoint<Const<4>>> = bp.into_iter().skip(1).rev().collect();
     pts.extend(fp);
     let param = s.param;
@@ -562,7 +612,8 @@ fn both_ways(problem: &SwimmerProblem2, kind: SystemKind, start: &CurveStart<Con
         (None, Some(r)) => points.first().map(|p| (p.value, r)),
         (None, None) => None,
     };
-    Ok(SwimmerCurve { kind: name, param, points, at, special, search_limit })
+    let turns = bt.iter().rev().chain(ft.iter()).map(|p| convert(p, problem, point_kind)).collect();
+    Ok(SwimmerCurve { kind: name, param, points, at, special, search_limit, turns })
 }
 
 /// `omega_0(alpha)` or `omega_0(eta)` (`settings.param`): the curve of

@@ -10,7 +10,10 @@
 //!
 //! Where the Hopf curve turns back in `s` (its largest `s`, [`HopfTurn`]) the
 //! two Hopf points of the one-parameter branch meet and leave the imaginary
-//! axis together; beyond it the branch stays stable up to the fold.
+//! axis together; beyond it the branch stays stable up to the fold. The turn
+//! is located as a fold of the Hopf curve's augmented system in its
+//! continuation parameter `s` (Newton on the minimally augmented fold system,
+//! independent of the steps).
 
 use super::curves::{step_out_curve, CurveParam, SwimmerCurve, SwimmerCurveSettings};
 use super::error::AnalysisError;
@@ -19,9 +22,7 @@ use crate::model::{DragCoefficients, Swimmer};
 /// The turning point of a Hopf curve in `s` (the largest `s` on it).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HopfTurn {
-    /// `s` there: the maximum of the cubic `s(ln omega)` fitted by least
-    /// squares to the five points around the largest `s` (the vertex of the
-    /// parabola through the three nearest where there are fewer).
+    /// `s` there.
     pub s: f64,
     /// The field frequency there.
     pub omega: f64,
@@ -34,8 +35,16 @@ pub struct DragHomotopy {
     pub hopf: SwimmerCurve,
     /// The fold curve from the step-out with the target drag (`s = 1`).
     pub fold: SwimmerCurve,
-    /// Where the Hopf curve turns back in `s`, if it does inside `[0, 1]`.
+    /// Where the Hopf curve turns back in `s`, if it does inside `[0, 1]`:
+    /// the located turn of the curve (`ds/d arclength = 0`, a fold of its
+    /// augmented system in `s`; [`SwimmerCurve::turns`]) with the largest `s`.
     pub hopf_turn: Option<HopfTurn>,
+    /// The same turn estimated from the curve's points alone: the maximum
+    /// of the cubic `s(ln omega)` fitted by least squares to the five points
+    /// around the largest `s` (the vertex of the parabola through the three
+    /// nearest where there are fewer). Accurate to what the steps resolve;
+    /// an independent check of `hopf_turn`.
+    pub hopf_turn_fit: Option<HopfTurn>,
 }
 
 /// Continue the step-out of `sw` through the drag homotopy to `target`
@@ -47,10 +56,13 @@ pub fn drag_homotopy(sw: &Swimmer, target: &DragCoefficients, at: &[f64], omega_
     let mut s = SwimmerCurveSettings::for_param(CurveParam::Drag(*target), 0.0, 1.0);
     s.at = at.to_vec();
     s.omega_max = omega_max;
+    s.locate_turns = true;
     let hopf = step_out_curve(sw, 0.0, &s)?;
+    s.locate_turns = false;
     let fold = step_out_curve(sw, 1.0, &s)?;
-    let hopf_turn = turn(&hopf);
-    Ok(DragHomotopy { hopf, fold, hopf_turn })
+    let hopf_turn = hopf.turns.iter().filter(|p| p.value > 0.0 && p.value < 1.0).max_by(|a, b| a.value.total_cmp(&b.value)).map(|p| HopfTurn { s: p.value, omega: p.omega });
+    let hopf_turn_fit = turn(&hopf);
+    Ok(DragHomotopy { hopf, fold, hopf_turn, hopf_turn_fit })
 }
 
 fn turn(c: &SwimmerCurve) -> Option<HopfTurn> {

@@ -174,21 +174,23 @@ pub fn so3_exp_and_right_jacobian_inv<D: DualScalar>(u: &Vector3<D>) -> (Matrix3
 ///   `J_r = I - b [u] + c [u]^2`, `c = (1 - sin t / t) / t^2`;
 /// * `d J_r^{-1} / d u_j = [e_j]/2 + g ([e_j][u] + [u][e_j]) + 2 u_j g' [u]^2`.
 ///
-/// The values are [`so3_exp_and_right_jacobian_inv`]'s bit for bit.
+/// The values are [`so3_exp_and_right_jacobian_inv`]'s bit for bit. Generic
+/// over the dual scalar (the second derivatives of the swimmer's curve
+/// systems are a `Dual64` pass of the linearisation built on it).
 #[allow(clippy::type_complexity)]
-pub(crate) fn so3_exp_and_right_jacobian_inv_derivatives(
-    u: &Vector3<f64>,
-) -> (Matrix3<f64>, Matrix3<f64>, [Matrix3<f64>; 3], [Matrix3<f64>; 3]) {
+pub(crate) fn so3_exp_and_right_jacobian_inv_derivatives<D: DualScalar>(
+    u: &Vector3<D>,
+) -> (Matrix3<D>, Matrix3<D>, [Matrix3<D>; 3], [Matrix3<D>; 3]) {
     let (e, jinv) = so3_exp_and_right_jacobian_inv(u);
     let s = u.dot(u);
-    let (a, b, gd) = so3_coefficients(num_dual::Dual64::new(s, 1.0));
+    let (a, b, gd) = so3_coefficients(num_dual::Dual::<D>::new(s, D::one()));
     let (a, b, g, dg) = (a.re, b.re, gd.re, gd.eps);
     // c = (1 - a)/s = sum (-s)^n/(2n+3)!
-    let cc = if s < 0.25 {
+    let cc = if s.re() < 0.25 {
         const C: [f64; 8] = [1.0 / 6.0, -1.0 / 120.0, 1.0 / 5040.0, -1.0 / 362880.0, 1.0 / 39916800.0, -1.0 / 6227020800.0, 1.0 / 1307674368000.0, -1.0 / 355687428096000.0];
-        C.iter().rev().fold(0.0, |acc, &k| acc * s + k)
+        C.iter().rev().fold(D::zero(), |acc, &k| acc * s + c::<D>(k))
     } else {
-        (1.0 - a) / s
+        (D::one() - a) / s
     };
     let k = hat(u);
     let kk = k * k;
@@ -196,10 +198,10 @@ pub(crate) fn so3_exp_and_right_jacobian_inv_derivatives(
     let mut de = [Matrix3::zeros(); 3];
     let mut dj = [Matrix3::zeros(); 3];
     for j in 0..3 {
-        let ej = Vector3::ith(j, 1.0);
+        let ej = Vector3::ith(j, D::one());
         let hj = hat(&ej);
         de[j] = e * hat(&jr.column(j).into_owned());
-        dj[j] = hj * 0.5 + (hj * k + k * hj) * g + kk * (2.0 * u[j] * dg);
+        dj[j] = hj * c::<D>(0.5) + (hj * k + k * hj) * g + kk * (u[j] * c::<D>(2.0) * dg);
     }
     (e, jinv, de, dj)
 }

@@ -36,5 +36,5 @@ pub use regular::{euler_to_regular, regular_to_euler};
 pub use resistance::ReducedResistance;
 pub use slip::SlipChart;
 pub use crate::scalar::DualScalar;
-pub use swimmer::{BodyRates, FieldInputs, Swimmer};
+pub use swimmer::{BodyRates, FieldInput, FieldInputs, Swimmer};
 pub use variant::ModelVariant;

@@ -11,7 +11,7 @@ use super::chart::{so3_exp_and_right_jacobian_inv, so3_exp_and_right_jacobian_in
 use super::error::ModelError;
 use super::resistance::ReducedResistance;
 use super::scalar::{c, DualScalar};
-use super::swimmer::{check_finite, Swimmer};
+use super::swimmer::{check_finite, solve_rotational, FieldInput, FieldInputs, Swimmer};
 use nalgebra::{Matrix4, Vector3, Vector4};
 
 impl Swimmer {
@@ -68,27 +68,64 @@ impl Swimmer {
         x: &Vector4<f64>,
         omega: f64,
     ) -> Result<(Vector4<f64>, Matrix4<f64>, Vector4<f64>), ModelError> {
+        self.regular_linearization_of(chart, x, omega, &self.inputs(), None).map(|(f, fx, fp, _)| (f, fx, fp))
+    }
+
+    /// [`Swimmer::regular_linearization`] generic over the (dual) scalar,
+    /// with the [`FieldInputs`] `inp` in place of the model's own, and the
+    /// derivative `f_q` in one input `q` ([`FieldInput`]; zero for `None`):
+    /// `(f, f_x, f_omega, f_q)`. With `D = f64`, the model's own inputs and
+    /// `None` the values are [`Swimmer::regular_linearization`]'s bit for bit.
+    ///
+    /// One `Dual64` pass of it with `x = x_0 + ε v` gives, in its `ε`
+    /// parts, `d/dε [f_x, f_omega, f_q](x_0 + ε v)`: by the symmetry of
+    /// second derivatives the columns `(f_x)_ζ v` for every unknown `ζ`
+    /// (what the augmented systems of two-parameter continuation need).
+    #[allow(clippy::type_complexity)]
+    pub fn regular_linearization_of<D: DualScalar>(
+        &self,
+        chart: &ExpChart,
+        x: &Vector4<D>,
+        omega: D,
+        inp: &FieldInputs<D>,
+        input: Option<FieldInput>,
+    ) -> Result<(Vector4<D>, Matrix4<D>, Vector4<D>, Vector4<D>), ModelError> {
         for v in x.iter().take(3) {
-            check_finite("orientation", *v)?;
+            check_finite("orientation", v.re())?;
         }
         // orientation: value and u-derivatives (closed forms)
         let (e, jinv, de, djinv) = so3_exp_and_right_jacobian_inv_derivatives(&Vector3::new(x[0], x[1], x[2]));
-        let q = chart.base * e;
-        let dq = de.map(|m| chart.base * m);
-        let dx = self.balance_linearization(&q, &dq, x[3], omega)?;
+        let base = chart.base.map(c::<D>);
+        let q = base * e;
+        let dq = de.map(|m| base * m);
+        let (dx, rp) = self.balance_linearization_of(&q, &dq, x[3], omega, inp)?;
         let w = dx[0].xyz();
-        let column = |dx: &Vector4<f64>, extra: Vector3<f64>| {
+        let column = |dx: &Vector4<D>, extra: Vector3<D>| {
             let d = jinv * dx.xyz() + extra;
             Vector4::new(d[0], d[1], d[2], dx[3])
         };
         let f = column(&dx[0], Vector3::zeros());
-        let mut fx = Matrix4::<f64>::zeros();
+        let mut fx = Matrix4::<D>::zeros();
         for j in 0..3 {
             fx.set_column(j, &column(&dx[1 + j], djinv[j] * w));
         }
         fx.set_column(3, &column(&dx[4], Vector3::zeros()));
         let fp = column(&dx[5], Vector3::zeros());
-        Ok((f, fx, fp))
+        let z = D::zero();
+        // g is linear in alpha (-alpha delta) and h (b_rot = (1, 0, h)); R' depends on neither
+        let dg = match input {
+            None => None,
+            Some(FieldInput::Alpha) => Some(Vector4::new(z, z, z, -x[3])),
+            Some(FieldInput::H) => Some(Vector4::new(z, -q[(2, 2)], q[(2, 1)], z)),
+        };
+        let fq = match dg {
+            None => Vector4::zeros(),
+            Some(dg) => {
+                let dxq = solve_rotational(&rp, &dg).ok_or(ModelError::Singular { reason: "rotational resistance R' (aligned links with d_t = 0?)" })?;
+                column(&dxq, Vector3::zeros())
+            }
+        };
+        Ok((f, fx, fp, fq))
     }
 
     /// Head-centre velocity (rotating-frame components, `l_1/t_m`) at a

@@ -56,6 +56,17 @@ pub struct FieldInputs<D: DualScalar> {
     pub a3_blend: Option<D>,
 }
 
+/// One of the [`FieldInputs`] that enter the body balance's right-hand side
+/// only (not the resistance): the direction of the extra derivative of
+/// [`Swimmer::regular_linearization_of`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FieldInput {
+    /// The joint stiffness `alpha` (`g` has `-alpha delta` in its joint row).
+    Alpha,
+    /// The axial field `h` (`b_rot = (1, 0, h)`).
+    H,
+}
+
 impl Swimmer {
     /// A model; fails on invalid parameters.
     pub fn new(params: Params, variant: ModelVariant) -> Result<Self, ModelError> {
@@ -215,36 +226,56 @@ impl Swimmer {
     /// Errors: non-finite inputs, a singular `R'`, and rates that overflow
     /// ([`ModelError::OutOfRange`], as [`Swimmer::body_rates_of`]).
     pub(crate) fn balance_linearization(&self, q: &Matrix3<f64>, dq: &[Matrix3<f64>; 3], delta: f64, omega: f64) -> Result<[Vector4<f64>; 6], ModelError> {
-        check_finite("omega", omega)?;
-        check_finite("delta", delta)?;
+        self.balance_linearization_of(q, dq, delta, omega, &self.inputs()).map(|(out, _)| out)
+    }
+
+    /// [`Swimmer::balance_linearization`] generic over the (dual) scalar,
+    /// with the [`FieldInputs`] `inp` in place of the model's own (the
+    /// resistance's `delta`-derivative from one `Dual<D>` pass); also returns
+    /// `R'` for further right-hand sides (the derivatives in `alpha`, `h`,
+    /// which enter `g` only). With `D = f64` and the model's own inputs the
+    /// values are [`Swimmer::balance_linearization`]'s bit for bit.
+    #[allow(clippy::type_complexity)]
+    pub(crate) fn balance_linearization_of<D: DualScalar>(
+        &self,
+        q: &Matrix3<D>,
+        dq: &[Matrix3<D>; 3],
+        delta: D,
+        omega: D,
+        inp: &FieldInputs<D>,
+    ) -> Result<([Vector4<D>; 6], SMatrix<D, 4, 4>), ModelError> {
+        check_finite("omega", omega.re())?;
+        check_finite("delta", delta.re())?;
         for v in q.iter() {
-            check_finite("orientation", *v)?;
+            check_finite("orientation", v.re())?;
         }
-        let dd = num_dual::Dual64::new(delta, 1.0);
+        let dd = num_dual::Dual::<D>::new(delta, D::one());
         let rr = self.resistance(dd)?;
-        let rrot_d = self.rotation_coupling(&rr, dd);
+        let rrot_d = self.rotation_coupling_of(&rr, dd, inp.a3_blend.map(num_dual::Dual::from_re));
         let rp = rr.rotational.map(|v| v.re);
         let rp_d = rr.rotational.map(|v| v.eps);
         let rrot = rrot_d.map(|v| v.re);
         let rrot_dd = rrot_d.map(|v| v.eps);
-        let (h, alpha) = (self.params.h, self.params.alpha);
+        let (h, alpha) = (inp.h, inp.alpha);
         let singular = || ModelError::Singular { reason: "rotational resistance R' (aligned links with d_t = 0?)" };
-        let solve = |b: &Vector4<f64>| solve_rotational(&rp, b).ok_or_else(singular);
+        let solve = |b: &Vector4<D>| solve_rotational(&rp, b).ok_or_else(singular);
+        let z = D::zero();
         // g = F(Q, delta) - R_rot (omega n, 0), F = (0, -(Q^T b)_z, (Q^T b)_y, -alpha delta)
-        let zrow = |m: &Matrix3<f64>| Vector4::new(m[(2, 0)], m[(2, 1)], m[(2, 2)], 0.0);
-        let bb = |m: &Matrix3<f64>| m.transpose() * Vector3::new(1.0, 0.0, h);
+        let zrow = |m: &Matrix3<D>| Vector4::new(m[(2, 0)], m[(2, 1)], m[(2, 2)], z);
+        let bb = |m: &Matrix3<D>| m.transpose() * Vector3::new(D::one(), z, h);
         let b0 = bb(q);
         let n0 = zrow(q);
-        let g = Vector4::new(0.0, -b0[2], b0[1], -delta * alpha) - rrot * (n0 * omega);
+        let g = Vector4::new(z, -b0[2], b0[1], -delta * alpha) - rrot * (n0 * omega);
         let xs = solve(&g)?;
         let mut out = [xs; 6];
         for j in 0..3 {
             let db = bb(&dq[j]);
-            out[1 + j] = solve(&(Vector4::new(0.0, -db[2], db[1], 0.0) - rrot * (zrow(&dq[j]) * omega)))?;
+            out[1 + j] = solve(&(Vector4::new(z, -db[2], db[1], z) - rrot * (zrow(&dq[j]) * omega)))?;
         }
-        out[4] = solve(&(Vector4::new(0.0, 0.0, 0.0, -alpha) - rrot_dd * (n0 * omega) - rp_d * xs))?;
+        out[4] = solve(&(Vector4::new(z, z, z, -alpha) - rrot_dd * (n0 * omega) - rp_d * xs))?;
         out[5] = solve(&(-(rrot * n0)))?;
-        if let Some(value) = out.iter().flat_map(|v| v.iter()).copied().find(|v| !v.is_finite()) {
+        if let Some(value) = out.iter().flat_map(|v| v.iter()).map(|v| v.re()).find(|v| !v.is_finite()) {
+            let (alpha, omega, h, delta) = (alpha.re(), omega.re(), h.re(), delta.re());
             return Err(ModelError::OutOfRange {
                 quantity: "a body rate",
                 value,
@@ -252,7 +283,7 @@ impl Swimmer {
                 hint: "the parameters are too large for double precision",
             });
         }
-        Ok(out)
+        Ok((out, rp))
     }
 }
 

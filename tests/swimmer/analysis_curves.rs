@@ -393,7 +393,7 @@ fn docs_codim2_numbers() {
     let f1 = h.fold.at.iter().find(|p| p.value == 1.0).unwrap();
     lines.push_str(&format!("* s = 0: Hopf at omega = {:.3} ({:.2} Hz)\n", h0.omega, u.hz(h0.omega)));
     lines.push_str(&format!("* s = 1: fold at omega = {:.3} ({:.2} Hz)\n", f1.omega, u.hz(f1.omega)));
-    lines.push_str(&format!("* the Hopf curve turns back at s = {:.4}, omega ≈ {:.0} ({:.0} Hz), where d_t = {:.1e}\n", t.s, t.omega, u.hz(t.omega), t.s * sph.tail.d_t));
+    lines.push_str(&format!("* the Hopf curve turns back at s = {:.6}, omega = {:.4} ({:.3} Hz), where d_t = {:.3e}\n", t.s, t.omega, u.hz(t.omega), t.s * sph.tail.d_t));
     // the a_3 homotopy of the printed model's Hopf step-out (alpha = 0.4)
     let c = nanoswim::analysis::a3_homotopy(&swimmer(0.4, ModelVariant::PaperPrinted), &[0.25, 0.5, 0.75, 1.0], 500.0).unwrap();
     for p in c.at.iter().rev() {
@@ -671,4 +671,160 @@ fn cli_curve_a3_json() {
         assert_ne!(code, 0);
         assert_eq!(err.trim().lines().count(), 1, "{err}");
     }
+}
+
+/// The swimmer's closed-form `J = [f_x | f_{ln omega} | f_p2]`
+/// (`Problem2::jacobian2`, the chain rule through the body balance) against
+/// `Dual64` sweeps of its residual, and its `Dual64` pass along a direction
+/// `v` (the second derivatives `(f_x)_ζ v` of the curve systems, by the
+/// symmetry of second derivatives) against `HyperDual64` passes of the
+/// residual with `ε₁` on `ζ` and `ε₂` along `v` (the path it replaces), both
+/// to 1e-12 relative: `alpha` and `h`, with and without the `f / omega`
+/// scaling, both model variants, two charts.
+#[test]
+fn swimmer_jacobian2_and_its_second_derivatives_match_dual_passes() {
+    use nalgebra::Vector4;
+    use nanoswim::analysis::{CurveParam, SwimmerProblem2};
+    use nanoswim::continuation::codim2::Problem2;
+    use nanoswim::model::ExpChart;
+    use num_dual::{Dual64, HyperDual64};
+    let charts = [ExpChart::planar(), ExpChart::new(nanoswim::model::chart::euler_zxz(0.3, 1.1, -0.4))];
+    let v = [0.3, -0.7, 0.45, 1.1];
+    let mut checked = 0;
+    for variant in ModelVariant::ALL {
+        let sw = swimmer(0.4, variant);
+        for chart in &charts {
+            for (param, p2) in [(CurveParam::Alpha, 0.4f64.ln()), (CurveParam::H, 0.2)] {
+                for per_omega in [false, true] {
+                    let mut pr = SwimmerProblem2::with_param(&sw, param, *chart).unwrap();
+                    pr.per_omega = per_omega;
+                    for (x, p1) in [(Vector4::new(0.1, -0.2, 0.3, 0.4), 1.5f64.ln()), (Vector4::new(1e-3, 0.5, -1.2, -1.3), 40f64.ln())] {
+                        let (f, j) = pr.jacobian2(&x, p1, p2).unwrap();
+                        let f0 = pr.residual2(&x, p1, p2);
+                        assert!((f - f0).amax() <= 1e-13 * f0.amax().max(1.0), "f {f} vs {f0}");
+                        // first derivatives: one Dual64 sweep per unknown
+                        let seed = |k: usize| {
+                            let xd = x.map_with_location(|i, _, a| Dual64::new(a, if i == k { 1.0 } else { 0.0 }));
+                            (xd, Dual64::new(p1, if k == 4 { 1.0 } else { 0.0 }), Dual64::new(p2, if k == 5 { 1.0 } else { 0.0 }))
+                        };
+                        let scale = j.iter().fold(0.0f64, |m, a| m.max(a.abs()));
+                        for k in 0..6 {
+                            let (xd, a, b) = seed(k);
+                            let col = pr.residual2(&xd, a, b);
+                            for i in 0..4 {
+                                assert!((j[i * 6 + k] - col[i].eps).abs() <= 1e-12 * scale, "{variant:?} {param:?} J[{i},{k}] {} vs {}", j[i * 6 + k], col[i].eps);
+                            }
+                        }
+                        // second derivatives along v: one Dual64 pass of J at x + eps v
+                        let xv = x.map_with_location(|i, _, a| Dual64::new(a, v[i]));
+                        let (_, jv) = pr.jacobian2(&xv, Dual64::from_re(p1), Dual64::from_re(p2)).unwrap();
+                        let k2: Vec<f64> = jv.iter().map(|d| d.eps).collect();
+                        let scale2 = k2.iter().fold(0.0f64, |m, a| m.max(a.abs()));
+                        assert!(scale2 > 0.0);
+                        for k in 0..6 {
+                            let mut xh = x.map(HyperDual64::from_re);
+                            for i in 0..4 {
+                                xh[i].eps2 = v[i];
+                            }
+                            let (mut a, mut b) = (HyperDual64::from_re(p1), HyperDual64::from_re(p2));
+                            match k {
+                                4 => a.eps1 = 1.0,
+                                5 => b.eps1 = 1.0,
+                                _ => xh[k].eps1 = 1.0,
+                            }
+                            let r = pr.residual2(&xh, a, b);
+                            for i in 0..4 {
+                                let (ours, hyper) = (k2[i * 6 + k], r[i].eps1eps2);
+                                assert!((ours - hyper).abs() <= 1e-12 * scale2, "{variant:?} {param:?} per_omega {per_omega}: (f_x)_{k} v [{i}] {ours} vs {hyper}");
+                            }
+                        }
+                        checked += 1;
+                    }
+                }
+            }
+        }
+    }
+    assert_eq!(checked, 32);
+    // parameters that enter the resistance have no closed form here
+    let sw = Swimmer::new(Params::slender(0.4, 1.0, 1.0, 0.0).unwrap(), ModelVariant::PaperPrinted).unwrap();
+    let eta = SwimmerProblem2::with_param(&sw, CurveParam::Eta, ExpChart::planar()).unwrap();
+    assert!(eta.jacobian2(&Vector4::new(0.1, 0.2, 0.3, 0.4), 0.0, 0.0).is_none());
+}
+
+/// The printed model's Hopf step-out curve in (ln omega, ln alpha) with the
+/// closed-form second derivatives (`jacobian2`) and with the problem's
+/// residual alone (hyper-dual passes): the same requested points to 1e-10.
+#[test]
+fn hopf_curve_with_closed_form_second_derivatives_matches_the_hyper_dual_path() {
+    use nalgebra::{Const, Vector4};
+    use nanoswim::analysis::SwimmerProblem2;
+    use nanoswim::continuation::codim2::{continue_curve, CurveKind, CurveSettings, CurveStart, Problem2};
+    use nanoswim::continuation::{BifurcationKind, DualScalar};
+    struct ResidualOnly<'a>(&'a SwimmerProblem2);
+    impl Problem2 for ResidualOnly<'_> {
+        type N = Const<4>;
+        fn dim(&self) -> Const<4> {
+            Const::<4>
+        }
+        fn residual2<D: DualScalar>(&self, x: &Vector4<D>, p1: D, p2: D) -> Vector4<D> {
+            self.0.residual2(x, p1, p2)
+        }
+    }
+    let sw = swimmer(0.4, ModelVariant::PaperPrinted);
+    let d = bifurcation_diagram(&sw, &DiagramSettings::default()).unwrap();
+    let w = d.step_out.omega().unwrap();
+    let bif = d.stable_helical().unwrap().branch.bifurcations.iter().filter(|b| b.kind == BifurcationKind::Hopf).min_by(|a, b| (a.point.omega - w).abs().total_cmp(&(b.point.omega - w).abs())).unwrap().clone();
+    let problem = SwimmerProblem2::new(&sw, bif.chart).unwrap();
+    let start = CurveStart { x: bif.raw.x, p1: bif.raw.p.ln(), p2: 0.4f64.ln(), omega: bif.hopf.unwrap().omega };
+    let mut s = CurveSettings::default();
+    (s.continuation.p_min, s.continuation.p_max) = (0.3f64.ln(), 0.6f64.ln());
+    s.continuation.ds_max = 0.05;
+    s.at_p2 = vec![0.35f64.ln(), 0.5f64.ln()];
+    let a = continue_curve(&problem, CurveKind::Hopf, &start, &s, true).unwrap();
+    let b = continue_curve(&ResidualOnly(&problem), CurveKind::Hopf, &start, &s, true).unwrap();
+    assert_eq!(a.at.len(), 2);
+    assert_eq!(a.at.len(), b.at.len());
+    for (p, q) in a.at.iter().zip(&b.at) {
+        assert!((p.p2 - q.p2).abs() <= 1e-12);
+        assert!((p.p1 - q.p1).abs() <= 1e-10 * p.p1.abs(), "{} vs {}", p.p1, q.p1);
+        assert!((p.x - q.x).amax() <= 1e-10, "{} vs {}", p.x, q.x);
+        let (l, m) = (p.l1.unwrap(), q.l1.unwrap());
+        assert!((l - m).abs() <= 1e-8 * l.abs(), "{l} vs {m}");
+    }
+}
+
+/// The drag homotopy's Hopf curve turns back in s at a located fold of its
+/// augmented system: the same turn to 1e-8 from two runs with different
+/// step sizes; the largest s of every computed point lies below it; and
+/// the cubic fit through the points agrees within the fit's error.
+#[test]
+fn drag_homotopy_turn_is_located_independent_of_the_steps() {
+    use nanoswim::analysis::{drag_homotopy, CurveParam};
+    use nanoswim::model::PhysicalParams;
+    let pp = PhysicalParams::paper_nominal();
+    let sph = pp.to_params(1.0).unwrap().drag;
+    let sw = Swimmer::new(Params::slender(pp.alpha(), 1.0, 1.0, 0.0).unwrap(), ModelVariant::PaperPrinted).unwrap();
+    let h = drag_homotopy(&sw, &sph, &[], 100.0).unwrap();
+    let t = h.hopf_turn.expect("a located turn");
+    let mut s = SwimmerCurveSettings::for_param(CurveParam::Drag(sph), 0.0, 1.0);
+    s.omega_max = 100.0;
+    s.locate_turns = true;
+    s.continuation.ds = 0.005;
+    s.continuation.ds_max = 0.04;
+    let fine = step_out_curve(&sw, 0.0, &s).unwrap();
+    assert_eq!(fine.turns.len(), 1, "{:?}", fine.turns);
+    let u = &fine.turns[0];
+    eprintln!("turn {t:?} fine {u:?} fit {:?}", h.hopf_turn_fit);
+    assert!((u.value - t.s).abs() <= 1e-8 * t.s, "{} vs {}", u.value, t.s);
+    assert!((u.omega - t.omega).abs() <= 1e-8 * t.omega, "{} vs {}", u.omega, t.omega);
+    // a maximum of s along the curve
+    for c in [&h.hopf, &fine] {
+        let top = c.points.iter().map(|p| p.value).fold(f64::NEG_INFINITY, f64::max);
+        assert!(top <= t.s * (1.0 + 1e-12), "{top} vs {}", t.s);
+        assert!(top >= t.s * (1.0 - 1e-2), "{top} vs {}", t.s);
+    }
+    // the least-squares cubic through the points around the turn (its own error: about 1e-4 in s, 1e-3 in omega)
+    let fit = h.hopf_turn_fit.unwrap();
+    assert!((fit.s - t.s).abs() <= 2e-4 * t.s, "{fit:?} vs {t:?}");
+    assert!((fit.omega - t.omega).abs() <= 1e-3 * t.omega, "{fit:?} vs {t:?}");
 }

@@ -41,6 +41,12 @@ pub struct CurveSettings {
     pub at_p1: Vec<f64>,
     /// Stop a Hopf curve at a Bogdanov–Takens point (`ω → 0`), where it ends.
     pub stop_at_bogdanov_takens: bool,
+    /// Locate the turning points of the curve in `p2` (`dp2/ds = 0`): folds
+    /// of the augmented system in its continuation parameter, detected by
+    /// the sign of the tangent's `p2` component and located by the engine's
+    /// Newton on the minimally augmented fold system of [`CurveSystem`]
+    /// (exact, independent of the steps); reported in [`CurveStep::turns`].
+    pub locate_turns: bool,
 }
 
 impl Default for CurveSettings {
@@ -57,6 +63,7 @@ impl Default for CurveSettings {
             at_p2: Vec::new(),
             at_p1: Vec::new(),
             stop_at_bogdanov_takens: true,
+            locate_turns: false,
         }
     }
 }
@@ -205,6 +212,9 @@ where
     pub special: Vec<Codim2Point<N>>,
     /// Points exactly at requested values on the last segment.
     pub at: Vec<CurvePoint<N>>,
+    /// Turning points in `p2` located on the last segment
+    /// ([`CurveSettings::locate_turns`]).
+    pub turns: Vec<CurvePoint<N>>,
 }
 
 /// A computed curve.
@@ -221,6 +231,8 @@ where
     pub special: Vec<Codim2Point<N>>,
     /// Points at the requested values, in order along the curve.
     pub at: Vec<CurvePoint<N>>,
+    /// Located turning points in `p2` ([`CurveSettings::locate_turns`]), in order along the curve.
+    pub turns: Vec<CurvePoint<N>>,
     /// Why it ended.
     pub stop: CurveStop,
 }
@@ -300,7 +312,7 @@ where
         sys.init_borders(z0.as_slice(), start.p2);
         sys.refresh_borders(z0.as_slice(), start.p2);
         let mut cs = settings.continuation.clone();
-        cs.detect = Detection { stability: false, fold: false, branch_point: false, hopf: false };
+        cs.detect = Detection { stability: false, fold: settings.locate_turns, branch_point: false, hopf: false };
         let inner = Continuation::new(sys, &z0, start.p2, cs)?;
         Ok(CurveContinuation { sys, inner, settings, prev: None, stop: None, done: false })
     }
@@ -310,7 +322,7 @@ where
         settings.validate()?;
         sys.refresh_borders(start.x.as_slice(), start.p);
         let mut cs = settings.continuation.clone();
-        cs.detect = Detection { stability: false, fold: false, branch_point: false, hopf: false };
+        cs.detect = Detection { stability: false, fold: settings.locate_turns, branch_point: false, hopf: false };
         let inner = Continuation::from_start(sys, start, cs)?;
         Ok(CurveContinuation { sys, inner, settings, prev: None, stop: None, done: false })
     }
@@ -477,6 +489,18 @@ where
                 return Some(Err(e));
             }
         };
+        // turning points in p2: the engine's located folds of the augmented system
+        let mut turns = Vec::new();
+        for b in pt.bifurcations.iter().filter(|b| b.kind == BifurcationKind::Fold && b.located) {
+            match self.evaluate(&b.x, b.p, b.arclength, b.step) {
+                Ok(c) => turns.push(c),
+                Err(e) => {
+                    self.stop = Some(CurveStop::Error(e.clone()));
+                    self.done = true;
+                    return Some(Err(e));
+                }
+            }
+        }
         let cur = (pt, cp);
         let (mut special, mut at) = match self.prev.take() {
             Some(prev) => self.events(&prev, &cur),
@@ -496,6 +520,7 @@ where
                 let bt = special[k].clone();
                 special.retain(|s| s.point.arclength <= bt.point.arclength);
                 at.retain(|p| p.arclength <= bt.point.arclength);
+                turns.retain(|p| p.arclength <= bt.point.arclength);
                 point = bt.point.clone();
                 self.stop = Some(CurveStop::BogdanovTakens);
             }
@@ -512,7 +537,7 @@ where
             }
         }
         self.prev = Some(cur);
-        Some(Ok(CurveStep { point, special, at }))
+        Some(Ok(CurveStep { point, special, at, turns }))
     }
 
     /// Run to the end and collect the curve (a mid-run error ends the run and
@@ -521,17 +546,19 @@ where
         let mut points = Vec::new();
         let mut special = Vec::new();
         let mut at = Vec::new();
+        let mut turns = Vec::new();
         while let Some(r) = self.next_step() {
             match r {
                 Ok(s) => {
                     points.push(s.point);
                     special.extend(s.special);
                     at.extend(s.at);
+                    turns.extend(s.turns);
                 }
                 Err(_) => break,
             }
         }
-        Curve { kind: self.sys.kind(), points, special, at, stop: self.stop.clone().unwrap_or(CurveStop::MaxSteps) }
+        Curve { kind: self.sys.kind(), points, special, at, turns, stop: self.stop.clone().unwrap_or(CurveStop::MaxSteps) }
     }
 }
 
@@ -577,13 +604,15 @@ where
     let mut points: Vec<CurvePoint<P::N>> = second.points.into_iter().skip(1).rev().collect();
     let mut special: Vec<Codim2Point<P::N>> = second.special.into_iter().rev().collect();
     let mut at: Vec<CurvePoint<P::N>> = second.at.into_iter().rev().collect();
-    for p in points.iter_mut().chain(at.iter_mut()).chain(special.iter_mut().map(|s| &mut s.point)) {
+    let mut turns: Vec<CurvePoint<P::N>> = second.turns.into_iter().rev().collect();
+    for p in points.iter_mut().chain(at.iter_mut()).chain(turns.iter_mut()).chain(special.iter_mut().map(|s| &mut s.point)) {
         p.arclength = -p.arclength;
     }
     points.extend(first.points);
     special.extend(first.special);
     at.extend(first.at);
-    Ok(Curve { kind: first.kind, points, special, at, stop: first.stop })
+    turns.extend(first.turns);
+    Ok(Curve { kind: first.kind, points, special, at, turns, stop: first.stop })
 }
 
 /// A start on the Hopf curve born at a Bogdanov–Takens point `bt` (of a fold

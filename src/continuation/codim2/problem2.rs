@@ -1,9 +1,10 @@
 //! Two-parameter vector fields `x' = f(x, p1, p2)` and the one-parameter
 //! problems obtained by freezing one parameter.
 
-use super::super::problem::{DualScalar, Problem, StateDim};
+use super::super::derivatives::Linearization;
+use super::super::problem::{DimAllocator, DualScalar, Problem, StateDim};
 use nalgebra::allocator::Allocator;
-use nalgebra::{DefaultAllocator, OVector};
+use nalgebra::{DefaultAllocator, Dim, OMatrix, OVector};
 
 /// An autonomous vector field `x' = f(x, p1, p2)` with two scalar parameters,
 /// written once generically over a dual-number scalar (as [`Problem`]), so
@@ -25,6 +26,28 @@ pub trait Problem2 {
     fn residual2<D: DualScalar>(&self, x: &OVector<D, Self::N>, p1: D, p2: D) -> OVector<D, Self::N>
     where
         DefaultAllocator: Allocator<Self::N>;
+
+    /// `f(x, p1, p2)` and its Jacobian `J = [f_x | f_{p1} | f_{p2}]`
+    /// (row-major, `n × (n + 2)`) in closed form, generic over the (dual)
+    /// scalar, if the problem has them (default `None`: the augmented systems
+    /// then form `f_x` by `n` nested-dual passes of
+    /// [`Problem2::residual2`] and `(f_x)_ζ v` by hyper-dual passes). It
+    /// must agree with the derivatives of `residual2` (NaN where that is
+    /// undefined).
+    ///
+    /// Given, it is also the "second derivative along `v`" of the curve
+    /// systems: by the symmetry of second derivatives
+    /// `(f_x)_{ζ} v = ∂/∂ζ (f_x v) = d/dε [f_ζ(x + ε v)]`, so one `Dual64`
+    /// pass of `jacobian2` at `x + ε v` gives in its `ε` parts the columns
+    /// `(f_x)_ζ v` for all `ζ ∈ (x, p1, p2)` at once (two passes for a
+    /// complex `v`).
+    #[allow(clippy::type_complexity)]
+    fn jacobian2<D: DualScalar>(&self, _x: &OVector<D, Self::N>, _p1: D, _p2: D) -> Option<(OVector<D, Self::N>, Vec<D>)>
+    where
+        DefaultAllocator: Allocator<Self::N>,
+    {
+        None
+    }
 
     /// Domain check of a corrected point (default: accept all); `Err(message)`
     /// stops a run with [`crate::continuation::ContinuationError::Domain`].
@@ -102,6 +125,27 @@ impl<P: Problem2> Problem for Freeze<'_, P> {
             Free::First => self.problem.residual2(x, p, c),
             Free::Second => self.problem.residual2(x, c, p),
         }
+    }
+    /// [`Problem2::jacobian2`] where the problem has it (the columns of
+    /// `f_x` and of the free parameter), the dual-number sweeps otherwise.
+    fn linearize(&self, x: &OVector<f64, P::N>, p: f64) -> Linearization<P::N>
+    where
+        Self: Sized,
+        DefaultAllocator: DimAllocator<P::N>,
+    {
+        let (p1, p2) = self.split(p);
+        let Some((f, jac)) = self.problem.jacobian2(x, p1, p2) else {
+            return <P::N as StateDim>::linearize(self, x, p);
+        };
+        let (nd, _) = x.shape_generic();
+        let n = nd.value();
+        let col = match self.free {
+            Free::First => n,
+            Free::Second => n + 1,
+        };
+        let fx = OMatrix::<f64, P::N, P::N>::from_fn_generic(nd, nd, |i, j| jac[i * (n + 2) + j]);
+        let fp = OVector::<f64, P::N>::from_fn_generic(nd, nalgebra::U1, |i, _| jac[i * (n + 2) + col]);
+        Linearization { f, fx, fp }
     }
     fn validate(&self, x: &OVector<f64, P::N>, p: f64) -> std::result::Result<(), String>
     where

@@ -8,7 +8,7 @@ use super::dense::{bordered_left, bordered_left_complex, bordered_sigma, bordere
 use super::problem2::Problem2;
 use nalgebra::allocator::Allocator;
 use nalgebra::{DMatrix, DVector, DefaultAllocator, Dim, Dyn, OVector};
-use num_dual::HyperDual64;
+use num_dual::{Dual64, HyperDual64};
 use std::cell::RefCell;
 
 /// Which codimension-one point a curve is made of.
@@ -211,10 +211,41 @@ where
         a
     }
 
+    /// `f` and `f_x` (row-major `n × n`) at a (dual) point: from the
+    /// problem's [`Problem2::jacobian2`] where it has one (then also its
+    /// whole `J = [f_x | f_{p1} | f_{p2}]`), `n` nested-dual passes of the
+    /// residual otherwise.
+    #[allow(clippy::type_complexity)]
+    fn field_jacobian<D: DualScalar>(&self, x: &OVector<D, P::N>, p1: D, p2: D) -> (OVector<D, P::N>, Vec<D>, Option<Vec<D>>) {
+        match self.problem.jacobian2(x, p1, p2) {
+            Some((f, j)) => {
+                let n = self.n();
+                let fx = (0..n).flat_map(|i| j[i * (n + 2)..i * (n + 2) + n].iter().copied()).collect();
+                (f, fx, Some(j))
+            }
+            None => {
+                let (f, fx) = value_and_jacobian(self.problem, x, p1, p2);
+                (f, fx, None)
+            }
+        }
+    }
+
+    /// `d/dε J(x + ε v, p1, p2)` (row-major `n × (n + 2)`, `J` of
+    /// [`Problem2::jacobian2`]): the columns `(f_x)_ζ v`, one `Dual64` pass;
+    /// `None` if the problem has no `jacobian2`.
+    fn jacobian_along(&self, x: &OVector<f64, P::N>, p1: f64, p2: f64, v: &[f64]) -> Option<Vec<f64>> {
+        let mut xd: OVector<Dual64, P::N> = x.map(Dual64::from_re);
+        for (xi, &vi) in xd.iter_mut().zip(v) {
+            xi.eps = vi;
+        }
+        let (_, j) = self.problem.jacobian2(&xd, Dual64::from_re(p1), Dual64::from_re(p2))?;
+        Some(j.iter().map(|d| d.eps).collect())
+    }
+
     /// `G(z, p2)` in any dual scalar; `None` where the bordered matrix is singular.
     fn augmented<D: DualScalar>(&self, z: &[D], p2: D) -> Option<Vec<D>> {
         let (x, p1, omega) = self.unpack(z);
-        let (f, jac) = value_and_jacobian(self.problem, &x, p1, p2);
+        let (f, jac, _) = self.field_jacobian(&x, p1, p2);
         let a = self.block(&jac);
         let m = self.anti.len();
         let b = self.borders.borrow();
@@ -239,7 +270,7 @@ where
     /// Right and left null vectors of the bordered block at `z` (`f64`).
     pub(crate) fn null_data(&self, z: &[f64], p2: f64) -> Option<NullData> {
         let (x, p1, omega) = self.unpack(z);
-        let (_, jac) = value_and_jacobian(self.problem, &x, p1, p2);
+        let (_, jac, _) = self.field_jacobian(&x, p1, p2);
         let a = self.block(&jac);
         let m = self.anti.len();
         let b = self.borders.borrow();
@@ -287,7 +318,7 @@ where
         let len = self.len();
         let hopf = self.kind == CurveKind::Hopf;
         let (x, p1, omega) = self.unpack::<f64>(z);
-        let (f, jac) = value_and_jacobian(self.problem, &x, p1, p2);
+        let (f, jac, full) = self.field_jacobian(&x, p1, p2);
         let a = self.block(&jac);
         let m = self.anti.len();
         let b = self.borders.borrow();
@@ -327,9 +358,30 @@ where
         // the unknowns entering f: the state coordinates of z, p1; then p2
         let dirs: Vec<(Sweep, Option<usize>)> =
             rows.iter().enumerate().map(|(k, &i)| (Sweep::X(i), Some(k))).chain([(Sweep::P1, Some(p1_col)), (Sweep::P2, None)]).collect();
+        // with the problem's closed-form J: (f_x)_ζ v for all ζ from one
+        // Dual64 pass of J along v (two for a complex v)
+        let along = full.and_then(|j| {
+            let kr = self.jacobian_along(&x, p1, p2, &vr_full)?;
+            let ki = if hopf { self.jacobian_along(&x, p1, p2, &vi_full)? } else { vec![0.0; n * (n + 2)] };
+            Some((j, kr, ki))
+        });
         for (d, col) in dirs {
-            let (fd, bvr) = hyper_sweep(self.problem, &x, p1, p2, d, &vr_full);
-            let bvi = if hopf { hyper_sweep(self.problem, &x, p1, p2, d, &vi_full).1 } else { vec![0.0; n] };
+            let (fd, bvr, bvi) = match &along {
+                Some((j, kr, ki)) => {
+                    let c = match d {
+                        Sweep::X(i) => i,
+                        Sweep::P1 => n,
+                        Sweep::P2 => n + 1,
+                    };
+                    let pick = |m: &[f64]| (0..n).map(|i| m[i * (n + 2) + c]).collect::<Vec<f64>>();
+                    (pick(j), pick(kr), pick(ki))
+                }
+                None => {
+                    let (fd, bvr) = hyper_sweep(self.problem, &x, p1, p2, d, &vr_full);
+                    let bvi = if hopf { hyper_sweep(self.problem, &x, p1, p2, d, &vi_full).1 } else { vec![0.0; n] };
+                    (fd, bvr, bvi)
+                }
+            };
             let (s_re, s_im) = minus_wh(&bvr, &bvi);
             let mut column: Vec<f64> = rows.iter().map(|&i| fd[i]).collect();
             column.push(s_re);
@@ -365,7 +417,7 @@ where
     pub fn init_borders(&self, z: &[f64], p2: f64) -> bool {
         use nalgebra::{Complex, DMatrix};
         let (x, p1, omega) = self.unpack(z);
-        let (_, jac) = value_and_jacobian(self.problem, &x, p1, p2);
+        let (_, jac, _) = self.field_jacobian(&x, p1, p2);
         let a = self.block(&jac);
         let m = self.anti.len();
         let mut b = self.borders.borrow_mut();
