@@ -79,23 +79,55 @@ pub(crate) fn solve<D: DualScalar>(mut a: Vec<D>, mut rhs: Vec<D>, m: usize) -> 
     Some(rhs)
 }
 
-/// Solve the complex system `(ar + i ai) y = rhs` as the real system of size
-/// `2m` `[[ar, −ai], [ai, ar]] (yr, yi) = (rr, ri)`. Returns `(yr, yi)`.
+/// Solve the complex system `(ar + i ai) y = rr + i ri` (row-major, size
+/// `m`) by complex Gaussian elimination with partial pivoting on the moduli
+/// of the real parts (a quarter of the flops of the real system of size
+/// `2m`); `None` if a pivot vanishes or is not finite. Returns `(yr, yi)`.
 pub(crate) fn solve_complex<D: DualScalar>(ar: &[D], ai: &[D], rr: &[D], ri: &[D], m: usize) -> Option<(Vec<D>, Vec<D>)> {
-    let mm = 2 * m;
-    let mut a = vec![D::zero(); mm * mm];
-    for i in 0..m {
-        for j in 0..m {
-            a[i * mm + j] = ar[i * m + j];
-            a[i * mm + m + j] = -ai[i * m + j];
-            a[(m + i) * mm + j] = ai[i * m + j];
-            a[(m + i) * mm + m + j] = ar[i * m + j];
+    let (mut ar, mut ai, mut yr, mut yi) = (ar.to_vec(), ai.to_vec(), rr.to_vec(), ri.to_vec());
+    // 1 / (pr + i pi)
+    let inv = |pr: D, pi: D| {
+        let d = pr * pr + pi * pi;
+        (d.re().is_finite() && d.re() != 0.0).then(|| (pr / d, -pi / d))
+    };
+    for k in 0..m {
+        let modulus = |i: usize| ar[i * m + k].re().hypot(ai[i * m + k].re());
+        let piv = (k..m).max_by(|&i, &j| modulus(i).total_cmp(&modulus(j)))?;
+        if piv != k {
+            for j in 0..m {
+                ar.swap(k * m + j, piv * m + j);
+                ai.swap(k * m + j, piv * m + j);
+            }
+            yr.swap(k, piv);
+            yi.swap(k, piv);
+        }
+        let (qr, qi) = inv(ar[k * m + k], ai[k * m + k])?;
+        for i in k + 1..m {
+            // (no skip on a zero multiplier: dual numbers compare by their real parts only)
+            let (xr, xi) = (ar[i * m + k], ai[i * m + k]);
+            let (lr, li) = (xr * qr - xi * qi, xr * qi + xi * qr);
+            for j in k..m {
+                let (tr, ti) = (ar[k * m + j], ai[k * m + j]);
+                ar[i * m + j] -= lr * tr - li * ti;
+                ai[i * m + j] -= lr * ti + li * tr;
+            }
+            let (tr, ti) = (yr[k], yi[k]);
+            yr[i] -= lr * tr - li * ti;
+            yi[i] -= lr * ti + li * tr;
         }
     }
-    let mut rhs = rr.to_vec();
-    rhs.extend_from_slice(ri);
-    let y = solve(a, rhs, mm)?;
-    Some((y[..m].to_vec(), y[m..].to_vec()))
+    for k in (0..m).rev() {
+        let (mut sr, mut si) = (yr[k], yi[k]);
+        for j in k + 1..m {
+            let (tr, ti, ur, ui) = (ar[k * m + j], ai[k * m + j], yr[j], yi[j]);
+            sr -= tr * ur - ti * ui;
+            si -= tr * ui + ti * ur;
+        }
+        let (qr, qi) = inv(ar[k * m + k], ai[k * m + k])?;
+        yr[k] = sr * qr - si * qi;
+        yi[k] = sr * qi + si * qr;
+    }
+    Some((yr, yi))
 }
 
 /// Bordered solve `[[a, b], [cᵀ, 0]] (v, σ) = (0, 1)` for an `n × n` block `a`

@@ -82,6 +82,19 @@ pub struct CurveSystem<'a, P: Problem2> {
     sym: Vec<usize>,
     anti: Vec<usize>,
     borders: RefCell<Borders>,
+    /// The (unnormalised) null vectors `(v, w)` of the last closed-form
+    /// Jacobian of a Hopf system, with its point `(z, p2)`: the engine's last
+    /// Jacobian of a step is at the accepted point, where the driver then
+    /// refreshes the borders from the same vectors.
+    null_cache: RefCell<Option<NullCache>>,
+}
+
+/// See [`CurveSystem`]'s `null_cache`.
+#[derive(Clone, Debug)]
+struct NullCache {
+    z: Vec<f64>,
+    p2: f64,
+    raw: (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>),
 }
 
 /// Null vectors and test value of the bordered block at a point (in `f64`).
@@ -113,7 +126,7 @@ where
         }
         let all: Vec<usize> = (0..n).collect();
         let m = n;
-        Ok(CurveSystem { problem, kind, sym: all.clone(), anti: all, borders: RefCell::new(Borders::generic(m)) })
+        Ok(CurveSystem { problem, kind, sym: all.clone(), anti: all, borders: RefCell::new(Borders::generic(m)), null_cache: RefCell::new(None) })
     }
 
     /// Branch-point system of a problem with a symmetry that acts diagonally
@@ -137,7 +150,7 @@ where
             return Err(ContinuationError::InvalidSettings { field: "sym/anti", reason: "both must be non-empty".into() });
         }
         let m = anti.len();
-        Ok(CurveSystem { problem, kind: CurveKind::SymmetricBranchPoint, sym, anti, borders: RefCell::new(Borders::generic(m)) })
+        Ok(CurveSystem { problem, kind: CurveKind::SymmetricBranchPoint, sym, anti, borders: RefCell::new(Borders::generic(m)), null_cache: RefCell::new(None) })
     }
 
     /// The curve kind.
@@ -269,16 +282,23 @@ where
 
     /// Right and left null vectors of the bordered block at `z` (`f64`).
     pub(crate) fn null_data(&self, z: &[f64], p2: f64) -> Option<NullData> {
-        let (x, p1, omega) = self.unpack(z);
-        let (_, jac, _) = self.field_jacobian(&x, p1, p2);
-        let a = self.block(&jac);
-        let m = self.anti.len();
-        let b = self.borders.borrow();
-        let omega = if self.kind == CurveKind::Hopf { omega } else { 0.0 };
-        // right: [[A − iω, b], [cᴴ, 0]] (v, σ) = (0, 1)
-        let (vr, vi, _, _) = bordered_sigma_complex(&a, omega, &b.br, &b.bi, &b.cr, &b.ci, m)?;
-        // left: [[A − iω, b], [cᴴ, 0]]ᴴ (w, σ') = (0, 1)
-        let (wr, wi) = bordered_left_complex(&a, omega, &b.br, &b.bi, &b.cr, &b.ci, m)?;
+        let cached = self.null_cache.borrow().as_ref().filter(|c| c.p2 == p2 && c.z.as_slice() == z).map(|c| c.raw.clone());
+        let (vr, vi, wr, wi) = match cached {
+            Some(raw) => raw,
+            None => {
+                let (x, p1, omega) = self.unpack(z);
+                let (_, jac, _) = self.field_jacobian(&x, p1, p2);
+                let a = self.block(&jac);
+                let m = self.anti.len();
+                let b = self.borders.borrow();
+                let omega = if self.kind == CurveKind::Hopf { omega } else { 0.0 };
+                // right: [[A − iω, b], [cᴴ, 0]] (v, σ) = (0, 1)
+                let (vr, vi, _, _) = bordered_sigma_complex(&a, omega, &b.br, &b.bi, &b.cr, &b.ci, m)?;
+                // left: [[A − iω, b], [cᴴ, 0]]ᴴ (w, σ') = (0, 1)
+                let (wr, wi) = bordered_left_complex(&a, omega, &b.br, &b.bi, &b.cr, &b.ci, m)?;
+                (vr, vi, wr, wi)
+            }
+        };
         let unit = |re: Vec<f64>, im: Vec<f64>| {
             let s = re.iter().chain(im.iter()).map(|a| a * a).sum::<f64>().sqrt();
             (re.iter().map(|a| a / s).collect::<Vec<_>>(), im.iter().map(|a| a / s).collect::<Vec<_>>())
@@ -325,6 +345,7 @@ where
         let (vr, vi, sr, si, wr, wi) = if hopf {
             let (vr, vi, sr, si) = bordered_sigma_complex(&a, omega, &b.br, &b.bi, &b.cr, &b.ci, m)?;
             let (wr, wi) = bordered_left_complex(&a, omega, &b.br, &b.bi, &b.cr, &b.ci, m)?;
+            *self.null_cache.borrow_mut() = Some(NullCache { z: z.to_vec(), p2, raw: (vr.clone(), vi.clone(), wr.clone(), wi.clone()) });
             (vr, vi, sr, si, wr, wi)
         } else {
             let (v, s) = bordered_sigma(&a, &b.br, &b.cr, m)?;
@@ -420,6 +441,7 @@ where
         let (_, jac, _) = self.field_jacobian(&x, p1, p2);
         let a = self.block(&jac);
         let m = self.anti.len();
+        *self.null_cache.borrow_mut() = None;
         let mut b = self.borders.borrow_mut();
         if self.kind == CurveKind::Hopf {
             let mat = DMatrix::<Complex<f64>>::from_fn(m, m, |i, j| Complex::new(a[i * m + j], if i == j { -omega } else { 0.0 }));
@@ -449,6 +471,7 @@ where
     pub fn refresh_borders(&self, z: &[f64], p2: f64) -> bool {
         match self.null_data(z, p2) {
             Some(nd) => {
+                *self.null_cache.borrow_mut() = None;
                 let mut b = self.borders.borrow_mut();
                 b.cr = nd.vr;
                 b.ci = nd.vi;
