@@ -5,11 +5,14 @@
 //! dual-number sweeps through its residual, and one engine step with each.
 
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
-use nanoswim::analysis::{a3_homotopy, bifurcation_diagram, omega0_curve, AlphaProblem, DiagramSettings, SwimmerCurveSettings};
-use nanoswim::continuation::codim2::{CurveContinuation, CurveKind, CurveSettings, CurveStart, CurveSystem};
+#[path = "common/hopf_setup.rs"]
+mod hopf_setup;
+use hopf_setup::hopf_setup;
+use nanoswim::analysis::{a3_homotopy, omega0_curve, AlphaProblem, SwimmerCurveSettings};
+use nanoswim::continuation::codim2::{CurveContinuation, CurveKind, CurveSystem};
 use nalgebra::{DefaultAllocator, DVector, Dyn, OVector};
 use nanoswim::continuation::derivatives::linearize_sweeps;
-use nanoswim::continuation::{BifurcationKind, Continuation, ContinuationSettings, Detection, DualScalar, Problem};
+use nanoswim::continuation::{Continuation, ContinuationSettings, Detection, DualScalar, Problem};
 use nanoswim::model::{ModelVariant, Params, Swimmer};
 use std::hint::black_box;
 
@@ -49,27 +52,8 @@ fn engine_steps<P: Problem<N = Dyn>>(c: &mut Criterion, name: &str, problem: &P,
 }
 
 fn bench(c: &mut Criterion) {
-    let alpha = 0.4;
-    let sw = Swimmer::new(Params::paper_simplified(alpha, 1.0).unwrap(), ModelVariant::PaperPrinted).unwrap();
-    let d = bifurcation_diagram(&sw, &DiagramSettings::default()).unwrap();
-    let w = d.step_out.omega().unwrap();
-    let bif = d
-        .stable_helical()
-        .unwrap()
-        .branch
-        .bifurcations
-        .iter()
-        .filter(|b| b.kind == BifurcationKind::Hopf)
-        .min_by(|a, b| (a.point.omega - w).abs().total_cmp(&(b.point.omega - w).abs()))
-        .unwrap()
-        .clone();
-    let problem = AlphaProblem::new(&sw, bif.chart).unwrap();
+    let (sw, problem, start, s) = hopf_setup();
     let sys = CurveSystem::new(&problem, CurveKind::Hopf).unwrap();
-    let start = CurveStart { x: bif.raw.x, p1: bif.raw.p.ln(), p2: alpha.ln(), omega: bif.hopf.unwrap().omega };
-    let mut s = CurveSettings::default();
-    s.continuation.ds = 0.02;
-    s.continuation.ds_max = 0.02;
-    (s.continuation.p_min, s.continuation.p_max) = (0.01f64.ln(), 100f64.ln());
     let z0: DVector<f64> = sys.pack(&start.x, start.p1, start.omega);
     sys.init_borders(z0.as_slice(), start.p2);
     sys.refresh_borders(z0.as_slice(), start.p2);

@@ -22,7 +22,9 @@
 //! chord corrector and the iterator are the engine's). Its Jacobian is in
 //! closed form, `σ_z = −wᴴ (A_z) v` with `(f_x)_z v` from hyper-dual
 //! passes along the null vector `v` ([`CurveSystem`]'s
-//! [`crate::continuation::Problem::linearize`]).
+//! [`crate::continuation::Problem::linearize`]), or, where the problem
+//! gives its Jacobian in closed form ([`Problem2::jacobian2`]), from one
+//! `Dual64` pass of that Jacobian along `v` (symmetry of second derivatives).
 //!
 //! ## Codimension-two points ([`Codim2Kind`])
 //!

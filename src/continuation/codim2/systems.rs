@@ -329,7 +329,10 @@ where
     /// one (fold, BP) or two (Hopf) `HyperDual64` passes per unknown `ζ` of
     /// `(x, p1, p2)` entering `f`, instead of the nested sweeps of the
     /// default ([`crate::continuation::derivatives::linearize_sweeps`]
-    /// through the residual), with which it agrees to round-off.
+    /// through the residual), with which it agrees to round-off. Where the
+    /// problem has [`Problem2::jacobian2`], `f_x` and the columns `f_ζ` come
+    /// from it in `f64`, and all `(f_x)_ζ v` from one `Dual64` pass of it at
+    /// `x + ε v` (two for a complex `v`): `(f_x)_ζ v = d/dε [f_ζ(x + ε v)]`.
     fn closed_form(&self, z: &[f64], p2: f64) -> Option<Linearization<Dyn>>
     where
         DefaultAllocator: DimAllocator<Dyn>,
