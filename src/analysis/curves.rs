@@ -287,13 +287,14 @@ impl Problem2 for SwimmerProblem2 {
             f
         }
     }
-    /// For `alpha` and `h` (inputs of the balance's right-hand side only):
+    /// For `alpha`, `h` and the `a_3` blend `t` (inputs of the balance's
+    /// right-hand side only):
     /// the chain rule through the body balance
     /// ([`Swimmer::regular_linearization_of`] in the dual scalar, with the
     /// derivative in the input), `f_{ln omega} = omega f_omega`,
     /// `f_{ln alpha} = alpha f_alpha`, and for `per_omega`
-    /// `(f / omega)_{ln omega} = f_omega - f / omega`. `None` for the other
-    /// parameters (they enter the resistance).
+    /// `(f / omega)_{ln omega} = f_omega - f / omega`. `None` for `eta` and
+    /// the drag homotopy (they enter the resistance).
     fn jacobian2<D: DualScalar>(&self, x: &OVector<D, Const<4>>, ln_omega: D, p2: D) -> Option<(OVector<D, Const<4>>, Vec<D>)>
     where
         DefaultAllocator: Allocator<Const<4>>,
@@ -305,6 +306,7 @@ impl Problem2 for SwimmerProblem2 {
                 (FieldInputs { alpha, ..own }, FieldInput::Alpha, alpha)
             }
             CurveParam::H => (FieldInputs { h: p2, ..own }, FieldInput::H, D::one()),
+            CurveParam::A3 => (FieldInputs { a3_blend: Some(p2), ..own }, FieldInput::A3Blend, D::one()),
             _ => return None,
         };
         let omega = ln_omega.exp();

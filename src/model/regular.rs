@@ -12,6 +12,7 @@ use super::error::ModelError;
 use super::resistance::ReducedResistance;
 use super::scalar::{c, DualScalar};
 use super::swimmer::{check_finite, solve_rotational, FieldInput, FieldInputs, Swimmer};
+use super::variant::ModelVariant;
 use nalgebra::{Matrix4, Vector3, Vector4};
 
 impl Swimmer {
@@ -117,6 +118,12 @@ impl Swimmer {
             None => None,
             Some(FieldInput::Alpha) => Some(Vector4::new(z, z, z, -x[3])),
             Some(FieldInput::H) => Some(Vector4::new(z, -q[(2, 2)], q[(2, 1)], z)),
+            // g = F - R_rot (omega n, 0): d R_rot / dt is R''s w_z column (rows
+            // w_z, delta') times a_3^printed / a_3^fp - 1
+            Some(FieldInput::A3Blend) => {
+                let k = (ModelVariant::PaperPrinted.rotation_scale(x[3]) - D::one()) * omega * q[(2, 2)];
+                Some(Vector4::new(z, z, -rp[(2, 2)] * k, -rp[(3, 2)] * k))
+            }
         };
         let fq = match dg {
             None => Vector4::zeros(),

@@ -65,6 +65,9 @@ pub enum FieldInput {
     Alpha,
     /// The axial field `h` (`b_rot = (1, 0, h)`).
     H,
+    /// The `a_3` blend `t` ([`FieldInputs::a3_blend`], which must be `Some`):
+    /// it scales the `w_z` column of `R_rot` by `1 + t (a_3^printed / a_3^fp - 1)`.
+    A3Blend,
 }
 
 impl Swimmer {

@@ -679,7 +679,7 @@ fn cli_curve_a3_json() {
 /// `v` (the second derivatives `(f_x)_ζ v` of the curve systems, by the
 /// symmetry of second derivatives) against `HyperDual64` passes of the
 /// residual with `ε₁` on `ζ` and `ε₂` along `v` (the path it replaces), both
-/// to 1e-12 relative: `alpha` and `h`, with and without the `f / omega`
+/// to 1e-12 relative: `alpha`, `h` and the `a_3` blend, with and without the `f / omega`
 /// scaling, both model variants, two charts.
 #[test]
 fn swimmer_jacobian2_and_its_second_derivatives_match_dual_passes() {
@@ -694,7 +694,7 @@ fn swimmer_jacobian2_and_its_second_derivatives_match_dual_passes() {
     for variant in ModelVariant::ALL {
         let sw = swimmer(0.4, variant);
         for chart in &charts {
-            for (param, p2) in [(CurveParam::Alpha, 0.4f64.ln()), (CurveParam::H, 0.2)] {
+            for (param, p2) in [(CurveParam::Alpha, 0.4f64.ln()), (CurveParam::H, 0.2), (CurveParam::A3, 0.7)] {
                 for per_omega in [false, true] {
                     let mut pr = SwimmerProblem2::with_param(&sw, param, *chart).unwrap();
                     pr.per_omega = per_omega;
@@ -744,7 +744,7 @@ fn swimmer_jacobian2_and_its_second_derivatives_match_dual_passes() {
             }
         }
     }
-    assert_eq!(checked, 32);
+    assert_eq!(checked, 48);
     // parameters that enter the resistance have no closed form here
     let sw = Swimmer::new(Params::slender(0.4, 1.0, 1.0, 0.0).unwrap(), ModelVariant::PaperPrinted).unwrap();
     let eta = SwimmerProblem2::with_param(&sw, CurveParam::Eta, ExpChart::planar()).unwrap();
