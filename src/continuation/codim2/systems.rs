@@ -8,7 +8,7 @@ use super::dense::{bordered_left, bordered_left_complex, bordered_sigma, bordere
 use super::problem2::Problem2;
 use nalgebra::allocator::Allocator;
 use nalgebra::{DMatrix, DVector, DefaultAllocator, Dim, Dyn, OVector};
-use num_dual::HyperDual64;
+use num_dual::{Dual64, HyperDual64};
 use std::cell::RefCell;
 
 /// Which codimension-one point a curve is made of.
@@ -82,6 +82,19 @@ pub struct CurveSystem<'a, P: Problem2> {
     sym: Vec<usize>,
     anti: Vec<usize>,
     borders: RefCell<Borders>,
+    /// The (unnormalised) null vectors `(v, w)` of the last closed-form
+    /// Jacobian of a Hopf system, with its point `(z, p2)`: the engine's last
+    /// Jacobian of a step is at the accepted point, where the driver then
+    /// refreshes the borders from the same vectors.
+    null_cache: RefCell<Option<NullCache>>,
+}
+
+/// See [`CurveSystem`]'s `null_cache`.
+#[derive(Clone, Debug)]
+struct NullCache {
+    z: Vec<f64>,
+    p2: f64,
+    raw: (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>),
 }
 
 /// Null vectors and test value of the bordered block at a point (in `f64`).
@@ -113,7 +126,7 @@ where
         }
         let all: Vec<usize> = (0..n).collect();
         let m = n;
-        Ok(CurveSystem { problem, kind, sym: all.clone(), anti: all, borders: RefCell::new(Borders::generic(m)) })
+        Ok(CurveSystem { problem, kind, sym: all.clone(), anti: all, borders: RefCell::new(Borders::generic(m)), null_cache: RefCell::new(None) })
     }
 
     /// Branch-point system of a problem with a symmetry that acts diagonally
@@ -137,7 +150,7 @@ where
             return Err(ContinuationError::InvalidSettings { field: "sym/anti", reason: "both must be non-empty".into() });
         }
         let m = anti.len();
-        Ok(CurveSystem { problem, kind: CurveKind::SymmetricBranchPoint, sym, anti, borders: RefCell::new(Borders::generic(m)) })
+        Ok(CurveSystem { problem, kind: CurveKind::SymmetricBranchPoint, sym, anti, borders: RefCell::new(Borders::generic(m)), null_cache: RefCell::new(None) })
     }
 
     /// The curve kind.
@@ -211,10 +224,41 @@ where
         a
     }
 
+    /// `f` and `f_x` (row-major `n × n`) at a (dual) point: from the
+    /// problem's [`Problem2::jacobian2`] where it has one (then also its
+    /// whole `J = [f_x | f_{p1} | f_{p2}]`), `n` nested-dual passes of the
+    /// residual otherwise.
+    #[allow(clippy::type_complexity)]
+    fn field_jacobian<D: DualScalar>(&self, x: &OVector<D, P::N>, p1: D, p2: D) -> (OVector<D, P::N>, Vec<D>, Option<Vec<D>>) {
+        match self.problem.jacobian2(x, p1, p2) {
+            Some((f, j)) => {
+                let n = self.n();
+                let fx = (0..n).flat_map(|i| j[i * (n + 2)..i * (n + 2) + n].iter().copied()).collect();
+                (f, fx, Some(j))
+            }
+            None => {
+                let (f, fx) = value_and_jacobian(self.problem, x, p1, p2);
+                (f, fx, None)
+            }
+        }
+    }
+
+    /// `d/dε J(x + ε v, p1, p2)` (row-major `n × (n + 2)`, `J` of
+    /// [`Problem2::jacobian2`]): the columns `(f_x)_ζ v`, one `Dual64` pass;
+    /// `None` if the problem has no `jacobian2`.
+    fn jacobian_along(&self, x: &OVector<f64, P::N>, p1: f64, p2: f64, v: &[f64]) -> Option<Vec<f64>> {
+        let mut xd: OVector<Dual64, P::N> = x.map(Dual64::from_re);
+        for (xi, &vi) in xd.iter_mut().zip(v) {
+            xi.eps = vi;
+        }
+        let (_, j) = self.problem.jacobian2(&xd, Dual64::from_re(p1), Dual64::from_re(p2))?;
+        Some(j.iter().map(|d| d.eps).collect())
+    }
+
     /// `G(z, p2)` in any dual scalar; `None` where the bordered matrix is singular.
     fn augmented<D: DualScalar>(&self, z: &[D], p2: D) -> Option<Vec<D>> {
         let (x, p1, omega) = self.unpack(z);
-        let (f, jac) = value_and_jacobian(self.problem, &x, p1, p2);
+        let (f, jac, _) = self.field_jacobian(&x, p1, p2);
         let a = self.block(&jac);
         let m = self.anti.len();
         let b = self.borders.borrow();
@@ -238,16 +282,23 @@ where
 
     /// Right and left null vectors of the bordered block at `z` (`f64`).
     pub(crate) fn null_data(&self, z: &[f64], p2: f64) -> Option<NullData> {
-        let (x, p1, omega) = self.unpack(z);
-        let (_, jac) = value_and_jacobian(self.problem, &x, p1, p2);
-        let a = self.block(&jac);
-        let m = self.anti.len();
-        let b = self.borders.borrow();
-        let omega = if self.kind == CurveKind::Hopf { omega } else { 0.0 };
-        // right: [[A − iω, b], [cᴴ, 0]] (v, σ) = (0, 1)
-        let (vr, vi, _, _) = bordered_sigma_complex(&a, omega, &b.br, &b.bi, &b.cr, &b.ci, m)?;
-        // left: [[A − iω, b], [cᴴ, 0]]ᴴ (w, σ') = (0, 1)
-        let (wr, wi) = bordered_left_complex(&a, omega, &b.br, &b.bi, &b.cr, &b.ci, m)?;
+        let cached = self.null_cache.borrow().as_ref().filter(|c| c.p2 == p2 && c.z.as_slice() == z).map(|c| c.raw.clone());
+        let (vr, vi, wr, wi) = match cached {
+            Some(raw) => raw,
+            None => {
+                let (x, p1, omega) = self.unpack(z);
+                let (_, jac, _) = self.field_jacobian(&x, p1, p2);
+                let a = self.block(&jac);
+                let m = self.anti.len();
+                let b = self.borders.borrow();
+                let omega = if self.kind == CurveKind::Hopf { omega } else { 0.0 };
+                // right: [[A − iω, b], [cᴴ, 0]] (v, σ) = (0, 1)
+                let (vr, vi, _, _) = bordered_sigma_complex(&a, omega, &b.br, &b.bi, &b.cr, &b.ci, m)?;
+                // left: [[A − iω, b], [cᴴ, 0]]ᴴ (w, σ') = (0, 1)
+                let (wr, wi) = bordered_left_complex(&a, omega, &b.br, &b.bi, &b.cr, &b.ci, m)?;
+                (vr, vi, wr, wi)
+            }
+        };
         let unit = |re: Vec<f64>, im: Vec<f64>| {
             let s = re.iter().chain(im.iter()).map(|a| a * a).sum::<f64>().sqrt();
             (re.iter().map(|a| a / s).collect::<Vec<_>>(), im.iter().map(|a| a / s).collect::<Vec<_>>())
@@ -278,7 +329,10 @@ where
     /// one (fold, BP) or two (Hopf) `HyperDual64` passes per unknown `ζ` of
     /// `(x, p1, p2)` entering `f`, instead of the nested sweeps of the
     /// default ([`crate::continuation::derivatives::linearize_sweeps`]
-    /// through the residual), with which it agrees to round-off.
+    /// through the residual), with which it agrees to round-off. Where the
+    /// problem has [`Problem2::jacobian2`], `f_x` and the columns `f_ζ` come
+    /// from it in `f64`, and all `(f_x)_ζ v` from one `Dual64` pass of it at
+    /// `x + ε v` (two for a complex `v`): `(f_x)_ζ v = d/dε [f_ζ(x + ε v)]`.
     fn closed_form(&self, z: &[f64], p2: f64) -> Option<Linearization<Dyn>>
     where
         DefaultAllocator: DimAllocator<Dyn>,
@@ -287,13 +341,14 @@ where
         let len = self.len();
         let hopf = self.kind == CurveKind::Hopf;
         let (x, p1, omega) = self.unpack::<f64>(z);
-        let (f, jac) = value_and_jacobian(self.problem, &x, p1, p2);
+        let (f, jac, full) = self.field_jacobian(&x, p1, p2);
         let a = self.block(&jac);
         let m = self.anti.len();
         let b = self.borders.borrow();
         let (vr, vi, sr, si, wr, wi) = if hopf {
             let (vr, vi, sr, si) = bordered_sigma_complex(&a, omega, &b.br, &b.bi, &b.cr, &b.ci, m)?;
             let (wr, wi) = bordered_left_complex(&a, omega, &b.br, &b.bi, &b.cr, &b.ci, m)?;
+            *self.null_cache.borrow_mut() = Some(NullCache { z: z.to_vec(), p2, raw: (vr.clone(), vi.clone(), wr.clone(), wi.clone()) });
             (vr, vi, sr, si, wr, wi)
         } else {
             let (v, s) = bordered_sigma(&a, &b.br, &b.cr, m)?;
@@ -327,9 +382,30 @@ where
         // the unknowns entering f: the state coordinates of z, p1; then p2
         let dirs: Vec<(Sweep, Option<usize>)> =
             rows.iter().enumerate().map(|(k, &i)| (Sweep::X(i), Some(k))).chain([(Sweep::P1, Some(p1_col)), (Sweep::P2, None)]).collect();
+        // with the problem's closed-form J: (f_x)_ζ v for all ζ from one
+        // Dual64 pass of J along v (two for a complex v)
+        let along = full.and_then(|j| {
+            let kr = self.jacobian_along(&x, p1, p2, &vr_full)?;
+            let ki = if hopf { self.jacobian_along(&x, p1, p2, &vi_full)? } else { vec![0.0; n * (n + 2)] };
+            Some((j, kr, ki))
+        });
         for (d, col) in dirs {
-            let (fd, bvr) = hyper_sweep(self.problem, &x, p1, p2, d, &vr_full);
-            let bvi = if hopf { hyper_sweep(self.problem, &x, p1, p2, d, &vi_full).1 } else { vec![0.0; n] };
+            let (fd, bvr, bvi) = match &along {
+                Some((j, kr, ki)) => {
+                    let c = match d {
+                        Sweep::X(i) => i,
+                        Sweep::P1 => n,
+                        Sweep::P2 => n + 1,
+                    };
+                    let pick = |m: &[f64]| (0..n).map(|i| m[i * (n + 2) + c]).collect::<Vec<f64>>();
+                    (pick(j), pick(kr), pick(ki))
+                }
+                None => {
+                    let (fd, bvr) = hyper_sweep(self.problem, &x, p1, p2, d, &vr_full);
+                    let bvi = if hopf { hyper_sweep(self.problem, &x, p1, p2, d, &vi_full).1 } else { vec![0.0; n] };
+                    (fd, bvr, bvi)
+                }
+            };
             let (s_re, s_im) = minus_wh(&bvr, &bvi);
             let mut column: Vec<f64> = rows.iter().map(|&i| fd[i]).collect();
             column.push(s_re);
@@ -365,9 +441,10 @@ where
     pub fn init_borders(&self, z: &[f64], p2: f64) -> bool {
         use nalgebra::{Complex, DMatrix};
         let (x, p1, omega) = self.unpack(z);
-        let (_, jac) = value_and_jacobian(self.problem, &x, p1, p2);
+        let (_, jac, _) = self.field_jacobian(&x, p1, p2);
         let a = self.block(&jac);
         let m = self.anti.len();
+        *self.null_cache.borrow_mut() = None;
         let mut b = self.borders.borrow_mut();
         if self.kind == CurveKind::Hopf {
             let mat = DMatrix::<Complex<f64>>::from_fn(m, m, |i, j| Complex::new(a[i * m + j], if i == j { -omega } else { 0.0 }));
@@ -397,6 +474,7 @@ where
     pub fn refresh_borders(&self, z: &[f64], p2: f64) -> bool {
         match self.null_data(z, p2) {
             Some(nd) => {
+                *self.null_cache.borrow_mut() = None;
                 let mut b = self.borders.borrow_mut();
                 b.cr = nd.vr;
                 b.ci = nd.vi;
