@@ -238,6 +238,115 @@ fn pitchfork_branch_points_solve_their_defining_system() {
     }
 }
 
+// ---- branch switching --------------------------------------------------------
+
+/// The first branch point of [`Pitchfork1`] on the trivial branch (sparse path).
+fn first_pitchfork(pr: &Pitchfork1) -> Bifurcation<Dyn> {
+    let s = ContinuationSettings { ds: 1.0, ds_max: 4.0, p_min: -1.0, p_max: 0.5 * (pr.mu(1) + pr.mu(2)), max_steps: 200, ..Default::default() };
+    let branch = SparseContinuation::new(pr, &DVector::zeros(pr.n), 0.0, s, SparseSettings::default()).unwrap().run();
+    let bp = branch.bifurcations.iter().find(|b| b.kind == BifurcationKind::BranchPoint).expect("a branch point").clone();
+    assert!(bp.located && (bp.p - pr.mu(1)).abs() <= 1e-10 * pr.mu(1));
+    bp
+}
+
+/// The discrete first eigenvector `φ_i = sin(π i h)` of the Dirichlet second
+/// difference.
+fn phi1(n: usize) -> DVector<f64> {
+    let h = 1.0 / (n + 1) as f64;
+    DVector::from_fn(n, |i, _| (std::f64::consts::PI * (i + 1) as f64 * h).sin())
+}
+
+/// Switching at the first pitchfork `λ = μ₁` of `u'' + λu − u³ = 0`
+/// (n = 400) gives the nontrivial branch `u = aφ + w`, `w ⊥ φ`, whose
+/// amplitude follows the bifurcation law derived by Lyapunov–Schmidt on the
+/// discrete system: projecting `(L + λ)u = u³` on `φ` gives
+/// `(λ − μ₁) a |φ|² = a³ Σφ⁴ + 3a² Σφ³w + …`, and the complement gives
+/// `w = a³ (L + μ₁)⁻¹ Qφ³ + O(a⁵)`. On the grid `sin³ = (3 sin − sin 3·)/4`
+/// pointwise, so `Qφ³ = −φ₃/4` (`φ₃` the third discrete eigenvector, `|φ₃| = |φ|`) and
+///
+/// ```text
+/// λ − μ₁ = c a² + d a⁴ + O(a⁶),  c = Σφ⁴/Σφ² = 3/4,  d = −3 / (16 (μ₃ − μ₁)).
+/// ```
+#[test]
+fn sparse_switch_at_the_first_pitchfork_follows_the_bifurcation_law() {
+    let pr = Pitchfork1 { n: 400 };
+    let bp = first_pitchfork(&pr);
+    let phi = phi1(pr.n);
+    // c from the discrete eigenvector, against the closed-form discrete sums
+    let c = phi.iter().map(|v| v.powi(4)).sum::<f64>() / phi.norm_squared();
+    assert!((c - 0.75).abs() <= 1e-14, "c = {c}");
+    let d = -3.0 / (16.0 * (pr.mu(3) - pr.mu(1)));
+    // the crossing tangent is the discrete eigenvector (the trivial branch's is (0, 1))
+    let (tx, tp) = crossing_tangent_sparse(&pr, &bp).unwrap();
+    assert!((tx.dot(&phi).abs() / (tx.norm() * phi.norm()) - 1.0).abs() <= 1e-12);
+    assert!(tp.abs() <= 1e-10, "tau_p = {tp}");
+    let s = ContinuationSettings { ds: 0.02, ds_max: 0.05, p_min: -1.0, p_max: pr.mu(1) + 0.2, max_steps: 40, ..Default::default() };
+    let sp = SparseSettings::default();
+    let plus = switch_branch_sparse(&pr, &bp, &s, &sp, Side::Positive).unwrap();
+    let minus = switch_branch_sparse(&pr, &bp, &s, &sp, Side::Negative).unwrap();
+    // the u -> -u symmetry maps one side onto the other
+    assert!((&plus.x + &minus.x).amax() <= 1e-10 * plus.x.amax());
+    assert!((plus.p - minus.p).abs() <= 1e-12 * plus.p);
+    // nothing between the branch point and the start (the new branch is
+    // stable next to a supercritical pitchfork)
+    assert!(plus.bifurcations.is_empty() && plus.warnings.is_empty(), "{:?}", plus.bifurcations);
+    let amp = |u: &DVector<f64>| u.dot(&phi) / phi.norm_squared();
+    assert!(amp(&plus.x) > 0.0 && plus.p > bp.p);
+    let run = SparseContinuation::from_start(&pr, &plus, s, sp).unwrap();
+    let mut checked = 0;
+    for pt in run {
+        let pt = pt.unwrap();
+        let a = amp(&pt.x);
+        let r = (pt.p - pr.mu(1)) / (a * a);
+        let law = c + d * a * a;
+        // next order a⁴ far below 5 % of the a² term for a < 0.6; rounding of λ − μ₁
+        let tol = 0.05 * d.abs() * a * a + 1e-13 * pr.mu(1) / (a * a);
+        assert!((r - law).abs() <= tol, "a = {a}: (λ − μ₁)/a² = {r}, law {law}, off by {:.3e} (tol {tol:.1e})", r - law);
+        assert_eq!(pt.stability.as_ref().unwrap().n_unstable, 0, "a = {a}");
+        assert!(pt.bifurcations.is_empty());
+        checked += 1;
+    }
+    assert!(checked >= 10, "{checked} points");
+}
+
+/// The sparse switch (null vectors from bordered sparse LUs) against the
+/// dense one (SVDs) on the pitchfork problem at n = 30: the same branch
+/// point into both, and each path from its own located branch point.
+#[test]
+fn sparse_and_dense_branch_switches_agree() {
+    let pr = Pitchfork1 { n: 30 };
+    let s = ContinuationSettings { ds: 0.05, ds_max: 0.1, p_min: -1.0, p_max: 0.5 * (pr.mu(1) + pr.mu(2)), max_steps: 200, ..Default::default() };
+    let bp_sparse = first_pitchfork(&pr);
+    let dense = Continuation::new(&pr, &DVector::zeros(pr.n), 0.0, ContinuationSettings { ds: 1.0, ds_max: 4.0, ..s.clone() }).unwrap().run();
+    let bp_dense = dense.bifurcations.iter().find(|b| b.kind == BifurcationKind::BranchPoint).expect("a dense branch point").clone();
+    let sp = SparseSettings::default();
+    // the crossing tangents: SVD kernel against the bordered-LU null vectors
+    let (dx, dp) = crossing_tangent(&pr, &bp_sparse).unwrap();
+    let (sx, spp) = crossing_tangent_sparse(&pr, &bp_sparse).unwrap();
+    assert!((&dx - &sx).amax() <= 1e-10 && (dp - spp).abs() <= 1e-10, "{} {}", (&dx - &sx).amax(), dp - spp);
+    let close = |a: &StartPoint<Dyn>, b: &StartPoint<Dyn>, tol: f64| {
+        let sc = a.x.amax();
+        assert!((&a.x - &b.x).amax() <= tol * sc, "x off by {:.3e} (scale {sc})", (&a.x - &b.x).amax());
+        assert!((a.p - b.p).abs() <= tol * a.p.abs(), "p {} vs {}", a.p, b.p);
+        assert!((&a.tangent_x - &b.tangent_x).amax() <= 1e3 * tol && (a.tangent_p - b.tangent_p).abs() <= 1e3 * tol);
+        assert_eq!(a.bifurcations.len(), b.bifurcations.len());
+    };
+    for side in [Side::Positive, Side::Negative] {
+        let d = switch_branch(&pr, &bp_sparse, &s, side).unwrap();
+        let sw = switch_branch_sparse(&pr, &bp_sparse, &s, &sp, side).unwrap();
+        close(&d, &sw, 1e-10);
+        // each path from its own branch point: apart by the dense bracket's
+        // error (the start depends smoothly on the branch point)
+        let d = switch_branch(&pr, &bp_dense, &s, side).unwrap();
+        let gap = (bp_dense.p - bp_sparse.p).abs() / bp_sparse.p + (&bp_dense.x - &bp_sparse.x).amax();
+        close(&d, &sw, 1e-10 + 100.0 * gap);
+    }
+    // not a branch point: a typed error
+    let mut fold = bp_sparse.clone();
+    fold.kind = BifurcationKind::Fold;
+    assert!(matches!(switch_branch_sparse(&pr, &fold, &s, &sp, Side::Positive), Err(ContinuationError::BranchSwitchFailed { .. })));
+}
+
 // ---- agreement with the dense engine ---------------------------------------
 
 fn fixed_steps(p_max: f64, ds: f64) -> ContinuationSettings {

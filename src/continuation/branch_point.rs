@@ -146,6 +146,28 @@ where
 /// vector, so that no symmetry of the problem hides the null direction).
 const START_ITERATIONS: usize = 2;
 
+/// Unit right and left null vectors `(k, ψ)` of a (nearly) singular `f_x`
+/// with a one-dimensional kernel: [`START_ITERATIONS`] bordered inverse
+/// iterations `[[f_x, ψ], [kᵀ, 0]] (k', ·) = (0, 1)` (and the transpose for
+/// `ψ'`) from a fixed pseudo-random vector. The solver keeps the last
+/// factorisation, with the borders before the last update.
+pub(crate) fn null_vectors_with<N: StateDim, B: BorderedSolver<N>>(solver: &mut B, lin: &B::Lin, nd: N) -> Result<(OVector<f64, N>, OVector<f64, N>)>
+where
+    DefaultAllocator: DimAllocator<N>,
+{
+    let zero = OVector::<f64, N>::zeros_generic(nd, U1);
+    let mut k = unit(&uniform_vector(nd, 0x9E37_79B9_7F4A_7C15))?;
+    let mut b = k.clone();
+    for _ in 0..START_ITERATIONS {
+        solver.factor(lin, &b, &k, 0.0, (&k, 0.0), "bordered f_x at a branch point")?;
+        let (v, _) = solver.solve(&zero, 1.0)?;
+        let (wl, _) = solver.solve_transpose(&zero, 1.0)?;
+        k = unit(&v)?;
+        b = unit(&wl)?;
+    }
+    Ok((k, b))
+}
+
 /// Newton on the minimally augmented branch point system from `(x0, p0)`,
 /// with `t0 = (t_x, t_p)` a tangent of the continued branch there (it lies
 /// in the kernel of `[f_x, f_p]` at the branch point). The null vectors of
@@ -167,7 +189,6 @@ where
     DefaultAllocator: DimAllocator<P::N>,
 {
     let (nd, _) = x0.shape_generic();
-    let zero = OVector::<f64, P::N>::zeros_generic(nd, U1);
     let mut x = x0.clone();
     let mut p = p0;
     let mut beta = 0.0;
@@ -176,15 +197,7 @@ where
     if !B::is_finite(&lin0) {
         return Err(ContinuationError::NonFinite { context: "residual or Jacobian at a branch point" });
     }
-    let mut k = unit(&uniform_vector(nd, 0x9E37_79B9_7F4A_7C15))?;
-    let mut b = k.clone();
-    for _ in 0..START_ITERATIONS {
-        solver.factor(&lin0, &b, &k, 0.0, (&k, 0.0), "bordered f_x at a branch point")?;
-        let (v, _) = solver.solve(&zero, 1.0)?;
-        let (wl, _) = solver.solve_transpose(&zero, 1.0)?;
-        k = unit(&v)?;
-        b = unit(&wl)?;
-    }
+    let (mut k, mut b) = null_vectors_with(solver, &lin0, nd)?;
     let mut c = orthonormal((&k, 0.0), t0)?;
     let mut record = super::fold::NewtonRecord::new();
     let max_iter = 5 * s.newton_max_iter;

@@ -8,7 +8,9 @@ use super::error::{ContinuationError, Result};
 use super::linalg::Weights;
 use super::newton::{correct_arclength, tangent};
 use super::point::{Bifurcation, BifurcationKind, Point};
-use super::problem::{DimAllocator, Problem};
+use super::branch_point::null_vectors_with;
+use super::problem::{DimAllocator, Problem, StateDim};
+use super::solver::BorderedSolver;
 use super::stability::stability_for;
 use nalgebra::Dim;
 use super::settings::ContinuationSettings;
@@ -108,6 +110,20 @@ where
     let a11 = a((&u1, u1p), (&u1, u1p));
     let a12 = a((&u1, u1p), (&u2, u2p));
     let a22 = a((&u2, u2p), (&u2, u2p));
+    let t_old = DVector::from_iterator(n + 1, bp.tangent_x.iter().copied().chain(std::iter::once(bp.tangent_p)));
+    let tau = abe_root([a11, a12, a22], &phi1, &phi2, &t_old)?;
+    Ok(to_o(&tau))
+}
+
+/// The root of the algebraic bifurcation equation
+/// `a₁₁ α² + 2 a₁₂ α β + a₂₂ β² = 0` on the kernel basis `φ₁, φ₂` (vectors
+/// `(x, p)` of length `n + 1`) less aligned with the continued branch's
+/// tangent `t_old`: `τ = α φ₁ + β φ₂`, Euclidean unit length, oriented so that
+/// its component of largest magnitude is positive. With the
+/// eigen-decomposition `[[a₁₁, a₁₂], [a₁₂, a₂₂]] = R diag(μ₁, μ₂) Rᵀ`,
+/// `μ₁ μ₂ < 0`, the two roots are `(α, β) = R (√|μ₂|, ±√|μ₁|)`.
+pub(crate) fn abe_root(a: [f64; 3], phi1: &DVector<f64>, phi2: &DVector<f64>, t_old: &DVector<f64>) -> Result<DVector<f64>> {
+    let [a11, a12, a22] = a;
     if !(a11.is_finite() && a12.is_finite() && a22.is_finite()) {
         return Err(ContinuationError::NonFinite { context: "second derivatives at the branch point" });
     }
@@ -128,12 +144,11 @@ where
     for sgn in [1.0, -1.0] {
         let alpha = c * y1 - s * sgn * y2;
         let beta = s * y1 + c * sgn * y2;
-        let tau = &phi1 * alpha + &phi2 * beta;
+        let tau = phi1 * alpha + phi2 * beta;
         let nrm = tau.norm();
         cands.push(tau / nrm);
     }
-    let t_old = DVector::from_iterator(n + 1, bp.tangent_x.iter().copied().chain(std::iter::once(bp.tangent_p)));
-    let t_old = &t_old / t_old.norm();
+    let t_old = t_old / t_old.norm();
     let mut tau = if cands[0].dot(&t_old).abs() <= cands[1].dot(&t_old).abs() {
         cands.swap_remove(0)
     } else {
@@ -143,7 +158,159 @@ where
     if tau[imax] < 0.0 {
         tau = -tau;
     }
-    Ok(to_o(&tau))
+    Ok(tau)
+}
+
+/// [`crossing_tangent`] with any [`BorderedSolver`] and no SVD: the null
+/// vectors `k` of `f_x` and `ψ` of `f_xᵀ` by bordered inverse iteration
+/// ([`null_vectors_with`]), the kernel of `[f_x, f_p]` spanned by `(k, 0)` and
+/// `(v, 1)` with `[[f_x, ψ], [kᵀ, 0]] (v, μ) = (−f_p, 0)` (orthonormalised), and
+/// the algebraic bifurcation equation with `a_ij = ψᵀ F_zz(φ_i, φ_j)` from
+/// [`BorderedSolver::contracted_hessian`] ([`abe_root`]). Only solves with
+/// bordered `f_x`: no `n × n` dense matrix with the sparse solver.
+pub(crate) fn crossing_tangent_with<P: Problem, B: BorderedSolver<P::N>>(solver: &mut B, problem: &P, bp: &Bifurcation<P::N>) -> Result<(OVector<f64, P::N>, f64)>
+where
+    DefaultAllocator: DimAllocator<P::N>,
+{
+    let (nd, _) = bp.x.shape_generic();
+    let n = nd.value();
+    let lin = solver.linearize(problem, &bp.x, bp.p);
+    if !B::is_finite(&lin) {
+        return Err(ContinuationError::NonFinite { context: "Jacobian at the branch point" });
+    }
+    let (k, psi) = null_vectors_with(solver, &lin, nd)?;
+    let (v, _) = solver.solve(&-B::fp(&lin), 0.0)?;
+    let ext = |x: &OVector<f64, P::N>, p: f64| DVector::from_iterator(n + 1, x.iter().copied().chain(std::iter::once(p)));
+    let split = |z: &DVector<f64>| (OVector::<f64, P::N>::from_iterator_generic(nd, U1, z.iter().take(n).copied()), z[n]);
+    let phi1 = ext(&k, 0.0);
+    let phi2 = ext(&v, 1.0);
+    let phi2 = &phi2 - &phi1 * phi1.dot(&phi2);
+    let nrm = phi2.norm();
+    if !(nrm.is_finite() && nrm > 0.0) {
+        return Err(fail("kernel of [f_x f_p] not two-dimensional"));
+    }
+    let phi2 = phi2 / nrm;
+    let (u1, u1p) = split(&phi1);
+    let (u2, u2p) = split(&phi2);
+    let (h1x, h1p) = solver.contracted_hessian(problem, &bp.x, bp.p, &psi, (&u1, u1p));
+    let (h2x, h2p) = solver.contracted_hessian(problem, &bp.x, bp.p, &psi, (&u2, u2p));
+    let a11 = h1x.dot(&u1) + h1p * u1p;
+    let a12 = 0.5 * (h1x.dot(&u2) + h1p * u2p + h2x.dot(&u1) + h2p * u1p);
+    let a22 = h2x.dot(&u2) + h2p * u2p;
+    let tau = abe_root([a11, a12, a22], &phi1, &phi2, &ext(&bp.tangent_x, bp.tangent_p))?;
+    Ok(split(&tau))
+}
+
+/// The crossing tangent scaled to `‖τ‖_w = 1` with the sign of `side`, and
+/// the acceptance limits of [`switch_branch`]'s first point.
+pub(crate) struct Crossing<N: StateDim>
+where
+    DefaultAllocator: DimAllocator<N>,
+{
+    pub tx: OVector<f64, N>,
+    pub tp: f64,
+    /// Largest angle between the secant `z − z_bp` and `τ`.
+    pub max_secant: f64,
+    /// Smallest cosine between the new tangent and `τ`.
+    pub cos_turn: f64,
+}
+
+/// Check that `bp` is a branch point with a tangent and orient the crossing
+/// tangent `(tx, tp)` (Euclidean unit, from [`abe_root`]) for `side`.
+pub(crate) fn crossing<N: StateDim>(bp: &Bifurcation<N>, (tx, tp): (OVector<f64, N>, f64), side: Side, w: &Weights<N>, settings: &ContinuationSettings) -> Result<Crossing<N>>
+where
+    DefaultAllocator: DimAllocator<N>,
+{
+    let sg = if side == Side::Positive { 1.0 } else { -1.0 };
+    let nrm = w.norm(&tx, tp);
+    let (tx, tp) = (tx * (sg / nrm), tp * sg / nrm);
+    let onrm = w.norm(&bp.tangent_x, bp.tangent_p);
+    if !(onrm.is_finite() && onrm > 0.0) {
+        return Err(fail("the branch point carries no tangent of the continued branch"));
+    }
+    let (ox, op) = (&bp.tangent_x / onrm, bp.tangent_p / onrm);
+    let cross_angle = w.dot(&tx, tp, &ox, op).abs().min(1.0).acos();
+    if cross_angle < 1e-6 {
+        return Err(fail("the crossing tangent is the continued branch's tangent"));
+    }
+    Ok(Crossing { tx, tp, max_secant: settings.max_angle.min(0.5 * cross_angle), cos_turn: settings.max_angle.cos() })
+}
+
+/// The first point on the crossing branch: `at(Δs)` corrects on the
+/// hyperplane through `z_bp + Δs τ` (and gives the point's `(x, p)` and
+/// tangent through `view`), starting at `Δs = ds` and halving on a failed
+/// correction or a point off the crossing branch (the tests of
+/// [`switch_branch`]). Returns the accepted point and its `Δs`.
+pub(crate) fn first_point<N: StateDim, T>(
+    bp: &Bifurcation<N>,
+    cr: &Crossing<N>,
+    settings: &ContinuationSettings,
+    w: &Weights<N>,
+    mut at: impl FnMut(f64) -> Result<T>,
+    view: impl Fn(&T) -> (&OVector<f64, N>, f64, &OVector<f64, N>, f64),
+) -> Result<(T, f64)>
+where
+    DefaultAllocator: DimAllocator<N>,
+{
+    let mut ds = settings.ds;
+    let mut last_reason = String::from("no step tried");
+    loop {
+        if ds < settings.ds_min {
+            return Err(fail(&format!("no verified start on the crossing branch down to ds_min ({last_reason})")));
+        }
+        let t = match at(ds) {
+            Ok(v) => v,
+            Err(
+                e @ (ContinuationError::NewtonFailed { .. }
+                | ContinuationError::NonFinite { .. }
+                | ContinuationError::SingularJacobian { .. }),
+            ) => {
+                last_reason = e.to_string();
+                ds *= 0.5;
+                continue;
+            }
+            Err(e) => return Err(e),
+        };
+        let (x, p, ttx, ttp) = view(&t);
+        let (sx, sp) = (x - &bp.x, p - bp.p);
+        let sn = w.norm(&sx, sp);
+        let secant_angle = if sn > 0.0 { (w.dot(&sx, sp, &cr.tx, cr.tp) / sn).clamp(-1.0, 1.0).acos() } else { 0.0 };
+        let turn = w.dot(ttx, ttp, &cr.tx, cr.tp);
+        if !(secant_angle <= cr.max_secant && turn >= cr.cos_turn) {
+            last_reason = format!("secant at {secant_angle:.3} rad from the crossing tangent, tangent cosine {turn:.3}");
+            ds *= 0.5;
+            continue;
+        }
+        return Ok((t, ds));
+    }
+}
+
+/// [`ContinuationError::BranchSwitchFailed`] unless `bp` is a branch point.
+pub(crate) fn check_branch_point<N: StateDim>(bp: &Bifurcation<N>) -> Result<()>
+where
+    DefaultAllocator: DimAllocator<N>,
+{
+    if bp.kind != BifurcationKind::BranchPoint {
+        return Err(fail("the bifurcation is not a branch point"));
+    }
+    Ok(())
+}
+
+/// The warning when no point next to the branch point could be computed
+/// to monitor the stretch to a start at `Δs = ds`.
+pub(crate) fn unverified_start(ds: f64, e: &ContinuationError) -> super::detection::BranchWarning {
+    super::detection::BranchWarning::UnverifiedInterval {
+        step: 0,
+        arclength: -ds,
+        width: ds,
+        reason: format!("no point on the crossing branch next to the branch point: {e}"),
+    }
+}
+
+/// The arclength from the branch point where the monitoring of the stretch
+/// to a start at `Δs = ds` begins.
+pub(crate) fn monitor_from(ds: f64, settings: &ContinuationSettings) -> f64 {
+    (1e-4 * ds).max(settings.ds_min).min(0.5 * ds)
 }
 
 /// Switch onto the branch crossing at the branch point `bp`.
@@ -174,103 +341,52 @@ where
     DefaultAllocator: DimAllocator<P::N>,
 {
     settings.validate()?;
-    if bp.kind != BifurcationKind::BranchPoint {
-        return Err(fail("the bifurcation is not a branch point"));
-    }
+    check_branch_point(bp)?;
     let nd = problem.dim();
     let w = Weights::new(problem.state_weights(), nd, settings.theta)?;
-    let (tx, tp) = crossing_tangent(problem, bp)?;
-    let sg = if side == Side::Positive { 1.0 } else { -1.0 };
-    let nrm = w.norm(&tx, tp);
-    let (tx, tp) = (tx * (sg / nrm), tp * sg / nrm);
-    let onrm = w.norm(&bp.tangent_x, bp.tangent_p);
-    if !(onrm.is_finite() && onrm > 0.0) {
-        return Err(fail("the branch point carries no tangent of the continued branch"));
-    }
-    let (ox, op) = (&bp.tangent_x / onrm, bp.tangent_p / onrm);
-    let cross_angle = w.dot(&tx, tp, &ox, op).abs().min(1.0).acos();
-    if cross_angle < 1e-6 {
-        return Err(fail("the crossing tangent is the continued branch's tangent"));
-    }
-    let max_secant = settings.max_angle.min(0.5 * cross_angle);
-    let cos_turn = settings.max_angle.cos();
+    let cr = crossing(bp, crossing_tangent(problem, bp)?, side, &w, settings)?;
+    let (tx, tp) = (&cr.tx, cr.tp);
     // The corrected point at arclength σ on the crossing branch, with its tangent.
     let at = |sigma: f64| -> Result<(super::newton::Corrected<P::N>, super::newton::TangentInfo<P::N>)> {
-        let xp = &bp.x + &tx * sigma;
+        let xp = &bp.x + tx * sigma;
         let pp = bp.p + tp * sigma;
-        let c = correct_arclength(problem, &xp, pp, &tx, tp, settings, &w)?;
-        let t = tangent(&c.lin, &tx, tp, &w)?;
+        let c = correct_arclength(problem, &xp, pp, tx, tp, settings, &w)?;
+        let t = tangent(&c.lin, tx, tp, &w)?;
         Ok((c, t))
     };
-    let mut ds = settings.ds;
-    let mut last_reason = String::from("no step tried");
-    loop {
-        if ds < settings.ds_min {
-            return Err(fail(&format!("no verified start on the crossing branch down to ds_min ({last_reason})")));
-        }
-        let (c, t) = match at(ds) {
-            Ok(v) => v,
-            Err(
-                e @ (ContinuationError::NewtonFailed { .. }
-                | ContinuationError::NonFinite { .. }
-                | ContinuationError::SingularJacobian { .. }),
-            ) => {
-                last_reason = e.to_string();
-                ds *= 0.5;
-                continue;
-            }
-            Err(e) => return Err(e),
-        };
-        let (sx, sp) = (&c.x - &bp.x, c.p - bp.p);
-        let sn = w.norm(&sx, sp);
-        let secant_angle = if sn > 0.0 { (w.dot(&sx, sp, &tx, tp) / sn).clamp(-1.0, 1.0).acos() } else { 0.0 };
-        let turn = w.dot(&t.tx, t.tp, &tx, tp);
-        if !(secant_angle <= max_secant && turn >= cos_turn) {
-            last_reason = format!("secant at {secant_angle:.3} rad from the crossing tangent, tangent cosine {turn:.3}");
-            ds *= 0.5;
-            continue;
-        }
-        // Monitor the stretch from (just past) the branch point to the start.
-        let sigma0 = (1e-4 * ds).max(settings.ds_min).min(0.5 * ds);
-        let (bifurcations, warnings) = match at(sigma0) {
-            Ok((c0, t0)) => {
-                let point = |c: super::newton::Corrected<P::N>, t: super::newton::TangentInfo<P::N>, arclength: f64, step_ds: f64| -> Result<Point<P::N>> {
-                    let stab = if settings.detect.stability { Some(stability_for(&c.lin.fx, settings)?) } else { None };
-                    Ok(Point {
-                        x: c.x,
-                        p: c.p,
-                        tangent_x: t.tx,
-                        tangent_p: t.tp,
-                        arclength,
-                        step: 0,
-                        ds: step_ds,
-                        newton_iterations: c.iterations,
-                        bp_test: t.det_sign,
-                        stability: stab,
-                        bifurcations: Vec::new(),
-                        warnings: Vec::new(),
-                    })
-                };
-                let first = point(c0, t0, sigma0 - ds, 0.0)?;
-                let start = point(c.clone(), t.clone(), 0.0, ds - sigma0)?;
-                let (mut b, wn) = detect_between(problem, settings, &w, &first, &start)?;
-                for x in &mut b {
-                    x.step = 0;
-                }
-                (b, wn)
-            }
-            Err(e) => (
-                Vec::new(),
-                vec![super::detection::BranchWarning::UnverifiedInterval {
+    let ((c, t), ds) = first_point(bp, &cr, settings, &w, &at, |(c, t)| (&c.x, c.p, &t.tx, t.tp))?;
+    // Monitor the stretch from (just past) the branch point to the start.
+    let sigma0 = monitor_from(ds, settings);
+    let (bifurcations, warnings) = match at(sigma0) {
+        Ok((c0, t0)) => {
+            let point = |c: super::newton::Corrected<P::N>, t: super::newton::TangentInfo<P::N>, arclength: f64, step_ds: f64| -> Result<Point<P::N>> {
+                let stab = if settings.detect.stability { Some(stability_for(&c.lin.fx, settings)?) } else { None };
+                Ok(Point {
+                    x: c.x,
+                    p: c.p,
+                    tangent_x: t.tx,
+                    tangent_p: t.tp,
+                    arclength,
                     step: 0,
-                    arclength: -ds,
-                    width: ds,
-                    reason: format!("no point on the crossing branch next to the branch point: {e}"),
-                }],
-            ),
-        };
-        return Ok(StartPoint { x: c.x, p: c.p, tangent_x: t.tx, tangent_p: t.tp, bifurcations, warnings });
-    }
+                    ds: step_ds,
+                    newton_iterations: c.iterations,
+                    bp_test: t.det_sign,
+                    stability: stab,
+                    bifurcations: Vec::new(),
+                    warnings: Vec::new(),
+                })
+            };
+            let first = point(c0, t0, sigma0 - ds, 0.0)?;
+            let start = point(c.clone(), t.clone(), 0.0, ds - sigma0)?;
+            let (mut b, wn) = detect_between(problem, settings, &w, &first, &start)?;
+            for x in &mut b {
+                x.step = 0;
+            }
+            (b, wn)
+        }
+        Err(e) => (Vec::new(), vec![unverified_start(ds, &e)]),
+    };
+    Ok(StartPoint { x: c.x, p: c.p, tangent_x: t.tx, tangent_p: t.tp, bifurcations, warnings })
 }
 
 /// Switch onto the branch crossing at `bp` on the side whose start point

@@ -333,17 +333,9 @@ impl<'a, P: SparseProblem> SparseContinuation<'a, P> {
     }
 
     fn work(problem: &P, x: &DVector<f64>, p: f64) -> Result<Work<'a, P>> {
-        let pattern = match problem.jacobian_pattern() {
-            Some(pt) => {
-                if pt.n() != x.nrows() {
-                    return Err(ContinuationError::DimensionMismatch { expected: x.nrows(), got: pt.n() });
-                }
-                pt
-            }
-            None => SparsityPattern::detect(problem, x, p)?,
-        };
-        let shifted = ShiftedLu::new(&pattern)?;
-        Ok(Work { solver: Backend::Lu(SparseSolver::new(pattern)?), shifted: Some(shifted), warm: Warm::default(), complex: None })
+        let solver = SparseSolver::for_problem(problem, x, p)?;
+        let shifted = ShiftedLu::new(&solver.pattern)?;
+        Ok(Work { solver: Backend::Lu(solver), shifted: Some(shifted), warm: Warm::default(), complex: None })
     }
 
     fn empty(problem: &'a P, settings: ContinuationSettings, sparse: SparseSettings, weights: Weights<Dyn>, work: Work<'a, P>) -> Self {

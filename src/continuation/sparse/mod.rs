@@ -26,6 +26,10 @@
 //!   eigenvalues to the tracked disc ([`Spectrum::certified`]). When the count
 //!   changes between two points both are recomputed with twice as many
 //!   eigenvalues.
+//! * **Branch switching** ([`switch_branch_sparse`]): at a located branch
+//!   point, the crossing branch's tangent from the algebraic bifurcation
+//!   equation on the null vectors of the bordered sparse LU (no SVD), and
+//!   the dense engine's verified, monitored first point.
 //! * **Matrix-free products**: [`jacobian_vector_product`] gives `f_x v + f_p v_p`
 //!   from one dual sweep.
 //! * **Matrix-free mode** ([`SparseContinuation::matrix_free`]): no Jacobian
@@ -88,10 +92,12 @@ mod hopf;
 mod lu;
 mod pattern;
 mod solver;
+mod switching;
 
 pub use driver::SparseContinuation;
 pub use eigen::Spectrum;
 pub use gmres::{gmres, GmresOutcome, GmresSettings, IdentityPreconditioner, Preconditioner, SparseLuPreconditioner};
+pub use switching::{crossing_tangent_sparse, switch_branch_sparse};
 pub use pattern::{jacobian_vector_product, linearize_coloured, Colouring, SparseLinearization, SparsityPattern};
 
 use super::error::{ContinuationError, Result};

@@ -25,6 +25,21 @@ impl SparseSolver {
         Ok(SparseSolver { pattern, colouring, bordered, rhs })
     }
 
+    /// The solver on the problem's declared pattern, or on the pattern
+    /// detected at `(x, p)` ([`SparsityPattern::detect`]).
+    pub(crate) fn for_problem<P: super::SparseProblem>(problem: &P, x: &DVector<f64>, p: f64) -> Result<Self> {
+        let pattern = match problem.jacobian_pattern() {
+            Some(pt) => {
+                if pt.n() != x.nrows() {
+                    return Err(crate::continuation::error::ContinuationError::DimensionMismatch { expected: x.nrows(), got: pt.n() });
+                }
+                pt
+            }
+            None => SparsityPattern::detect(problem, x, p)?,
+        };
+        Self::new(pattern)
+    }
+
     /// The bordered LU of the last [`BorderedSolver::factor`].
     pub(crate) fn bordered(&self) -> &BorderedLu {
         &self.bordered
