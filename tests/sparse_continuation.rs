@@ -293,7 +293,7 @@ fn sparse_switch_at_the_first_pitchfork_follows_the_bifurcation_law() {
     let amp = |u: &DVector<f64>| u.dot(&phi) / phi.norm_squared();
     assert!(amp(&plus.x) > 0.0 && plus.p > bp.p);
     let run = SparseContinuation::from_start(&pr, &plus, s, sp).unwrap();
-    let mut checked = 0;
+    let (mut checked, mut worst) = (0, 0.0f64);
     for pt in run {
         let pt = pt.unwrap();
         let a = amp(&pt.x);
@@ -302,11 +302,13 @@ fn sparse_switch_at_the_first_pitchfork_follows_the_bifurcation_law() {
         // next order a⁴ far below 5 % of the a² term for a < 0.6; rounding of λ − μ₁
         let tol = 0.05 * d.abs() * a * a + 1e-13 * pr.mu(1) / (a * a);
         assert!((r - law).abs() <= tol, "a = {a}: (λ − μ₁)/a² = {r}, law {law}, off by {:.3e} (tol {tol:.1e})", r - law);
+        worst = worst.max((r - law).abs() / (d.abs() * a * a));
         assert_eq!(pt.stability.as_ref().unwrap().n_unstable, 0, "a = {a}");
         assert!(pt.bifurcations.is_empty());
         checked += 1;
     }
     assert!(checked >= 10, "{checked} points");
+    eprintln!("pitchfork law: {checked} points, largest |r − (c + d a²)| = {worst:.2e} |d| a²");
 }
 
 /// The sparse switch (null vectors from bordered sparse LUs) against the
@@ -335,11 +337,13 @@ fn sparse_and_dense_branch_switches_agree() {
         let d = switch_branch(&pr, &bp_sparse, &s, side).unwrap();
         let sw = switch_branch_sparse(&pr, &bp_sparse, &s, &sp, side).unwrap();
         close(&d, &sw, 1e-10);
+        eprintln!("{side:?}: same branch point, dense vs sparse start: x {:.2e}, p {:.2e}", (&d.x - &sw.x).amax(), (d.p - sw.p).abs());
         // each path from its own branch point: apart by the dense bracket's
         // error (the start depends smoothly on the branch point)
         let d = switch_branch(&pr, &bp_dense, &s, side).unwrap();
         let gap = (bp_dense.p - bp_sparse.p).abs() / bp_sparse.p + (&bp_dense.x - &bp_sparse.x).amax();
         close(&d, &sw, 1e-10 + 100.0 * gap);
+        eprintln!("{side:?}: own branch points (gap {gap:.2e}): x {:.2e}, p {:.2e}", (&d.x - &sw.x).amax(), (d.p - sw.p).abs());
     }
     // not a branch point: a typed error
     let mut fold = bp_sparse.clone();
