@@ -282,7 +282,13 @@ fn sparse_switch_at_the_first_pitchfork_follows_the_bifurcation_law() {
     assert!(tp.abs() <= 1e-10, "tau_p = {tp}");
     let s = ContinuationSettings { ds: 0.02, ds_max: 0.05, p_min: -1.0, p_max: pr.mu(1) + 0.2, max_steps: 40, ..Default::default() };
     let sp = SparseSettings::default();
+    TRACK.with(|t| t.set(true));
     let plus = switch_branch_sparse(&pr, &bp, &s, &sp, Side::Positive).unwrap();
+    TRACK.with(|t| t.set(false));
+    // no n × n dense matrix in the switch (n² f64 = 1.28 MB here; the
+    // largest blocks are the Krylov basis of the monitored step and LU factors)
+    let largest = LARGEST.with(|m| m.replace(0));
+    assert!(largest < pr.n * pr.n * 8 / 4, "largest allocation {largest} bytes");
     let minus = switch_branch_sparse(&pr, &bp, &s, &sp, Side::Negative).unwrap();
     // the u -> -u symmetry maps one side onto the other
     assert!((&plus.x + &minus.x).amax() <= 1e-10 * plus.x.amax());
@@ -299,8 +305,9 @@ fn sparse_switch_at_the_first_pitchfork_follows_the_bifurcation_law() {
         let a = amp(&pt.x);
         let r = (pt.p - pr.mu(1)) / (a * a);
         let law = c + d * a * a;
-        // next order a⁴ far below 5 % of the a² term for a < 0.6; rounding of λ − μ₁
-        let tol = 0.05 * d.abs() * a * a + 1e-13 * pr.mu(1) / (a * a);
+        // the next order (a⁴ in r) below 1 % of the a² term for a ≤ 0.6; rounding of λ − μ₁
+        assert!(a <= 0.6, "a = {a}");
+        let tol = 0.01 * d.abs() * a * a + 1e-13 * pr.mu(1) / (a * a);
         assert!((r - law).abs() <= tol, "a = {a}: (λ − μ₁)/a² = {r}, law {law}, off by {:.3e} (tol {tol:.1e})", r - law);
         worst = worst.max((r - law).abs() / (d.abs() * a * a));
         assert_eq!(pt.stability.as_ref().unwrap().n_unstable, 0, "a = {a}");
@@ -308,7 +315,7 @@ fn sparse_switch_at_the_first_pitchfork_follows_the_bifurcation_law() {
         checked += 1;
     }
     assert!(checked >= 10, "{checked} points");
-    eprintln!("pitchfork law: {checked} points, largest |r − (c + d a²)| = {worst:.2e} |d| a²");
+    eprintln!("pitchfork law: {checked} points, largest |r − (c + d a²)| = {worst:.2e} |d| a²; largest allocation of the switch {largest} bytes");
 }
 
 /// The sparse switch (null vectors from bordered sparse LUs) against the

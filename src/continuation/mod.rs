@@ -37,6 +37,7 @@
 //! a [`BranchWarning`] is recorded if that fails) ([`detection`]). Hopf points
 //! are located by Newton on their defining system ([`locate_hopf`]) and carry
 //! `ω` and the first Lyapunov coefficient ([`first_lyapunov_coefficient`]);
+//! folds, once bracketed, by Newton on the minimally augmented fold system;
 //! at branch points [`switch_branch`] solves the algebraic bifurcation
 //! equation, verifies that it left the continued branch and starts the
 //! crossing branch ([`switch_branch_where`] picks the side by a criterion
