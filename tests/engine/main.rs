@@ -12,4 +12,5 @@ mod continuation_errors;
 mod continuation_robustness;
 mod continuation_steps;
 mod continuation_textbook;
+mod cycle_fold;
 mod periodic_textbook;

@@ -79,10 +79,12 @@
 mod collocation;
 mod condensed;
 mod floquet;
+mod fold_curve;
 mod settings;
 
 pub use collocation::Orbit;
 pub use floquet::Multipliers;
+pub use fold_curve::{continue_cycle_fold, cycle_fold_start_near_generalized_hopf, CollocationSystem, CycleFoldCurve, CycleFoldPoint};
 pub use settings::{CycleDetection, OrbitSettings};
 
 use super::derivatives::{linearize, second_derivative};
