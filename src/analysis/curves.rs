@@ -461,7 +461,7 @@ fn convert(p: &CurvePoint<Const<4>>, problem: &SwimmerProblem2, kind: &'static s
     SwimmerCurvePoint { value: problem.param.from_p2(p.p2), omega, delta: p.x[3], kind, imag, l1: p.l1 }
 }
 
-fn stop_reason(stop: &CurveStop) -> Option<String> {
+pub(crate) fn stop_reason(stop: &CurveStop) -> Option<String> {
     match stop {
         CurveStop::P2Bound => None,
         CurveStop::P1Bound => Some("omega left its range".into()),

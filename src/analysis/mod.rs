@@ -13,6 +13,7 @@ pub mod asynchronous;
 pub mod branch;
 pub mod conic;
 pub mod curves;
+pub mod cycle_fold;
 pub mod diagram;
 pub mod error;
 pub mod helical;
@@ -23,6 +24,7 @@ pub mod problem;
 
 pub use asynchronous::{asynchronous_motion, AsynchronousMotion, AsynchronousSettings, MotionKind, SampledMeans};
 pub use branch::{continue_branch, start_from_guess, SwimmerBifurcation, SwimmerBranch, SwimmerPoint};
+pub use cycle_fold::{cycle_fold_curve, first_cycle_fold, CycleFoldPointSw, CycleFoldSettings, SwimmerCycleFoldCurve};
 pub use curves::{conic_fold_curves, generalized_hopf_points, omega0_curve, physical_step_out_curve, step_out_curve, AlphaProblem, CurveParam, PhysicalCurve, PhysicalParam, SwimmerProblem2, SwimmerCurve, SwimmerCurvePoint, SwimmerCurveSettings, SwimmerSpecialPoint};
 pub use conic::{conic_closed_form_at, conic_diagram, point_twin, ConicDiagram, ConicFamily, ConicRoot, ConicSettings, StabilityChange};
 pub use diagram::{bifurcation_diagram, first_loss_of_stability, step_out_search, Diagram, DiagramSettings, HelicalBranch, SearchReason, StepOut};

@@ -17,6 +17,7 @@
 //! rotating frame), the Floquet multipliers and the stability.
 
 use super::diagram::{bifurcation_diagram, DiagramSettings, StepOut};
+use super::branch::SwimmerBifurcation;
 use super::error::AnalysisError;
 use super::problem::{SlipProblem, SwimmerProblem};
 use crate::continuation::periodic::{floquet_multipliers, CycleBifurcation, Multipliers, Orbit, OrbitContinuation, OrbitPoint, OrbitSettings, OrbitStopReason};
@@ -200,6 +201,16 @@ pub struct HopfOrbitFamily {
 /// Errors: [`AnalysisError::InvalidSettings`] if the step-out is not a
 /// Hopf point; engine and model errors otherwise.
 pub fn hopf_orbit_family(sw: &Swimmer, omega_max: f64, amplitude: f64, settings: OrbitSettings) -> Result<HopfOrbitFamily, AnalysisError> {
+    let (bif, hopf) = step_out_hopf(sw, omega_max)?;
+    let problem = SwimmerProblem::new(*sw, bif.chart);
+    let branch = OrbitContinuation::from_hopf_bifurcation(&problem, &bif.raw, amplitude, settings)?.run();
+    let orbits = summarize_points(sw, &OrbitChart::Exp(bif.chart), &branch.points)?;
+    Ok(HopfOrbitFamily { omega_s: bif.raw.p, hopf, orbits, bifurcations: branch.bifurcations, stop: branch.stop_reason })
+}
+
+/// The Hopf step-out of `sw`'s stable helical branch (found by
+/// [`bifurcation_diagram`] up to `omega_max`) and its Hopf data.
+pub(crate) fn step_out_hopf(sw: &Swimmer, omega_max: f64) -> Result<(SwimmerBifurcation, HopfInfo), AnalysisError> {
     let d = bifurcation_diagram(sw, &DiagramSettings { omega_max, ..DiagramSettings::default() })?;
     let StepOut::Hopf { omega: omega_s, .. } = d.step_out else {
         return Err(AnalysisError::InvalidSettings { field: "swimmer", reason: "the step-out is not a Hopf point" });
@@ -213,8 +224,5 @@ pub fn hopf_orbit_family(sw: &Swimmer, omega_max: f64, amplitude: f64, settings:
         .min_by(|a, b| (a.raw.p - omega_s).abs().total_cmp(&(b.raw.p - omega_s).abs()))
         .ok_or(AnalysisError::InvalidSettings { field: "swimmer", reason: "the stable helical branch has no Hopf point" })?;
     let hopf = bif.hopf.ok_or(AnalysisError::InvalidSettings { field: "swimmer", reason: "Hopf point without data" })?;
-    let problem = SwimmerProblem::new(*sw, bif.chart);
-    let branch = OrbitContinuation::from_hopf_bifurcation(&problem, &bif.raw, amplitude, settings)?.run();
-    let orbits = summarize_points(sw, &OrbitChart::Exp(bif.chart), &branch.points)?;
-    Ok(HopfOrbitFamily { omega_s: bif.raw.p, hopf, orbits, bifurcations: branch.bifurcations, stop: branch.stop_reason })
+    Ok((bif.clone(), hopf))
 }

@@ -9,6 +9,7 @@ mod analysis_asynchronous;
 mod analysis_conic;
 mod analysis_families;
 mod analysis_curves;
+mod analysis_cycle_fold;
 mod analysis_orbit;
 mod analysis_swimmer;
 mod analysis_trust;
