@@ -54,8 +54,9 @@ impl Problem2 for Bt {
     }
 }
 
-/// Bautin normal form z' = (mu + i) z + l z |z|^2 - z |z|^4 in real coordinates; p1 = mu, p2 = l.
-struct Bautin;
+/// Bautin normal form z' = (mu + i) z + l z |z|^2 - z |z|^4 in real coordinates; p1 = mu, p2 = l
+/// (in polar form r' = mu r + l r^3 - r^5, theta' = 1).
+pub(crate) struct Bautin;
 impl Problem2 for Bautin {
     type N = Const<2>;
     fn dim(&self) -> Const<2> {

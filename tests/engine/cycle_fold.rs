@@ -1,32 +1,15 @@
 //! Curves of folds of cycles (LPC) in two parameters against the Bautin
 //! normal form's closed form.
 
-use nalgebra::{allocator::Allocator, Const, DefaultAllocator, OVector, Vector2};
-use nanoswim::continuation::codim2::{continue_curve, Codim2Kind, CurveKind, CurveSettings, CurveStart, CurveStop, Freeze, Problem2};
+use super::codim2_normal_forms::Bautin;
+use nalgebra::Vector2;
+use nanoswim::continuation::codim2::{continue_curve, Codim2Kind, CurveKind, CurveSettings, CurveStart, CurveStop, Freeze};
 use nanoswim::continuation::periodic::{continue_cycle_fold, cycle_fold_start_near_generalized_hopf, CycleBifurcationKind, CycleFoldCurve, OrbitContinuation, OrbitSettings};
-use nanoswim::continuation::{first_lyapunov_coefficient, Direction, DualScalar};
+use nanoswim::continuation::first_lyapunov_coefficient;
 use std::f64::consts::PI;
 
-/// Bautin normal form in polar form r' = mu r + l r^3 - r^5, theta' = omega,
-/// written in Cartesian coordinates; p1 = mu, p2 = l.
-struct Bautin {
-    omega: f64,
-}
-impl Problem2 for Bautin {
-    type N = Const<2>;
-    fn dim(&self) -> Const<2> {
-        Const::<2>
-    }
-    fn residual2<D: DualScalar>(&self, x: &OVector<D, Const<2>>, mu: D, l: D) -> OVector<D, Const<2>>
-    where
-        DefaultAllocator: Allocator<Const<2>>,
-    {
-        let r2 = x[0] * x[0] + x[1] * x[1];
-        let g = mu + l * r2 - r2 * r2;
-        let w = D::from(self.omega);
-        Vector2::new(x[0] * g - x[1] * w, x[1] * g + x[0] * w)
-    }
-}
+/// Frequency of [`Bautin`]: theta' = 1.
+const OMEGA: f64 = 1.0;
 
 fn curve_settings(l_min: f64, l_max: f64) -> CurveSettings {
     let mut s = CurveSettings::default();
@@ -40,7 +23,7 @@ fn curve_settings(l_min: f64, l_max: f64) -> CurveSettings {
 
 /// Every point against the closed form of the LPC curve: mu = -l^2/4,
 /// r^2 = l/2 on the whole orbit, period 2 pi / omega. Returns the range of l.
-fn check_against_closed_form(pb: &Bautin, curve: &CycleFoldCurve) -> (f64, f64) {
+fn check_against_closed_form(curve: &CycleFoldCurve) -> (f64, f64) {
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
     for pt in curve.points.iter().chain(&curve.at) {
         let l = pt.p2;
@@ -50,7 +33,7 @@ fn check_against_closed_form(pb: &Bautin, curve: &CycleFoldCurve) -> (f64, f64) 
         assert!(l > 0.0, "the LPC curve lies at l > 0: {l}");
         // scale of mu on the curve: l^2/4
         assert!((mu + 0.25 * l * l).abs() <= 1e-8 * (0.25 * l * l), "l {l}: mu {mu} vs {}", -0.25 * l * l);
-        let period = 2.0 * PI / pb.omega;
+        let period = 2.0 * PI / OMEGA;
         assert!((pt.orbit.period - period).abs() <= 1e-8 * period, "l {l}: T {} vs {period}", pt.orbit.period);
         for j in 0..=pt.orbit.ntst {
             let x = pt.orbit.eval(pt.orbit.mesh[j]);
@@ -63,19 +46,19 @@ fn check_against_closed_form(pb: &Bautin, curve: &CycleFoldCurve) -> (f64, f64) 
 
 #[test]
 fn bautin_cycle_fold_curve_from_a_located_fold_of_cycles() {
-    let pb = Bautin { omega: 1.5 };
+    let pb = Bautin;
     let l0 = 1.0;
     let frozen = Freeze::first(&pb, l0);
-    let l1 = first_lyapunov_coefficient(&frozen, &Vector2::zeros(), 0.0, pb.omega).unwrap();
+    let l1 = first_lyapunov_coefficient(&frozen, &Vector2::zeros(), 0.0, OMEGA).unwrap();
     let settings = OrbitSettings { ntst: 20, ncol: 4, max_steps: 80, p_max: 0.5, ds: 0.02, ds_max: 0.1, ..Default::default() };
-    let branch = OrbitContinuation::from_hopf(&frozen, &Vector2::zeros(), 0.0, pb.omega, Some(l1), 1e-3, settings).unwrap().run();
+    let branch = OrbitContinuation::from_hopf(&frozen, &Vector2::zeros(), 0.0, OMEGA, Some(l1), 1e-3, settings).unwrap().run();
     let fold = branch.bifurcations.iter().find(|b| b.kind == CycleBifurcationKind::Fold && b.located).expect("fold of cycles");
     let mut s = curve_settings(0.2, 2.0);
     s.at_p2 = vec![0.5, 1.5];
     let curve = continue_cycle_fold(&pb, &fold.orbit, l0, &s, true).unwrap();
     assert_eq!(curve.stop, CurveStop::P2Bound, "{:?}", curve.stop);
     assert_eq!(curve.stop_backward, Some(CurveStop::P2Bound));
-    let (lo, hi) = check_against_closed_form(&pb, &curve);
+    let (lo, hi) = check_against_closed_form(&curve);
     assert!(lo < 0.2 && hi > 2.0, "l range [{lo}, {hi}]");
     let at: Vec<f64> = curve.at.iter().map(|p| p.p2).collect();
     assert_eq!(at.len(), 2, "{at:?}");
@@ -84,13 +67,13 @@ fn bautin_cycle_fold_curve_from_a_located_fold_of_cycles() {
 
 #[test]
 fn bautin_cycle_fold_curve_emanates_from_the_generalized_hopf_point() {
-    let pb = Bautin { omega: 1.5 };
+    let pb = Bautin;
     // the Hopf curve mu = 0 from l = -1 through the generalised Hopf point
     let mut hs = CurveSettings::default();
     hs.continuation.p_min = -2.0;
     hs.continuation.p_max = 1.0;
     hs.continuation.ds_max = 0.05;
-    let start = CurveStart { x: Vector2::new(0.0, 0.0), p1: 0.0, p2: -1.0, omega: pb.omega };
+    let start = CurveStart { x: Vector2::new(0.0, 0.0), p1: 0.0, p2: -1.0, omega: OMEGA };
     let hopf = continue_curve(&pb, CurveKind::Hopf, &start, &hs, false).unwrap();
     let gh = hopf.special.iter().find(|c| c.kind == Codim2Kind::GeneralizedHopf).expect("GH point");
     assert!(gh.point.p2.abs() < 1e-10 && gh.point.p1.abs() < 1e-12);
@@ -100,7 +83,7 @@ fn bautin_cycle_fold_curve_emanates_from_the_generalized_hopf_point() {
     let mut s = curve_settings(0.002, 1.0);
     s.continuation.ds = 0.005;
     let curve = continue_cycle_fold(&pb, &orbit, l_start, &s, true).unwrap();
-    let (lo, hi) = check_against_closed_form(&pb, &curve);
+    let (lo, hi) = check_against_closed_form(&curve);
     assert!(lo < 0.002 && hi > 1.0, "l range [{lo}, {hi}] ({:?}, {:?})", curve.stop_backward, curve.stop);
     // towards the GH point (0, 0) the curve leaves mu = 0 tangentially: mu/l -> 0
     let first = &curve.points[0];
