@@ -1,11 +1,12 @@
 //! Curves of folds of cycles (LPC) in two parameters against the Bautin
-//! normal form's closed form.
+//! normal form's closed form, and on a skewed Bautin field against the
+//! one-parameter engine's folds of cycles.
 
 use super::codim2_normal_forms::Bautin;
-use nalgebra::Vector2;
-use nanoswim::continuation::codim2::{continue_curve, Codim2Kind, CurveKind, CurveSettings, CurveStart, CurveStop, Freeze};
+use nalgebra::{allocator::Allocator, Const, DefaultAllocator, OVector, Vector2};
+use nanoswim::continuation::codim2::{continue_curve, Codim2Kind, CurveKind, CurveSettings, CurveStart, CurveStop, Freeze, Problem2};
 use nanoswim::continuation::periodic::{continue_cycle_fold, cycle_fold_start_near_generalized_hopf, CycleBifurcationKind, CycleFoldCurve, OrbitContinuation, OrbitSettings};
-use nanoswim::continuation::first_lyapunov_coefficient;
+use nanoswim::continuation::{first_lyapunov_coefficient, DualScalar};
 use std::f64::consts::PI;
 
 /// Frequency of [`Bautin`]: theta' = 1.
@@ -88,4 +89,50 @@ fn bautin_cycle_fold_curve_emanates_from_the_generalized_hopf_point() {
     // towards the GH point (0, 0) the curve leaves mu = 0 tangentially: mu/l -> 0
     let first = &curve.points[0];
     assert!(first.p2 < 0.002 && (first.orbit.p / first.p2).abs() < 1e-3, "{} {}", first.p2, first.orbit.p);
+}
+
+/// The Bautin field plus a quadratic term `c x^2` in the first equation:
+/// no rotational symmetry, orbits that are not circles, no closed form.
+struct SkewBautin {
+    c: f64,
+}
+impl Problem2 for SkewBautin {
+    type N = Const<2>;
+    fn dim(&self) -> Const<2> {
+        Const::<2>
+    }
+    fn residual2<D: DualScalar>(&self, x: &OVector<D, Const<2>>, mu: D, l: D) -> OVector<D, Const<2>>
+    where
+        DefaultAllocator: Allocator<Const<2>>,
+    {
+        let f = Bautin.residual2(x, mu, l);
+        Vector2::new(f[0] + x[0] * x[0] * D::from(self.c), f[1])
+    }
+}
+
+/// The first located fold of cycles of the family from the Hopf point at the origin (`mu = 0`) at `l`.
+fn family_fold(pb: &SkewBautin, l: f64) -> nanoswim::continuation::periodic::Orbit {
+    let frozen = Freeze::first(pb, l);
+    let l1 = first_lyapunov_coefficient(&frozen, &Vector2::zeros(), 0.0, OMEGA).unwrap();
+    let settings = OrbitSettings { ntst: 20, ncol: 4, max_steps: 120, p_min: -1.0, p_max: 0.5, ds: 0.01, ds_max: 0.05, ..Default::default() };
+    let branch = OrbitContinuation::from_hopf(&frozen, &Vector2::zeros(), 0.0, OMEGA, Some(l1), 1e-3, settings).unwrap().run();
+    branch.bifurcations.iter().find(|b| b.kind == CycleBifurcationKind::Fold && b.located).expect("fold of cycles").orbit.clone()
+}
+
+#[test]
+fn skew_bautin_cycle_fold_curve_matches_the_one_parameter_folds() {
+    let pb = SkewBautin { c: 0.3 };
+    let start = family_fold(&pb, 1.0);
+    let mut s = curve_settings(0.5, 1.6);
+    s.at_p2 = vec![0.6, 1.5];
+    let curve = continue_cycle_fold(&pb, &start, 1.0, &s, true).unwrap();
+    assert_eq!(curve.at.len(), 2, "{:?}", curve.at.iter().map(|p| p.p2).collect::<Vec<_>>());
+    for pt in &curve.at {
+        // an independent computation: the one-parameter family at that l, its own start, steps and mesh
+        let fold = family_fold(&pb, pt.p2);
+        assert!((pt.orbit.p - fold.p).abs() <= 1e-7 * fold.p.abs(), "l {}: mu {} vs {}", pt.p2, pt.orbit.p, fold.p);
+        assert!((pt.orbit.period - fold.period).abs() <= 1e-7 * fold.period, "l {}: T {} vs {}", pt.p2, pt.orbit.period, fold.period);
+        // not the symmetric curve: the quadratic term moves it off mu = -l^2/4
+        assert!((pt.orbit.p + 0.25 * pt.p2 * pt.p2).abs() > 1e-4 * pt.p2 * pt.p2, "l {}: mu {}", pt.p2, pt.orbit.p);
+    }
 }
