@@ -38,7 +38,7 @@ pub struct CycleFoldSettings {
     pub amplitude: f64,
     /// Highest `omega` searched for the Hopf step-out at the start `alpha`.
     pub omega_max: f64,
-    /// Step control of the curve in `ln alpha` (`ds`, `ds_max`, `max_steps`; the bounds are set from `from`, `to`).
+    /// Step control of the curve in `ln alpha` (`ds`, `ds_max`, `max_steps` per sense, default 100; the bounds are set from `from`, `to`).
     pub continuation: ContinuationSettings,
 }
 
@@ -46,7 +46,7 @@ impl CycleFoldSettings {
     /// The range `[from, to]` with NTST = 10, NCOL = 4 meshes and the default steps.
     pub fn new(from: f64, to: f64) -> Self {
         let orbit = OrbitSettings { ntst: 10, ncol: 4, max_steps: 400, ds: 1e-3, ds_max: 0.05, p_min: 0.0, p_max: 1e4, ..Default::default() };
-        let continuation = ContinuationSettings { ds: 0.01, ds_max: 0.05, ds_min: 1e-9, max_steps: 400, ..ContinuationSettings::within(0.0, 1.0) };
+        let continuation = ContinuationSettings { ds: 0.01, ds_max: 0.05, ds_min: 1e-9, max_steps: 100, ..ContinuationSettings::within(0.0, 1.0) };
         CycleFoldSettings { from, to, at: Vec::new(), orbit, amplitude: 1e-3, omega_max: 1000.0, continuation }
     }
 

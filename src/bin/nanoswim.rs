@@ -279,6 +279,8 @@ enum CurveWhat {
     Omega0,
     /// The step-out (Hopf or fold) of the stable helical branch.
     StepOut,
+    /// The fold of cycles of the orbits born at a hard (subcritical) Hopf step-out (--param alpha only).
+    CycleFold,
 }
 
 /// The vertical axis of `nanoswim map`.
@@ -565,6 +567,7 @@ fn curve_compute(a: &CurveArgs) -> Result<Vec<CurveOut>, Failure> {
     Ok(match (a.what, param) {
         (CurveWhat::Omega0, CurveParam::H) => conic_fold_curves(&sw, &ConicSettings::default(), &s).map_err(err)?.into_iter().map(|c| CurveOut { curve: c, f_hz: None }).collect(),
         (CurveWhat::Omega0, _) => plain(omega0_curve(&sw, &s).map_err(err)?),
+        (CurveWhat::CycleFold, _) => return Err("cycle-fold: --param alpha only".to_string().into()),
         (CurveWhat::StepOut, _) => {
             let middle = if param == CurveParam::H { 0.5 * (a.from + a.to) } else { (a.from * a.to).sqrt() };
             let given = if param == CurveParam::Alpha { a.alpha.or(a.start) } else { a.start };
@@ -608,10 +611,53 @@ fn curve_plot(a: &CurveArgs, curves: &[CurveOut], dir: &std::path::Path) -> Resu
     Ok(())
 }
 
+/// `nanoswim curve cycle-fold --param alpha`: the fold-of-cycles curve
+/// started at `--alpha` (default: the geometric mean of the range).
+fn run_cycle_fold(a: &CurveArgs) -> Result<(), Failure> {
+    use nanoswim::analysis::{cycle_fold_curve, CycleFoldSettings};
+    if a.param != "alpha" {
+        return Err(format!("--param {}: cycle-fold curves are continued in alpha", a.param).into());
+    }
+    let start = a.alpha.or(a.start).unwrap_or((a.from * a.to).sqrt());
+    let p = Params::slender(start, 1.0, a.eta, a.h).map_err(|e| format!("invalid parameters: {e}"))?;
+    let sw = Swimmer::new(p, a.model).map_err(|e| format!("invalid parameters: {e}"))?;
+    let mut s = CycleFoldSettings::new(a.from, a.to);
+    s.at = a.at.clone();
+    let c = cycle_fold_curve(&sw, start, &s).map_err(|e| format!("cycle-fold: {e}"))?;
+    let pt = |p: &nanoswim::analysis::CycleFoldPointSw| {
+        serde_json::json!({ "value": p.alpha, "omega": p.omega, "period": p.period, "delta_min": p.delta_range.0, "delta_max": p.delta_range.1, "type": "cycle-fold" })
+    };
+    if let Some(path) = &a.csv {
+        let mut t = String::from("value,omega,period,delta_min,delta_max\n");
+        for p in &c.points {
+            t.push_str(&format!("{},{},{},{},{}\n", p.alpha, p.omega, p.period, p.delta_range.0, p.delta_range.1));
+        }
+        write_out(path, &t)?;
+    }
+    if a.json {
+        let o = serde_json::json!({
+            "kind": "cycle-fold",
+            "param": "alpha",
+            "model": a.model.name(),
+            "eta": a.eta,
+            "h": a.h,
+            "start": { "value": c.start_alpha, "omega": c.start_omega, "omega_s": c.omega_s },
+            "points": c.points.iter().map(pt).collect::<Vec<_>>(),
+            "at": c.at.iter().map(pt).collect::<Vec<_>>(),
+            "end_reasons": [c.search_limit.0, c.search_limit.1],
+        });
+        println!("{o}");
+    }
+    Ok(())
+}
+
 fn run_curve(a: CurveArgs) -> Result<(), Failure> {
     curve_check_range(&a)?;
     if !(a.json || a.csv.is_some()) {
         return Err(Failure::from(String::from("give --json or --csv FILE")));
+    }
+    if a.what == CurveWhat::CycleFold {
+        return run_cycle_fold(&a);
     }
     let curves = curve_compute(&a)?;
     if let Some(dir) = &a.out {

@@ -45,3 +45,26 @@ fn printed_model_cycle_fold_curve_from_the_lower_generalized_hopf_point() {
     eprintln!("{line}");
     quoted(&line);
 }
+
+use crate::common::cli;
+
+#[test]
+fn cli_curve_cycle_fold_json() {
+    let args = ["curve", "cycle-fold", "--param", "alpha", "--from", "0.22", "--to", "0.2341", "--alpha", "0.2318", "--at", "0.2273", "--model", "paper-printed", "--json"];
+    let (code, out, err) = cli::run(&args);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["kind"], "cycle-fold");
+    assert_eq!(v["param"], "alpha");
+    let at = &v["at"][0];
+    assert!((at["value"].as_f64().unwrap() - 0.2273).abs() < 1e-12, "{at}");
+    // against the one-parameter orbit family at that alpha
+    let sw = CurveParam::Alpha.swimmer_at(&printed(0.4), 0.2273).unwrap();
+    let (orbit, _, _) = first_cycle_fold(&sw, &CycleFoldSettings::new(0.22, 0.2341)).unwrap();
+    let w = at["omega"].as_f64().unwrap();
+    assert!((w - orbit.p).abs() <= 1e-7 * orbit.p, "{w} vs {}", orbit.p);
+    // --param other than alpha: a one-line error
+    let (code, _, err) = cli::run(&["curve", "cycle-fold", "--param", "eta", "--from", "0.5", "--to", "2", "--json"]);
+    assert_ne!(code, 0);
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+}
