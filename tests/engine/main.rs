@@ -12,5 +12,6 @@ mod continuation_errors;
 mod continuation_robustness;
 mod continuation_steps;
 mod continuation_textbook;
+mod cycle_fold;
 mod periodic_textbook;
 mod stability_routh;
