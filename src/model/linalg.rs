@@ -37,10 +37,10 @@ pub fn solve<D: DualScalar, const N: usize, const K: usize>(
         }
         let inv = a[(col, col)].recip();
         for r in (col + 1)..N {
+            // no skip of `f == 0`: a dual number compares by its real part
+            // only, and an entry with a vanishing real part (e.g. at
+            // delta = 0) still carries derivative parts
             let f = a[(r, col)] * inv;
-            if f.re() == 0.0 && f == D::zero() {
-                continue;
-            }
             for cc in col..N {
                 let t = a[(col, cc)];
                 a[(r, cc)] -= f * t;

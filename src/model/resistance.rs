@@ -190,15 +190,16 @@ impl<D: DualScalar> ReducedResistance<D> {
             translation[(2, k)] = -r[(2, col)] * irzz;
         }
         let mut rotational: SMatrix<D, 4, 4> = r.fixed_view::<4, 4>(3, 3).into_owned();
-        // R' = R_aa + R_av T, R_av = rows 3..7, cols 0..3
+        // R' = R_aa + R_av T, R_av = rows 3..7, cols 0..3; the structural
+        // zeros of T (in-plane v from (w_x, w_y), v_z from (w_z, delta')) are
+        // skipped by position: a value test would skip an entry whose real
+        // part vanishes (e.g. T_zx at delta = 0) and lose its derivative parts
         for i in 0..4 {
             for k in 0..4 {
                 let mut acc = rotational[(i, k)];
                 for j in 0..3 {
-                    let t = translation[(j, k)];
-                    let rav = r[(3 + i, j)];
-                    if t.re() != 0.0 || t != D::zero() {
-                        acc += rav * t;
+                    if (j < 2) != (k < 2) {
+                        acc += r[(3 + i, j)] * translation[(j, k)];
                     }
                 }
                 rotational[(i, k)] = acc;

@@ -318,3 +318,18 @@ fn tumbling_delta_below_the_scan_limit() {
         }
     }
 }
+
+#[test]
+fn twin_symbol_is_the_sign_of_s_psi() {
+    // The closed-form label names a twin by its internal sign s_psi
+    // (`{1} (s_psi = +1)`, docs: BranchKind::name): the symbol followed by
+    // "1" reads back as the number s_psi, and the twins differ.
+    for twin in Twin::BOTH {
+        let read: f64 = format!("{}1", twin.symbol()).parse().unwrap();
+        assert_eq!(read, twin.sign(), "{twin:?}");
+    }
+    assert_eq!(BranchKind::Helical { index: 1, twin: Twin::Plus }.name(), "{1} (s_psi = +1)");
+    assert_eq!(BranchKind::Helical { index: 2, twin: Twin::Minus }.name(), "{2} (s_psi = -1)");
+    assert_eq!(Twin::Plus.sign(), 1.0);
+    assert_eq!(Twin::Minus.sign(), -1.0);
+}

@@ -15,8 +15,8 @@
 
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3, Vector4};
 use nanoswim::branches::{equilibrium_vz, helical_at};
-use nanoswim::model::resistance::articulated_resistance;
-use nanoswim::model::{DragCoefficients, LinkDrag, ModelVariant, Params, Swimmer};
+use nanoswim::model::resistance::{articulated_resistance, articulated_resistance_of, LinkDragOf};
+use nanoswim::model::{DragCoefficients, LinkDrag, ModelVariant, Params, ReducedResistance, Swimmer};
 
 /// Per-length drag densities of one link.
 #[derive(Clone, Copy)]
@@ -81,13 +81,20 @@ fn hydro(b: &Body, q: &SVector<f64, 7>, qd: &SVector<f64, 7>) -> (Vector3<f64>, 
     let (phi, theta, psi, delta) = (q[3], q[4], q[5], q[6]);
     let r1 = rz(phi) * rx(theta) * rz(psi);
     let ez = Vector3::z();
-    let t1 = r1 * Vector3::x();
-    let t2 = r1 * Vector3::new(delta.cos(), delta.sin(), 0.0);
-    let joint_axis = r1 * ez;
     // ZXZ: w = phi' e_z + theta' (Rz(phi) e_x) + psi' (Rz(phi) Rx(theta) e_z)
     let w1 = ez * qd[3] + rz(phi) * Vector3::x() * qd[4] + rz(phi) * rx(theta) * ez * qd[5];
-    let w2 = w1 + joint_axis * qd[6];
     let v = Vector3::new(qd[0], qd[1], qd[2]);
+    hydro_of_motion(b, &r1, delta, &v, &w1, qd[6])
+}
+
+/// The same quadrature for a body whose head frame is `r1` (head axis
+/// `r1 e_x`, joint axis `r1 e_z`), with head-centre velocity `v`, head angular
+/// velocity `w1` and joint rate `joint_rate`, all in lab components.
+fn hydro_of_motion(b: &Body, r1: &Matrix3<f64>, delta: f64, v: &Vector3<f64>, w1: &Vector3<f64>, joint_rate: f64) -> (Vector3<f64>, Vector3<f64>, f64) {
+    let t1 = r1 * Vector3::x();
+    let t2 = r1 * Vector3::new(delta.cos(), delta.sin(), 0.0);
+    let joint_axis = r1 * Vector3::z();
+    let w2 = w1 + joint_axis * joint_rate;
     let drag = |d: &Density, t: &Vector3<f64>, u: &Vector3<f64>| -> Vector3<f64> {
         let ut = t * t.dot(u);
         -(ut * d.ct + (u - ut) * d.cn)
@@ -104,7 +111,7 @@ fn hydro(b: &Body, q: &SVector<f64, 7>, qd: &SVector<f64, 7>) -> (Vector3<f64>, 
         let arm = t1 * s;
         let f = drag(&b.head, &t1, &(v + w1.cross(&arm))) * ws;
         force += f;
-        torque += arm.cross(&f) + spin(&b.head, &t1, &w1) * ws;
+        torque += arm.cross(&f) + spin(&b.head, &t1, w1) * ws;
         // tail: sigma in [0, eta], r - X = t1/2 + sigma t2
         let sigma = 0.5 * b.eta * (xi + 1.0);
         let wsig = 0.5 * b.eta * wq;
@@ -118,6 +125,23 @@ fn hydro(b: &Body, q: &SVector<f64, 7>, qd: &SVector<f64, 7>) -> (Vector3<f64>, 
         joint += joint_axis.dot(&(from_joint.cross(&f) + tau));
     }
     (force, torque, joint)
+}
+
+/// The body-frame generalised resistance `R(delta)` by quadrature: column
+/// `j` is minus the (force, torque about the head centre, joint moment) for
+/// the unit generalised velocity `xi = e_j`, `xi = (v, w, delta')`.
+fn quadrature_resistance(b: &Body, delta: f64) -> SMatrix<f64, 7, 7> {
+    let mut r = SMatrix::<f64, 7, 7>::zeros();
+    for j in 0..7 {
+        let xi = SVector::<f64, 7>::from_fn(|i, _| if i == j { 1.0 } else { 0.0 });
+        let v = Vector3::new(xi[0], xi[1], xi[2]);
+        let w = Vector3::new(xi[3], xi[4], xi[5]);
+        let (f, tq, m) = hydro_of_motion(b, &Matrix3::identity(), delta, &v, &w, xi[6]);
+        r.fixed_view_mut::<3, 1>(0, j).copy_from(&(-f));
+        r.fixed_view_mut::<3, 1>(3, j).copy_from(&(-tq));
+        r[(6, j)] = -m;
+    }
+    r
 }
 
 /// Lab rates `q'` from the independent balance at time `t`.
@@ -356,4 +380,140 @@ fn locked_joint_is_the_one_body_rod() {
         let rr = sw.resistance(0.0f64).unwrap();
         assert!((rr.rotational[(2, 2)] - want).abs() <= 1e-13 * want, "eta {eta}: R'_zz {}", rr.rotational[(2, 2)]);
     }
+}
+
+/// Joint angles of the resistance comparisons: straight (where several
+/// couplings vanish by symmetry but their derivatives do not), bent both
+/// ways, folded back.
+const DELTAS: [f64; 6] = [0.0, 0.4, -1.1, 2.0, -2.9, 3.1];
+
+#[test]
+fn resistance_matrix_is_the_quadrature_of_local_drag() {
+    for b in bodies() {
+        let drag = b.params().drag;
+        for delta in DELTAS {
+            let want = quadrature_resistance(&b, delta);
+            let got = articulated_resistance(&drag, b.eta, delta);
+            let err = (got - want).amax();
+            assert!(err <= 1e-13 * want.amax(), "eta {} delta {delta}: {err:e}", b.eta);
+            // the same through the dual-scalar entry point with constant coefficients
+            let of = articulated_resistance_of(&LinkDragOf::constant(&drag.head), &LinkDragOf::constant(&drag.tail), b.eta, delta);
+            assert!((of - want).amax() <= 1e-13 * want.amax(), "eta {} delta {delta}: _of", b.eta);
+        }
+    }
+    // LinkDragOf::slender (the eta-continuation's tail) is the line integral
+    // of the uniform slender densities c_t = 1, c_n = 2, d_t = d_n = 0
+    let slender = Density { ct: 1.0, cn: 2.0, dt: 0.0, dn: 0.0 };
+    for eta in [0.3, 0.5, 1.0, 2.0, 5.0] {
+        let got = LinkDragOf::<f64>::slender(eta, eta);
+        let want = slender.link(eta);
+        for (g, w) in [(got.c_t, want.c_t), (got.c_n, want.c_n), (got.d_t, want.d_t), (got.d_n, want.d_n)] {
+            assert!((g - w).abs() <= 1e-15 * w.abs().max(1.0), "eta {eta}: {g} vs {w}");
+        }
+    }
+}
+
+/// The force-free reduction of a 7x7 resistance by nalgebra's LU:
+/// `T = -R_vv^{-1} R_va`, `R' = R_aa + R_av T`.
+fn schur(r: &SMatrix<f64, 7, 7>) -> (SMatrix<f64, 4, 4>, SMatrix<f64, 3, 4>) {
+    let rvv = r.fixed_view::<3, 3>(0, 0).into_owned();
+    let t = -rvv.lu().solve(&r.fixed_view::<3, 4>(0, 3).into_owned()).unwrap();
+    (r.fixed_view::<4, 4>(3, 3).into_owned() + r.fixed_view::<4, 3>(3, 0) * t, t)
+}
+
+#[test]
+fn reduced_resistance_is_the_force_free_response_of_the_quadrature() {
+    let mut g = Lcg(23);
+    for b in bodies() {
+        let drag = b.params().drag;
+        for delta in DELTAS {
+            let full = quadrature_resistance(&b, delta);
+            let (rot, tr) = schur(&full);
+            let parity = ReducedResistance::new(&drag, b.eta, delta).unwrap();
+            let dense = ReducedResistance::from_full(&full).unwrap();
+            let of = ReducedResistance::new_of(&LinkDragOf::constant(&drag.head), &LinkDragOf::constant(&drag.tail), b.eta, delta).unwrap();
+            for (name, rr) in [("new", parity), ("from_full", dense), ("new_of", of)] {
+                let e_rot = (rr.rotational - rot).amax() / rot.amax();
+                let e_tr = (rr.translation - tr).amax() / tr.amax().max(1.0);
+                assert!(e_rot <= 1e-13 && e_tr <= 1e-13, "{name} eta {} delta {delta}: {e_rot:e} {e_tr:e}", b.eta);
+            }
+            // direct: the head-centre velocity v = T (w, delta') makes the
+            // quadrature's net force vanish, and the torque and joint moment
+            // it leaves are -R' (w, delta')
+            for _ in 0..4 {
+                let xa = Vector4::new(g.range(-1.0, 1.0), g.range(-1.0, 1.0), g.range(-1.0, 1.0), g.range(-1.0, 1.0));
+                let v = parity.translation * xa;
+                let w = Vector3::new(xa[0], xa[1], xa[2]);
+                let (f, tq, m) = hydro_of_motion(&b, &Matrix3::identity(), delta, &v, &w, xa[3]);
+                let scale = full.amax() * (v.amax() + xa.amax());
+                assert!(f.amax() <= 1e-13 * scale, "eta {} delta {delta}: net force {f}", b.eta);
+                let want = -Vector4::new(tq[0], tq[1], tq[2], m);
+                let got = parity.rotational * xa;
+                assert!((got - want).amax() <= 1e-13 * scale, "eta {} delta {delta}: {got} vs {want}", b.eta);
+            }
+        }
+    }
+}
+
+#[test]
+fn reduced_resistance_derivative_in_delta_is_the_quadrature_difference() {
+    // d R'/d delta and d T/d delta from dual numbers against a central
+    // difference of the quadrature's force-free reduction (step 1e-5: the
+    // truncation error is ~1e-10 of the scale). At delta = 0 the couplings
+    // between the joint rate and v_x, and between w_z and v_x, vanish by
+    // symmetry while their derivatives do not.
+    let h = 1e-5;
+    for b in bodies() {
+        let drag = b.params().drag;
+        for delta in DELTAS {
+            let d = num_dual::Dual64::new(delta, 1.0);
+            let rr = ReducedResistance::new(&drag, b.eta, d).unwrap();
+            let (rp, tp) = schur(&quadrature_resistance(&b, delta + h));
+            let (rm, tm) = schur(&quadrature_resistance(&b, delta - h));
+            let want_rot = (rp - rm) / (2.0 * h);
+            let want_tr = (tp - tm) / (2.0 * h);
+            let scale = rp.amax().max(tp.amax());
+            for i in 0..4 {
+                for k in 0..4 {
+                    let e = rr.rotational[(i, k)].eps - want_rot[(i, k)];
+                    assert!(e.abs() <= 1e-7 * scale, "eta {} delta {delta} R'[{i},{k}]: {e:e}", b.eta);
+                }
+                for j in 0..3 {
+                    let e = rr.translation[(j, i)].eps - want_tr[(j, i)];
+                    assert!(e.abs() <= 1e-7 * scale, "eta {} delta {delta} T[{j},{i}]: {e:e}", b.eta);
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn full_rates_jacobian_is_the_quadrature_difference_at_a_straight_body() {
+    // A straight body (delta = 0) with phi = psi = 0 has many entries of A(q)
+    // whose value vanishes while their derivatives do not: the dual-number
+    // Jacobian of q' = A^{-1} b must still be the derivative, here against a
+    // central difference (step 1e-5) of the independent balance's rates.
+    // Bodies with d_t > 0 only: a straight slender body (d_t = 0) cannot
+    // resist spin about its axis and A(q) is singular there.
+    let h = 1e-5;
+    let mut checked = 0;
+    for b in bodies().into_iter().filter(|b| b.head.dt > 0.0) {
+        let sw = b.swimmer();
+        for (theta, t) in [(1.0, 0.0), (0.6, 0.7), (2.2, 1.9)] {
+            let q = SVector::<f64, 7>::from_column_slice(&[0.0, 0.0, 0.0, 0.0, theta, 0.0, 0.0]);
+            let (f, jac) = num_dual::jacobian(|y: SVector<num_dual::DualSVec64<7>, 7>| sw.full_rates(&y, num_dual::DualSVec64::<7>::from(t)).unwrap(), &q);
+            let (want_f, cond) = rates_and_condition(&b, &q, t);
+            let scale = want_f.amax();
+            assert!((f - want_f).amax() <= 1e-14 * cond * scale, "eta {}: rates", b.eta);
+            for j in 0..7 {
+                let mut dq = SVector::<f64, 7>::zeros();
+                dq[j] = h;
+                let fd = (rates(&b, &(q + dq), t) - rates(&b, &(q - dq), t)) / (2.0 * h);
+                let err = (jac.column(j) - fd).amax();
+                assert!(err <= 1e-6 * cond * scale.max(fd.amax()), "eta {} theta {theta} column {j}: {err:e} ({})", b.eta, fd.amax());
+                checked += 1;
+            }
+        }
+    }
+    assert_eq!(checked, 4 * 3 * 7);
 }
