@@ -333,3 +333,42 @@ fn twin_symbol_is_the_sign_of_s_psi() {
     assert_eq!(Twin::Plus.sign(), 1.0);
     assert_eq!(Twin::Minus.sign(), -1.0);
 }
+
+#[test]
+fn helical_existence_is_where_the_closed_form_state_solves_the_model() {
+    // exists() against the model: where it holds, the closed-form state is
+    // real (theta in [0, pi]) and solves the model's g(q_a) = 0 at
+    // omega(delta); where it fails, there is no real state (K^2 > 1: no real
+    // omega; |u| > omega: |cos theta| > 1). The scan crosses both edges of the
+    // existence set for each swimmer. margin() = omega - |u| against
+    // omega (1 - |cos theta|) of that state, its sign against existence.
+    let mut inside = 0;
+    let mut outside = 0;
+    for (alpha, eta) in [(0.4, 1.0), (1.0, 0.5), (3.0, 2.0), (0.1, 1.0)] {
+        let sw = Swimmer::new(Params::slender(alpha, 1.0, eta, 0.0).unwrap(), ModelVariant::FirstPrinciples).unwrap();
+        for i in 1..400 {
+            let delta = PI * i as f64 / 400.0;
+            for twin in Twin::BOTH {
+                let cf = HelicalClosedForm::<f64>::new(&sw, delta, twin).unwrap();
+                let q = cf.state();
+                let omega = cf.omega();
+                let real = omega.is_finite() && q.iter().all(|v| v.is_finite());
+                assert_eq!(cf.exists(), real, "alpha {alpha} eta {eta} delta {delta} {twin:?}: state {q}");
+                if real {
+                    assert!((0.0..=PI).contains(&q[1]));
+                    let g = sw.with_omega(omega).unwrap().euler_g(&q).unwrap();
+                    assert!(max_abs(&g) <= 1e-11 * (1.0 + omega), "alpha {alpha} delta {delta}: |g| {:e}", max_abs(&g));
+                    let want = omega * (1.0 - q[1].cos().abs());
+                    assert!((cf.margin() - want).abs() <= 1e-12 * omega, "margin {} vs {want}", cf.margin());
+                    assert!(cf.margin() >= -1e-12 * omega);
+                    inside += 1;
+                } else {
+                    // outside: no real omega, or a real omega below |u| (negative margin)
+                    assert!(!cf.margin().is_finite() || cf.margin() < 0.0, "alpha {alpha} delta {delta}: margin {}", cf.margin());
+                    outside += 1;
+                }
+            }
+        }
+    }
+    assert!(inside > 100 && outside > 100, "inside {inside} outside {outside}");
+}
