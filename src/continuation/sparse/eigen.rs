@@ -70,43 +70,125 @@ impl ShiftInvert<'_> {
     }
 }
 
-/// Solve `(H − μ I) s = r` for an upper Hessenberg `H` (`m × m`, column
+/// The arithmetic of [`HessenbergLu`]: `f64` for a real shift `μ` (and a
+/// real right-hand side), `Complex<f64>` otherwise.
+trait HessScalar: Copy + std::ops::Sub<Output = Self> + std::ops::Mul<Output = Self> + std::ops::Div<Output = Self> + std::ops::SubAssign {
+    fn real(v: f64) -> Self;
+    fn abs2(self) -> f64;
+    fn div_real(self, r: f64) -> Self;
+}
+
+impl HessScalar for f64 {
+    fn real(v: f64) -> Self {
+        v
+    }
+    fn abs2(self) -> f64 {
+        self * self
+    }
+    fn div_real(self, r: f64) -> Self {
+        self / r
+    }
+}
+
+impl HessScalar for Complex<f64> {
+    fn real(v: f64) -> Self {
+        Complex::new(v, 0.0)
+    }
+    fn abs2(self) -> f64 {
+        self.norm_sqr()
+    }
+    fn div_real(self, r: f64) -> Self {
+        self / r
+    }
+}
+
+/// The LU factors of `H − μ I` for an upper Hessenberg `H` (`m × m`, column
 /// major) by Gaussian elimination with partial pivoting between adjacent
 /// rows (`O(m²)`); a zero pivot is replaced by `ε hn` (`hn = max |H_ij|`;
-/// inverse iteration at an eigenvalue).
-fn hessenberg_solve(h: &[f64], hn: f64, m: usize, mu: Complex<f64>, rhs: &mut [Complex<f64>], work: &mut Vec<Complex<f64>>) {
-    work.clear();
-    work.extend(h[..m * m].iter().map(|&v| Complex::new(v, 0.0)));
-    let a = work;
-    for i in 0..m {
-        a[i + i * m] -= mu;
+/// inverse iteration at an eigenvalue). Factored once per `μ`, applied to
+/// every step of inverse iteration.
+struct HessenbergLu<T> {
+    m: usize,
+    /// `U` in the upper triangle (column major).
+    a: Vec<T>,
+    /// Rows `k` and `k + 1` were swapped before eliminating column `k`.
+    swaps: Vec<bool>,
+    /// The multiplier of column `k`.
+    mult: Vec<T>,
+}
+
+impl<T: HessScalar> HessenbergLu<T> {
+    fn new() -> Self {
+        HessenbergLu { m: 0, a: Vec::new(), swaps: Vec::new(), mult: Vec::new() }
     }
-    for k in 0..m {
-        if k + 1 < m && a[k + 1 + k * m].norm_sqr() > a[k + k * m].norm_sqr() {
-            for j in k..m {
-                a.swap(k + j * m, k + 1 + j * m);
+
+    fn factor(&mut self, h: &[f64], hn: f64, m: usize, mu: T) {
+        self.m = m;
+        self.a.clear();
+        self.a.extend(h[..m * m].iter().map(|&v| T::real(v)));
+        self.swaps.clear();
+        self.swaps.resize(m, false);
+        self.mult.clear();
+        self.mult.resize(m, T::real(0.0));
+        let a = &mut self.a;
+        for i in 0..m {
+            a[i + i * m] -= mu;
+        }
+        for k in 0..m {
+            if k + 1 < m && a[k + 1 + k * m].abs2() > a[k + k * m].abs2() {
+                for j in k..m {
+                    a.swap(k + j * m, k + 1 + j * m);
+                }
+                self.swaps[k] = true;
             }
-            rhs.swap(k, k + 1);
+            if a[k + k * m].abs2() == 0.0 {
+                a[k + k * m] = T::real(f64::EPSILON * hn);
+            }
+            if k + 1 < m {
+                let l = a[k + 1 + k * m] / a[k + k * m];
+                for j in k + 1..m {
+                    let t = a[k + j * m];
+                    a[k + 1 + j * m] -= l * t;
+                }
+                self.mult[k] = l;
+            }
         }
-        if a[k + k * m].norm_sqr() == 0.0 {
-            a[k + k * m] = Complex::new(f64::EPSILON * hn, 0.0);
-        }
-        if k + 1 < m {
-            let l = a[k + 1 + k * m] / a[k + k * m];
-            for j in k + 1..m {
-                let t = a[k + j * m];
-                a[k + 1 + j * m] -= l * t;
+    }
+
+    /// `rhs ← (H − μ I)⁻¹ rhs`.
+    fn solve(&self, rhs: &mut [T]) {
+        let (m, a) = (self.m, &self.a);
+        for k in 0..m.saturating_sub(1) {
+            if self.swaps[k] {
+                rhs.swap(k, k + 1);
             }
             let t = rhs[k];
-            rhs[k + 1] -= l * t;
+            rhs[k + 1] -= self.mult[k] * t;
+        }
+        for k in (0..m).rev() {
+            let mut acc = rhs[k];
+            for j in k + 1..m {
+                acc -= a[k + j * m] * rhs[j];
+            }
+            rhs[k] = acc / a[k + k * m];
         }
     }
-    for k in (0..m).rev() {
-        let mut acc = rhs[k];
-        for j in k + 1..m {
-            acc -= a[k + j * m] * rhs[j];
+
+    /// Two steps of inverse iteration from the vector of ones: the unit
+    /// eigenvector estimate of `H` for the eigenvalue `μ` (`None` if it is not
+    /// finite).
+    fn inverse_iteration(&mut self, h: &[f64], hn: f64, m: usize, mu: T, norm2: impl Fn(&[T]) -> f64) -> Option<Vec<T>> {
+        self.factor(h, hn, m, mu);
+        let mut y = vec![T::real(1.0); m];
+        for _ in 0..2 {
+            self.solve(&mut y);
+            let yn = norm2(&y).sqrt();
+            if !(yn.is_finite() && yn > 0.0) {
+                return None;
+            }
+            y.iter_mut().for_each(|z| *z = z.div_real(yn));
         }
-        rhs[k] = acc / a[k + k * m];
+        Some(y)
     }
 }
 
@@ -159,7 +241,7 @@ fn arnoldi(op: &ShiftInvert, n: usize, nev: usize, v0: &[f64], m: usize, tol: f6
     let mut size = 0;
     let mut beta = 0.0;
     let mut invariant = false;
-    let mut cw = Vec::new();
+    let (mut lu_re, mut lu_c) = (HessenbergLu::<f64>::new(), HessenbergLu::<Complex<f64>>::new());
     let mut prev_worst = f64::INFINITY;
     for restart in 0..=max_restarts {
         while size < m && !invariant {
@@ -221,15 +303,13 @@ fn arnoldi(op: &ShiftInvert, n: usize, nev: usize, v0: &[f64], m: usize, tol: f6
         let mut ok = true;
         for &i in order.iter().take(k) {
             let mu = s[i];
-            let mut y = vec![Complex::new(1.0, 0.0); size];
-            for _ in 0..2 {
-                hessenberg_solve(&h, hn, size, mu, &mut y, &mut cw);
-                let yn = y.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
-                if !(yn.is_finite() && yn > 0.0) {
-                    return None;
-                }
-                y.iter_mut().for_each(|z| *z /= yn);
-            }
+            // a real Ritz value has a real Ritz vector: real arithmetic
+            let y: Vec<Complex<f64>> = if mu.im == 0.0 {
+                let y = lu_re.inverse_iteration(&h, hn, size, mu.re, |y| y.iter().map(|z| z * z).sum())?;
+                y.into_iter().map(|z| Complex::new(z, 0.0)).collect()
+            } else {
+                lu_c.inverse_iteration(&h, hn, size, mu, |y| y.iter().map(|z| z.norm_sqr()).sum())?
+            };
             if beta * y[size - 1].norm() > tol * mu.norm() {
                 ok = false;
             }
@@ -418,18 +498,8 @@ fn attempt(
         }
         let lam = Complex::new(sigma, 0.0) + Complex::new(1.0, 0.0) / mu;
         let v = &vecs[k];
-        let mut res = vec![Complex::new(0.0, 0.0); n];
-        let mut vn = 0.0;
-        for j in 0..n {
-            let vj = v[j];
-            vn += vj.norm_sqr();
-            for kk in pattern.col_ptr()[j]..pattern.col_ptr()[j + 1] {
-                res[pattern.row_idx()[kk]] += vj * lin.fx[kk];
-            }
-            res[j] -= lam * vj;
-        }
-        let rn = res.iter().map(|c| c.norm_sqr()).sum::<f64>().sqrt();
-        if rn <= 1e-8 * scale * vn.sqrt() {
+        let (rn, vn) = eigen_residual(pattern, &lin.fx, v, lam);
+        if rn <= 1e-8 * scale * vn {
             found.push((lam, k));
         }
     }
@@ -462,6 +532,31 @@ fn attempt(
     let certified = gershgorin_inside(pattern, &lin.fx, sigma, radius, tol);
     lams.sort_by(|a, b| b.re.total_cmp(&a.re).then(b.im.total_cmp(&a.im)));
     Ok((sigma, Spectrum { eigenvalues: lams, radius, n_unstable, n_unstable_complex, certified, threshold: tol }))
+}
+
+/// `(‖f_x v − λ v‖, ‖v‖)` (values `fx` on `pattern`), in real arithmetic
+/// when `λ` and `v` are real.
+fn eigen_residual(pattern: &SparsityPattern, fx: &[f64], v: &[Complex<f64>], lam: Complex<f64>) -> (f64, f64) {
+    fn run<T: HessScalar + std::ops::AddAssign>(pattern: &SparsityPattern, fx: &[f64], v: &[T], lam: T) -> (f64, f64) {
+        let n = v.len();
+        let mut res = vec![T::real(0.0); n];
+        let mut vn = 0.0;
+        for j in 0..n {
+            let vj = v[j];
+            vn += vj.abs2();
+            for kk in pattern.col_ptr()[j]..pattern.col_ptr()[j + 1] {
+                res[pattern.row_idx()[kk]] += vj * T::real(fx[kk]);
+            }
+            res[j] -= lam * vj;
+        }
+        (res.iter().map(|c| c.abs2()).sum::<f64>().sqrt(), vn.sqrt())
+    }
+    if lam.im == 0.0 && v.iter().all(|z| z.im == 0.0) {
+        let re: Vec<f64> = v.iter().map(|z| z.re).collect();
+        run(pattern, fx, &re, lam.re)
+    } else {
+        run(pattern, fx, v, lam)
+    }
 }
 
 /// Whether Gershgorin's theorem puts every eigenvalue with `Re λ > tol`
