@@ -398,7 +398,7 @@ pub(crate) struct EigenRequest {
 
 /// Default Krylov dimension for `nev` wanted eigenvalues.
 fn default_krylov(nev: usize) -> usize {
-    2 * nev + 8
+    2 * nev + 2
 }
 
 /// Tracked eigenvalues of `f_x` (values `lin.fx` on `pattern`).

@@ -18,7 +18,7 @@
 //!   computed once per run and reused at every point.
 //! * **Eigensolver**: shift-invert Arnoldi on `(f_x − σ I)⁻¹` (at `σ = 0`
 //!   through the tangent's bordered LU, else a second sparse LU; Krylov
-//!   dimension `2 nev + 8` or what the last solve needed, warm-started from
+//!   dimension `2 nev + 2` or what the last solve needed, warm-started from
 //!   the previous point's eigenvectors, the Arnoldi factorisation extended
 //!   while a wanted Ritz pair has not converged), giving the [`SparseSettings::nev`] eigenvalues nearest
 //!   `σ`; each eigenpair is checked by its residual, and Gershgorin's theorem
@@ -140,7 +140,7 @@ pub struct SparseSettings {
     /// Maximum extensions of the Arnoldi factorisation (each by a quarter of
     /// its dimension, at least 4, at most `n`), `≥ 1` (default 10).
     pub max_restarts: usize,
-    /// Krylov subspace dimension of the first Arnoldi pass (0: `2 nev + 8`,
+    /// Krylov subspace dimension of the first Arnoldi pass (0: `2 nev + 2`,
     /// or the dimension the previous point's warm-started solve needed).
     pub krylov_dim: usize,
 }
