@@ -22,7 +22,10 @@
 //! (extra, [`a3_homotopy_chart`]): the printed model's Hopf step-out
 //! continued through the `a_3` homotopy towards first principles, `omega`
 //! against `t`, with the one-parameter engine's Hopf points at fixed `t`
-//! and `omega_s(1) / sqrt(t)` overlaid; then the
+//! and `omega_s(1) / sqrt(t)` overlaid; `cycle_fold` (extra,
+//! [`super::cycle_fold`]): the printed model's Hopf curve `omega_s(alpha)`
+//! with its generalised Hopf points and the fold-of-cycles curve from the
+//! lower one over `alpha` in `[0.2, alpha_GH]`; then the
 //! asynchronous regime's figures at the nominal physical parameters
 //! ([`super::asynchronous`]: `vz_regimes`, `series_4hz`, `series_20hz`,
 //! `series_40hz`, `orbit_20hz`).
@@ -926,7 +929,7 @@ pub const VARIANT_STEMS: [&str; 13] = [
 
 /// Every figure stem [`write_all`] writes (each as `.svg` and `.png`).
 pub fn figure_stems() -> Vec<String> {
-    let mut v = vec!["w_to_del_planar".to_string(), "a3_homotopy".to_string()];
+    let mut v = vec!["w_to_del_planar".to_string(), "a3_homotopy".to_string(), "cycle_fold".to_string()];
     for m in ModelVariant::ALL {
         for s in VARIANT_STEMS {
             v.push(format!("{s}_{}", m.name()));
@@ -996,6 +999,13 @@ pub fn build_all(
     out.push(("w_to_del_planar".to_string(), Drawing::Chart(w_to_del_planar(alpha, res.samples)?)));
     progress("[paper] figure a3_homotopy (the printed model's Hopf step-out through the a_3 homotopy)");
     out.push(("a3_homotopy".to_string(), Drawing::Chart(a3_homotopy_chart(alpha)?)));
+    progress(&format!(
+        "[paper] figure cycle_fold (the printed model's Hopf curve over alpha in [{}, {}], its generalised Hopf points, the fold-of-cycles curve from the lower one down to alpha = {})",
+        super::cycle_fold::HOPF_RANGE.0,
+        super::cycle_fold::HOPF_RANGE.1,
+        super::cycle_fold::CYCLE_FOLD_FROM
+    ));
+    out.push(("cycle_fold".to_string(), Drawing::Figure(super::cycle_fold::cycle_fold_figure()?.figure)));
     for (ps, ss) in physical.iter().zip(simplified) {
         let v = ss.summary.model;
         let name = v.name();

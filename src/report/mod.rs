@@ -19,6 +19,7 @@
 
 pub mod asynchronous;
 pub mod csv;
+pub mod cycle_fold;
 pub mod figures;
 pub mod json;
 pub mod maps;

@@ -33,8 +33,8 @@ fn paper_writes_every_picture() {
     }
     assert!(stderr.contains("[paper]"), "no progress on stderr");
     let stems = nanoswim::report::figures::figure_stems();
-    // w_to_del_planar and a3_homotopy, the per-variant figures, the asynchronous ones
-    assert_eq!(stems.len(), 2 + 2 * nanoswim::report::figures::VARIANT_STEMS.len() + nanoswim::report::asynchronous::STEMS.len());
+    // w_to_del_planar, a3_homotopy and cycle_fold, the per-variant figures, the asynchronous ones
+    assert_eq!(stems.len(), 3 + 2 * nanoswim::report::figures::VARIANT_STEMS.len() + nanoswim::report::asynchronous::STEMS.len());
     for stem in stems.iter().chain(&nanoswim::report::maps::map_stems()) {
         let svg = std::fs::read_to_string(dir.join(format!("{stem}.svg")))
             .unwrap_or_else(|e| panic!("{stem}.svg: {e}"));

@@ -68,3 +68,46 @@ fn cli_curve_cycle_fold_json() {
     assert_ne!(code, 0);
     assert_eq!(err.trim().lines().count(), 1, "{err}");
 }
+
+/// Figure `cycle_fold` of `nanoswim paper`: its Hopf curve, generalised Hopf
+/// points and fold-of-cycles segment against independent computations.
+#[test]
+fn paper_cycle_fold_figure_data() {
+    use nanoswim::report::cycle_fold::cycle_fold_figure;
+    let t = std::time::Instant::now();
+    let f = cycle_fold_figure().unwrap();
+    eprintln!("cycle_fold_figure: {:?}, {} fold points", t.elapsed(), f.cycle_fold.points.len());
+    // the figure draws what it computed
+    let overview = &f.figure.panels[0];
+    assert_eq!(overview.series[1].points.len(), f.cycle_fold.points.len());
+    assert_eq!(overview.markers.len(), f.generalized_hopf.len());
+    // the lower generalised Hopf point: l1 changes sign across it on the Hopf curve
+    let gh = f.generalized_hopf.iter().rev().find(|g| g.value < 0.4).unwrap();
+    let l1_near = |a: f64| {
+        let p = f.step_out.points.iter().min_by(|p, q| (p.value - a).abs().total_cmp(&(q.value - a).abs())).unwrap();
+        p.l1.unwrap()
+    };
+    assert!(l1_near(0.9 * gh.value) > 0.0 && l1_near(1.1 * gh.value) < 0.0);
+    // the segment's upper end lies at the generalised Hopf point
+    let end = f.cycle_fold.points.last().unwrap();
+    assert!((end.alpha - gh.value).abs() <= 2e-3 * gh.value && (end.omega - gh.omega).abs() <= 2e-3 * gh.omega, "{end:?} vs {gh:?}");
+    // every fold lies below the Hopf curve at its alpha (the hysteresis region)
+    // and the gap closes towards the generalised Hopf point (tangency)
+    let gap: Vec<f64> = f.cycle_fold.points.iter().zip(&f.omega_s_at_folds).map(|(p, w)| 1.0 - p.omega / w).collect();
+    assert!(gap.iter().all(|g| *g > 0.0), "{gap:?}");
+    // the check point against the one-parameter orbit family's fold at that alpha
+    // (the segment's lowest point)
+    let at = &f.cycle_fold.points[0];
+    let sw = CurveParam::Alpha.swimmer_at(&printed(0.4), at.alpha).unwrap();
+    let (orbit, omega_s, _) = first_cycle_fold(&sw, &CycleFoldSettings::new(0.2, 0.24)).unwrap();
+    assert!((at.omega - orbit.p).abs() <= 1e-7 * orbit.p, "{} vs {}", at.omega, orbit.p);
+    let i = 0;
+    assert!((f.omega_s_at_folds[i] - omega_s).abs() <= 1e-7 * omega_s, "omega_s {} vs one-parameter {}", f.omega_s_at_folds[i], omega_s);
+    let (g_end, g_chk) = (gap[gap.len() - 1], gap[i]);
+    let (d_end, d_chk) = (gh.value - end.alpha, gh.value - at.alpha);
+    eprintln!("gap end {g_end:e} at d {d_end:e}; check {g_chk:e} at d {d_chk:e}; ratio {} vs quadratic {}", g_end / g_chk, (d_end / d_chk).powi(2));
+    // Bautin normal form: the fold of cycles at mu = -l^2/4 against the Hopf curve mu = 0,
+    // the gap grows like the square of the distance from the generalised Hopf point
+    let law = (d_end / d_chk).powi(2);
+    assert!((g_end / g_chk - law).abs() <= 0.2 * law, "gap ratio {} vs quadratic {law}", g_end / g_chk);
+}
