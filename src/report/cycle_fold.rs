@@ -5,7 +5,7 @@
 //!
 //! The fold-of-cycles curve costs a dense collocation solve per point (its
 //! arclength runs mostly in the orbit's mesh values, so a step moves
-//! `ln alpha` by about `0.005` whatever `ds`), so only a short segment is
+//! `ln alpha` by about `0.002` to `0.006` whatever `ds`), so only a short segment is
 //! drawn: [`CYCLE_FOLD_STEPS`] steps in each sense from `alpha_GH / 1.01`
 //! (`alpha_GH` the lower generalised Hopf point), the upper sense bounded at
 //! `alpha_GH / 1.001` where the orbits shrink to the Hopf point and the
@@ -59,7 +59,7 @@ pub fn cycle_fold_figure() -> Result<CycleFoldFigure, ReportError> {
     })?
     .clone();
     let mut s = CycleFoldSettings::new(CYCLE_FOLD_FROM, lower.value / 1.001);
-    (s.continuation.ds, s.continuation.ds_max, s.continuation.max_steps) = (0.5, 0.5, CYCLE_FOLD_STEPS);
+    (s.continuation.ds, s.continuation.ds_max, s.continuation.max_steps) = (0.03, 0.03, CYCLE_FOLD_STEPS);
     // start on the hard side, 1 % below alpha_GH
     let mut cycle_fold = cycle_fold_curve(&sw, lower.value / 1.01, &s)?;
     cycle_fold.points.sort_by(|a, b| a.alpha.total_cmp(&b.alpha));
