@@ -684,7 +684,10 @@ fn run_curve(a: CurveArgs) -> Result<(), Failure> {
         let mut points = Vec::new();
         let mut at = Vec::new();
         let mut special = Vec::new();
+        let mut turns = Vec::new();
         for (k, c) in curves.iter().enumerate() {
+            // located turns in the parameter (computed for the drag homotopy's Hopf curve)
+            turns.extend(c.curve.turns.iter().map(|p| tag(serde_json::json!({ "value": p.value, "omega": p.omega, "delta": p.delta }), k)));
             points.extend(c.curve.points.iter().enumerate().map(|(i, p)| tag(curve_point_json(p, hz(c, 0, i)), k)));
             at.extend(c.curve.at.iter().enumerate().map(|(i, p)| tag(curve_point_json(p, hz(c, 1, i)), k)));
             special.extend(c.curve.special.iter().enumerate().map(|(i, p)| {
@@ -706,6 +709,7 @@ fn run_curve(a: CurveArgs) -> Result<(), Failure> {
             "points": points,
             "at": at,
             "special": special,
+            "turns": turns,
         });
         if let Some((v, r)) = curves.iter().find_map(|c| c.curve.search_limit.clone()) {
             o["search_limit"] = serde_json::json!(v);

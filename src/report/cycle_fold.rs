@@ -9,7 +9,7 @@
 //! drawn: [`CYCLE_FOLD_STEPS`] steps in each sense from `alpha_GH / 1.01`
 //! (`alpha_GH` the lower generalised Hopf point), the upper sense bounded at
 //! `alpha_GH / 1.001` where the orbits shrink to the Hopf point and the
-//! continuation stalls; the lower sense ends near `alpha = 0.215`, the
+//! continuation stalls; the lower sense ends after its steps near `alpha = 0.229`, the
 //! bound [`CYCLE_FOLD_FROM`] is not reached.
 
 use super::summary::simplified_swimmer;

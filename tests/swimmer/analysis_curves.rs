@@ -422,6 +422,18 @@ fn cli_curve_physical_and_drag_json() {
     assert_eq!(v["curves"], 2);
     let kinds: Vec<&str> = v["at"].as_array().unwrap().iter().map(|p| p["type"].as_str().unwrap()).collect();
     assert_eq!(kinds, ["hopf", "fold"]);
+    // `turns`: the Hopf curve's located turn in s, as drag_homotopy returns it
+    let nominal = PhysicalParams::paper_nominal();
+    let sw = Swimmer::new(Params::slender(nominal.alpha(), 1.0, 1.0, 0.0).unwrap(), ModelVariant::PaperPrinted).unwrap();
+    let api = nanoswim::analysis::drag_homotopy(&sw, &nominal.to_params(1.0).unwrap().drag, &[0.0, 1.0], 500.0).unwrap();
+    let turn = api.hopf_turn.expect("the Hopf curve turns in s");
+    let turns = v["turns"].as_array().unwrap();
+    let t = turns.iter().find(|t| t["curve"] == 0 && (t["value"].as_f64().unwrap() - turn.s).abs() <= 1e-9 * turn.s).unwrap_or_else(|| panic!("{turns:?} vs {turn:?}"));
+    assert!((t["omega"].as_f64().unwrap() - turn.omega).abs() <= 1e-9 * turn.omega, "{t} vs {turn:?}");
+    assert!(t["delta"].as_f64().unwrap().is_finite());
+    // a turn is where s is largest: no point of the Hopf curve lies beyond it
+    let s_max = v["points"].as_array().unwrap().iter().filter(|p| p["type"] == "hopf").map(|p| p["value"].as_f64().unwrap()).fold(0.0, f64::max);
+    assert!(s_max <= turn.s * (1.0 + 1e-9), "{s_max} beyond the turn {}", turn.s);
     for args in [["curve", "step-out", "--param", "drag", "--from", "0", "--to", "2", "--json"], ["curve", "omega0", "--param", "k", "--from", "1e-17", "--to", "2e-17", "--json"]] {
         let (code, _, err) = cli::run(&args);
         assert_ne!(code, 0);
